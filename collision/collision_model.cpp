@@ -13,11 +13,13 @@
 
 namespace cosmos {
 
-int CollisionModel::addObstacle(std::string name, const Shape& shape, const SE3& pose) {
+int CollisionModel::addObstacle(std::string name, const Shape& shape, const SE3& pose,
+                                const ObstacleMotion& motion) {
   const std::string element = "obstacle '" + name + "'";
   checkShape(shape, element);
   checkPose(pose, element);
-  obstacles.push_back({std::move(name), shape, pose});
+  checkMotion(motion, element);
+  obstacles.push_back({std::move(name), shape, pose, motion});
   return static_cast<int>(obstacles.size()) - 1;
 }
 
@@ -124,12 +126,14 @@ struct CollisionData::Impl {
 CollisionData::CollisionData(const CollisionModel& model)
     : pairs(model.allPairs()),
       oMg(model.geometries.size()),
+      oMo(model.obstacles.size()),
       proximities(pairs.size()),
       impl(std::make_unique<Impl>()) {
   for (const LinkGeometry& g : model.geometries)
     impl->geometryObjects.push_back(std::make_unique<fcl::CollisionObjectd>(
         detail::makeFclGeometry(g.shape), detail::toFcl(g.placement)));
   for (const Obstacle& o : model.obstacles) {
+    oMo[impl->obstacleObjects.size()] = o.pose;
     auto object = std::make_unique<fcl::CollisionObjectd>(detail::makeFclGeometry(o.shape),
                                                           detail::toFcl(o.pose));
     object->computeAABB();
@@ -152,8 +156,16 @@ bool overlapInflated(const fcl::AABBd& a, const fcl::AABBd& b, double rho0) {
 }  // namespace
 
 void computeProximity(const CollisionModel& model, CollisionData& data, const Data& robotData,
-                      double rho0) {
+                      double rho0, double time) {
   CollisionData::Impl& impl = *data.impl;
+  for (std::size_t o = 0; o < model.obstacles.size(); ++o) {
+    const Obstacle& obstacle = model.obstacles[o];
+    if (!obstacle.motion.moving()) continue;
+    data.oMo[o] = obstaclePoseAt(obstacle.pose, obstacle.motion, time);
+    fcl::CollisionObjectd& object = *impl.obstacleObjects[o];
+    object.setTransform(data.oMo[o].R, data.oMo[o].p);
+    object.computeAABB();
+  }
   const int ngeom = static_cast<int>(model.geometries.size());
   for (int g = 0; g < ngeom; ++g) {
     const LinkGeometry& geometry = model.geometries[g];
@@ -174,7 +186,7 @@ void computeProximity(const CollisionModel& model, CollisionData& data, const Da
     ++data.narrowPhaseCount;
     const Shape& shapeB =
         pair.self ? model.geometries[pair.other].shape : model.obstacles[pair.other].shape;
-    const SE3& X_WB = pair.self ? data.oMg[pair.other] : model.obstacles[pair.other].pose;
+    const SE3& X_WB = pair.self ? data.oMg[pair.other] : data.oMo[pair.other];
     detail::shapeDistance(geometry.shape, data.oMg[pair.geometry], objA, shapeB, X_WB, objB,
                           impl.requests, impl.result, impl.distance);
     if (impl.distance.distance >= rho0) continue;
@@ -187,6 +199,8 @@ void computeProximity(const CollisionModel& model, CollisionData& data, const Da
     p.pointOnOther = impl.distance.pointOnB;
     p.distance = impl.distance.distance;
     p.normal = impl.distance.normal;
+    p.otherVelocity =
+        pair.self ? Vector3::Zero() : obstacleVelocityAt(model.obstacles[pair.other].motion, time);
   }
 }
 

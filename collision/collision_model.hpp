@@ -17,6 +17,7 @@
 
 #include "collision/distance.hpp"
 #include "collision/geometry.hpp"
+#include "collision/obstacle_motion.hpp"
 #include "core/data.hpp"
 #include "core/model.hpp"
 
@@ -31,11 +32,12 @@ struct LinkGeometry {
   Shape shape;
 };
 
-/// A fixed obstacle in the world.
+/// An obstacle of the world, fixed or moving.
 struct Obstacle {
   std::string name;
   Shape shape;
-  SE3 pose;  ///< X_world,shape
+  SE3 pose;               ///< X_world,shape at t = 0
+  ObstacleMotion motion;  ///< pose(t) = obstaclePoseAt(pose, motion, t)
 };
 
 /// A pair whose distance is queried. For obstacle pairs `other` is an obstacle index, for self
@@ -58,9 +60,10 @@ struct CollisionModel {
   /// are not in CollisionOptions::disabledLinkPairs; first geometry index < second.
   std::vector<CollisionPair> selfPairs;
 
-  /// Adds an obstacle after validating its shape and pose (LoadError naming it). Returns its
-  /// index. Every CollisionData made afterwards sees it.
-  int addObstacle(std::string name, const Shape& shape, const SE3& pose);
+  /// Adds an obstacle after validating its shape, pose and motion (LoadError naming it). Returns
+  /// its index. Every CollisionData made afterwards sees it.
+  int addObstacle(std::string name, const Shape& shape, const SE3& pose,
+                  const ObstacleMotion& motion = {});
 
   /// Every pair queried by computeProximity: each geometry with each obstacle (geometry-major),
   /// then the self pairs. Its size is the capacity of CollisionData::proximities.
@@ -84,6 +87,9 @@ struct Proximity {
   double distance = 0.0;                   ///< signed [m], negative when penetrating
   Vector3 normal = Vector3::UnitZ();  ///< unit, world: moving the link point along it increases
                                       ///< the distance; (pointOnLink − pointOnOther) / distance
+  Vector3 otherVelocity = Vector3::Zero();  ///< world velocity of the obstacle at pointOnOther
+                                            ///< [m/s]; zero for a self pair (the other link's
+                                            ///< velocity is the field's to compute)
 };
 
 /// Workspace of computeProximity, sized from a CollisionModel: one per thread.
@@ -97,6 +103,7 @@ struct CollisionData {
 
   std::vector<CollisionPair> pairs;    ///< CollisionModel::allPairs() at construction
   std::vector<SE3> oMg;                ///< X_world,shape of each link geometry
+  std::vector<SE3> oMo;                ///< X_world,shape of each obstacle at the last call
   std::vector<Proximity> proximities;  ///< capacity = pairs.size(); the first `count` are valid
   int count = 0;                       ///< pairs closer than ρ0 at the last call
   int narrowPhaseCount = 0;            ///< pairs that passed the AABB test at the last call
@@ -105,11 +112,12 @@ struct CollisionData {
   std::unique_ptr<Impl> impl;
 };
 
-/// Places the link geometry from robotData.oMi (call forwardKinematics first) and, for every pair
+/// Places the link geometry from robotData.oMi (call forwardKinematics first) and the obstacles
+/// at `time` [s] (obstaclePoseAt), and, for every pair
 /// whose bounding boxes inflated by ρ0 [m] overlap, computes the signed distance; pairs with
 /// distance < ρ0 are written to data.proximities[0, data.count) in pair order. `data` must have
 /// been made from `model` after its last addObstacle. Allocates nothing itself.
 void computeProximity(const CollisionModel& model, CollisionData& data, const Data& robotData,
-                      double rho0);
+                      double rho0, double time = 0.0);
 
 }  // namespace cosmos
