@@ -1,14 +1,20 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 add_library(cosmos_app
   atomic_file.cpp
   compare_command.cpp
   dynamics_command.cpp
   tracking.cpp
+  world.cpp
+  world_node.cpp
 )
 find_package(Threads REQUIRED)
-target_link_libraries(cosmos_app PUBLIC cosmos_core nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(cosmos_app PUBLIC cosmos_core cosmos_collision nlohmann_json::nlohmann_json
+                                         Threads::Threads)
+# yaml-cpp stays inside app/world_node.cpp.
+target_link_libraries(cosmos_app PRIVATE yaml-cpp)
 
 add_executable(cosmos main.cpp)
 target_link_libraries(cosmos PRIVATE cosmos_app CLI11::CLI11)

@@ -9,6 +9,7 @@
 #include "app/atomic_file.hpp"
 #include "app/compare_command.hpp"
 #include "app/dynamics_command.hpp"
+#include "app/world.hpp"
 #include "core/error.hpp"
 #include "core/urdf.hpp"
 
@@ -67,6 +68,32 @@ int runCompare(cosmos::CompareOptions options, const std::string& json) {
   return 0;
 }
 
+// Every problem of every file, one `file:line:column: message` per line on stderr; exit 2 if any.
+int runValidate(const std::vector<std::string>& files) {
+  int bad = 0;
+  for (const std::string& file : files) {
+    try {
+      const cosmos::WorldSpec world = cosmos::loadWorld(file);
+      std::cout << file << ": ok (" << world.robot.urdf << ", " << world.obstacles.size()
+                << " obstacles, "
+                << (world.trajectory ? std::string("a trajectory")
+                                     : std::to_string(world.goals.size()) + " goals")
+                << ")\n";
+    } catch (const cosmos::WorldError& e) {
+      ++bad;
+      for (const cosmos::Problem& p : e.problems()) std::cerr << p.format() << "\n";
+    } catch (const cosmos::LoadError& e) {
+      ++bad;
+      std::cerr << e.what() << "\n";
+    }
+  }
+  if (bad > 0) {
+    std::cerr << bad << " of " << files.size() << " world files have problems\n";
+    return 2;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -105,6 +132,13 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   compare->add_flag("--cosmos1987", cosmos1987, "225 Hz servo, 100 Hz coefficients (khatib §7)");
 
+  std::vector<std::string> validateFiles;
+  CLI::App* validate = app.add_subcommand(
+      "validate",
+      "Check world files without running them: every problem as file:line:column: message "
+      "(exit 2 if any)");
+  validate->add_option("worlds", validateFiles, "WORLD.yaml files")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -113,6 +147,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*dynamics) return runDynamics(urdf, states, frame, out, floating);
+    if (*validate) return runValidate(validateFiles);
     if (*compare) {
       if (cosmos1987) compareOptions.rates = cosmos::RateOptions::cosmos1987();
       return runCompare(compareOptions, compareJson);

@@ -33,7 +33,8 @@ if(COSMOS_BUILD_TESTS)
   target_compile_definitions(test_collision PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
   gtest_discover_tests(test_collision DISCOVERY_TIMEOUT 60)
 
-  add_executable(test_app app/dynamics_command_test.cpp app/compare_command_test.cpp)
+  add_executable(test_app app/dynamics_command_test.cpp app/compare_command_test.cpp
+                          app/world_test.cpp)
   target_link_libraries(test_app PRIVATE cosmos_app GTest::gtest_main)
   target_compile_definitions(test_app PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
                                                COSMOS_EXE="$<TARGET_FILE:cosmos>")

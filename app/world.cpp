@@ -1,0 +1,991 @@
+#include "app/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "collision/collision_model.hpp"
+#include "core/controller_factory.hpp"
+#include "core/error.hpp"
+#include "core/trajectory.hpp"
+#include "core/urdf.hpp"
+
+namespace cosmos {
+
+namespace {
+
+std::string formatNumber(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+std::string formatVector(const Vector3& v) {
+  std::string s(1, '[');
+  s += formatNumber(v.x());
+  s += ", ";
+  s += formatNumber(v.y());
+  s += ", ";
+  s += formatNumber(v.z());
+  s += ']';
+  return s;
+}
+
+// URDF convention: R = Rz(yaw) Ry(pitch) Rx(roll).
+Matrix3 rotationFromRpy(const Vector3& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Vector3::UnitZ()) *
+          Eigen::AngleAxisd(rpy.y(), Vector3::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Vector3::UnitX()))
+      .toRotationMatrix();
+}
+
+enum class Bound { Any, Positive, NonNegative };
+
+// A number or a list of numbers whose size is only known once the URDF is loaded.
+struct JointVector {
+  bool given = false;
+  bool scalar = false;
+  std::vector<double> values;
+  SourceLocation where;
+  std::string name;
+};
+
+class Parser {
+ public:
+  Parser(Problems& problems, const std::string& file) : p_(problems), file_(file) {}
+
+  Problems& problems() { return p_; }
+
+  bool number(MapReader& r, const std::string& key, double& out, Bound bound = Bound::Any,
+              const std::string& unit = "") {
+    const WorldNode* n = r.get(key);
+    if (n == nullptr) return false;
+    double value = 0.0;
+    if (!readNumber(*n, r.path(key), p_, value)) return false;
+    const bool bad = (bound == Bound::Positive && !(value > 0.0)) ||
+                     (bound == Bound::NonNegative && value < 0.0);
+    if (bad) {
+      p_.add(n->where, r.path(key) + ": must be " + (bound == Bound::Positive ? "> 0" : "≥ 0") +
+                           (unit.empty() ? "" : " " + unit) + ", got " + n->scalar);
+      return false;
+    }
+    out = value;
+    return true;
+  }
+
+  bool optionalNumber(MapReader& r, const std::string& key, std::optional<double>& out,
+                      Bound bound = Bound::Any, const std::string& unit = "") {
+    double value = 0.0;
+    if (!number(r, key, value, bound, unit)) return false;
+    out = value;
+    return true;
+  }
+
+  bool boolean(MapReader& r, const std::string& key, bool& out) {
+    const WorldNode* n = r.get(key);
+    return n != nullptr && readBool(*n, r.path(key), p_, out);
+  }
+
+  bool string(MapReader& r, const std::string& key, std::string& out) {
+    const WorldNode* n = r.get(key);
+    return n != nullptr && readString(*n, r.path(key), p_, out);
+  }
+
+  bool vector3(MapReader& r, const std::string& key, Vector3& out, Bound bound = Bound::Any) {
+    const WorldNode* n = r.get(key);
+    if (n == nullptr) return false;
+    std::vector<double> v;
+    if (!readNumbers(*n, r.path(key), p_, v, 3)) return false;
+    for (int k = 0; k < 3; ++k) {
+      if (bound == Bound::NonNegative && v[k] < 0.0) {
+        p_.add(n->items[k].where,
+               r.path(key) + "[" + std::to_string(k) + "]: must be ≥ 0, got " + n->items[k].scalar);
+        return false;
+      }
+    }
+    out = Vector3(v[0], v[1], v[2]);
+    return true;
+  }
+
+  // A unit vector (normalised; a zero vector is an error).
+  bool direction(MapReader& r, const std::string& key, Vector3& out) {
+    Vector3 v;
+    if (!vector3(r, key, v)) return false;
+    if (v.norm() < 1e-9) {
+      p_.add(r.node().find(key)->where, r.path(key) + ": a direction cannot be zero");
+      return false;
+    }
+    out = v.normalized();
+    return true;
+  }
+
+  // [w, x, y, z], unit to within 1e-3 (then normalised).
+  bool quaternion(MapReader& r, const std::string& key, Eigen::Quaterniond& out) {
+    const WorldNode* n = r.get(key);
+    if (n == nullptr) return false;
+    std::vector<double> v;
+    if (!readNumbers(*n, r.path(key), p_, v, 4)) return false;
+    const Eigen::Quaterniond q(v[0], v[1], v[2], v[3]);
+    if (std::abs(q.norm() - 1.0) > 1e-3) {
+      p_.add(n->where, r.path(key) + ": not a unit quaternion (norm " + formatNumber(q.norm()) +
+                           "); write [w, x, y, z] with w² + x² + y² + z² = 1, or use rpy");
+      return false;
+    }
+    out = q.normalized();
+    return true;
+  }
+
+  // Roll, pitch, yaw [rad], each within [−2π, 2π].
+  bool rpy(MapReader& r, const std::string& key, Vector3& out) {
+    const WorldNode* n = r.get(key);
+    if (n == nullptr) return false;
+    std::vector<double> v;
+    if (!readNumbers(*n, r.path(key), p_, v, 3)) return false;
+    bool ok = true;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(v[k]) > 2.0 * std::numbers::pi + 1e-9) {
+        p_.add(n->items[k].where, r.path(key) + "[" + std::to_string(k) + "]: angle " +
+                                      n->items[k].scalar +
+                                      " out of range [−2π, 2π] (angles are in radians)");
+        ok = false;
+      }
+    }
+    if (ok) out = Vector3(v[0], v[1], v[2]);
+    return ok;
+  }
+
+  // An orientation given as `orientation: [w, x, y, z]` or `rpy: [r, p, y]`, not both.
+  std::optional<Eigen::Quaterniond> orientation(MapReader& r) {
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    Vector3 angles = Vector3::Zero();
+    const bool hasQ = quaternion(r, "orientation", q);
+    const bool hasRpy = rpy(r, "rpy", angles);
+    if (r.node().find("orientation") != nullptr && r.node().find("rpy") != nullptr) {
+      p_.add(r.node().find("rpy")->where,
+             r.context() + ": give the orientation either as 'orientation' or as 'rpy', not both");
+      return std::nullopt;
+    }
+    if (hasQ) return q;
+    if (hasRpy) return Eigen::Quaterniond(rotationFromRpy(angles));
+    return std::nullopt;
+  }
+
+  SE3 pose(MapReader& r) {
+    SE3 X;
+    vector3(r, "position", X.p);
+    if (const auto q = orientation(r)) X.R = q->toRotationMatrix();
+    return X;
+  }
+
+  JointVector jointVector(MapReader& r, const std::string& key, Bound bound = Bound::Any,
+                          bool scalarAllowed = false) {
+    JointVector jv;
+    const WorldNode* n = r.get(key);
+    if (n == nullptr) return jv;
+    jv.where = n->where;
+    jv.name = r.path(key);
+    if (scalarAllowed && n->isScalar()) {
+      double s = 0.0;
+      if (!readNumber(*n, jv.name, p_, s)) return jv;
+      jv.scalar = true;
+      jv.values = {s};
+    } else if (!readNumbers(*n, jv.name, p_, jv.values)) {
+      return jv;
+    }
+    for (std::size_t k = 0; k < jv.values.size(); ++k) {
+      if (bound == Bound::NonNegative && jv.values[k] < 0.0) {
+        p_.add(n->isSequence() ? n->items[k].where : n->where, jv.name + ": must be ≥ 0");
+        return jv;
+      }
+    }
+    jv.given = true;
+    return jv;
+  }
+
+  // The size-checked vector of a JointVector, or empty.
+  VectorX resolve(const JointVector& jv, int size, const std::string& what) {
+    if (!jv.given) return {};
+    if (jv.scalar) return VectorX::Constant(size, jv.values[0]);
+    if (static_cast<int>(jv.values.size()) != size) {
+      p_.add(jv.where, jv.name + ": expected " + std::to_string(size) + " numbers (" + what +
+                           "), got " + std::to_string(jv.values.size()));
+      return {};
+    }
+    return Eigen::Map<const VectorX>(jv.values.data(), size);
+  }
+
+  std::string resolvePath(const WorldNode& node, const std::string& relative) const {
+    namespace fs = std::filesystem;
+    const fs::path p(relative);
+    if (p.is_absolute()) return p.lexically_normal().string();
+    return (fs::path(node.where.file).parent_path() / p).lexically_normal().string();
+  }
+
+ private:
+  Problems& p_;
+  std::string file_;
+};
+
+// Everything read before the model-dependent checks, with the locations they need.
+struct Pending {
+  JointVector q0, v0, q0Range, friction, posture, postureWeight, jointDamping, jointStiffness;
+  SourceLocation urdf, frame, law, task;
+  std::vector<SourceLocation> pushLinks;
+  std::vector<SourceLocation> disabledPairs;
+  bool haveUrdf = false;
+};
+
+void parseRobot(Parser& P, const WorldNode& node, RobotSpec& robot, Pending& pending) {
+  MapReader r(node, "robot", P.problems());
+  robot.where = node.where;
+  if (const WorldNode* n = r.require("urdf")) {
+    std::string relative;
+    if (readString(*n, "robot.urdf", P.problems(), relative)) {
+      robot.urdf = P.resolvePath(*n, relative);
+      pending.urdf = n->where;
+      pending.haveUrdf = true;
+    }
+  }
+  if (const WorldNode* n = r.get("frame")) {
+    readString(*n, "robot.frame", P.problems(), robot.frame);
+    pending.frame = n->where;
+  }
+  if (const WorldNode* n = r.get("base")) {
+    MapReader b(*n, "robot.base", P.problems());
+    robot.base = P.pose(b);
+  }
+  pending.q0 = P.jointVector(r, "q0");
+  pending.v0 = P.jointVector(r, "v0");
+  double s = 0.0;
+  if (P.number(r, "model_error", s, Bound::NonNegative)) {
+    if (s >= 1.0) {
+      P.problems().add(
+          node.find("model_error")->where,
+          "robot.model_error: must be in [0, 1) (a relative scale), got " + formatNumber(s));
+    } else {
+      robot.modelError = s;
+    }
+  }
+  if (const WorldNode* n = r.get("random")) {
+    MapReader rr(*n, "robot.random", P.problems());
+    pending.q0Range = P.jointVector(rr, "q0", Bound::NonNegative);
+  }
+}
+
+void parseSimulation(Parser& P, const WorldNode& node, SimulationSpec& sim, Pending& pending) {
+  MapReader r(node, "simulation", P.problems());
+  pending.friction = P.jointVector(r, "friction", Bound::NonNegative, true);
+  P.number(r, "dt", sim.dt, Bound::Positive, "[s]");
+  if (r.require("duration") != nullptr)
+    P.number(r, "duration", sim.duration, Bound::Positive, "[s]");
+  std::string integrator;
+  if (P.string(r, "integrator", integrator)) {
+    if (integrator == "semi_implicit_euler" || integrator == "euler") {
+      sim.integrator = Integrator::SemiImplicitEuler;
+    } else if (integrator == "rk4") {
+      sim.integrator = Integrator::RungeKutta4;
+    } else {
+      const std::string guess = closestMatch(integrator, {"semi_implicit_euler", "euler", "rk4"});
+      P.problems().add(node.find("integrator")->where,
+                       "simulation.integrator: unknown integrator '" + integrator + "'" +
+                           (guess.empty() ? " (known: semi_implicit_euler, rk4)"
+                                          : " (did you mean '" + guess + "'?)"));
+    }
+  }
+  if (const WorldNode* n = r.get("rates")) {
+    if (n->isScalar()) {
+      if (n->scalar == "cosmos1987") {
+        sim.rates = RateOptions::cosmos1987();
+      } else {
+        P.problems().add(n->where,
+                         "simulation.rates: expected cosmos1987 or {servo: Hz, "
+                         "coefficients: Hz}, got " +
+                             n->describe());
+      }
+    } else {
+      MapReader rates(*n, "simulation.rates", P.problems());
+      P.number(rates, "servo", sim.rates.servoRate, Bound::NonNegative, "[Hz]");
+      P.number(rates, "coefficients", sim.rates.coefficientRate, Bound::NonNegative, "[Hz]");
+    }
+    const double physics = 1.0 / sim.dt;
+    for (const double rate : {sim.rates.servoRate, sim.rates.coefficientRate}) {
+      if (rate > physics * (1.0 + 1e-9)) {
+        P.problems().add(n->where, "simulation.rates: " + formatNumber(rate) +
+                                       " Hz is faster than the physics step (1/dt = " +
+                                       formatNumber(physics) + " Hz)");
+      }
+    }
+  }
+  P.vector3(r, "gravity", sim.gravity);
+  if (const WorldNode* n = r.get("seed")) {
+    long seed = 0;
+    if (readInteger(*n, "simulation.seed", P.problems(), seed)) {
+      if (seed < 0) {
+        P.problems().add(n->where, "simulation.seed: must be ≥ 0");
+      } else {
+        sim.seed = static_cast<std::uint64_t>(seed);
+      }
+    }
+  }
+  P.boolean(r, "limit_effort", sim.limitEffort);
+  if (const WorldNode* n = r.get("noise")) {
+    MapReader noise(*n, "simulation.noise", P.problems());
+    P.number(noise, "q", sim.noiseQ, Bound::NonNegative, "[rad]");
+    P.number(noise, "v", sim.noiseV, Bound::NonNegative, "[rad/s]");
+  }
+  if (const WorldNode* n = r.get("pushes")) {
+    if (!n->isSequence()) {
+      P.problems().add(n->where,
+                       "simulation.pushes: expected a list of pushes, got " + n->describe());
+    } else {
+      for (std::size_t k = 0; k < n->items.size(); ++k) {
+        const std::string name = "simulation.pushes[" + std::to_string(k) + "]";
+        MapReader pr(n->items[k], name, P.problems());
+        PushSpec push;
+        pending.pushLinks.push_back(n->items[k].where);
+        if (const WorldNode* link = pr.require("link")) {
+          readString(*link, pr.path("link"), P.problems(), push.link);
+          pending.pushLinks.back() = link->where;
+        }
+        P.vector3(pr, "point", push.point);
+        if (pr.require("force") != nullptr) P.vector3(pr, "force", push.force);
+        P.number(pr, "start", push.start, Bound::NonNegative, "[s]");
+        if (pr.require("end") != nullptr) P.number(pr, "end", push.end, Bound::NonNegative, "[s]");
+        if (push.end < push.start) {
+          P.problems().add(n->items[k].where, name + ": end " + formatNumber(push.end) +
+                                                  " s is before start " + formatNumber(push.start) +
+                                                  " s");
+        }
+        sim.pushes.push_back(push);
+      }
+    }
+  }
+  if (const WorldNode* n = r.get("stall")) {
+    MapReader st(*n, "simulation.stall", P.problems());
+    P.number(st, "speed", sim.stallSpeed, Bound::NonNegative, "[m/s]");
+    P.number(st, "time", sim.stallTime, Bound::Positive, "[s]");
+  }
+  P.boolean(r, "stop_at_goal", sim.stopAtGoal);
+  P.number(r, "record_every", sim.recordEvery, Bound::NonNegative, "[s]");
+}
+
+std::optional<Vector3> gain(Parser& P, MapReader& r, const std::string& key) {
+  const WorldNode* n = r.get(key);
+  if (n == nullptr) return std::nullopt;
+  Vector3 g;
+  if (n->isScalar()) {
+    double s = 0.0;
+    if (!readNumber(*n, r.path(key), P.problems(), s)) return std::nullopt;
+    g = Vector3::Constant(s);
+  } else {
+    std::vector<double> v;
+    if (!readNumbers(*n, r.path(key), P.problems(), v, 3)) return std::nullopt;
+    g = Vector3(v[0], v[1], v[2]);
+  }
+  if ((g.array() < 0.0).any()) {
+    P.problems().add(n->where, r.path(key) + ": gains must be ≥ 0");
+    return std::nullopt;
+  }
+  return g;
+}
+
+void parseController(Parser& P, const WorldNode& node, ControllerSpec& c, Pending& pending) {
+  MapReader r(node, "controller", P.problems());
+  if (const WorldNode* n = r.get("law")) {
+    readString(*n, "controller.law", P.problems(), c.law);
+    pending.law = n->where;
+  }
+  std::string task;
+  if (const WorldNode* n = r.get("task");
+      n != nullptr && readString(*n, "controller.task", P.problems(), task)) {
+    pending.task = n->where;
+    if (task == "position") {
+      c.task = TaskType::Position;
+    } else if (task == "pose") {
+      c.task = TaskType::Pose;
+    } else {
+      P.problems().add(n->where, "controller.task: expected position or pose, got '" + task + "'");
+    }
+  }
+  if (const WorldNode* n = r.get("gains")) {
+    MapReader g(*n, "controller.gains", P.problems());
+    c.kp = gain(P, g, "kp");
+    c.kd = gain(P, g, "kd");
+    c.ko = gain(P, g, "ko");
+    c.ka = gain(P, g, "ka");
+  }
+  P.number(r, "xi", c.xi, Bound::NonNegative, "[1/s]");
+  if (const WorldNode* n = r.get("posture")) {
+    MapReader pr(*n, "controller.posture", P.problems());
+    pending.posture = P.jointVector(pr, "q");
+    pending.postureWeight = P.jointVector(pr, "weight", Bound::NonNegative, true);
+    P.number(pr, "gain", c.postureGain, Bound::NonNegative);
+    pending.jointDamping = P.jointVector(pr, "damping", Bound::NonNegative, true);
+    pending.jointStiffness = P.jointVector(pr, "stiffness", Bound::NonNegative, true);
+  }
+}
+
+void parseFields(Parser& P, const WorldNode& node, FieldSpec& f, Pending& pending) {
+  MapReader r(node, "fields", P.problems());
+  P.number(r, "eta", f.eta, Bound::NonNegative, "[N·m²]");
+  P.number(r, "rho0", f.rho0, Bound::Positive, "[m]");
+  P.number(r, "v_max", f.vMax, Bound::Positive, "[m/s]");
+  P.number(r, "force_cap", f.forceCap, Bound::Positive, "[N]");
+  P.number(r, "damping", f.damping, Bound::NonNegative, "[N·s/m]");
+  if (const WorldNode* n = r.get("joint_limits")) {
+    if (n->isScalar()) {
+      readBool(*n, "fields.joint_limits", P.problems(), f.jointLimits.enabled);
+    } else {
+      MapReader j(*n, "fields.joint_limits", P.problems());
+      P.number(j, "eta", f.jointLimits.eta, Bound::NonNegative, "[N·m·rad]");
+      P.number(j, "rho0", f.jointLimits.rho0, Bound::Positive, "[rad]");
+    }
+  }
+  if (const WorldNode* n = r.get("self_collision")) {
+    if (n->isScalar()) {
+      readBool(*n, "fields.self_collision", P.problems(), f.selfCollision);
+    } else {
+      MapReader s(*n, "fields.self_collision", P.problems());
+      P.boolean(s, "enabled", f.selfCollision);
+      if (const WorldNode* pairs = s.get("disabled_pairs")) {
+        if (!pairs->isSequence()) {
+          P.problems().add(pairs->where,
+                           "fields.self_collision.disabled_pairs: expected a list "
+                           "of [link, link] pairs, got " +
+                               pairs->describe());
+        } else {
+          for (const WorldNode& pair : pairs->items) {
+            if (!pair.isSequence() || pair.items.size() != 2 || !pair.items[0].isScalar() ||
+                !pair.items[1].isScalar()) {
+              P.problems().add(pair.where,
+                               "fields.self_collision.disabled_pairs: expected "
+                               "[link, link], got " +
+                                   pair.describe());
+              continue;
+            }
+            f.disabledPairs.emplace_back(pair.items[0].scalar, pair.items[1].scalar);
+            pending.disabledPairs.push_back(pair.where);
+          }
+        }
+      }
+    }
+  }
+}
+
+void parseMotion(Parser& P, const WorldNode& node, const std::string& context,
+                 ObstacleMotion& motion) {
+  MapReader r(node, context, P.problems());
+  std::string type;
+  if (const WorldNode* n = r.require("type")) readString(*n, r.path("type"), P.problems(), type);
+  if (type == "constant_velocity") {
+    motion.type = MotionType::ConstantVelocity;
+    if (r.require("velocity") != nullptr) P.vector3(r, "velocity", motion.velocity);
+  } else if (type == "waypoints") {
+    motion.type = MotionType::Waypoints;
+    if (const WorldNode* list = r.require("waypoints")) {
+      if (!list->isSequence() || list->items.empty()) {
+        P.problems().add(
+            list->where,
+            r.path("waypoints") + ": expected a list of {t, position}, got " + list->describe());
+      } else {
+        for (std::size_t k = 0; k < list->items.size(); ++k) {
+          MapReader w(list->items[k], r.path("waypoints") + "[" + std::to_string(k) + "]",
+                      P.problems());
+          Waypoint wp;
+          if (w.require("t") != nullptr) P.number(w, "t", wp.time, Bound::NonNegative, "[s]");
+          if (w.require("position") != nullptr) P.vector3(w, "position", wp.position);
+          if (!motion.waypoints.empty() && wp.time <= motion.waypoints.back().time) {
+            P.problems().add(list->items[k].where, r.path("waypoints") + "[" + std::to_string(k) +
+                                                       "]: times must strictly increase");
+          }
+          motion.waypoints.push_back(wp);
+        }
+      }
+    }
+  } else if (type == "sinusoid") {
+    motion.type = MotionType::Sinusoid;
+    if (r.require("amplitude") != nullptr) P.vector3(r, "amplitude", motion.amplitude);
+    if (r.require("frequency") != nullptr) {
+      P.number(r, "frequency", motion.frequency, Bound::NonNegative, "[Hz]");
+    }
+    P.number(r, "phase", motion.phase, Bound::Any, "[rad]");
+  } else if (!type.empty()) {
+    const std::vector<std::string> known = {"constant_velocity", "waypoints", "sinusoid"};
+    const std::string guess = closestMatch(type, known);
+    P.problems().add(node.find("type")->where,
+                     r.path("type") + ": unknown motion '" + type + "'" +
+                         (guess.empty() ? " (known: constant_velocity, waypoints, sinusoid)"
+                                        : " (did you mean '" + guess + "'?)"));
+  }
+}
+
+const std::vector<std::string>& obstacleTypes() {
+  static const std::vector<std::string> types = {
+      "sphere", "box", "cylinder", "capsule", "cone", "plane", "half_space", "mesh", "octomap"};
+  return types;
+}
+
+void parseObstacle(Parser& P, const std::string& name, const WorldNode& node, ObstacleSpec& o) {
+  const std::string context = "obstacles." + name;
+  MapReader r(node, context, P.problems());
+  o.name = name;
+  o.where = node.where;
+  std::string type;
+  if (const WorldNode* n = r.require("type")) readString(*n, r.path("type"), P.problems(), type);
+  double radius = 0.0, length = 0.0;
+  if (type == "sphere") {
+    if (r.require("radius") != nullptr) P.number(r, "radius", radius, Bound::Positive, "[m]");
+    o.shape = Shape::sphere(radius);
+  } else if (type == "box") {
+    Vector3 size = Vector3::Zero();
+    if (r.require("size") != nullptr) P.vector3(r, "size", size);
+    if (r.node().find("size") != nullptr && (size.array() <= 0.0).any()) {
+      P.problems().add(r.node().find("size")->where,
+                       r.path("size") + ": box edge lengths must be > 0 [m]");
+    }
+    o.shape = Shape::box(size.x() / 2, size.y() / 2, size.z() / 2);
+  } else if (type == "cylinder" || type == "capsule" || type == "cone") {
+    const std::string lengthKey = type == "cone" ? "height" : "length";
+    if (r.require("radius") != nullptr) P.number(r, "radius", radius, Bound::Positive, "[m]");
+    if (r.require(lengthKey) != nullptr) P.number(r, lengthKey, length, Bound::Positive, "[m]");
+    o.shape = type == "cylinder"  ? Shape::cylinder(radius, length)
+              : type == "capsule" ? Shape::capsule(radius, length)
+                                  : Shape::cone(radius, length);
+  } else if (type == "plane" || type == "half_space") {
+    o.shape = Shape::halfSpace();
+  } else if (type == "mesh") {
+    o.kind = ObstacleKind::Mesh;
+    if (const WorldNode* n = r.require("file")) {
+      std::string file;
+      if (readString(*n, r.path("file"), P.problems(), file)) o.file = P.resolvePath(*n, file);
+    }
+    if (const WorldNode* n = r.get("scale")) {
+      if (n->isScalar()) {
+        double s = 1.0;
+        if (readNumber(*n, r.path("scale"), P.problems(), s)) o.scale = Vector3::Constant(s);
+      } else {
+        P.vector3(r, "scale", o.scale);
+      }
+      if ((o.scale.array() <= 0.0).any()) {
+        P.problems().add(n->where, r.path("scale") + ": must be > 0");
+      }
+    }
+    P.boolean(r, "convex", o.convex);
+    P.problems().add(r.node().find("type")->where,
+                     r.path("type") +
+                         ": mesh obstacles are not available in this build yet "
+                         "(collision/ has no mesh shape)");
+  } else if (type == "octomap") {
+    o.kind = ObstacleKind::OccupancyMap;
+    if (const WorldNode* n = r.require("file")) {
+      std::string file;
+      if (readString(*n, r.path("file"), P.problems(), file)) o.file = P.resolvePath(*n, file);
+    }
+    if (P.number(r, "threshold", o.threshold, Bound::Positive) && o.threshold >= 1.0) {
+      P.problems().add(node.find("threshold")->where,
+                       r.path("threshold") + ": an occupancy probability must be in (0, 1)");
+    }
+    P.problems().add(r.node().find("type")->where,
+                     r.path("type") +
+                         ": octomap obstacles are not available in this build yet "
+                         "(collision/ has no occupancy-map shape)");
+  } else if (!type.empty()) {
+    const std::string guess = closestMatch(type, obstacleTypes());
+    const std::string list = joinList(obstacleTypes());
+    P.problems().add(
+        node.find("type")->where,
+        r.path("type") + ": unknown obstacle type '" + type + "'" +
+            (guess.empty() ? " (known: " + list + ")" : " (did you mean '" + guess + "'?)"));
+  }
+  o.pose = P.pose(r);
+  if (const WorldNode* n = r.get("motion")) parseMotion(P, *n, r.path("motion"), o.motion);
+  if (const WorldNode* n = r.get("field")) {
+    MapReader f(*n, r.path("field"), P.problems());
+    P.optionalNumber(f, "eta", o.eta, Bound::NonNegative, "[N·m²]");
+    P.optionalNumber(f, "rho0", o.rho0, Bound::Positive, "[m]");
+  }
+  if (const WorldNode* n = r.get("random")) {
+    MapReader rr(*n, r.path("random"), P.problems());
+    P.vector3(rr, "position", o.positionRange, Bound::NonNegative);
+    P.vector3(rr, "rpy", o.rpyRange, Bound::NonNegative);
+  }
+}
+
+void parseGoal(Parser& P, const WorldNode& node, const std::string& context, GoalSpec& g) {
+  MapReader r(node, context, P.problems());
+  g.where = node.where;
+  if (r.require("position") != nullptr) P.vector3(r, "position", g.position);
+  g.orientation = P.orientation(r);
+  P.number(r, "tolerance", g.tolerance, Bound::Positive, "[m]");
+  P.number(r, "orientation_tolerance", g.orientationTolerance, Bound::Positive, "[rad]");
+  P.number(r, "dwell", g.dwell, Bound::NonNegative, "[s]");
+  if (const WorldNode* n = r.get("random")) {
+    MapReader rr(*n, r.path("random"), P.problems());
+    P.vector3(rr, "position", g.positionRange, Bound::NonNegative);
+  }
+}
+
+void parseTrajectory(Parser& P, const WorldNode& node, TrajectorySpec& t) {
+  MapReader r(node, "trajectory", P.problems());
+  t.where = node.where;
+  std::string type;
+  if (const WorldNode* n = r.require("type");
+      n != nullptr && readString(*n, "trajectory.type", P.problems(), type)) {
+    if (type == "figure8") {
+      t.kind = TrajectoryKind::Figure8;
+    } else if (type == "star") {
+      t.kind = TrajectoryKind::Star;
+      t.size = 0.1;
+      t.period = 1.0;
+    } else if (type == "step") {
+      t.kind = TrajectoryKind::Step;
+    } else {
+      const std::string guess = closestMatch(type, {"figure8", "star", "step"});
+      P.problems().add(n->where, "trajectory.type: unknown trajectory '" + type + "'" +
+                                     (guess.empty() ? " (known: figure8, star, step)"
+                                                    : " (did you mean '" + guess + "'?)"));
+    }
+  }
+  if (r.require("center") != nullptr) P.vector3(r, "center", t.center);
+  if (t.kind != TrajectoryKind::Step) {
+    P.number(r, "period", t.period, Bound::Positive, "[s]");
+    P.number(r, "size", t.size, Bound::Positive, "[m]");
+    P.direction(r, "horizontal", t.horizontal);
+    P.direction(r, "vertical", t.vertical);
+  }
+  if (t.kind == TrajectoryKind::Figure8) {
+    if (const WorldNode* n = r.get("cycles")) {
+      long cycles = 1;
+      if (readInteger(*n, "trajectory.cycles", P.problems(), cycles)) {
+        if (cycles < 1) {
+          P.problems().add(n->where, "trajectory.cycles: must be ≥ 1");
+        } else {
+          t.cycles = static_cast<int>(cycles);
+        }
+      }
+    }
+  }
+  if (t.kind == TrajectoryKind::Step) {
+    P.vector3(r, "offset", t.offset);
+    P.number(r, "duration", t.duration, Bound::Positive, "[s]");
+  }
+  t.orientation = P.orientation(r);
+}
+
+void parseSuccess(Parser& P, const WorldNode& node, SuccessSpec& s) {
+  MapReader r(node, "success", P.problems());
+  P.boolean(r, "reach_goals", s.reachGoals);
+  P.optionalNumber(r, "within", s.within, Bound::Positive, "[s]");
+  P.boolean(r, "no_collision", s.noCollision);
+  P.optionalNumber(r, "min_clearance", s.minClearance, Bound::Any, "[m]");
+  P.boolean(r, "no_saturation", s.noSaturation);
+  P.optionalNumber(r, "max_tracking_error", s.maxTrackingError, Bound::Positive, "[m]");
+  std::string expect;
+  if (const WorldNode* n = r.get("expect");
+      n != nullptr && readString(*n, "success.expect", P.problems(), expect)) {
+    if (expect == "pass") {
+      s.expectFailure = false;
+    } else if (expect == "fail") {
+      s.expectFailure = true;
+    } else {
+      P.problems().add(n->where, "success.expect: expected pass or fail, got '" + expect + "'");
+    }
+  }
+  P.string(r, "reason", s.expectReason);
+}
+
+// ---- checks that need the robot model -----------------------------------------------------
+
+void checkWithModel(Parser& P, WorldSpec& w, const Pending& pending, const Model& model) {
+  Problems& problems = P.problems();
+  // Operational frame.
+  int frame = static_cast<int>(model.frames.size()) - 1;
+  if (!w.robot.frame.empty()) {
+    frame = model.frameIndex(w.robot.frame);
+    if (frame < 0) {
+      std::vector<std::string> names;
+      for (const Frame& f : model.frames) names.push_back(f.name);
+      const std::string guess = closestMatch(w.robot.frame, names);
+      problems.add(pending.frame, "robot.frame: the URDF has no frame '" + w.robot.frame + "'" +
+                                      (guess.empty() ? "" : " (did you mean '" + guess + "'?)"));
+    }
+  } else if (frame >= 0) {
+    w.robot.frame = model.frames[frame].name;
+  }
+  // Joint vectors.
+  w.robot.q0 = P.resolve(pending.q0, model.nq, "one per configuration coordinate");
+  if (!pending.q0.given) w.robot.q0 = model.neutralConfiguration();
+  if (w.robot.q0.size() == model.nq) {
+    for (int k = 0; k < model.nq; ++k) {
+      const double lo = model.lowerPosition[k], hi = model.upperPosition[k], x = w.robot.q0[k];
+      if (x < lo - 1e-9 || x > hi + 1e-9) {
+        int body = 1;
+        while (body + 1 < model.nbodies && model.idxQ[body + 1] <= k) ++body;
+        problems.add(pending.q0.where, "robot.q0[" + std::to_string(k) + "]: " + formatNumber(x) +
+                                           " is outside the limits [" + formatNumber(lo) + ", " +
+                                           formatNumber(hi) + "] of " + model.jointName[body] +
+                                           " (angles are in radians)");
+      }
+    }
+  }
+  w.robot.v0 = P.resolve(pending.v0, model.nv, "one per joint velocity");
+  if (!pending.v0.given) w.robot.v0 = VectorX::Zero(model.nv);
+  w.robot.q0Range = P.resolve(pending.q0Range, model.nq, "one per configuration coordinate");
+  if (!pending.q0Range.given) w.robot.q0Range = VectorX::Zero(model.nq);
+  w.robot.qLower = model.lowerPosition;
+  w.robot.qUpper = model.upperPosition;
+  w.simulation.friction = P.resolve(pending.friction, model.nv, "one per joint");
+  w.controller.posture = P.resolve(pending.posture, model.nv, "one per joint");
+  w.controller.postureWeight = P.resolve(pending.postureWeight, model.nv, "one per joint");
+  w.controller.jointDamping = P.resolve(pending.jointDamping, model.nv, "one per joint");
+  w.controller.jointStiffness = P.resolve(pending.jointStiffness, model.nv, "one per joint");
+  // Pushes: the link must exist and move.
+  for (std::size_t k = 0; k < w.simulation.pushes.size(); ++k) {
+    const PushSpec& push = w.simulation.pushes[k];
+    if (push.link.empty()) continue;
+    const int f = model.frameIndex(push.link);
+    if (f < 0 || model.frames[f].body == 0) {
+      std::vector<std::string> names;
+      for (const Frame& fr : model.frames) names.push_back(fr.name);
+      const std::string guess = closestMatch(push.link, names);
+      problems.add(pending.pushLinks[k],
+                   "simulation.pushes[" + std::to_string(k) + "].link: " +
+                       (f < 0 ? "no link '" + push.link + "' in the URDF"
+                              : "'" + push.link + "' does not move (it is fixed to the base)") +
+                       (f < 0 && !guess.empty() ? " (did you mean '" + guess + "'?)" : ""));
+    }
+  }
+  for (std::size_t k = 0; k < w.fields.disabledPairs.size(); ++k) {
+    for (const std::string& link :
+         {w.fields.disabledPairs[k].first, w.fields.disabledPairs[k].second}) {
+      if (model.frameIndex(link) < 0) {
+        problems.add(pending.disabledPairs[k],
+                     "fields.self_collision.disabled_pairs: no link '" + link + "' in the URDF");
+      }
+    }
+  }
+  // Reach of every goal.
+  if (frame >= 0) {
+    const auto [origin, reach] = reachBound(model, frame);
+    for (std::size_t k = 0; k < w.goals.size(); ++k) {
+      const GoalSpec& g = w.goals[k];
+      const double d = (g.position - origin).norm();
+      if (d - g.positionRange.norm() > reach) {
+        problems.add(g.where, "goals[" + std::to_string(k) + "]: " + formatVector(g.position) +
+                                  " is " + formatNumber(d) + " m from the first joint at " +
+                                  formatVector(origin) + ", beyond the reach of " + w.robot.frame +
+                                  " (" + formatNumber(reach) + " m, the sum of the link lengths)");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void placeRobotBase(Model& model, const SE3& base) {
+  for (int i = 1; i < model.nbodies; ++i) {
+    if (model.parent[i] == 0) model.jointPlacement[i] = base * model.jointPlacement[i];
+  }
+  for (Frame& f : model.frames) {
+    if (f.body == 0) f.placement = base * f.placement;
+  }
+}
+
+std::pair<Vector3, double> reachBound(const Model& model, int frame) {
+  const Frame& f = model.frames[frame];
+  double reach = f.placement.p.norm();
+  int body = f.body;
+  Vector3 origin = f.placement.p;
+  while (body > 0) {
+    if (model.jointType[body] == JointType::Prismatic) {
+      const int k = model.idxQ[body];
+      reach += std::max(std::abs(model.lowerPosition[k]), std::abs(model.upperPosition[k]));
+    } else if (model.jointType[body] == JointType::Floating) {
+      reach = std::numeric_limits<double>::infinity();
+    }
+    if (model.parent[body] == 0) {
+      origin = model.jointPlacement[body].p;
+      break;
+    }
+    reach += model.jointPlacement[body].p.norm();
+    body = model.parent[body];
+  }
+  return {origin, reach};
+}
+
+WorldSpec loadWorld(const std::string& path) {
+  Problems problems;
+  const WorldNode root = loadWorldTree(path, problems);
+  WorldSpec w;
+  w.file = path;
+  w.name = std::filesystem::path(path).stem().string();
+  Parser P(problems, path);
+  Pending pending;
+  std::vector<bool> obstacleRead;
+  if (root.isMap()) {
+    MapReader top(root, "", problems);
+    P.string(top, "name", w.name);
+    P.string(top, "description", w.description);
+    if (const WorldNode* n = top.require("robot")) parseRobot(P, *n, w.robot, pending);
+    if (const WorldNode* n = top.require("simulation")) {
+      parseSimulation(P, *n, w.simulation, pending);
+    }
+    if (const WorldNode* n = top.get("controller")) parseController(P, *n, w.controller, pending);
+    if (const WorldNode* n = top.get("fields")) parseFields(P, *n, w.fields, pending);
+    if (const WorldNode* n = top.get("obstacles")) {
+      if (!n->isMap()) {
+        problems.add(n->where, "obstacles: expected a map from obstacle names to obstacles, got " +
+                                   n->describe());
+      } else {
+        for (std::size_t k = 0; k < n->keys.size(); ++k) {
+          if (n->items[k].isNull()) continue;
+          ObstacleSpec o;
+          const std::size_t before = problems.list().size();
+          parseObstacle(P, n->keys[k], n->items[k], o);
+          obstacleRead.push_back(problems.list().size() == before);
+          w.obstacles.push_back(std::move(o));
+        }
+      }
+    }
+    if (const WorldNode* n = top.get("goals")) {
+      if (!n->isSequence()) {
+        problems.add(n->where, "goals: expected a list of goals, got " + n->describe());
+      } else {
+        for (std::size_t k = 0; k < n->items.size(); ++k) {
+          GoalSpec g;
+          parseGoal(P, n->items[k], "goals[" + std::to_string(k) + "]", g);
+          w.goals.push_back(g);
+        }
+      }
+    }
+    if (const WorldNode* n = top.get("trajectory")) {
+      TrajectorySpec t;
+      parseTrajectory(P, *n, t);
+      w.trajectory = t;
+    }
+    if (const WorldNode* n = top.get("planner")) w.planner = *n;
+    if (const WorldNode* n = top.get("success")) parseSuccess(P, *n, w.success);
+    top.finish();
+
+    // Cross-section checks.
+    if (w.goals.empty() == !w.trajectory.has_value()) {
+      problems.add(root.where, w.goals.empty()
+                                   ? "the world needs 'goals' (positions to reach) or a "
+                                     "'trajectory' to track"
+                                   : "give either 'goals' or a 'trajectory', not both");
+    }
+    const auto& laws = controllerNames();
+    if (std::find(laws.begin(), laws.end(), w.controller.law) == laws.end()) {
+      const std::string list = joinList(laws);
+      const std::string guess = closestMatch(w.controller.law, laws);
+      problems.add(pending.law, "controller.law: unknown law '" + w.controller.law + "'" +
+                                    (guess.empty() ? " (known: " + list + ")"
+                                                   : " (did you mean '" + guess + "'?)"));
+    } else if (w.controller.law == "computed_torque" || w.controller.law == "pd_gravity") {
+      problems.add(pending.law, "controller.law: '" + w.controller.law +
+                                    "' is a joint-space baseline; worlds give task-space goals "
+                                    "(use khatib or one of the nakanishi laws)");
+    }
+    if (w.controller.task == TaskType::Pose) {
+      for (std::size_t k = 0; k < w.goals.size(); ++k) {
+        if (!w.goals[k].orientation) {
+          problems.add(w.goals[k].where, "goals[" + std::to_string(k) +
+                                             "]: the pose task needs an orientation "
+                                             "(orientation: [w, x, y, z] or rpy: [r, p, y])");
+        }
+      }
+      if (w.trajectory && !w.trajectory->orientation) {
+        problems.add(w.trajectory->where, "trajectory: the pose task needs an orientation");
+      }
+    }
+    if (w.success.within && w.simulation.duration > 0.0 &&
+        *w.success.within > w.simulation.duration + 1e-12) {
+      problems.add(root.find("success")->find("within")->where,
+                   "success.within: " + formatNumber(*w.success.within) +
+                       " s is longer than simulation.duration (" +
+                       formatNumber(w.simulation.duration) + " s)");
+    }
+    if (w.trajectory) {
+      const TrajectorySpec& t = *w.trajectory;
+      if (std::abs(t.horizontal.dot(t.vertical)) > 1e-9) {
+        problems.add(t.where, "trajectory: horizontal and vertical must be orthogonal");
+      }
+    }
+    for (std::size_t k = 0; k < w.obstacles.size(); ++k) {
+      // Shapes and motions that already had a problem are not checked again.
+      if (!obstacleRead[k]) continue;
+      const ObstacleSpec& o = w.obstacles[k];
+      try {
+        if (o.kind == ObstacleKind::Primitive) checkShape(o.shape, "obstacles." + o.name);
+        checkMotion(o.motion, "obstacles." + o.name + ".motion");
+      } catch (const LoadError& e) {
+        problems.add(o.where, e.what());
+      }
+    }
+  } else if (problems.empty()) {
+    problems.add({path, 0, 0}, "the world file is empty");
+  }
+
+  // The robot: the URDF and its collision geometry must load, then the model-sized checks.
+  if (pending.haveUrdf) {
+    try {
+      Model model = loadUrdf(w.robot.urdf);
+      placeRobotBase(model, w.robot.base);
+      CollisionOptions options;
+      options.disabledLinkPairs = w.fields.disabledPairs;
+      try {
+        loadCollisionModel(model, w.robot.urdf, options);
+      } catch (const LoadError& e) {
+        problems.add(pending.urdf, std::string("robot.urdf: collision geometry: ") + e.what());
+      }
+      checkWithModel(P, w, pending, model);
+    } catch (const LoadError& e) {
+      problems.add(pending.urdf, std::string("robot.urdf: ") + e.what());
+    }
+  }
+  problems.throwIfAny();
+  return w;
+}
+
+WorldSpec instantiateWorld(const WorldSpec& spec, std::uint64_t seed) {
+  WorldSpec w = spec;
+  w.simulation.seed = seed;
+  // A stream of its own ("worl"), so the sensor noise and model-error draws stay independent.
+  std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                         0x776f726cU};
+  std::mt19937_64 rng(sequence);
+  // Uniform on (−h, h) from the raw 64-bit output (not a std distribution, whose algorithm is
+  // implementation-defined): the same draw on every platform.
+  auto draw = [&rng](double halfWidth) {
+    const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    return (2.0 * u - 1.0) * halfWidth;
+  };
+  for (int k = 0; k < w.robot.q0.size(); ++k) {
+    w.robot.q0[k] =
+        std::clamp(w.robot.q0[k] + draw(w.robot.q0Range[k]), w.robot.qLower[k], w.robot.qUpper[k]);
+  }
+  w.robot.q0Range.setZero();
+  for (ObstacleSpec& o : w.obstacles) {
+    Vector3 dp, drpy;
+    for (int k = 0; k < 3; ++k) dp[k] = draw(o.positionRange[k]);
+    for (int k = 0; k < 3; ++k) drpy[k] = draw(o.rpyRange[k]);
+    o.pose.p += dp;
+    o.pose.R = o.pose.R * rotationFromRpy(drpy);
+    o.positionRange.setZero();
+    o.rpyRange.setZero();
+  }
+  for (GoalSpec& g : w.goals) {
+    for (int k = 0; k < 3; ++k) g.position[k] += draw(g.positionRange[k]);
+    g.positionRange.setZero();
+  }
+  return w;
+}
+
+}  // namespace cosmos

@@ -1,0 +1,192 @@
+// A world scenario: the robot, the simulation, the controller, the fields, the obstacles, the goals
+// (or a trajectory), the planner section and the success criteria, as read from a YAML world file
+// (worlds/SCHEMA.md documents every key, unit and default).
+//
+// loadWorld() parses and checks everything a run needs before it starts — the URDF loads and has
+// the operational frame, the vectors have the robot's sizes, the obstacle shapes and motions are
+// valid, the goals are within reach — and reports every problem at once as a WorldError, one
+// `file:line:column: message` per line. A WorldSpec that loaded is valid: an episode built from
+// it does not fail on input.
+//
+// Randomisation: obstacle poses, the start configuration and the goals may carry half-widths of
+// uniform ranges; instantiateWorld(spec, seed) draws them from the seed, so the same world and
+// seed always give the same instance (and, the simulation being deterministic, the same run).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "app/world_node.hpp"
+#include "collision/geometry.hpp"
+#include "collision/obstacle_motion.hpp"
+#include "core/model.hpp"
+#include "core/simulator.hpp"
+#include "core/task.hpp"
+
+namespace cosmos {
+
+struct RobotSpec {
+  std::string urdf;         ///< path of the URDF, resolved against the world file's folder
+  std::string frame;        ///< operational frame name (default: the model's last frame)
+  SE3 base;                 ///< X_world,base: pose of the URDF root in the world
+  VectorX q0;               ///< start configuration, size nq (default: neutral)
+  VectorX v0;               ///< start velocity, size nv (default: rest)
+  VectorX q0Range;          ///< half-widths of a uniform draw around q0 [rad], [m], size nq
+  VectorX qLower, qUpper;   ///< the URDF's position limits, size nq (filled by loadWorld)
+  double modelError = 0.0;  ///< s of ModelErrorSpec for the controller's model (0 = exact)
+  SourceLocation where;     ///< the robot section
+};
+
+struct PushSpec {
+  std::string link;                 ///< URDF link the force acts on
+  Vector3 point = Vector3::Zero();  ///< point of application in the link frame [m]
+  Vector3 force = Vector3::Zero();  ///< world frame [N]
+  double start = 0.0, end = 0.0;    ///< [s]
+};
+
+struct SimulationSpec {
+  double dt = 1e-3;  ///< plant step [s]
+  Integrator integrator = Integrator::SemiImplicitEuler;
+  RateOptions rates;                           ///< servo / coefficient rates [Hz], 0 = every tick
+  double duration = 0.0;                       ///< episode length [s] (required)
+  Vector3 gravity = Vector3(0.0, 0.0, -9.81);  ///< [m/s²], world frame
+  std::uint64_t seed = 0;                      ///< default seed (cosmos run --seed overrides)
+  VectorX friction;                            ///< viscous friction per joint, size nv or empty
+  bool limitEffort = true;                     ///< saturate torques at the URDF effort limits
+  double noiseQ = 0.0;                         ///< measured-configuration noise std-dev [rad], [m]
+  double noiseV = 0.0;                         ///< measured-velocity noise std-dev [rad/s], [m/s]
+  std::vector<PushSpec> pushes;
+  double stallSpeed = 0.005;  ///< hand speed below which the arm is stalling [m/s]
+  double stallTime = 0.5;     ///< time below stallSpeed, goal not reached, that is a stall [s]
+  bool stopAtGoal = true;     ///< end the episode once the last goal is reached (and dwelt)
+  double recordEvery = 0.0;   ///< recorder period [s]; 0 = every servo tick
+};
+
+struct ControllerSpec {
+  std::string law = "khatib";  ///< a name of controllerNames()
+  TaskType task = TaskType::Position;
+  /// Task gains; unset entries take the law family's defaults (see worlds/SCHEMA.md).
+  std::optional<Vector3> kp, kd, ko, ka;
+  double xi = 10.0;          ///< khatib null-space damping ξ_q [1/s]
+  VectorX posture;           ///< null-space rest posture, size nv (default: the start q)
+  VectorX postureWeight;     ///< K_w, size nv (default: core's 1)
+  double postureGain = 1.0;  ///< α
+  VectorX jointDamping;      ///< K_q,d, size nv (default: core's 1)
+  VectorX jointStiffness;    ///< K_q,p of the velocity-based law (14), size nv (default 0)
+};
+
+struct JointLimitFieldSpec {
+  bool enabled = true;
+  double eta = 1.0;   ///< gain [N·m·rad]
+  double rho0 = 0.1;  ///< region of influence from each limit [rad], [m]
+};
+
+struct FieldSpec {
+  double eta = 1e-3;        ///< FIRAS gain η [N·m²]
+  double rho0 = 0.1;        ///< region of influence ρ0 [m]
+  double vMax = 0.3;        ///< attractor speed limit V_max [m/s] (khatib 20-21)
+  double forceCap = 200.0;  ///< largest repulsive force per pair [N]
+  double damping = 0.0;     ///< damping of the approach speed inside ρ0 [N·s/m]
+  JointLimitFieldSpec jointLimits;
+  bool selfCollision = true;  ///< repel link pairs of the robot from each other
+  /// Link-name pairs never checked for self-collision.
+  std::vector<std::pair<std::string, std::string>> disabledPairs;
+};
+
+enum class ObstacleKind { Primitive, Mesh, OccupancyMap };
+
+struct ObstacleSpec {
+  std::string name;
+  ObstacleKind kind = ObstacleKind::Primitive;
+  Shape shape;                      ///< primitives
+  std::string file;                 ///< mesh or octomap file, resolved
+  Vector3 scale = Vector3::Ones();  ///< mesh scale
+  bool convex = false;              ///< mesh: use its convex hull
+  double threshold = 0.5;           ///< octomap occupancy probability threshold
+  SE3 pose;                         ///< X_world,shape at t = 0
+  ObstacleMotion motion;
+  Vector3 positionRange = Vector3::Zero();  ///< half-widths of a uniform position draw [m]
+  Vector3 rpyRange = Vector3::Zero();       ///< half-widths of a uniform roll-pitch-yaw draw [rad]
+  std::optional<double> eta, rho0;          ///< field overrides for this obstacle
+  SourceLocation where;
+};
+
+struct GoalSpec {
+  Vector3 position = Vector3::Zero();             ///< world [m]
+  std::optional<Eigen::Quaterniond> orientation;  ///< pose tasks
+  double tolerance = 0.01;                        ///< [m]
+  double orientationTolerance = 0.05;             ///< [rad]
+  double dwell = 0.0;  ///< time to stay within tolerance before the goal counts as reached [s]
+  Vector3 positionRange = Vector3::Zero();  ///< half-widths of a uniform draw [m]
+  SourceLocation where;
+};
+
+enum class TrajectoryKind { Figure8, Star, Step };
+
+/// A nakanishi §6.1 benchmark trajectory to track instead of goals (core/trajectory.hpp).
+struct TrajectorySpec {
+  TrajectoryKind kind = TrajectoryKind::Figure8;
+  Vector3 center = Vector3::Zero();       ///< figure 8 / star centre, step start [m]
+  double period = 4.0;                    ///< figure 8 cycle; star segment time [s]
+  int cycles = 1;                         ///< figure 8 cycles
+  double size = 0.225;                    ///< figure 8 width = height; star radius [m]
+  Vector3 horizontal = Vector3::UnitY();  ///< in-plane axes
+  Vector3 vertical = Vector3::UnitZ();
+  Vector3 offset = Vector3(0.0, 0.05, 0.0);  ///< step offset [m]
+  double duration = 3.0;                     ///< step duration [s]
+  std::optional<Eigen::Quaterniond> orientation;
+  SourceLocation where;
+};
+
+struct SuccessSpec {
+  bool reachGoals = true;                  ///< every goal reached, in order
+  std::optional<double> within;            ///< ... by this time [s] (default: the duration)
+  bool noCollision = true;                 ///< no contact (distance ≤ 0) with obstacles or itself
+  std::optional<double> minClearance;      ///< smallest obstacle distance ≥ this [m]
+  bool noSaturation = false;               ///< no torque ever clamped at the effort limit
+  std::optional<double> maxTrackingError;  ///< trajectories: max ‖p_d − p‖ ≤ this [m]
+  bool expectFailure = false;  ///< the criteria are expected to fail (e.g. a trap without planner)
+  std::string expectReason;    ///< why, for reports
+};
+
+struct WorldSpec {
+  std::string file;  ///< the world file
+  std::string name;  ///< the file's stem, or `name:`
+  std::string description;
+  RobotSpec robot;
+  SimulationSpec simulation;
+  ControllerSpec controller;
+  FieldSpec fields;
+  std::vector<ObstacleSpec> obstacles;
+  std::vector<GoalSpec> goals;
+  std::optional<TrajectorySpec> trajectory;
+  /// The `planner:` section, unparsed (owned by planner/; null when absent).
+  WorldNode planner;
+  SuccessSpec success;
+};
+
+/// Reads and checks a world file. Throws WorldError listing every problem.
+WorldSpec loadWorld(const std::string& path);
+
+/// The instance of `spec` for `seed`: every range drawn (uniformly, from a generator seeded with
+/// the seed and independent of the sensor noise and model-error draws), ranges set to zero,
+/// simulation.seed = seed. q0 is clamped to the joint limits. Deterministic on every platform; the
+/// number of draws per item is fixed (nq for the start, 3 + 3 per obstacle, 3 per goal), so adding
+/// a range to one item does not change the others' draws. `spec` must come from loadWorld.
+WorldSpec instantiateWorld(const WorldSpec& spec, std::uint64_t seed);
+
+/// Applies robot.base to a loaded model: the joints on the root body and the frames fixed to it
+/// are placed by X_world,base, so that world-frame algorithms see the robot where the world puts
+/// it. Gravity is set from the simulation section by the caller.
+void placeRobotBase(Model& model, const SE3& base);
+
+/// An upper bound of the distance the operational frame can reach from the first joint's axis
+/// origin: Σ ‖translation‖ of the joint placements after the first on the frame's chain, plus the
+/// frame offset and the travel of prismatic joints (triangle inequality). Returns (origin in the
+/// world, bound); the bound is infinite with an unbounded prismatic joint.
+std::pair<Vector3, double> reachBound(const Model& model, int frame);
+
+}  // namespace cosmos

@@ -1,0 +1,378 @@
+// World files: parsing, includes, anchors, randomisation, and every kind of problem reported as
+// file:line:column: message.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "app/world.hpp"
+#include "core/kinematics.hpp"
+#include "core/urdf.hpp"
+
+namespace cosmos {
+namespace {
+
+const std::string kRobots = COSMOS_ROBOTS_DIR;
+
+class WorldFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = std::filesystem::temp_directory_path() /
+          ("cosmos_world_test_" +
+           std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    std::filesystem::create_directories(dir);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+
+  // The problems of a world that must not load, formatted.
+  std::vector<std::string> problemsOf(const std::string& path) {
+    try {
+      loadWorld(path);
+    } catch (const WorldError& e) {
+      std::vector<std::string> out;
+      for (const Problem& p : e.problems()) out.push_back(p.format());
+      return out;
+    }
+    ADD_FAILURE() << path << " loaded without problems";
+    return {};
+  }
+
+  std::filesystem::path dir;
+};
+
+// A PUMA world: one box and one goal unless the blocks are replaced.
+const std::string kBox =
+    "obstacles:\n"
+    "  box:\n"
+    "    type: box\n"
+    "    size: [0.2, 0.4, 0.6]\n"
+    "    position: [0.6, 0.1, 0.3]\n";
+const std::string kGoal =
+    "goals:\n"
+    "  - position: [0.5, 0.3, 0.6]\n";
+const std::string kSimulation =
+    "simulation:\n"
+    "  duration: 2\n";
+
+std::string pumaWorld(const std::string& extra = "", const std::string& obstacles = kBox,
+                      const std::string& goals = kGoal, const std::string& simulation = kSimulation,
+                      const std::string& robot = "") {
+  return "robot:\n"
+         "  urdf: " +
+         kRobots + "/puma560.urdf\n" + robot + simulation + obstacles + goals + extra;
+}
+
+TEST_F(WorldFiles, MinimalWorldTakesTheDocumentedDefaults) {
+  const WorldSpec w = loadWorld(write("w.yaml", pumaWorld()));
+  EXPECT_EQ(w.name, "w");
+  EXPECT_EQ(w.robot.frame, "flange");  // the last frame of the URDF
+  EXPECT_EQ(w.robot.q0.size(), 6);
+  EXPECT_TRUE(w.robot.q0.isZero());
+  EXPECT_TRUE(w.robot.v0.isZero());
+  EXPECT_DOUBLE_EQ(w.simulation.dt, 1e-3);
+  EXPECT_DOUBLE_EQ(w.simulation.duration, 2.0);
+  EXPECT_EQ(w.simulation.rates.servoRate, 0.0);
+  EXPECT_EQ(w.controller.law, "khatib");
+  EXPECT_EQ(w.controller.task, TaskType::Position);
+  ASSERT_EQ(w.obstacles.size(), 1u);
+  EXPECT_EQ(w.obstacles[0].shape.type, ShapeType::Box);
+  // size is the full edge lengths; the shape keeps half extents.
+  EXPECT_TRUE(w.obstacles[0].shape.size.isApprox(Vector3(0.1, 0.2, 0.3)));
+  EXPECT_TRUE(w.obstacles[0].pose.p.isApprox(Vector3(0.6, 0.1, 0.3)));
+  ASSERT_EQ(w.goals.size(), 1u);
+  EXPECT_DOUBLE_EQ(w.goals[0].tolerance, 0.01);
+  EXPECT_TRUE(w.success.reachGoals);
+  EXPECT_TRUE(w.success.noCollision);
+  EXPECT_TRUE(w.planner.isNull());
+}
+
+TEST_F(WorldFiles, EveryPrimitiveMotionAndOrientationForm) {
+  const std::string obstacles =
+      "obstacles:\n"
+      "  s: {type: sphere, radius: 0.1, position: [1, 0, 0],\n"
+      "      motion: {type: constant_velocity, velocity: [0, 0.1, 0]}}\n"
+      "  c: {type: cylinder, radius: 0.1, length: 0.5, position: [0, 1, 0],\n"
+      "      rpy: [1.5707963267948966, 0, 0]}\n"
+      "  k: {type: capsule, radius: 0.05, length: 0.2, position: [0, -1, 0],\n"
+      "      motion: {type: sinusoid, amplitude: [0.1, 0, 0], frequency: 0.5}}\n"
+      "  n: {type: cone, radius: 0.1, height: 0.3, position: [-1, 0, 0],\n"
+      "      motion: {type: waypoints,\n"
+      "               waypoints: [{t: 0, position: [-1, 0, 0]}, {t: 1, position: [-1, 0, 1]}]}}\n"
+      "  floor: {type: plane, position: [0, 0, -0.01]}\n";
+  const std::string goals =
+      "goals:\n"
+      "  - position: [0.5, 0.3, 0.6]\n"
+      "    rpy: [3.141592653589793, 0, 0]\n"
+      "  - position: [0.4, -0.3, 0.7]\n"
+      "    orientation: [0, 1, 0, 0]\n"
+      "    dwell: 0.2\n";
+  const std::string simulation =
+      "simulation:\n"
+      "  duration: 3\n"
+      "  rates: cosmos1987\n"
+      "  integrator: rk4\n"
+      "  friction: 0.5\n"
+      "  pushes: [{link: link3, force: [0, 10, 0], start: 0.5, end: 0.6}]\n";
+  const std::string extra =
+      "controller: {law: gauss, task: pose, gains: {kp: 50, kd: [1, 2, 3]}}\n"
+      "planner: {algorithm: RRTConnect, anything: [1, 2]}\n";
+  const std::string text = pumaWorld(extra, obstacles, goals, simulation);
+  const WorldSpec w = loadWorld(write("all.yaml", text));
+  ASSERT_EQ(w.obstacles.size(), 5u);
+  EXPECT_EQ(w.obstacles[0].motion.type, MotionType::ConstantVelocity);
+  EXPECT_EQ(w.obstacles[1].shape.type, ShapeType::Cylinder);
+  EXPECT_NEAR(w.obstacles[1].pose.R(2, 1), 1.0, 1e-12);  // roll π/2 maps y to z
+  EXPECT_EQ(w.obstacles[2].motion.type, MotionType::Sinusoid);
+  EXPECT_EQ(w.obstacles[3].motion.waypoints.size(), 2u);
+  EXPECT_EQ(w.obstacles[4].shape.type, ShapeType::HalfSpace);
+  EXPECT_EQ(w.controller.law, "gauss");
+  EXPECT_EQ(w.controller.task, TaskType::Pose);
+  EXPECT_TRUE(w.controller.kp->isApprox(Vector3::Constant(50.0)));
+  EXPECT_TRUE(w.controller.kd->isApprox(Vector3(1, 2, 3)));
+  EXPECT_FALSE(w.controller.ko.has_value());
+  EXPECT_EQ(w.simulation.rates.servoRate, 225.0);
+  EXPECT_EQ(w.simulation.integrator, Integrator::RungeKutta4);
+  EXPECT_TRUE(w.simulation.friction.isApprox(VectorX::Constant(6, 0.5)));
+  ASSERT_EQ(w.simulation.pushes.size(), 1u);
+  EXPECT_EQ(w.simulation.pushes[0].link, "link3");
+  ASSERT_EQ(w.goals.size(), 2u);
+  // [w, x, y, z] = [0, 1, 0, 0]: a half turn about x.
+  EXPECT_NEAR(w.goals[1].orientation->x(), 1.0, 1e-12);
+  // rpy (π, 0, 0) is the same rotation.
+  EXPECT_NEAR(w.goals[0].orientation->angularDistance(*w.goals[1].orientation), 0.0, 1e-9);
+  EXPECT_DOUBLE_EQ(w.goals[1].dwell, 0.2);
+  // The planner section is passed through untouched, with its locations.
+  ASSERT_TRUE(w.planner.isMap());
+  EXPECT_EQ(w.planner.find("algorithm")->scalar, "RRTConnect");
+  EXPECT_GT(w.planner.find("anything")->where.line, 0);
+}
+
+TEST_F(WorldFiles, IncludeMergesMapsAndLaterKeysOverride) {
+  write("base.yaml", pumaWorld("success: {min_clearance: 0.02}\n", kBox, kGoal,
+                               "simulation: {duration: 2, dt: 0.002}\n"));
+  const std::string variant =
+      write("variant.yaml",
+            "include: base.yaml\n"
+            "simulation: {duration: 3}\n"
+            "obstacles:\n"
+            "  box: {position: [0.7, 0, 0.3]}\n"
+            "  ball: {type: sphere, radius: 0.05, position: [0, 0.6, 0.5]}\n"
+            "success: {min_clearance: ~}\n");
+  const WorldSpec w = loadWorld(variant);
+  EXPECT_DOUBLE_EQ(w.simulation.duration, 3.0);  // overridden
+  EXPECT_DOUBLE_EQ(w.simulation.dt, 0.002);      // kept from the base
+  ASSERT_EQ(w.obstacles.size(), 2u);
+  EXPECT_EQ(w.obstacles[0].name, "box");
+  EXPECT_TRUE(w.obstacles[0].pose.p.isApprox(Vector3(0.7, 0, 0.3)));        // one key replaced
+  EXPECT_TRUE(w.obstacles[0].shape.size.isApprox(Vector3(0.1, 0.2, 0.3)));  // the rest kept
+  EXPECT_EQ(w.obstacles[1].name, "ball");
+  EXPECT_FALSE(w.success.minClearance.has_value());  // null removes the key
+}
+
+TEST_F(WorldFiles, ProblemsInAnIncludedFileNameThatFile) {
+  write("base.yaml", "simulation: {duration: 2, dtt: 0.002}\n");
+  const std::string variant =
+      write("v.yaml", "include: base.yaml\nrobot: {urdf: " + kRobots +
+                          "/puma560.urdf}\ngoals: [{position: [0.5, 0.3, 0.6]}]\n");
+  const std::vector<std::string> p = problemsOf(variant);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0], (dir / "base.yaml").string() +
+                      ":1:27: unknown key 'dtt' in simulation (did you mean 'dt'?)");
+}
+
+TEST_F(WorldFiles, IncludeCycleIsAProblem) {
+  write("a.yaml", "include: b.yaml\n");
+  write("b.yaml", "include: a.yaml\n");
+  const std::vector<std::string> p = problemsOf((dir / "a.yaml").string());
+  EXPECT_NE(std::find(p.begin(), p.end(),
+                      (dir / "b.yaml").string() + ":1:10: include cycle: '" +
+                          (dir / "a.yaml").string() + "' is already being included"),
+            p.end());
+}
+
+TEST_F(WorldFiles, AnchorsAliasesAndMergeKeys) {
+  const std::string obstacles =
+      "obstacles:\n"
+      "  a: &ball {type: sphere, radius: 0.05, position: [0, 0.6, 0.5]}\n"
+      "  b: {<<: *ball, position: [0, -0.6, 0.5]}\n"
+      "  c: *ball\n";
+  const WorldSpec w = loadWorld(write("anchors.yaml", pumaWorld("", obstacles)));
+  ASSERT_EQ(w.obstacles.size(), 3u);
+  EXPECT_EQ(w.obstacles[1].shape.type, ShapeType::Sphere);
+  EXPECT_DOUBLE_EQ(w.obstacles[1].shape.size.x(), 0.05);
+  EXPECT_TRUE(w.obstacles[1].pose.p.isApprox(Vector3(0, -0.6, 0.5)));  // its own key wins
+  EXPECT_TRUE(w.obstacles[2].pose.p.isApprox(Vector3(0, 0.6, 0.5)));
+  // An anchor outside a known section is still an unknown key.
+  const std::string path = write("extra.yaml", pumaWorld("defaults: &d {type: sphere}\n"));
+  const std::vector<std::string> p = problemsOf(path);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0], path +
+                      ":12:1: unknown key 'defaults' (known: controller, description, fields, "
+                      "goals, name, obstacles, planner, robot, simulation, success, "
+                      "trajectory)");
+}
+
+TEST_F(WorldFiles, EveryProblemIsListedWithItsPlace) {
+  const std::string path = write("bad.yaml",
+                                 "robot:\n"
+                                 "  urdf: " +
+                                     kRobots +
+                                     "/puma560.urdf\n"
+                                     "  frame: flang\n"
+                                     "  q0: [0, 0.5, -3, 0, 0]\n"
+                                     "simulation:\n"
+                                     "  dt: -0.001\n"
+                                     "  duration: 5\n"
+                                     "controller: {law: khatb, task: position}\n"
+                                     "obstacles:\n"
+                                     "  box: {type: box, size: [0.2, 0.2, 0.2], rpy: [0, 0, 90]}\n"
+                                     "  ball: {type: sphere, radius: \"a\"}\n"
+                                     "  cone: {type: cnoe}\n"
+                                     "goals:\n"
+                                     "  - position: [0.5, 0.2]\n"
+                                     "    tolerance: 0\n"
+                                     "success: {expect: maybe}\n");
+  const std::string f = path + ":";
+  const std::vector<std::string> expected = {
+      f + "3:10: robot.frame: the URDF has no frame 'flang' (did you mean 'flange'?)",
+      f + "4:7: robot.q0: expected 6 numbers (one per configuration coordinate), got 5",
+      f + "6:7: simulation.dt: must be > 0 [s], got -0.001",
+      f + "8:19: controller.law: unknown law 'khatb' (did you mean 'khatib'?)",
+      f + "10:55: obstacles.box.rpy[2]: angle 90 out of range [−2π, 2π] (angles are in radians)",
+      f + "11:32: obstacles.ball.radius: expected a number, got the string 'a'",
+      f + "12:16: obstacles.cone.type: unknown obstacle type 'cnoe' (did you mean 'cone'?)",
+      f + "14:15: goals[0].position: expected 3 numbers, got 2",
+      f + "15:16: goals[0].tolerance: must be > 0 [m], got 0",
+      f + "16:19: success.expect: expected pass or fail, got 'maybe'",
+  };
+  EXPECT_EQ(problemsOf(path), expected);
+}
+
+TEST_F(WorldFiles, MissingAndWronglyTypedSections) {
+  const std::string path = write("m.yaml",
+                                 "robot: {frame: flange}\n"
+                                 "simulation: [1, 2]\n"
+                                 "obstacle: {}\n");
+  const std::string f = path + ":";
+  // Sorted by place; a section of the wrong type is not also reported as missing its keys.
+  const std::vector<std::string> expected = {
+      f + "1:1: the world needs 'goals' (positions to reach) or a 'trajectory' to track",
+      f + "1:8: robot: missing required key 'urdf'",
+      f + "2:13: simulation: expected a map of keys, got a sequence",
+      f + "3:1: unknown key 'obstacle' (did you mean 'obstacles'?)",
+  };
+  EXPECT_EQ(problemsOf(path), expected);
+}
+
+TEST_F(WorldFiles, DuplicateKeysAndYamlSyntax) {
+  const std::string dup = write("dup.yaml", pumaWorld("success: {within: 1, within: 2}\n"));
+  const std::vector<std::string> p = problemsOf(dup);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0], dup + ":12:22: key 'within' written twice in one map (first at line 12)");
+  const std::string syntax = write("syntax.yaml", "robot: {urdf: x\n");
+  const std::vector<std::string> s = problemsOf(syntax);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NE(s[0].find("syntax.yaml:"), std::string::npos);
+  EXPECT_NE(s[0].find("YAML syntax"), std::string::npos);
+}
+
+TEST_F(WorldFiles, UrdfThatDoesNotLoad) {
+  const std::string path = write("u.yaml",
+                                 "robot: {urdf: robots/nowhere.urdf}\n"
+                                 "simulation: {duration: 1}\n"
+                                 "goals: [{position: [0, 0, 1]}]\n");
+  const std::vector<std::string> p = problemsOf(path);
+  ASSERT_EQ(p.size(), 1u);
+  // Relative to the world file's folder, reported at the urdf value.
+  EXPECT_EQ(p[0].rfind(path + ":1:15: robot.urdf: " + (dir / "robots/nowhere.urdf").string(), 0),
+            0u)
+      << p[0];
+}
+
+TEST_F(WorldFiles, GoalBeyondTheSumOfTheLinkLengths) {
+  // planar3: three 1 m links from joint 1 at the origin, the tip 3 m out at q = 0.
+  const std::string path = write("far.yaml", "robot: {urdf: " + kRobots +
+                                                 "/planar3.urdf, frame: tip}\n"
+                                                 "simulation: {duration: 1}\n"
+                                                 "goals:\n"
+                                                 "  - position: [2.9, 0, 0]\n"
+                                                 "  - position: [0, 3.1, 0]\n");
+  const std::vector<std::string> p = problemsOf(path);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0], path +
+                      ":5:5: goals[1]: [0, 3.1, 0] is 3.1 m from the first joint at [0, 0, 0], "
+                      "beyond the reach of tip (3 m, the sum of the link lengths)");
+}
+
+TEST_F(WorldFiles, ReachBoundIsTheChainLengthAndTheBaseMovesTheRobot) {
+  Model planar = loadUrdf(kRobots + "/planar3.urdf");
+  const int tip = planar.frameIndex("tip");
+  EXPECT_NEAR(reachBound(planar, tip).second, 3.0, 1e-12);
+  // Stretched, the tip is exactly at the bound.
+  Data data(planar);
+  forwardKinematics(planar, data, VectorX::Zero(3));
+  EXPECT_NEAR((framePlacement(planar, data, tip).p - reachBound(planar, tip).first).norm(), 3.0,
+              1e-12);
+
+  Model puma = loadUrdf(kRobots + "/puma560.urdf");
+  Model placed = puma;
+  SE3 base;
+  base.R = Eigen::AngleAxisd(0.7, Vector3::UnitZ()).toRotationMatrix();
+  base.p = Vector3(0.3, -0.2, 0.1);
+  placeRobotBase(placed, base);
+  Data d0(puma), d1(placed);
+  const VectorX q = (VectorX(6) << 0.1, 0.4, -0.8, 0.3, 0.5, -0.2).finished();
+  forwardKinematics(puma, d0, q);
+  forwardKinematics(placed, d1, q);
+  const int flange = puma.frameIndex("flange");
+  const int root = puma.frameIndex("base_link");
+  const SE3 expected = base * framePlacement(puma, d0, flange);
+  EXPECT_TRUE(framePlacement(placed, d1, flange).p.isApprox(expected.p, 1e-12));
+  EXPECT_TRUE(framePlacement(placed, d1, flange).R.isApprox(expected.R, 1e-12));
+  EXPECT_TRUE(framePlacement(placed, d1, root).p.isApprox(base.p, 1e-12));
+}
+
+TEST_F(WorldFiles, RandomisationIsDeterministicAndWithinRange) {
+  const std::string obstacles = kBox + "    random: {position: [0.1, 0, 0.02], rpy: [0, 0, 0.5]}\n";
+  const std::string goals = kGoal + "    random: {position: [0.05, 0.05, 0]}\n";
+  const std::string text =
+      pumaWorld("", obstacles, goals, kSimulation, "  random: {q0: [0.1, 0.1, 0.1, 0, 0, 0]}\n");
+  const WorldSpec spec = loadWorld(write("r.yaml", text));
+  const WorldSpec a = instantiateWorld(spec, 7), b = instantiateWorld(spec, 7),
+                  c = instantiateWorld(spec, 8);
+  EXPECT_EQ(a.robot.q0, b.robot.q0);
+  EXPECT_EQ(a.obstacles[0].pose.p, b.obstacles[0].pose.p);
+  EXPECT_EQ(a.obstacles[0].pose.R, b.obstacles[0].pose.R);
+  EXPECT_EQ(a.goals[0].position, b.goals[0].position);
+  EXPECT_NE(a.obstacles[0].pose.p, c.obstacles[0].pose.p);
+  EXPECT_EQ(a.simulation.seed, 7u);
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    const WorldSpec w = instantiateWorld(spec, seed);
+    const Vector3 dp = w.obstacles[0].pose.p - spec.obstacles[0].pose.p;
+    EXPECT_LE(std::abs(dp.x()), 0.1);
+    EXPECT_EQ(dp.y(), 0.0);
+    EXPECT_LE(std::abs(dp.z()), 0.02);
+    // Only the yaw was randomised: z stays vertical.
+    EXPECT_NEAR(w.obstacles[0].pose.R(2, 2), 1.0, 1e-12);
+    EXPECT_LE(std::abs(w.robot.q0[0]), 0.1);
+    EXPECT_EQ(w.robot.q0[3], 0.0);
+    EXPECT_LE((w.goals[0].position - spec.goals[0].position).cwiseAbs().maxCoeff(), 0.05);
+    EXPECT_EQ(w.goals[0].position.z(), spec.goals[0].position.z());
+    EXPECT_TRUE(w.obstacles[0].positionRange.isZero());
+  }
+}
+
+TEST(ClosestMatch, SuggestsOnlyLikelyTypos) {
+  EXPECT_EQ(closestMatch("duraton", {"dt", "duration", "seed"}), "duration");
+  EXPECT_EQ(closestMatch("xyz", {"duration", "seed"}), "");
+  EXPECT_EQ(closestMatch("rho", {"rho0", "eta"}), "rho0");
+}
+
+}  // namespace
+}  // namespace cosmos
