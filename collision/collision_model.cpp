@@ -2,14 +2,17 @@
 // inflated by ρ0; narrow phase: collision/distance.cpp).
 #include "collision/collision_model.hpp"
 
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <set>
 #include <sstream>
 
 #include "collision/fcl_bridge.hpp"
 #include "core/error.hpp"
+#include "core/kinematics.hpp"
 
 namespace cosmos {
 
@@ -59,6 +62,38 @@ Shape toShape(const urdf::Geometry& geometry, const std::string& element, const 
   throw LoadError(file, 0, element, "unknown collision geometry type");
 }
 
+/// Whether sphere `s` is centred on the end face of cylinder `c` at z = side·length/2 with the
+/// cylinder's radius (to 1e-9 relative).
+bool capsuleEnd(const LinkGeometry& c, const LinkGeometry& s, double side) {
+  constexpr double kTolerance = 1e-9;
+  const double r = c.shape.size.x(), halfLength = 0.5 * c.shape.size.z();
+  const Vector3 centre = c.placement.actPoint(Vector3(0.0, 0.0, side * halfLength));
+  return s.shape.type == ShapeType::Sphere && std::abs(s.shape.size.x() - r) <= kTolerance * r &&
+         (s.placement.p - centre).norm() <= kTolerance * (r + halfLength);
+}
+
+/// Replaces, among the geometries [first, end) of one link, every cylinder with spheres of its
+/// radius on both end faces by one capsule.
+void fuseCapsules(std::vector<LinkGeometry>& geometries, std::size_t first) {
+  for (std::size_t c = first; c < geometries.size(); ++c) {
+    if (geometries[c].shape.type != ShapeType::Cylinder) continue;
+    std::size_t ends[2] = {0, 0};
+    bool found[2] = {false, false};
+    for (std::size_t s = first; s < geometries.size(); ++s)
+      for (int k = 0; k < 2; ++k)
+        if (!found[k] && capsuleEnd(geometries[c], geometries[s], k == 0 ? -1.0 : 1.0)) {
+          ends[k] = s;
+          found[k] = true;
+        }
+    if (!found[0] || !found[1]) continue;
+    geometries[c].shape.type = ShapeType::Capsule;
+    const std::size_t hi = std::max(ends[0], ends[1]), lo = std::min(ends[0], ends[1]);
+    geometries.erase(geometries.begin() + static_cast<std::ptrdiff_t>(hi));
+    geometries.erase(geometries.begin() + static_cast<std::ptrdiff_t>(lo));
+    if (lo < c) c -= (hi < c ? 2 : 1);
+  }
+}
+
 bool adjacent(const Model& model, int a, int b) {
   return model.parent[a] == b || model.parent[b] == a;
 }
@@ -79,6 +114,7 @@ CollisionModel loadCollisionModel(const Model& model, const std::string& urdfPat
       throw LoadError(urdfPath, 0, "link '" + linkName + "'", "the robot model has no frame for it",
                       "load the model and the collision model from the same URDF");
     const Frame& f = model.frames[frame];
+    const std::size_t first = collision.geometries.size();
     int k = 0;
     for (const auto& c : link->collision_array) {
       std::string name = c->name.empty() ? linkName + "_collision_" + std::to_string(k) : c->name;
@@ -91,6 +127,7 @@ CollisionModel loadCollisionModel(const Model& model, const std::string& urdfPat
       checkPose(placement, element, urdfPath);
       collision.geometries.push_back({std::move(name), linkName, f.body, placement, shape});
     }
+    if (options.fuseCapsules) fuseCapsules(collision.geometries, first);
   }
 
   std::set<std::pair<std::string, std::string>> disabled;
@@ -112,12 +149,35 @@ CollisionModel loadCollisionModel(const Model& model, const std::string& urdfPat
       collision.selfPairs.push_back({i, j, true});
     }
   }
+  if (options.disableTouchingAtNeutral) {
+    Data data(model);
+    forwardKinematics(model, data, model.neutralConfiguration());
+    std::vector<CollisionPair> kept;
+    for (const CollisionPair& pair : collision.selfPairs) {
+      const LinkGeometry& a = collision.geometries[pair.geometry];
+      const LinkGeometry& b = collision.geometries[pair.other];
+      const double d = computeShapeDistance(a.shape, data.oMi[a.body] * a.placement, b.shape,
+                                            data.oMi[b.body] * b.placement)
+                           .distance;
+      (d <= 0.0 ? collision.touchingAtNeutral : kept).push_back(pair);
+    }
+    collision.selfPairs = std::move(kept);
+  }
   return collision;
 }
 
+/// The broad phase keeps the fixed obstacles in FCL's dynamic AABB tree and tests the few moving
+/// ones box by box. A probe box, resized each query to a link geometry's AABB inflated by ρ0,
+/// collects the overlapping fixed obstacles into a preallocated list, which is sorted so that the
+/// proximities come out in pair order whatever the tree's shape.
 struct CollisionData::Impl {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> geometryObjects;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacleObjects;
+  fcl::DynamicAABBTreeCollisionManagerd fixedObstacles;
+  std::vector<int> movingObstacles;
+  std::shared_ptr<fcl::Boxd> probeBox = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
+  fcl::CollisionObjectd probe{probeBox};
+  std::vector<int> candidates;  ///< capacity = obstacle count
   detail::DistanceRequests requests;
   fcl::DistanceResultd result;
   ShapeDistance distance;
@@ -132,13 +192,21 @@ CollisionData::CollisionData(const CollisionModel& model)
   for (const LinkGeometry& g : model.geometries)
     impl->geometryObjects.push_back(std::make_unique<fcl::CollisionObjectd>(
         detail::makeFclGeometry(g.shape), detail::toFcl(g.placement)));
-  for (const Obstacle& o : model.obstacles) {
-    oMo[impl->obstacleObjects.size()] = o.pose;
-    auto object = std::make_unique<fcl::CollisionObjectd>(detail::makeFclGeometry(o.shape),
-                                                          detail::toFcl(o.pose));
+  for (std::size_t o = 0; o < model.obstacles.size(); ++o) {
+    const Obstacle& obstacle = model.obstacles[o];
+    oMo[o] = obstacle.pose;
+    auto object = std::make_unique<fcl::CollisionObjectd>(detail::makeFclGeometry(obstacle.shape),
+                                                          detail::toFcl(obstacle.pose));
     object->computeAABB();
+    object->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(o)));
+    if (obstacle.motion.moving())
+      impl->movingObstacles.push_back(static_cast<int>(o));
+    else
+      impl->fixedObstacles.registerObject(object.get());
     impl->obstacleObjects.push_back(std::move(object));
   }
+  impl->fixedObstacles.setup();
+  impl->candidates.reserve(model.obstacles.size());
 }
 
 CollisionData::~CollisionData() = default;
@@ -153,14 +221,56 @@ bool overlapInflated(const fcl::AABBd& a, const fcl::AABBd& b, double rho0) {
          (b.min_.array() - rho0 <= a.max_.array()).all();
 }
 
+/// Broad-phase callback: the tree object is a fixed obstacle whose box overlaps the probe.
+bool collectCandidate(fcl::CollisionObjectd* obstacle, fcl::CollisionObjectd*, void* candidates) {
+  static_cast<std::vector<int>*>(candidates)
+      ->push_back(static_cast<int>(reinterpret_cast<std::intptr_t>(obstacle->getUserData())));
+  return false;  // keep collecting
+}
+
+/// Resizes and places the probe on `box` inflated by ρ0.
+void placeProbe(CollisionData::Impl& impl, const fcl::AABBd& box, double rho0) {
+  impl.probeBox->side = box.max_ - box.min_ + Vector3::Constant(2.0 * rho0);
+  impl.probeBox->computeLocalAABB();
+  impl.probe.setTranslation(box.center());
+  impl.probe.computeAABB();
+}
+
+/// Narrow phase of one pair; appends a Proximity when closer than ρ0.
+void queryPair(const CollisionModel& model, CollisionData& data, const CollisionPair& pair,
+               double rho0, double time) {
+  CollisionData::Impl& impl = *data.impl;
+  const LinkGeometry& geometry = model.geometries[pair.geometry];
+  const fcl::CollisionObjectd& objA = *impl.geometryObjects[pair.geometry];
+  const fcl::CollisionObjectd& objB =
+      pair.self ? *impl.geometryObjects[pair.other] : *impl.obstacleObjects[pair.other];
+  ++data.narrowPhaseCount;
+  const Shape& shapeB =
+      pair.self ? model.geometries[pair.other].shape : model.obstacles[pair.other].shape;
+  const SE3& X_WB = pair.self ? data.oMg[pair.other] : data.oMo[pair.other];
+  detail::shapeDistance(geometry.shape, data.oMg[pair.geometry], objA, shapeB, X_WB, objB,
+                        impl.requests, impl.result, impl.distance);
+  if (impl.distance.distance >= rho0) return;
+  Proximity& p = data.proximities[data.count++];
+  p.geometry = pair.geometry;
+  p.body = geometry.body;
+  p.obstacle = pair.self ? -1 : pair.other;
+  p.otherGeometry = pair.self ? pair.other : -1;
+  p.pointOnLink = impl.distance.pointOnA;
+  p.pointOnOther = impl.distance.pointOnB;
+  p.distance = impl.distance.distance;
+  p.normal = impl.distance.normal;
+  p.otherVelocity =
+      pair.self ? Vector3::Zero() : obstacleVelocityAt(model.obstacles[pair.other].motion, time);
+}
+
 }  // namespace
 
 void computeProximity(const CollisionModel& model, CollisionData& data, const Data& robotData,
                       double rho0, double time) {
   CollisionData::Impl& impl = *data.impl;
-  for (std::size_t o = 0; o < model.obstacles.size(); ++o) {
+  for (const int o : impl.movingObstacles) {
     const Obstacle& obstacle = model.obstacles[o];
-    if (!obstacle.motion.moving()) continue;
     data.oMo[o] = obstaclePoseAt(obstacle.pose, obstacle.motion, time);
     fcl::CollisionObjectd& object = *impl.obstacleObjects[o];
     object.setTransform(data.oMo[o].R, data.oMo[o].p);
@@ -177,31 +287,21 @@ void computeProximity(const CollisionModel& model, CollisionData& data, const Da
 
   data.count = 0;
   data.narrowPhaseCount = 0;
-  for (const CollisionPair& pair : data.pairs) {
-    const LinkGeometry& geometry = model.geometries[pair.geometry];
-    const fcl::CollisionObjectd& objA = *impl.geometryObjects[pair.geometry];
-    const fcl::CollisionObjectd& objB =
-        pair.self ? *impl.geometryObjects[pair.other] : *impl.obstacleObjects[pair.other];
-    if (!overlapInflated(objA.getAABB(), objB.getAABB(), rho0)) continue;
-    ++data.narrowPhaseCount;
-    const Shape& shapeB =
-        pair.self ? model.geometries[pair.other].shape : model.obstacles[pair.other].shape;
-    const SE3& X_WB = pair.self ? data.oMg[pair.other] : data.oMo[pair.other];
-    detail::shapeDistance(geometry.shape, data.oMg[pair.geometry], objA, shapeB, X_WB, objB,
-                          impl.requests, impl.result, impl.distance);
-    if (impl.distance.distance >= rho0) continue;
-    Proximity& p = data.proximities[data.count++];
-    p.geometry = pair.geometry;
-    p.body = geometry.body;
-    p.obstacle = pair.self ? -1 : pair.other;
-    p.otherGeometry = pair.self ? pair.other : -1;
-    p.pointOnLink = impl.distance.pointOnA;
-    p.pointOnOther = impl.distance.pointOnB;
-    p.distance = impl.distance.distance;
-    p.normal = impl.distance.normal;
-    p.otherVelocity =
-        pair.self ? Vector3::Zero() : obstacleVelocityAt(model.obstacles[pair.other].motion, time);
+  for (int g = 0; g < ngeom; ++g) {
+    const fcl::AABBd& box = impl.geometryObjects[g]->getAABB();
+    impl.candidates.clear();
+    placeProbe(impl, box, rho0);
+    impl.fixedObstacles.collide(&impl.probe, &impl.candidates, collectCandidate);
+    for (const int o : impl.movingObstacles)
+      if (overlapInflated(box, impl.obstacleObjects[o]->getAABB(), rho0))
+        impl.candidates.push_back(o);
+    std::sort(impl.candidates.begin(), impl.candidates.end());
+    for (const int o : impl.candidates) queryPair(model, data, {g, o, false}, rho0, time);
   }
+  for (const CollisionPair& pair : model.selfPairs)
+    if (overlapInflated(impl.geometryObjects[pair.geometry]->getAABB(),
+                        impl.geometryObjects[pair.other]->getAABB(), rho0))
+      queryPair(model, data, pair, rho0, time);
 }
 
 }  // namespace cosmos

@@ -49,8 +49,16 @@ struct CollisionPair {
 };
 
 struct CollisionOptions {
+  /// Merge a cylinder and two spheres of its radius centred on its end faces (the way URDF writes
+  /// a capsule) into one capsule: the same solid, one exact and cheaper distance query instead of
+  /// three. The capsule keeps the cylinder's name.
+  bool fuseCapsules = true;
   /// Link-name pairs never checked for self-collision (order within a pair does not matter).
   std::vector<std::pair<std::string, std::string>> disabledLinkPairs;
+  /// Also skip the self pairs already touching or overlapping at the neutral configuration
+  /// (Model::neutralConfiguration): geometry that always overlaps by design, such as the links
+  /// around a spherical wrist centre, as MoveIt's setup assistant disables "default" collisions.
+  bool disableTouchingAtNeutral = true;
 };
 
 struct CollisionModel {
@@ -59,6 +67,8 @@ struct CollisionModel {
   /// Self pairs: geometries of different bodies that are not parent and child and whose links
   /// are not in CollisionOptions::disabledLinkPairs; first geometry index < second.
   std::vector<CollisionPair> selfPairs;
+  /// Self pairs left out because they touch at the neutral configuration (reported to users).
+  std::vector<CollisionPair> touchingAtNeutral;
 
   /// Adds an obstacle after validating its shape, pose and motion (LoadError naming it). Returns
   /// its index. Every CollisionData made afterwards sees it.
@@ -71,7 +81,8 @@ struct CollisionModel {
 };
 
 /// Reads the <collision> elements of every link of `urdfPath` (box, sphere, cylinder) and attaches
-/// each to the body its link was merged into, found through model.frames. Throws LoadError for a
+/// each to the body its link was merged into, found through model.frames (capsules fused as in
+/// CollisionOptions::fuseCapsules). Throws LoadError for a
 /// link without a frame in `model`, a degenerate shape, or a mesh ("meshes not supported yet").
 CollisionModel loadCollisionModel(const Model& model, const std::string& urdfPath,
                                   const CollisionOptions& options = {});

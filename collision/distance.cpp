@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "collision/fcl_bridge.hpp"
+#include "collision/gjk.hpp"
 
 namespace cosmos {
 namespace detail {
@@ -100,6 +101,7 @@ void shapeDistance(const Shape& a, const SE3& X_WA, const fcl::CollisionObjectd&
     }
     return;
   }
+  if (hasConvexCore(a) && hasConvexCore(b) && convexCoreDistance(a, X_WA, b, X_WB, out)) return;
   result.clear();
   fcl::distance(&objA, &objB, requests.separated, result);
   if (result.min_distance <= 0.0) {  // contact: FCL reports −1 and no points without signing

@@ -1,7 +1,9 @@
 // Signed distance and closest points between two placed primitives: the narrow phase shared by
 // computeProximity and by one-off queries.
 //
-// FCL 0.7.0 with the libccd solver; pairs with a half-space are computed in closed form from the
+// Convex primitive pairs go through GJK on their cores (collision/gjk.hpp: exact, allocation-free,
+// shallow penetration included). FCL 0.7.0 with the libccd solver handles the rest and cores in
+// contact; pairs with a half-space are computed in closed form from the
 // other shape's support point (FCL 0.7 has no half-space distance for most pairs). Known FCL 0.7
 // issues handled here and checked in tests/collision:
 //  - enable_signed_distance bypasses the exact sphere–sphere/box/capsule/cylinder routines and

@@ -278,7 +278,9 @@ VectorX pandaPose(const Model& model) {
 
 TEST(PandaCollision, GeometryIsOnTheLinksBodies) {
   const Model model = loadUrdf(kPanda);
-  const CollisionModel collision = loadCollisionModel(model, kPanda);
+  CollisionOptions unfused;
+  unfused.fuseCapsules = false;
+  const CollisionModel collision = loadCollisionModel(model, kPanda, unfused);
   ASSERT_EQ(collision.geometries.size(), 30u);  // 3 per link, 6 on links 5 and 7
   std::vector<int> perBody(model.nbodies, 0);
   for (const LinkGeometry& g : collision.geometries) {
@@ -303,6 +305,38 @@ TEST(PandaCollision, GeometryIsOnTheLinksBodies) {
   }
 }
 
+// Every cylinder of the Panda's URDF has spheres of its radius on both end faces: each becomes
+// one capsule, and its distance to anything is the least of the three parts' distances.
+TEST(PandaCollision, CylinderWithEndSpheresIsFusedIntoACapsule) {
+  const Model model = loadUrdf(kPanda);
+  CollisionOptions unfusedOptions;
+  unfusedOptions.fuseCapsules = false;
+  const CollisionModel fused = loadCollisionModel(model, kPanda);
+  const CollisionModel unfused = loadCollisionModel(model, kPanda, unfusedOptions);
+  ASSERT_EQ(fused.geometries.size(), 10u);
+  Data data(model);
+  forwardKinematics(model, data, pandaPose(model));
+  const Shape ball = Shape::sphere(0.03);
+  for (const LinkGeometry& capsule : fused.geometries) {
+    EXPECT_EQ(capsule.shape.type, ShapeType::Capsule) << capsule.name;
+    const SE3 X_WC = data.oMi[capsule.body] * capsule.placement;
+    for (const Vector3& p :
+         {Vector3(0.5, 0.1, 0.4), Vector3(0.0, 0.4, 0.9), Vector3(-0.3, 0, 0.2)}) {
+      const SE3 X_WO(Matrix3::Identity(), p);
+      double parts = 1e9;
+      for (const LinkGeometry& g : unfused.geometries)
+        if (g.link == capsule.link &&
+            (g.name == capsule.name ||
+             (g.placement.p - capsule.placement.p).norm() <= 0.5 * capsule.shape.size.z() + 1e-9))
+          parts = std::min(
+              parts,
+              computeShapeDistance(g.shape, data.oMi[g.body] * g.placement, ball, X_WO).distance);
+      EXPECT_NEAR(computeShapeDistance(capsule.shape, X_WC, ball, X_WO).distance, parts, 1e-9)
+          << capsule.name;
+    }
+  }
+}
+
 TEST(PandaCollision, SelfPairsExcludeSameAndAdjacentBodies) {
   const Model model = loadUrdf(kPanda);
   const CollisionModel collision = loadCollisionModel(model, kPanda);
@@ -323,7 +357,7 @@ TEST(PandaCollision, SelfPairsExcludeSameAndAdjacentBodies) {
   CollisionOptions options;
   options.disabledLinkPairs = {{"panda_link3", "panda_link1"}};
   const CollisionModel fewer = loadCollisionModel(model, kPanda, options);
-  EXPECT_EQ(fewer.selfPairs.size(), collision.selfPairs.size() - 9u);  // 3 × 3 geometries
+  EXPECT_EQ(fewer.selfPairs.size(), collision.selfPairs.size() - 1u);  // one capsule each
   for (const CollisionPair& p : fewer.selfPairs) {
     const std::string& a = fewer.geometries[p.geometry].link;
     const std::string& b = fewer.geometries[p.other].link;
