@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/posture_gains.hpp"
 #include "app/tracking.hpp"
 #include "core/controller_factory.hpp"
 #include "core/crba.hpp"
@@ -28,17 +29,13 @@ namespace {
 VectorX pandaHome() { return (VectorX(7) << 0.0, -0.3, 0.0, -2.0, 0.0, 1.7, 0.785).finished(); }
 
 bool velocityLaw(const std::string& law) { return law.rfind("vel_", 0) == 0; }
-// Laws whose null-space term is an acceleration (pre-multiplied by M, or inside M(…) in Hsu's law).
-bool accelerationNullSpace(const std::string& law) {
-  return law == "acc_simplified_m" || law == "dyn_decoupling_m" || law == "acc_hsu";
-}
 
 // Gains of nakanishi §6.1. Task space: the paper's high / low settings per family, with footnote 4
 // (controller 3's orientation gains K_o = 400, K_a = √400). Joint space: the paper's robot had PD
 // gains giving a ≈ 200 ms rise time; here ω = 9 rad/s per joint on the diagonal of M at the home
 // posture, critically damped — used by the velocity laws and as null-space gains of the laws
 // without M pre-multiplication. With M pre-multiplication the paper's uniform 50 [1/s²] (and
-// critical damping 2√50).
+// critical damping 2√50): ω = √50 (app/posture_gains.hpp).
 ControllerConfig configFor(const std::string& law, const BenchmarkTask& task, const VectorX& Mdiag,
                            const VectorX& home, int frame, double servoPeriod) {
   ControllerConfig c;
@@ -50,23 +47,10 @@ ControllerConfig configFor(const std::string& law, const BenchmarkTask& task, co
     c.gains.Ko = Vector3::Constant(task.gains == GainSetting::High ? 400.0 : 200.0);
     c.gains.Ka = c.gains.Ko.cwiseSqrt();
   }
-  const double omega = 9.0;
-  const VectorX jointKp = omega * omega * Mdiag;
-  const VectorX jointKd = 2.0 * omega * Mdiag;
   c.qRest = home;
   c.alpha = 1.0;
   c.servoPeriod = servoPeriod;
-  if (velocityLaw(law)) {
-    c.Kqp = jointKp;
-    c.Kqd = jointKd;
-    c.Kw = VectorX::Ones(Mdiag.size());
-  } else if (accelerationNullSpace(law)) {
-    c.Kw = VectorX::Constant(Mdiag.size(), 50.0);
-    c.Kqd = VectorX::Constant(Mdiag.size(), 2.0 * std::sqrt(50.0));
-  } else {
-    c.Kw = jointKp;
-    c.Kqd = jointKd;
-  }
+  setPostureGains(law, Mdiag, accelerationNullSpace(law) ? std::sqrt(50.0) : 9.0, c);
   return c;
 }
 

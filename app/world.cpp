@@ -425,6 +425,7 @@ void parseController(Parser& P, const WorldNode& node, ControllerSpec& c, Pendin
   if (const WorldNode* n = r.get("posture")) {
     MapReader pr(*n, "controller.posture", P.problems());
     pending.posture = P.jointVector(pr, "q");
+    P.number(pr, "omega", c.postureOmega, Bound::Positive, "[rad/s]");
     pending.postureWeight = P.jointVector(pr, "weight", Bound::NonNegative, true);
     P.number(pr, "gain", c.postureGain, Bound::NonNegative);
     pending.jointDamping = P.jointVector(pr, "damping", Bound::NonNegative, true);
@@ -432,28 +433,49 @@ void parseController(Parser& P, const WorldNode& node, ControllerSpec& c, Pendin
   }
 }
 
+void parseBarrier(Parser& P, MapReader& r, BarrierSpec& b, const std::string& etaUnit,
+                  const std::string& rhoUnit, const std::string& capUnit) {
+  P.optionalNumber(r, "eta", b.eta, Bound::NonNegative, etaUnit);
+  P.optionalNumber(r, "rho0", b.rho0, Bound::Positive, rhoUnit);
+  P.optionalNumber(r, "force_cap", b.forceCap, Bound::Positive, capUnit);
+}
+
 void parseFields(Parser& P, const WorldNode& node, FieldSpec& f, Pending& pending) {
   MapReader r(node, "fields", P.problems());
-  P.number(r, "eta", f.eta, Bound::NonNegative, "[N·m²]");
-  P.number(r, "rho0", f.rho0, Bound::Positive, "[m]");
+  parseBarrier(P, r, f.obstacle, "[N·m³]", "[m]", "[N]");
+  std::string mapping;
+  if (const WorldNode* n = r.get("mapping");
+      n != nullptr && readString(*n, "fields.mapping", P.problems(), mapping)) {
+    if (mapping == "jacobian" || mapping == "decoupled") {
+      f.decoupled = mapping == "decoupled";
+    } else {
+      P.problems().add(n->where,
+                       "fields.mapping: expected jacobian or decoupled, got '" + mapping + "'");
+    }
+  }
+  P.optionalNumber(r, "decoupled_force_max", f.decoupledForceMax, Bound::Positive, "[N]");
+  P.optionalNumber(r, "damping", f.damping, Bound::NonNegative, "[N·s/m]");
   P.number(r, "v_max", f.vMax, Bound::Positive, "[m/s]");
-  P.number(r, "force_cap", f.forceCap, Bound::Positive, "[N]");
-  P.number(r, "damping", f.damping, Bound::NonNegative, "[N·s/m]");
   if (const WorldNode* n = r.get("joint_limits")) {
     if (n->isScalar()) {
-      readBool(*n, "fields.joint_limits", P.problems(), f.jointLimits.enabled);
+      bool on = true;
+      if (readBool(*n, "fields.joint_limits", P.problems(), on)) f.jointLimits = on;
     } else {
       MapReader j(*n, "fields.joint_limits", P.problems());
-      P.number(j, "eta", f.jointLimits.eta, Bound::NonNegative, "[N·m·rad]");
-      P.number(j, "rho0", f.jointLimits.rho0, Bound::Positive, "[rad]");
+      bool on = true;
+      f.jointLimits = P.boolean(j, "enabled", on) ? on : true;
+      parseBarrier(P, j, f.jointLimit, "[N·m·rad²]", "[rad]", "[N·m]");
     }
   }
   if (const WorldNode* n = r.get("self_collision")) {
     if (n->isScalar()) {
-      readBool(*n, "fields.self_collision", P.problems(), f.selfCollision);
+      bool on = true;
+      if (readBool(*n, "fields.self_collision", P.problems(), on)) f.selfCollision = on;
     } else {
       MapReader s(*n, "fields.self_collision", P.problems());
-      P.boolean(s, "enabled", f.selfCollision);
+      bool on = true;
+      f.selfCollision = P.boolean(s, "enabled", on) ? on : true;
+      parseBarrier(P, s, f.self, "[N·m³]", "[m]", "[N]");
       if (const WorldNode* pairs = s.get("disabled_pairs")) {
         if (!pairs->isSequence()) {
           P.problems().add(pairs->where,
@@ -608,8 +630,8 @@ void parseObstacle(Parser& P, const std::string& name, const WorldNode& node, Ob
   if (const WorldNode* n = r.get("motion")) parseMotion(P, *n, r.path("motion"), o.motion);
   if (const WorldNode* n = r.get("field")) {
     MapReader f(*n, r.path("field"), P.problems());
-    P.optionalNumber(f, "eta", o.eta, Bound::NonNegative, "[N·m²]");
-    P.optionalNumber(f, "rho0", o.rho0, Bound::Positive, "[m]");
+    o.field.emplace();
+    parseBarrier(P, f, *o.field, "[N·m³]", "[m]", "[N]");
   }
   if (const WorldNode* n = r.get("random")) {
     MapReader rr(*n, r.path("random"), P.problems());

@@ -70,30 +70,36 @@ struct ControllerSpec {
   TaskType task = TaskType::Position;
   /// Task gains; unset entries take the law family's defaults (see worlds/SCHEMA.md).
   std::optional<Vector3> kp, kd, ko, ka;
-  double xi = 10.0;          ///< khatib null-space damping ξ_q [1/s]
-  VectorX posture;           ///< null-space rest posture, size nv (default: the start q)
-  VectorX postureWeight;     ///< K_w, size nv (default: core's 1)
-  double postureGain = 1.0;  ///< α
-  VectorX jointDamping;      ///< K_q,d, size nv (default: core's 1)
-  VectorX jointStiffness;    ///< K_q,p of the velocity-based law (14), size nv (default 0)
+  double xi = 10.0;           ///< khatib null-space damping ξ_q [1/s]
+  VectorX posture;            ///< null-space rest posture, size nv (default: the start q)
+  double postureOmega = 5.0;  ///< ω of the default posture gains [rad/s] (app/posture_gains.hpp)
+  VectorX postureWeight;      ///< K_w, size nv (default: from postureOmega)
+  double postureGain = 1.0;   ///< α
+  VectorX jointDamping;       ///< K_q,d, size nv (default: from postureOmega)
+  VectorX jointStiffness;     ///< K_q,p of the velocity-based law (14), size nv (default: idem)
 };
 
-struct JointLimitFieldSpec {
-  bool enabled = true;
-  double eta = 1.0;   ///< gain [N·m·rad]
-  double rho0 = 0.1;  ///< region of influence from each limit [rad], [m]
+/// Overrides of one FIRAS barrier of fields/ (η, ρ0, F_max); unset entries keep FieldOptions'
+/// defaults.
+struct BarrierSpec {
+  std::optional<double> eta;       ///< gain η [N·m³] (joint limits: [N·m·rad²])
+  std::optional<double> rho0;      ///< region of influence ρ0 [m] (joint limits: [rad])
+  std::optional<double> forceCap;  ///< F_max [N] (joint limits: [N·m])
 };
 
+/// The fields section: every entry optional, applied over fields/ FieldOptions defaults.
 struct FieldSpec {
-  double eta = 1e-3;        ///< FIRAS gain η [N·m²]
-  double rho0 = 0.1;        ///< region of influence ρ0 [m]
-  double vMax = 0.3;        ///< attractor speed limit V_max [m/s] (khatib 20-21)
-  double forceCap = 200.0;  ///< largest repulsive force per pair [N]
-  double damping = 0.0;     ///< damping of the approach speed inside ρ0 [N·s/m]
-  JointLimitFieldSpec jointLimits;
-  bool selfCollision = true;  ///< repel link pairs of the robot from each other
+  BarrierSpec obstacle;                     ///< FIRAS barrier of every obstacle pair
+  std::optional<bool> decoupled;            ///< mapping Γ = J_pᵀ Λ_p F* instead of J_pᵀ F
+  std::optional<double> decoupledForceMax;  ///< [N]
+  std::optional<double> damping;            ///< approach damping gain [N·s/m]; 0 switches it off
+  double vMax = 0.3;                        ///< attractor speed limit V_max [m/s] (khatib 20-21)
+  std::optional<bool> selfCollision;
+  BarrierSpec self;
   /// Link-name pairs never checked for self-collision.
   std::vector<std::pair<std::string, std::string>> disabledPairs;
+  std::optional<bool> jointLimits;
+  BarrierSpec jointLimit;  ///< revolute joints
 };
 
 enum class ObstacleKind { Primitive, Mesh, OccupancyMap };
@@ -110,7 +116,7 @@ struct ObstacleSpec {
   ObstacleMotion motion;
   Vector3 positionRange = Vector3::Zero();  ///< half-widths of a uniform position draw [m]
   Vector3 rpyRange = Vector3::Zero();       ///< half-widths of a uniform roll-pitch-yaw draw [rad]
-  std::optional<double> eta, rho0;          ///< field overrides for this obstacle
+  std::optional<BarrierSpec> field;         ///< this obstacle's own barrier (over `fields`)
   SourceLocation where;
 };
 

@@ -1,0 +1,684 @@
+#include "app/episode.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <random>
+#include <sstream>
+
+#include "app/posture_gains.hpp"
+#include "core/controller_factory.hpp"
+#include "core/controller_khatib.hpp"
+#include "core/crba.hpp"
+#include "core/error.hpp"
+#include "core/jacobian.hpp"
+#include "core/kinematics.hpp"
+#include "core/model_error.hpp"
+#include "core/urdf.hpp"
+
+namespace cosmos {
+
+const char* eventTypeName(EventType type) {
+  switch (type) {
+    case EventType::GoalReached:
+      return "goal_reached";
+    case EventType::Collision:
+      return "collision";
+    case EventType::Saturation:
+      return "saturation";
+    case EventType::Stall:
+      return "stall";
+    case EventType::NonFinite:
+      return "non_finite";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr std::size_t kEventCapacity = 4096;
+constexpr std::size_t kPairsPerSample = 8;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// One seed for each random stream of an episode, from the episode seed ("nois", "merr"), so
+// that the streams are independent of each other and of the world randomisation ("worl").
+std::seed_seq::result_type streamTag(const char (&tag)[5]) {
+  return static_cast<std::uint32_t>(tag[0]) << 24 | static_cast<std::uint32_t>(tag[1]) << 16 |
+         static_cast<std::uint32_t>(tag[2]) << 8 | static_cast<std::uint32_t>(tag[3]);
+}
+
+std::uint64_t streamSeed(std::uint64_t seed, const char (&tag)[5]) {
+  std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                         streamTag(tag)};
+  std::mt19937_64 rng(sequence);
+  return rng();
+}
+
+Model buildModel(const WorldSpec& w) {
+  Model model = loadUrdf(w.robot.urdf);
+  placeRobotBase(model, w.robot.base);
+  model.gravity = w.simulation.gravity;
+  return model;
+}
+
+Model buildControlModel(const WorldSpec& w, const Model& model) {
+  if (w.robot.modelError <= 0.0) return model;
+  const std::uint64_t s = streamSeed(w.simulation.seed, "merr");
+  std::seed_seq sequence{static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(s >> 32)};
+  std::mt19937 rng(sequence);
+  return perturbModel(model, {w.robot.modelError}, rng);
+}
+
+PlantOptions plantOptions(const WorldSpec& w, const Model& model) {
+  PlantOptions o;
+  o.dt = w.simulation.dt;
+  o.integrator = w.simulation.integrator;
+  o.viscousFriction = w.simulation.friction;
+  o.limitEffort = w.simulation.limitEffort;
+  o.noiseQ = w.simulation.noiseQ;
+  o.noiseV = w.simulation.noiseV;
+  o.seed = streamSeed(w.simulation.seed, "nois");
+  for (const PushSpec& p : w.simulation.pushes) {
+    const int f = model.frameIndex(p.link);
+    if (f < 0) throw LoadError(w.file, 0, "simulation.pushes", "no link '" + p.link + "'");
+    Push push;
+    push.body = model.frames[f].body;
+    push.point = model.frames[f].placement.actPoint(p.point);
+    push.force = p.force;
+    push.start = p.start;
+    push.end = p.end;
+    o.pushes.push_back(push);
+  }
+  return o;
+}
+
+std::string lawOf(const WorldSpec& w, const EpisodeOptions& options) {
+  const std::string law = options.controller.empty() ? w.controller.law : options.controller;
+  const auto& names = controllerNames();
+  if (std::find(names.begin(), names.end(), law) == names.end()) {
+    throw LoadError("", 0, "--controller", "unknown controller '" + law + "'",
+                    "known: " + joinList(names));
+  }
+  if (law == "computed_torque" || law == "pd_gravity") {
+    throw LoadError("", 0, "--controller",
+                    "'" + law + "' is a joint-space baseline; worlds give task-space goals",
+                    "use khatib or one of the nakanishi laws");
+  }
+  return law;
+}
+
+int frameOf(const WorldSpec& w, const Model& model) {
+  const int f = model.frameIndex(w.robot.frame);
+  if (f < 0) throw LoadError(w.robot.urdf, 0, "robot.frame", "no frame '" + w.robot.frame + "'");
+  return f;
+}
+
+// Gains and posture of worlds/SCHEMA.md "controller": the law family's task gains, and posture
+// gains critically damped at posture.omega on the diagonal of M at the rest posture
+// (app/posture_gains.hpp) unless the world gives them.
+ControllerConfig controllerConfig(const WorldSpec& w, const Model& model, const std::string& law,
+                                  int frame, double servoPeriod) {
+  const ControllerSpec& c = w.controller;
+  ControllerConfig config;
+  config.frame = frame;
+  config.task = c.task;
+  if (law.rfind("vel_", 0) == 0)
+    config.gains = nakanishiGains(GainSetting::High, GainLaw::Velocity);
+  if (c.kp) config.gains.Kp = *c.kp;
+  if (c.kd) config.gains.Kd = *c.kd;
+  if (c.ko) config.gains.Ko = *c.ko;
+  if (c.ka) config.gains.Ka = *c.ka;
+  config.qRest = c.posture.size() > 0 ? c.posture : w.robot.q0;
+  Data data(model);
+  setPostureGains(law, crba(model, data, config.qRest).diagonal(), c.postureOmega, config);
+  if (c.postureWeight.size() > 0) config.Kw = c.postureWeight;
+  if (c.jointDamping.size() > 0) config.Kqd = c.jointDamping;
+  if (c.jointStiffness.size() > 0) config.Kqp = c.jointStiffness;
+  config.alpha = c.postureGain;
+  config.servoPeriod = servoPeriod;
+  return config;
+}
+
+CollisionModel buildCollision(const WorldSpec& w, const Model& model) {
+  CollisionOptions options;
+  options.disabledLinkPairs = w.fields.disabledPairs;
+  CollisionModel cmodel = loadCollisionModel(model, w.robot.urdf, options);
+  for (const ObstacleSpec& o : w.obstacles) {
+    if (o.kind != ObstacleKind::Primitive) {
+      throw LoadError(w.file, o.where.line, "obstacles." + o.name,
+                      "mesh and octomap obstacles are not available in this build");
+    }
+    cmodel.addObstacle(o.name, o.shape, o.pose, o.motion);
+  }
+  return cmodel;
+}
+
+Barrier barrierFrom(const Barrier& base, const BarrierSpec& spec, const char* element) {
+  return Barrier(spec.eta.value_or(base.eta()), spec.rho0.value_or(base.rho0()),
+                 spec.forceCap.value_or(base.forceMax()), element);
+}
+
+FieldOptions buildFieldOptions(const WorldSpec& w, const CollisionModel& cmodel) {
+  const FieldSpec& f = w.fields;
+  FieldOptions o;
+  o.obstacle = barrierFrom(o.obstacle, f.obstacle, "fields");
+  if (f.decoupled) o.mapping = *f.decoupled ? FieldMapping::Decoupled : FieldMapping::Jacobian;
+  if (f.decoupledForceMax) o.decoupledForceMax = *f.decoupledForceMax;
+  if (f.damping) {
+    o.damping = *f.damping > 0.0;
+    if (o.damping) o.dampingGain = *f.damping;
+  }
+  if (f.selfCollision) o.selfCollision = *f.selfCollision;
+  o.self = barrierFrom(o.self, f.self, "fields.self_collision");
+  if (f.jointLimits) o.jointLimits = *f.jointLimits;
+  o.jointRevolute = barrierFrom(o.jointRevolute, f.jointLimit, "fields.joint_limits");
+  for (std::size_t k = 0; k < w.obstacles.size(); ++k) {
+    if (!w.obstacles[k].field) continue;
+    o.obstacleOverrides.push_back(
+        {static_cast<int>(k), barrierFrom(o.obstacle, *w.obstacles[k].field, "obstacles.field")});
+  }
+  checkFieldOptions(o, cmodel);
+  return o;
+}
+
+std::optional<Trajectory> buildTrajectory(const WorldSpec& w) {
+  if (!w.trajectory) return std::nullopt;
+  const TrajectorySpec& t = *w.trajectory;
+  switch (t.kind) {
+    case TrajectoryKind::Figure8:
+      return figure8(t.center, t.period, t.cycles, t.size, t.horizontal, t.vertical, t.orientation);
+    case TrajectoryKind::Star:
+      return star(t.center, t.period, t.size, t.horizontal, t.vertical, t.orientation);
+    case TrajectoryKind::Step:
+      return step(t.center, t.offset, t.duration, 0.0, t.orientation);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+struct Episode::State {
+  State(const WorldSpec& w, const EpisodeOptions& options)
+      : model(buildModel(w)),
+        controlModel(buildControlModel(w, model)),
+        law(lawOf(w, options)),
+        frame(frameOf(w, model)),
+        plant(model, plantOptions(w, model)),
+        schedule(w.simulation.dt, w.simulation.rates),
+        cmodel(buildCollision(w, controlModel)),
+        cdata(cmodel),
+        truthCdata(cmodel),
+        fieldOptions(buildFieldOptions(w, cmodel)),
+        fieldData(controlModel, cmodel),
+        data(controlModel),
+        truthData(model),
+        trajectory(buildTrajectory(w)) {
+    const double servoPeriod =
+        w.simulation.rates.servoRate > 0.0 ? 1.0 / w.simulation.rates.servoRate : w.simulation.dt;
+    const ControllerConfig config = controllerConfig(w, controlModel, law, frame, servoPeriod);
+    if (law == "khatib") {
+      KhatibOptions k;
+      k.attractor = !trajectory.has_value();
+      k.vMax = w.fields.vMax;
+      k.xi = w.controller.xi;
+      controller = std::make_unique<KhatibController>(controlModel, config, k);
+    } else {
+      controller = makeController(law, controlModel, config);
+    }
+    separateTruth = w.simulation.noiseQ > 0.0 || w.simulation.noiseV > 0.0;
+    range = std::max(proximityRange(fieldOptions), w.success.minClearance.value_or(0.0));
+    duration = w.simulation.duration;
+    totalSteps = std::lround(duration / w.simulation.dt);
+    vMax = w.fields.vMax;
+    stallSpeed = w.simulation.stallSpeed;
+    stallTime = w.simulation.stallTime;
+    stopAtGoal = w.simulation.stopAtGoal;
+    limitEffort = w.simulation.limitEffort;
+    goals = w.goals;
+
+    q.resize(model.nq);
+    v.resize(model.nv);
+    tau = VectorX::Zero(model.nv);
+    applied = VectorX::Zero(model.nv);
+    saturatedLast.assign(model.nv, 0);
+    bodyDistance.assign(model.nbodies, kInf);
+    events.reserve(kEventCapacity);
+
+    plant.reset(w.robot.q0, w.robot.v0, 0.0);
+    plant.measure(q, v);
+    controller->reset(q, v);
+    forwardKinematics(model, truthData, plant.q());
+    segmentStart = framePlacement(model, truthData, frame).p;
+    clearance.distance = range;
+    selfDistance = range;
+
+    record = options.record;
+    if (record) {
+      Recording& r = recording;
+      r.period = w.simulation.recordEvery;
+      r.nq = model.nq;
+      r.nv = model.nv;
+      r.nbodies = model.nbodies;
+      const double rate = r.period > 0.0                       ? 1.0 / r.period
+                          : w.simulation.rates.servoRate > 0.0 ? w.simulation.rates.servoRate
+                                                               : 1.0 / w.simulation.dt;
+      const std::size_t n = static_cast<std::size_t>(std::ceil(duration * rate)) + 2;
+      r.t.reserve(n);
+      r.q.reserve(n * model.nq);
+      r.v.reserve(n * model.nv);
+      r.tau.reserve(n * model.nv);
+      r.hand.reserve(n * 7);
+      r.reference.reserve(n * 3);
+      r.goal.reserve(n);
+      r.bodyDistance.reserve(n * model.nbodies);
+      r.pairBegin.reserve(n + 1);
+      r.pairBegin.push_back(0);
+      r.pairs.reserve(n * kPairsPerSample);
+    }
+  }
+
+  void addEvent(const Event& e) {
+    if (events.size() < events.capacity()) {
+      events.push_back(e);
+    } else {
+      ++eventsDropped;
+    }
+  }
+
+  // The active goal's reference at time t (goal mode), given the hand position.
+  void goalReference(double t) {
+    const GoalSpec& g = goals[static_cast<std::size_t>(activeGoal)];
+    if (law == "khatib") {
+      reference = TaskReference{};
+      reference.p = g.position;
+    } else {
+      const double d = (g.position - segmentStart).norm();
+      reference = minimumJerk(segmentStart, g.position, 1.875 * d / vMax, t - segmentTime);
+    }
+    reference.orientation = g.orientation.value_or(Eigen::Quaterniond::Identity());
+  }
+
+  // The goal test at a servo tick (worlds/SCHEMA.md "goals"); advances the active goal.
+  void updateGoals(double t, const SE3& hand) {
+    if (activeGoal >= static_cast<int>(goals.size())) return;
+    const GoalSpec& g = goals[static_cast<std::size_t>(activeGoal)];
+    bool inside = (hand.p - g.position).norm() <= g.tolerance;
+    if (inside && g.orientation && controller->config().task == TaskType::Pose) {
+      inside = Eigen::Quaterniond(hand.R).angularDistance(*g.orientation) <= g.orientationTolerance;
+    }
+    if (!inside) {
+      insideSince = -1.0;
+      return;
+    }
+    if (insideSince < 0.0) insideSince = t;
+    if (t - insideSince < g.dwell - 1e-12) return;
+    goalTimes.push_back(insideSince);
+    Event e;
+    e.time = insideSince;
+    e.type = EventType::GoalReached;
+    e.goal = activeGoal;
+    addEvent(e);
+    ++activeGoal;
+    insideSince = -1.0;
+    segmentStart = hand.p;
+    segmentTime = t;
+    slowSince = -1.0;
+    stalled = false;
+  }
+
+  void updateStall(double t, double speed, bool goalActive) {
+    if (!goalActive || speed >= stallSpeed) {
+      slowSince = -1.0;
+      stalled = false;
+      return;
+    }
+    if (slowSince < 0.0) slowSince = t;
+    if (!stalled && insideSince < 0.0 && t - slowSince >= stallTime) {
+      stalled = true;
+      ++stalls;
+      Event e;
+      e.time = t;
+      e.type = EventType::Stall;
+      e.goal = activeGoal;
+      e.value = speed;
+      addEvent(e);
+    }
+  }
+
+  // Contacts, clearance and per-body distances of the true state's proximities.
+  void evaluateProximities(double t, const CollisionData& c) {
+    std::fill(bodyDistance.begin(), bodyDistance.end(), kInf);
+    const Proximity* firstContact = nullptr;
+    for (int k = 0; k < c.count; ++k) {
+      const Proximity& p = c.proximities[static_cast<std::size_t>(k)];
+      bodyDistance[static_cast<std::size_t>(p.body)] =
+          std::min(bodyDistance[static_cast<std::size_t>(p.body)], p.distance);
+      if (p.obstacle < 0) {
+        const int other = cmodel.geometries[static_cast<std::size_t>(p.otherGeometry)].body;
+        bodyDistance[static_cast<std::size_t>(other)] =
+            std::min(bodyDistance[static_cast<std::size_t>(other)], p.distance);
+        selfDistance = std::min(selfDistance, p.distance);
+      } else if (p.distance < clearance.distance) {
+        clearance.distance = p.distance;
+        clearance.geometry = p.geometry;
+        clearance.obstacle = p.obstacle;
+        clearance.time = t;
+      }
+      if (p.distance <= 0.0 && firstContact == nullptr) firstContact = &p;
+    }
+    if (firstContact != nullptr && !inContact) {
+      ++collisions;
+      Event e;
+      e.time = t;
+      e.type = EventType::Collision;
+      e.body = firstContact->body;
+      e.obstacle = firstContact->obstacle;
+      if (firstContact->otherGeometry >= 0) {
+        e.otherBody = cmodel.geometries[static_cast<std::size_t>(firstContact->otherGeometry)].body;
+      }
+      e.value = firstContact->distance;
+      addEvent(e);
+    }
+    inContact = firstContact != nullptr;
+  }
+
+  void recordSample(double t, const SE3& hand) {
+    Recording& r = recording;
+    r.t.push_back(t);
+    const VectorX& qt = plant.q();
+    const VectorX& vt = plant.v();
+    for (int k = 0; k < model.nq; ++k) r.q.push_back(qt[k]);
+    for (int k = 0; k < model.nv; ++k) r.v.push_back(vt[k]);
+    for (int k = 0; k < model.nv; ++k) r.tau.push_back(applied[k]);
+    const Eigen::Quaterniond o(hand.R);
+    for (const double x : {hand.p.x(), hand.p.y(), hand.p.z(), o.w(), o.x(), o.y(), o.z()}) {
+      r.hand.push_back(x);
+    }
+    for (int k = 0; k < 3; ++k) r.reference.push_back(reference.p[k]);
+    r.goal.push_back(trajectory || activeGoal >= static_cast<int>(goals.size()) ? -1 : activeGoal);
+    for (const double d : bodyDistance) r.bodyDistance.push_back(d);
+    for (int k = 0; k < fieldData.status.activePairs; ++k) {
+      const PairField& f = fieldData.forces[static_cast<std::size_t>(k)];
+      RecordedPair p;
+      p.body = f.body;
+      p.obstacle = f.obstacle;
+      p.otherBody = f.otherBody;
+      p.distance = f.distance;
+      p.pointOnLink = f.point;
+      p.pointOnOther = cdata.proximities[static_cast<std::size_t>(f.proximity)].pointOnOther;
+      p.force = f.force;
+      r.pairs.push_back(p);
+    }
+    r.pairBegin.push_back(static_cast<int>(r.pairs.size()));
+  }
+
+  void servoTick(double t) {
+    plant.measure(q, v);
+    computeJointJacobians(controlModel, data, q);
+    computeProximity(cmodel, cdata, data, range, t);
+    if (computeFields(controlModel, data, cmodel, cdata, fieldOptions, fieldData, q, v) ==
+        FieldResult::NonFinite) {
+      ++nonFiniteTicks;
+    }
+    if (schedule.coefficientsDue(t)) controller->updateCoefficients(q, v);
+
+    // Evaluation on the true state.
+    const Data* truth = &data;
+    const CollisionData* truthProximity = &cdata;
+    if (separateTruth) {
+      forwardKinematics(model, truthData, plant.q());
+      computeProximity(cmodel, truthCdata, truthData, range, t);
+      truth = &truthData;
+      truthProximity = &truthCdata;
+    }
+    const SE3 hand = framePlacement(model, *truth, frame);
+    evaluateProximities(t, *truthProximity);
+
+    const bool goalMode = !trajectory.has_value();
+    if (goalMode) {
+      updateGoals(t, hand);
+      if (activeGoal < static_cast<int>(goals.size())) goalReference(t);
+    } else {
+      reference = trajectory->at(t);
+    }
+    if (controller->computeTorque(q, v, reference, fieldData.tau, tau) ==
+        ControlStatus::NonFinite) {
+      ++nonFiniteTicks;
+    }
+    for (int k = 0; k < model.nv; ++k) {
+      const double limit = limitEffort ? model.effortLimit[k] : kInf;
+      applied[k] = std::clamp(tau[k], -limit, limit);
+    }
+    if (!goalMode) {
+      const double error = (reference.p - hand.p).norm();
+      maxTrackingError = std::max(maxTrackingError, error);
+      sumSquaredError += error * error;
+      ++trackingSamples;
+    }
+    updateStall(t, controller->taskState().pd.norm(),
+                goalMode && activeGoal < static_cast<int>(goals.size()));
+    if (record && (recording.period <= 0.0 || t >= nextRecord - 1e-9)) {
+      recordSample(t, hand);
+      nextRecord += recording.period;
+    }
+    if (goalMode && stopAtGoal && activeGoal >= static_cast<int>(goals.size())) finished = true;
+  }
+
+  bool step() {
+    if (finished) return false;
+    if (steps >= totalSteps) {
+      finished = true;
+      return false;
+    }
+    const double t = plant.time();
+    if (schedule.servoDue(t)) {
+      servoTick(t);
+      if (finished) return false;
+    }
+    if (plant.step(tau) != StepStatus::Ok) {
+      diverged = true;
+      Event e;
+      e.time = t;
+      e.type = EventType::NonFinite;
+      addEvent(e);
+      finished = true;
+      return false;
+    }
+    ++steps;
+    const VectorX& a = plant.appliedTorque();
+    for (int k = 0; k < model.nv; ++k) {
+      const double m = std::abs(a[k]);
+      if (m > peakTorque) {
+        peakTorque = m;
+        peakJoint = k;
+      }
+    }
+    for (int k = 0; k < model.nv; ++k) {
+      const bool saturated = limitEffort && std::abs(tau[k]) > model.effortLimit[k];
+      if (saturated && !saturatedLast[static_cast<std::size_t>(k)]) {
+        Event e;
+        e.time = t;
+        e.type = EventType::Saturation;
+        e.joint = k;
+        e.value = tau[k];
+        addEvent(e);
+      }
+      saturatedLast[static_cast<std::size_t>(k)] = saturated ? 1 : 0;
+    }
+    return true;
+  }
+
+  Model model;
+  Model controlModel;
+  std::string law;
+  int frame;
+  Plant plant;
+  RateSchedule schedule;
+  CollisionModel cmodel;
+  CollisionData cdata, truthCdata;
+  FieldOptions fieldOptions;
+  FieldData fieldData;
+  Data data, truthData;
+  std::optional<Trajectory> trajectory;
+  std::unique_ptr<Controller> controller;
+  std::vector<GoalSpec> goals;
+
+  bool separateTruth = false;
+  double range = 0.0, duration = 0.0, vMax = 0.3, stallSpeed = 0.0, stallTime = 0.0;
+  bool stopAtGoal = true, limitEffort = true, record = false;
+  long totalSteps = 0, steps = 0;
+
+  VectorX q, v, tau, applied;
+  TaskReference reference;
+
+  // Goal sequencer.
+  int activeGoal = 0;
+  double insideSince = -1.0;
+  Vector3 segmentStart = Vector3::Zero();
+  double segmentTime = 0.0;
+  std::vector<double> goalTimes;
+
+  // Stall detector.
+  double slowSince = -1.0;
+  bool stalled = false;
+  int stalls = 0;
+
+  // Evaluation.
+  struct Clearance {
+    double distance = 0.0;
+    int geometry = -1, obstacle = -1;
+    double time = -1.0;
+  } clearance;
+  double selfDistance = 0.0;
+  bool inContact = false;
+  int collisions = 0;
+  std::vector<double> bodyDistance;
+  double peakTorque = 0.0;
+  int peakJoint = -1;
+  std::vector<char> saturatedLast;
+  double maxTrackingError = 0.0, sumSquaredError = 0.0;
+  long trackingSamples = 0;
+  long nonFiniteTicks = 0;
+  bool diverged = false;
+  bool finished = false;
+
+  std::vector<Event> events;
+  long eventsDropped = 0;
+  Recording recording;
+  double nextRecord = 0.0;
+  double wallTime = 0.0;
+};
+
+Episode::Episode(const WorldSpec& world, const EpisodeOptions& options)
+    : world_(world), s_(std::make_unique<State>(world_, options)) {
+  s_->goalTimes.reserve(world_.goals.size());
+}
+
+Episode::~Episode() = default;
+
+bool Episode::step() { return s_->step(); }
+
+double Episode::time() const { return s_->plant.time(); }
+
+const Model& Episode::model() const { return s_->model; }
+
+const CollisionModel& Episode::collisionModel() const { return s_->cmodel; }
+
+EpisodeResult Episode::run() {
+  const auto start = std::chrono::steady_clock::now();
+  while (s_->step()) {
+  }
+  s_->wallTime += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result();
+}
+
+namespace {
+
+std::string fixed(double x, int digits) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << x;
+  return s.str();
+}
+
+}  // namespace
+
+EpisodeResult Episode::result() const {
+  const State& s = *s_;
+  const WorldSpec& w = world_;
+  EpisodeResult r;
+  r.world = w.name;
+  r.file = w.file;
+  r.controller = s.law;
+  r.seed = w.simulation.seed;
+  r.expectFailure = w.success.expectFailure;
+  r.goals = static_cast<int>(w.goals.size());
+  r.reached = static_cast<int>(s.goalTimes.size());
+  r.goalTimes = s.goalTimes;
+  r.timeToGoal = r.goals > 0 && r.reached == r.goals ? s.goalTimes.back() : -1.0;
+  r.collisions = s.collisions;
+  r.clearanceRange = s.range;
+  r.minClearance = s.clearance.distance;
+  if (s.clearance.geometry >= 0) {
+    r.clearanceLink = s.cmodel.geometries[static_cast<std::size_t>(s.clearance.geometry)].link;
+    r.clearanceObstacle = s.cmodel.obstacles[static_cast<std::size_t>(s.clearance.obstacle)].name;
+    r.clearanceTime = s.clearance.time;
+  }
+  r.minSelfDistance = s.selfDistance;
+  r.peakTorque = s.peakTorque;
+  if (s.peakJoint >= 0) r.peakTorqueJoint = s.model.jointName[s.model.bodyOfDof[s.peakJoint]];
+  r.saturations = s.plant.saturations();
+  r.stalls = s.stalls;
+  r.maxTrackingError = s.maxTrackingError;
+  r.rmsTrackingError =
+      s.trackingSamples > 0 ? std::sqrt(s.sumSquaredError / s.trackingSamples) : 0.0;
+  r.diverged = s.diverged || s.nonFiniteTicks > 0;
+  r.simTime = s.plant.time();
+  r.wallTime = s.wallTime;
+  r.realTimeFactor = s.wallTime > 0.0 ? r.simTime / s.wallTime : 0.0;
+  r.events = s.events;
+  r.eventsDropped = s.eventsDropped;
+  r.recording = s.recording;
+
+  // The success criteria of worlds/SCHEMA.md "success".
+  const SuccessSpec& c = w.success;
+  if (r.diverged) r.failures.push_back("the simulation produced a non-finite value");
+  if (c.reachGoals && r.goals > 0) {
+    const double within = c.within.value_or(w.simulation.duration);
+    if (r.reached < r.goals) {
+      r.failures.push_back("goal " + std::to_string(r.reached + 1) + " of " +
+                           std::to_string(r.goals) + " not reached");
+    } else if (r.timeToGoal > within + 1e-9) {
+      r.failures.push_back("last goal reached at " + fixed(r.timeToGoal, 3) + " s, after " +
+                           fixed(within, 3) + " s");
+    }
+  }
+  if (c.noCollision && r.collisions > 0) {
+    r.failures.push_back(std::to_string(r.collisions) + " collision" +
+                         (r.collisions > 1 ? "s" : ""));
+  }
+  if (c.minClearance && r.minClearance < *c.minClearance) {
+    r.failures.push_back("clearance " + fixed(r.minClearance, 4) + " m < " +
+                         fixed(*c.minClearance, 4) + " m (" + r.clearanceLink + " to " +
+                         r.clearanceObstacle + " at " + fixed(r.clearanceTime, 3) + " s)");
+  }
+  if (c.noSaturation && r.saturations > 0) {
+    r.failures.push_back(std::to_string(r.saturations) + " saturated joint-ticks");
+  }
+  if (c.maxTrackingError && r.maxTrackingError > *c.maxTrackingError) {
+    r.failures.push_back("tracking error " + fixed(r.maxTrackingError, 4) + " m > " +
+                         fixed(*c.maxTrackingError, 4) + " m");
+  }
+  r.success = r.failures.empty();
+  return r;
+}
+
+EpisodeResult runEpisode(const WorldSpec& world, std::uint64_t seed,
+                         const EpisodeOptions& options) {
+  Episode episode(instantiateWorld(world, seed), options);
+  return episode.run();
+}
+
+}  // namespace cosmos

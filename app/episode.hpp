@@ -1,0 +1,168 @@
+// One episode of a world: everything a run needs built once from a WorldSpec instance, then the
+// closed loop of DESIGN.md stepped at the plant's dt,
+//
+//   servo tick (RateSchedule, khatib §3, §7):
+//     measure (q, q̇) → computeJointJacobians → computeProximity(t) → computeFields
+//     → [coefficient tick: controller.updateCoefficients] → goal sequencer → reference
+//     → controller.computeTorque(q, q̇, reference, extraTorque = field τ) → evaluation, recorder
+//   every tick: plant.step(τ) (zero-order hold between servo ticks)
+//
+// The goal sequencer makes the active goal the reference: the khatib law pulls the hand toward it
+// with its velocity-limited attractor (khatib 20-21, speed ≤ V_max); every other law tracks a
+// minimum-jerk segment (Hogan 1984, core/trajectory.hpp) from where the hand was when the goal
+// became active to the goal, of duration T = 1.875 d / V_max so that its peak speed (15/8 d/T) is
+// V_max. A goal is reached when the hand has been within its tolerance for its dwell time; the
+// next goal then becomes active. A world with a trajectory tracks it instead (khatib 19 for the
+// khatib law).
+//
+// Evaluation is done on the true state of the plant at servo ticks: the goal test, the contacts
+// (any link geometry at distance ≤ 0 from an obstacle or from another link), the link–obstacle
+// clearance, the stall detector. Without sensor noise the controller's measurement is the true
+// state and one proximity query serves both; with noise a second query on the true state is made.
+//
+// After construction, step() allocates nothing (tests/app/episode_test.cpp counts): the recorder
+// writes into buffers reserved for the whole episode (one sample per servo tick, or per
+// `simulation.record_every`), with room for 8 active pairs per sample on average; only an episode
+// with more active pairs than that grows the pair buffer (amortised doubling).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/world.hpp"
+#include "collision/collision_model.hpp"
+#include "core/controller.hpp"
+#include "core/simulator.hpp"
+#include "core/trajectory.hpp"
+#include "fields/fields.hpp"
+
+namespace cosmos {
+
+struct EpisodeOptions {
+  std::string controller;  ///< law overriding the world's (empty: the world's)
+  bool record = false;     ///< keep the per-tick samples (cosmos run --out)
+};
+
+enum class EventType {
+  GoalReached,  ///< goal `goal` reached (time: when the hand entered its tolerance)
+  Collision,    ///< contact began: `body` with obstacle `obstacle` or with `otherBody`
+  Saturation,   ///< joint `joint` began saturating at its effort limit
+  Stall,        ///< the hand stalled short of goal `goal` (planner issue: replan here)
+  NonFinite,    ///< the plant or the controller produced a non-finite value: episode ended
+};
+
+/// "goal_reached", "collision", "saturation", "stall", "non_finite".
+const char* eventTypeName(EventType type);
+
+struct Event {
+  double time = 0.0;  ///< [s]
+  EventType type = EventType::GoalReached;
+  int goal = -1;
+  int body = -1;
+  int obstacle = -1;
+  int otherBody = -1;
+  int joint = -1;
+  double value = 0.0;  ///< collision: the distance [m]; saturation: the command [N·m]
+};
+
+/// One active field pair of a recorded sample.
+struct RecordedPair {
+  int body = 0;                            ///< link body
+  int obstacle = -1;                       ///< obstacle index, −1 for a self pair
+  int otherBody = -1;                      ///< other link body of a self pair, −1 for an obstacle
+  double distance = 0.0;                   ///< signed [m]
+  Vector3 pointOnLink = Vector3::Zero();   ///< world [m]
+  Vector3 pointOnOther = Vector3::Zero();  ///< world [m]
+  Vector3 force = Vector3::Zero();         ///< repulsive force applied at pointOnLink, world [N]
+};
+
+/// The samples of an episode, stored column by column in flat arrays (row k of a quantity of
+/// width w is [k w, (k + 1) w)).
+struct Recording {
+  double period = 0.0;  ///< requested recording period [s]; 0 = every servo tick
+  int nq = 0, nv = 0, nbodies = 0;
+  std::vector<double> t;             ///< [s]
+  std::vector<double> q, v, tau;     ///< true state (nq, nv) and applied torque (nv)
+  std::vector<double> hand;          ///< operational frame [x y z qw qx qy qz], 7 per sample
+  std::vector<double> reference;     ///< reference position [x y z], 3 per sample
+  std::vector<int> goal;             ///< active goal index (−1: trajectory or all reached)
+  std::vector<double> bodyDistance;  ///< per body: smallest distance to anything, +∞ = none
+  std::vector<int> pairBegin;        ///< pairs of sample k: [pairBegin[k], pairBegin[k + 1])
+  std::vector<RecordedPair> pairs;
+  int samples() const { return static_cast<int>(t.size()); }
+};
+
+/// What a run reports (cosmos run's summary and its JSON; batch reports aggregate these).
+struct EpisodeResult {
+  std::string world;       ///< world name
+  std::string file;        ///< world file
+  std::string controller;  ///< law used
+  std::uint64_t seed = 0;
+  bool success = false;               ///< every success criterion held
+  bool expectFailure = false;         ///< the world expects its criteria to fail
+  std::vector<std::string> failures;  ///< each criterion that failed, in words
+
+  int goals = 0;                  ///< goals in the world (0 with a trajectory)
+  int reached = 0;                ///< goals reached
+  std::vector<double> goalTimes;  ///< per reached goal: time it was reached [s]
+  double timeToGoal = -1.0;       ///< time the last goal was reached [s], −1 if not
+  int collisions = 0;             ///< contact onsets
+  double minClearance = 0.0;      ///< smallest link–obstacle distance, capped at clearanceRange
+  double clearanceRange = 0.0;    ///< distance up to which proximities are computed [m]
+  std::string clearanceLink, clearanceObstacle;  ///< where minClearance happened ("" if capped)
+  double clearanceTime = -1.0;                   ///< when [s]
+  double minSelfDistance = 0.0;  ///< smallest link–link distance, capped at clearanceRange
+  double peakTorque = 0.0;       ///< max |τ_i| applied [N·m]
+  std::string peakTorqueJoint;
+  long saturations = 0;  ///< joint-ticks clamped at the effort limit
+  int stalls = 0;
+  double maxTrackingError = 0.0;  ///< max ‖p_d − p‖ at servo ticks [m]
+  double rmsTrackingError = 0.0;  ///< [m]
+  bool diverged = false;
+  double simTime = 0.0;         ///< simulated time [s]
+  double wallTime = 0.0;        ///< time spent stepping [s]
+  double realTimeFactor = 0.0;  ///< simTime / wallTime
+  std::vector<Event> events;
+  long eventsDropped = 0;  ///< events beyond the reserved capacity (not kept)
+  Recording recording;     ///< empty unless EpisodeOptions::record
+};
+
+/// An episode ready to run: models, plant, controller, collision world, fields, sequencer and
+/// recorder, all allocated here.
+class Episode {
+ public:
+  /// `world` must be an instance (instantiateWorld); its simulation.seed seeds the model error
+  /// and the sensor noise. Throws LoadError for problems a WorldSpec from loadWorld cannot have.
+  Episode(const WorldSpec& world, const EpisodeOptions& options = {});
+  ~Episode();
+  Episode(const Episode&) = delete;
+  Episode& operator=(const Episode&) = delete;
+
+  /// One physics tick (a servo tick when due). Returns false once the episode is over (duration,
+  /// last goal reached with stop_at_goal, or a non-finite state). Allocates nothing.
+  bool step();
+  /// Steps to the end and returns the result (wall time measured around the steps).
+  EpisodeResult run();
+  /// The result so far (after the last step).
+  EpisodeResult result() const;
+
+  double time() const;
+  const WorldSpec& world() const { return world_; }
+  /// The plant's (true) model, the robot placed at its base pose.
+  const Model& model() const;
+  const CollisionModel& collisionModel() const;
+
+ private:
+  struct State;
+  WorldSpec world_;
+  std::unique_ptr<State> s_;
+};
+
+/// instantiateWorld(world, seed), then an Episode, run to the end.
+EpisodeResult runEpisode(const WorldSpec& world, std::uint64_t seed,
+                         const EpisodeOptions& options = {});
+
+}  // namespace cosmos
