@@ -10,6 +10,7 @@
 
 #include "collision/fcl_bridge.hpp"
 #include "core/error.hpp"
+#include "core/urdf.hpp"
 
 namespace cosmos {
 
@@ -40,7 +41,8 @@ SE3 toSE3(const urdf::Pose& pose) {
           Vector3(pose.position.x, pose.position.y, pose.position.z)};
 }
 
-Shape toShape(const urdf::Geometry& geometry, const std::string& element, const std::string& file) {
+Shape toShape(const urdf::Geometry& geometry, const std::string& element, const std::string& file,
+              const CollisionOptions& options) {
   switch (geometry.type) {
     case urdf::Geometry::SPHERE:
       return Shape::sphere(static_cast<const urdf::Sphere&>(geometry).radius);
@@ -52,9 +54,13 @@ Shape toShape(const urdf::Geometry& geometry, const std::string& element, const 
       const auto& c = static_cast<const urdf::Cylinder&>(geometry);
       return Shape::cylinder(c.radius, c.length);
     }
-    case urdf::Geometry::MESH:
-      throw LoadError(file, 0, element, "meshes not supported yet",
-                      "approximate the mesh by boxes, spheres and cylinders for now");
+    case urdf::Geometry::MESH: {
+      const auto& m = static_cast<const urdf::Mesh&>(geometry);
+      const std::string path = resolveUrdfResource(file, m.filename);
+      auto mesh = loadMesh(path, Vector3(m.scale.x, m.scale.y, m.scale.z), element);
+      return options.convexMeshes ? Shape::convexMesh(convexHull(*mesh, element, path))
+                                  : Shape::mesh(std::move(mesh));
+    }
   }
   throw LoadError(file, 0, element, "unknown collision geometry type");
 }
@@ -85,7 +91,7 @@ CollisionModel loadCollisionModel(const Model& model, const std::string& urdfPat
       ++k;
       const std::string element = "link '" + linkName + "' collision '" + name + "'";
       if (!c->geometry) throw LoadError(urdfPath, 0, element, "collision without geometry");
-      const Shape shape = toShape(*c->geometry, element, urdfPath);
+      const Shape shape = toShape(*c->geometry, element, urdfPath, options);
       checkShape(shape, element, urdfPath);
       const SE3 placement = f.placement * toSE3(c->origin);
       checkPose(placement, element, urdfPath);
@@ -120,6 +126,7 @@ struct CollisionData::Impl {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacleObjects;
   detail::DistanceRequests requests;
   fcl::DistanceResultd result;
+  fcl::CollisionResultd contacts;  // general meshes in contact
   ShapeDistance distance;
 };
 
@@ -188,7 +195,7 @@ void computeProximity(const CollisionModel& model, CollisionData& data, const Da
         pair.self ? model.geometries[pair.other].shape : model.obstacles[pair.other].shape;
     const SE3& X_WB = pair.self ? data.oMg[pair.other] : data.oMo[pair.other];
     detail::shapeDistance(geometry.shape, data.oMg[pair.geometry], objA, shapeB, X_WB, objB,
-                          impl.requests, impl.result, impl.distance);
+                          impl.requests, impl.result, impl.contacts, impl.distance);
     if (impl.distance.distance >= rho0) continue;
     Proximity& p = data.proximities[data.count++];
     p.geometry = pair.geometry;

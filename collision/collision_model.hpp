@@ -23,7 +23,7 @@
 
 namespace cosmos {
 
-/// One primitive rigidly attached to a robot body.
+/// One primitive or mesh rigidly attached to a robot body.
 struct LinkGeometry {
   std::string name;  ///< URDF collision name, or LINK_collision_K when unnamed
   std::string link;  ///< URDF link it came from
@@ -51,6 +51,9 @@ struct CollisionPair {
 struct CollisionOptions {
   /// Link-name pairs never checked for self-collision (order within a pair does not matter).
   std::vector<std::pair<std::string, std::string>> disabledLinkPairs;
+  /// Load each URDF <mesh> as the convex hull of its vertices (ShapeType::ConvexMesh: GJK/EPA,
+  /// signed, faster) instead of the general triangle mesh (ShapeType::Mesh).
+  bool convexMeshes = false;
 };
 
 struct CollisionModel {
@@ -70,9 +73,11 @@ struct CollisionModel {
   std::vector<CollisionPair> allPairs() const;
 };
 
-/// Reads the <collision> elements of every link of `urdfPath` (box, sphere, cylinder) and attaches
-/// each to the body its link was merged into, found through model.frames. Throws LoadError for a
-/// link without a frame in `model`, a degenerate shape, or a mesh ("meshes not supported yet").
+/// Reads the <collision> elements of every link of `urdfPath` (box, sphere, cylinder, and mesh:
+/// the file resolved by resolveUrdfResource, read by loadMesh with the <mesh> scale, a general
+/// mesh or its convex hull per CollisionOptions::convexMeshes) and attaches each to the body its
+/// link was merged into, found through model.frames. Throws LoadError for a link without a frame
+/// in `model`, a degenerate shape, or a mesh file loadMesh or convexHull rejects.
 CollisionModel loadCollisionModel(const Model& model, const std::string& urdfPath,
                                   const CollisionOptions& options = {});
 

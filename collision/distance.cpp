@@ -1,10 +1,13 @@
-// Narrow phase: FCL signed distance for convex primitive pairs, a closed form for half-spaces.
+// Narrow phase: FCL signed distance for convex pairs, a closed form for half-spaces, and the
+// dispatch of general-mesh pairs to collision/mesh_distance.cpp.
 //
-// Half-space H = {x : n·(x − o) ≤ 0} against a convex shape B: B's point deepest towards H is its
-// support point s in the direction −n; the signed distance is d = n·(s − o) (negative inside H),
-// the point on H is s − d n, and the normal from H towards B is n.
+// Half-space H = {x : n·(x − o) ≤ 0} against a convex shape or a mesh B: B's point deepest
+// towards H is its support point s in the direction −n (for a mesh, a vertex: the minimum of a
+// linear function over a polyhedron is at a vertex); the signed distance is d = n·(s − o)
+// (negative inside H), the point on H is s − d n, and the normal from H towards B is n.
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "collision/fcl_bridge.hpp"
 
@@ -26,6 +29,26 @@ std::shared_ptr<fcl::CollisionGeometryd> makeFclGeometry(const Shape& shape) {
       return std::make_shared<fcl::Coned>(s.x(), s.z());
     case ShapeType::HalfSpace:
       return std::make_shared<fcl::Halfspaced>(Vector3::UnitZ(), 0.0);
+    case ShapeType::Mesh: {
+      const TriangleMesh& mesh = *shape.triangleMesh;
+      std::vector<fcl::Triangle> triangles;
+      triangles.reserve(mesh.triangles.size());
+      for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+      auto bvh = std::make_shared<MeshBvh>();
+      bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(mesh.vertices.size()));
+      bvh->addSubModel(mesh.vertices, triangles);
+      bvh->endModel();
+      return bvh;
+    }
+    case ShapeType::ConvexMesh: {
+      const TriangleMesh& mesh = *shape.triangleMesh;
+      auto faces = std::make_shared<std::vector<int>>();
+      faces->reserve(4 * mesh.triangles.size());
+      for (const auto& t : mesh.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+      return std::make_shared<fcl::Convexd>(
+          std::make_shared<const std::vector<Vector3>>(mesh.vertices),
+          static_cast<int>(mesh.triangles.size()), faces);
+    }
   }
   throw std::invalid_argument("makeFclGeometry: unknown shape type");
 }
@@ -37,11 +60,19 @@ fcl::DistanceRequestd makeDistanceRequest(bool signedDistance) {
   return request;
 }
 
+fcl::CollisionRequestd makeTriangleContactRequest() {
+  constexpr int kMaxContacts = 256;  // triangles tried by meshPenetration
+  fcl::CollisionRequestd request(kMaxContacts, false);
+  request.gjk_solver_type = fcl::GST_LIBCCD;
+  return request;
+}
+
 namespace {
 
 double sign(double x) { return x < 0.0 ? -1.0 : 1.0; }
 
-/// Support point of a (non-half-space) shape in direction u, both in the shape frame.
+}  // namespace
+
 Vector3 supportPoint(const Shape& shape, const Vector3& u) {
   const Vector3& s = shape.size;
   const double halfLength = 0.5 * s.z();
@@ -62,11 +93,21 @@ Vector3 supportPoint(const Shape& shape, const Vector3& u) {
       const Vector3 rim = s.x() * radial - Vector3(0.0, 0.0, halfLength);
       return u.dot(apex) >= u.dot(rim) ? apex : rim;
     }
+    case ShapeType::Mesh:
+    case ShapeType::ConvexMesh: {
+      const std::vector<Vector3>& vertices = shape.triangleMesh->vertices;
+      const Vector3* best = &vertices.front();
+      for (const Vector3& v : vertices)
+        if (u.dot(v) > u.dot(*best)) best = &v;
+      return *best;
+    }
     case ShapeType::HalfSpace:
       break;
   }
   throw std::invalid_argument("supportPoint: a half-space has no support point");
 }
+
+namespace {
 
 /// A = half-space, B = convex shape.
 void halfSpaceDistance(const SE3& X_WA, const Shape& b, const SE3& X_WB, Vector3& pointOnA,
@@ -83,12 +124,50 @@ bool inBox(const fcl::AABBd& box, const Vector3& p, double tolerance) {
          (p.array() <= box.max_.array() + tolerance).all();
 }
 
+/// The normal (pA − pB) / d, or, when |d| gives no direction, the direction between the shape
+/// frame origins.
+void setNormal(const SE3& X_WA, const SE3& X_WB, ShapeDistance& out) {
+  constexpr double kMinDistance = 1e-9;  // [m] below this the points give no direction
+  if (std::abs(out.distance) > kMinDistance) {
+    out.normal = (out.pointOnA - out.pointOnB) / out.distance;
+    const double norm = out.normal.norm();
+    if (norm > 0.0) {
+      out.normal /= norm;
+      return;
+    }
+  }
+  const Vector3 centres = X_WA.p - X_WB.p;
+  out.normal = centres.norm() > 0.0 ? Vector3(centres.normalized()) : Vector3(Vector3::UnitZ());
+}
+
+/// A = general mesh, B = any shape but a half-space. The mesh goes first to FCL (see the header
+/// on swapped points).
+void meshDistance(const Shape& a, const SE3& X_WA, const fcl::CollisionObjectd& objA,
+                  const Shape& b, const SE3& X_WB, const fcl::CollisionObjectd& objB,
+                  const DistanceRequests& requests, fcl::DistanceResultd& result,
+                  fcl::CollisionResultd& contacts, ShapeDistance& out) {
+  if (b.type == ShapeType::Sphere) {
+    meshSphereDistance(a, X_WA, objA, b.size.x(), X_WB.p, out);
+    return;
+  }
+  result.clear();
+  fcl::distance(&objA, &objB, requests.separated, result);
+  if (result.min_distance > 0.0) {
+    out.distance = result.min_distance;
+    out.pointOnA = result.nearest_points[0];
+    out.pointOnB = result.nearest_points[1];
+    setNormal(X_WA, X_WB, out);
+    return;
+  }
+  meshPenetration(a, X_WA, objA, b, X_WB, objB, requests.triangleContacts, contacts, out);
+}
+
 }  // namespace
 
 void shapeDistance(const Shape& a, const SE3& X_WA, const fcl::CollisionObjectd& objA,
                    const Shape& b, const SE3& X_WB, const fcl::CollisionObjectd& objB,
                    const DistanceRequests& requests, fcl::DistanceResultd& result,
-                   ShapeDistance& out) {
+                   fcl::CollisionResultd& contacts, ShapeDistance& out) {
   if (a.type == ShapeType::HalfSpace || b.type == ShapeType::HalfSpace) {
     if (a.type == b.type)
       throw std::invalid_argument("shapeDistance: two half-spaces have no closest points");
@@ -98,6 +177,16 @@ void shapeDistance(const Shape& a, const SE3& X_WA, const fcl::CollisionObjectd&
     } else {
       halfSpaceDistance(X_WB, a, X_WA, out.pointOnB, out.pointOnA, out.distance, out.normal);
     }
+    return;
+  }
+  if (a.type == ShapeType::Mesh) {
+    meshDistance(a, X_WA, objA, b, X_WB, objB, requests, result, contacts, out);
+    return;
+  }
+  if (b.type == ShapeType::Mesh) {
+    meshDistance(b, X_WB, objB, a, X_WA, objA, requests, result, contacts, out);
+    out.pointOnA.swap(out.pointOnB);
+    out.normal = -out.normal;
     return;
   }
   result.clear();
@@ -116,17 +205,7 @@ void shapeDistance(const Shape& a, const SE3& X_WA, const fcl::CollisionObjectd&
       inBox(objB.getAABB(), out.pointOnA, kBoxTolerance) &&
       inBox(objA.getAABB(), out.pointOnB, kBoxTolerance))
     out.pointOnA.swap(out.pointOnB);
-  constexpr double kMinDistance = 1e-9;  // [m] below this the points give no direction
-  if (std::abs(out.distance) > kMinDistance) {
-    out.normal = (out.pointOnA - out.pointOnB) / out.distance;
-    const double norm = out.normal.norm();
-    if (norm > 0.0) {
-      out.normal /= norm;
-      return;
-    }
-  }
-  const Vector3 centres = X_WA.p - X_WB.p;
-  out.normal = centres.norm() > 0.0 ? Vector3(centres.normalized()) : Vector3(Vector3::UnitZ());
+  setNormal(X_WA, X_WB, out);
 }
 
 }  // namespace detail
@@ -139,8 +218,9 @@ ShapeDistance computeShapeDistance(const Shape& a, const SE3& X_WA, const Shape&
   objB.computeAABB();
   const detail::DistanceRequests requests;
   fcl::DistanceResultd result;
+  fcl::CollisionResultd contacts;
   ShapeDistance out;
-  detail::shapeDistance(a, X_WA, objA, b, X_WB, objB, requests, result, out);
+  detail::shapeDistance(a, X_WA, objA, b, X_WB, objB, requests, result, contacts, out);
   return out;
 }
 

@@ -23,6 +23,10 @@ const char* shapeTypeName(ShapeType type) {
       return "cone";
     case ShapeType::HalfSpace:
       return "half-space";
+    case ShapeType::Mesh:
+      return "mesh";
+    case ShapeType::ConvexMesh:
+      return "convex mesh";
   }
   return "unknown";
 }
@@ -60,6 +64,17 @@ void checkShape(const Shape& shape, const std::string& element, const std::strin
       requirePositive(shape.size.z(), "height", shape, element, file);
       return;
     case ShapeType::HalfSpace:
+      return;
+    case ShapeType::Mesh:
+    case ShapeType::ConvexMesh:
+      if (!shape.triangleMesh)
+        throw LoadError(
+            file, 0, element, std::string(shapeTypeName(shape.type)) + " without a mesh",
+            "build it with Shape::mesh(loadMesh(...)) or Shape::convexMesh(convexHull(...))");
+      if (shape.type == ShapeType::Mesh)
+        checkMesh(*shape.triangleMesh, element, file);
+      else
+        checkConvexMesh(*shape.triangleMesh, element, file);
       return;
   }
   throw LoadError(file, 0, element, "unknown shape type", {});

@@ -486,9 +486,9 @@ TEST(CollisionErrors, UrdfShapesAndMeshes) {
   std::ofstream(testing::TempDir() + "cosmos_arm.stl") << "solid arm\nendsolid arm\n";
   const Model meshModel = loadUrdf(mesh);
   EXPECT_EQ(messageOf([&] { loadCollisionModel(meshModel, mesh); }),
-            mesh +
-                ": link 'arm' collision 'c': meshes not supported yet (hint: approximate the "
-                "mesh by boxes, spheres and cylinders for now)");
+            testing::TempDir() +
+                "cosmos_arm.stl: link 'arm' collision 'c': mesh file has no triangles (hint: "
+                "export the faces, not only points or lines)");
 
   const std::string good = writeUrdf("cosmos_box.urdf", "<box size=\"0.2 0.4 0.6\"/>");
   const CollisionModel ok = loadCollisionModel(loadUrdf(good), good);
