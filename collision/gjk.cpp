@@ -7,6 +7,8 @@
 // end v = p_A − p_B and ‖v‖ is the distance of the cores.
 #include "collision/gjk.hpp"
 
+#include "collision/mesh.hpp"
+
 #include <array>
 #include <cmath>
 #include <limits>
@@ -43,6 +45,13 @@ Vector3 coreSupport(const Shape& shape, const Vector3& u) {
       const Vector3 apex(0.0, 0.0, halfLength);
       const Vector3 base = rim - Vector3(0.0, 0.0, halfLength);
       return u.dot(apex) >= u.dot(base) ? apex : base;
+    }
+    case ShapeType::ConvexMesh: {  // the vertex farthest along u
+      const std::vector<Vector3>& vertices = shape.triangleMesh->vertices;
+      const Vector3* best = &vertices.front();
+      for (const Vector3& x : vertices)
+        if (u.dot(x) > u.dot(*best)) best = &x;
+      return *best;
     }
     default:
       return Vector3::Zero();  // not a convex core: excluded by hasConvexCore
@@ -199,6 +208,7 @@ bool hasConvexCore(const Shape& shape) {
     case ShapeType::Capsule:
     case ShapeType::Cylinder:
     case ShapeType::Cone:
+    case ShapeType::ConvexMesh:
       return true;
     default:
       return false;

@@ -1,20 +1,21 @@
 // Distance between two convex primitives by GJK (Gilbert, Johnson & Keerthi 1988) on their cores:
 // a sphere is a point and a capsule a segment, each swept by its radius (the margin); boxes,
-// cylinders and cones are their own cores with no margin. The signed distance of the shapes is
-// then the distance of the cores minus the margins, exact also in shallow penetration (depth up
-// to the sum of the margins): the Minkowski difference of swept shapes is that of their cores
-// swept by the summed radius.
+// cylinders, cones and convex meshes (support point: the farthest vertex) are their own cores
+// with no margin. The signed distance of the shapes is then the distance of the cores minus the
+// margins, exact also in shallow penetration (depth up to the sum of the margins): the Minkowski
+// difference of swept shapes is that of their cores swept by the summed radius.
 //
-// Allocation-free and exact to rounding for polytope cores (point, segment, box: GJK ends when
-// the support point repeats); on the curved cylinder and cone it stops when the duality gap
-// ‖v‖² − v·w is below 1e-12 ‖v‖², a distance error under 1e-12 of the distance.
+// Allocation-free and exact to rounding for polytope cores (point, segment, box, convex mesh: GJK
+// ends when the support point repeats); on the curved cylinder and cone it stops when the duality
+// gap ‖v‖² − v·w is below 1e-12 ‖v‖², a distance error under 1e-12 of the distance.
 #pragma once
 
 #include "collision/distance.hpp"
 
 namespace cosmos::detail {
 
-/// Whether convexCoreDistance handles the pair: both shapes sphere, box, capsule, cylinder or cone.
+/// Whether convexCoreDistance handles the shape: sphere, box, capsule, cylinder, cone or convex
+/// mesh.
 bool hasConvexCore(const Shape& shape);
 
 /// Signed distance of A and B from the distance of their cores. Returns false, leaving `out`

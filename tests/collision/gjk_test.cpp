@@ -7,6 +7,7 @@
 
 #include "../allocation_counter.hpp"
 #include "collision/collision_model.hpp"
+#include "collision/mesh.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"
 
@@ -16,6 +17,12 @@ namespace {
 SE3 at(double x, double y, double z) { return {Matrix3::Identity(), Vector3(x, y, z)}; }
 
 double sign(double x) { return x < 0.0 ? -1.0 : 1.0; }
+
+/// A rotation drawn from `rng` (not Eigen's UnitRandom, which draws from the global std::rand).
+Matrix3 randomRotation(std::mt19937& rng) {
+  std::normal_distribution<double> n;
+  return Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
+}
 
 /// Support point of the whole solid (radius included) in world direction u: the test's own,
 /// written from the shape definitions in collision/geometry.hpp.
@@ -101,6 +108,27 @@ TEST(Gjk, ShallowPenetrationOfSweptShapesIsExact) {
   EXPECT_NEAR(c.distance, -0.03, 1e-15);  // segment ends at z = 0.2, other axis at z = 0.32
 }
 
+TEST(Gjk, ConvexMeshOfABoxIsTheBox) {
+  TriangleMesh corners;
+  for (int k = 0; k < 8; ++k)
+    corners.vertices.emplace_back(k & 1 ? 0.1 : -0.1, k & 2 ? 0.2 : -0.2, k & 4 ? 0.3 : -0.3);
+  corners.triangles = {{0, 1, 2}, {4, 5, 6}, {0, 4, 1}, {2, 6, 3}};  // any; the hull rebuilds them
+  const Shape hull = Shape::convexMesh(convexHull(corners, "box hull"));
+  const Shape box = Shape::box(0.1, 0.2, 0.3);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 100; ++k) {
+    const SE3 X_WA(randomRotation(rng), Vector3::Zero());
+    const SE3 X_WB(randomRotation(rng),
+                   Vector3(u(rng), u(rng), u(rng)).normalized() * 0.9);
+    const Shape other = k % 2 ? Shape::capsule(0.05, 0.2) : Shape::box(0.05, 0.1, 0.05);
+    const ShapeDistance a = computeShapeDistance(hull, X_WA, other, X_WB);
+    const ShapeDistance b = computeShapeDistance(box, X_WA, other, X_WB);
+    EXPECT_NEAR(a.distance, b.distance, 1e-13);
+    EXPECT_LT((a.pointOnA - b.pointOnA).norm(), 1e-9);
+  }
+}
+
 // ---- Optimality certificate for random poses --------------------------------------------------
 
 // For convex A and B, points pA ∈ ∂A and pB ∈ ∂B with pA − pB = d n are the closest points iff
@@ -117,19 +145,20 @@ TEST(Gjk, RandomPairsSatisfyTheSeparatingPlaneCertificate) {
   for (const Shape& a : shapes) {
     for (const Shape& b : shapes) {
       for (int k = 0; k < 300; ++k) {
-        const SE3 X_WA(Eigen::Quaterniond::UnitRandom().toRotationMatrix(),
+        const SE3 X_WA(randomRotation(rng),
                        Vector3(u(rng), u(rng), u(rng)) * 0.3);
-        const SE3 X_WB(Eigen::Quaterniond::UnitRandom().toRotationMatrix(),
+        const SE3 X_WB(randomRotation(rng),
                        Vector3(u(rng), u(rng), u(rng)) * 0.3);
         const ShapeDistance d = computeShapeDistance(a, X_WA, b, X_WB);
         if (d.distance <= 1e-3) continue;  // penetration: EPA's business, not this certificate
         ++checked;
-        // [m] polytope cores end exactly; on a curved core (cylinder, cone) the duality gap
-        // 1e-12 ‖v‖² bounds the distance error by 1e-12 ‖v‖ but the witness points and the
-        // normal only by its square root.
+        // [m] polytope cores end exactly. With a curved core (cylinder, cone) the duality gap
+        // 1e-12 ‖v‖² pins v = p_A − p_B, but the final simplex can be nearly flat, and its
+        // barycentric split of v into p_A and p_B is then ill-conditioned: witness points and
+        // normal measured up to 1.2e-5 m / rad off the supporting planes.
         const bool curved = a.type == ShapeType::Cylinder || a.type == ShapeType::Cone ||
                             b.type == ShapeType::Cylinder || b.type == ShapeType::Cone;
-        const double tol = curved ? 2e-6 : 1e-12;
+        const double tol = curved ? 5e-5 : 1e-12;
         EXPECT_NEAR((d.pointOnA - d.pointOnB).norm(), d.distance, tol);
         EXPECT_LT((d.pointOnA - d.pointOnB - d.distance * d.normal).norm(), tol);
         const Vector3 sA = solidSupport(a, X_WA, -d.normal), sB = solidSupport(b, X_WB, d.normal);
