@@ -33,6 +33,13 @@ if(COSMOS_BUILD_TESTS)
   target_compile_definitions(test_collision PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
   gtest_discover_tests(test_collision DISCOVERY_TIMEOUT 60)
 
+  file(GLOB COSMOS_FIELDS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fields/*_test.cpp)
+  add_executable(test_fields allocation_counter.cpp ${COSMOS_FIELDS_TESTS})
+  target_link_libraries(test_fields PRIVATE cosmos_fields GTest::gtest_main)
+  target_include_directories(test_fields PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_fields PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
+  gtest_discover_tests(test_fields DISCOVERY_TIMEOUT 60)
+
   add_executable(test_app app/dynamics_command_test.cpp app/compare_command_test.cpp)
   target_link_libraries(test_app PRIVATE cosmos_app GTest::gtest_main)
   target_compile_definitions(test_app PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"

@@ -1,0 +1,58 @@
+// The capped FIRAS barrier (Khatib 1986, khatib §6): ρ_min by Newton's method on the cubic
+// η s² (s − s0) = F_max, s = 1/ρ_min, s0 = 1/ρ0.
+#include "fields/barrier.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "core/error.hpp"
+
+namespace cosmos {
+
+Barrier::Barrier(double eta, double rho0, double forceMax, const char* element)
+    : eta_(eta), rho0_(rho0), forceMax_(forceMax) {
+  if (!std::isfinite(eta) || eta < 0.0)
+    throw LoadError({}, 0, element, "eta must be finite and ≥ 0 (got " + std::to_string(eta) + ")");
+  if (!std::isfinite(rho0) || rho0 <= 0.0)
+    throw LoadError({}, 0, element,
+                    "rho0 must be finite and > 0 (got " + std::to_string(rho0) + ")");
+  if (!std::isfinite(forceMax) || forceMax <= 0.0)
+    throw LoadError({}, 0, element,
+                    "the force cap must be finite and > 0 (got " + std::to_string(forceMax) + ")",
+                    "a cap keeps the torques bounded at contact and in penetration");
+  if (eta == 0.0) return;
+  // In w = s − s0 > 0 (which keeps its digits when ρ_min is close to ρ0), g(w) = η (s0 + w)² w − F
+  // is increasing and convex, and g(∛(F/η)) ≥ η (F/η) − F = 0, so Newton's method started there
+  // decreases monotonically to the root.
+  const double s0 = 1.0 / rho0;
+  double w = std::cbrt(forceMax / eta);
+  for (int k = 0; k < 100; ++k) {
+    const double s = s0 + w;
+    const double g = eta * s * s * w - forceMax;
+    const double dg = eta * s * (s + 2.0 * w);
+    const double step = g / dg;
+    w -= step;
+    if (!(std::abs(step) > 1e-15 * w)) break;
+  }
+  rhoMin_ = 1.0 / (s0 + w);
+  potentialAtRhoMin_ = 0.5 * eta * w * w;
+}
+
+BarrierValue Barrier::evaluate(double rho) const {
+  BarrierValue b;
+  if (!(rho < rho0_) || eta_ == 0.0) return b;
+  b.active = true;
+  if (rho < rhoMin_) {
+    b.saturated = true;
+    b.force = forceMax_;
+    b.potential = potentialAtRhoMin_ + forceMax_ * (rhoMin_ - rho);
+    return b;
+  }
+  const double inv = 1.0 / rho;
+  const double w = inv - 1.0 / rho0_;
+  b.potential = 0.5 * eta_ * w * w;
+  b.force = eta_ * w * inv * inv;
+  return b;
+}
+
+}  // namespace cosmos

@@ -1,0 +1,53 @@
+// The FIRAS barrier of Khatib 1986 (quoted in khatib §6, DESIGN.md "Fields") as a function of one
+// distance ρ, with a cap near contact:
+//
+//   U(ρ) = ½ η (1/ρ − 1/ρ0)²                       ρ_min ≤ ρ ≤ ρ0
+//   U(ρ) = U(ρ_min) + F_max (ρ_min − ρ)             ρ < ρ_min (penetration ρ ≤ 0 included)
+//   U(ρ) = 0                                        ρ > ρ0
+//
+//   f(ρ) = −dU/dρ = η (1/ρ − 1/ρ0) / ρ²  on [ρ_min, ρ0],  F_max below ρ_min,  0 beyond ρ0,
+//
+// where ρ_min is the distance at which the barrier force reaches F_max: η (1/ρ_min − 1/ρ0) / ρ_min²
+// = F_max. The force is continuous (C¹ potential) and never exceeds F_max, and f = −dU/dρ holds
+// everywhere, so every field built on it stays a gradient field. ρ_min is the root s = 1/ρ_min >
+// 1/ρ0 of the cubic η s² (s − 1/ρ0) = F_max, found once by Newton's method when the barrier is
+// made.
+//
+// The same barrier serves obstacles (ρ [m], f [N]), joint limits (ρ [rad] or [m], f [N·m] or [N])
+// and, under the decoupled mapping, operational accelerations (f [m/s²]).
+#pragma once
+
+namespace cosmos {
+
+/// U(ρ) and f(ρ) = −dU/dρ at one distance.
+struct BarrierValue {
+  double potential = 0.0;  ///< U [J] (η's units × length⁻²)
+  double force = 0.0;      ///< f = −dU/dρ ≥ 0, pushing ρ up [N], [N·m] or [m/s²]
+  bool active = false;     ///< ρ < ρ0
+  bool saturated = false;  ///< ρ < ρ_min: f = F_max
+};
+
+/// One FIRAS barrier: parameters fixed at construction, ρ_min derived from them.
+class Barrier {
+ public:
+  /// η ≥ 0 (gain; [N·m³] for an obstacle force in newtons), ρ0 > 0 (influence distance), F_max > 0
+  /// (cap on f), all finite. η = 0 makes a barrier that is zero everywhere. Throws LoadError naming
+  /// `element` otherwise.
+  Barrier(double eta, double rho0, double forceMax, const char* element = "barrier");
+
+  double eta() const { return eta_; }
+  double rho0() const { return rho0_; }
+  double forceMax() const { return forceMax_; }
+  /// Distance below which the force is capped (0 when η = 0).
+  double rhoMin() const { return rhoMin_; }
+
+  /// U and f at ρ (any finite value; ρ ≤ 0 is penetration). Allocates nothing.
+  BarrierValue evaluate(double rho) const;
+
+ private:
+  double eta_, rho0_, forceMax_;
+  double rhoMin_ = 0.0;
+  double potentialAtRhoMin_ = 0.0;  ///< U(ρ_min)
+};
+
+}  // namespace cosmos

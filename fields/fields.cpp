@@ -1,0 +1,201 @@
+// The field stage of the step (fields.hpp): FIRAS repulsion of every active proximity mapped to
+// joint torques through the link point's Jacobian or its operational-space inertia, optional
+// direction-aware damping, self-collision pairs, and the joint-limit barrier.
+#include "fields/fields.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/jacobian.hpp"
+#include "core/minverse.hpp"
+
+namespace cosmos {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// The barrier of an obstacle: its override if it has one (a scan: overrides are few).
+const Barrier& obstacleBarrier(const FieldOptions& options, int obstacle) {
+  for (const ObstacleBarrier& o : options.obstacleOverrides)
+    if (o.obstacle == obstacle) return o.barrier;
+  return options.obstacle;
+}
+
+/// A proximity computeFields can use: finite distance and points, a unit normal.
+bool usable(const Proximity& p) {
+  if (!std::isfinite(p.distance) || !p.pointOnLink.allFinite() || !p.pointOnOther.allFinite() ||
+      !p.otherVelocity.allFinite() || !p.normal.allFinite())
+    return false;
+  constexpr double kUnitTolerance = 1e-6;  // collision/ normalises: anything else is corrupt
+  return std::abs(p.normal.squaredNorm() - 1.0) < kUnitTolerance;
+}
+
+}  // namespace
+
+FieldData::FieldData(const Model& model, const CollisionModel& cmodel,
+                     const OperationalSpaceOptions& singular)
+    : tau(VectorX::Zero(model.nv)),
+      forces(cmodel.geometries.size() * cmodel.obstacles.size() + cmodel.selfPairs.size()),
+      Ja(Matrix6X::Zero(6, model.nv)),
+      Jb(Matrix6X::Zero(6, model.nv)),
+      Jrel(Matrix3X::Zero(3, model.nv)),
+      MinvJt(MatrixX::Zero(model.nv, 3)),
+      LambdaInv(TaskMatrix::Zero(3, 3)),
+      Lambda(TaskMatrix::Zero(3, 3)),
+      lambdaInverse(3, singular),
+      dynamics(model) {
+  status.bodyDistance.assign(model.nbodies, kInfinity);
+}
+
+void checkFieldOptions(const FieldOptions& options, const CollisionModel& cmodel) {
+  const int n = static_cast<int>(cmodel.obstacles.size());
+  for (std::size_t k = 0; k < options.obstacleOverrides.size(); ++k) {
+    const int o = options.obstacleOverrides[k].obstacle;
+    const std::string element = "field override " + std::to_string(k);
+    if (o < 0 || o >= n)
+      throw LoadError({}, 0, element,
+                      "no obstacle with index " + std::to_string(o) + " (the world has " +
+                          std::to_string(n) + ")");
+    for (std::size_t j = 0; j < k; ++j)
+      if (options.obstacleOverrides[j].obstacle == o)
+        throw LoadError({}, 0, element,
+                        "obstacle '" + cmodel.obstacles[o].name + "' already has an override",
+                        "give each obstacle one barrier");
+  }
+  if (!std::isfinite(options.decoupledForceMax) || options.decoupledForceMax <= 0.0)
+    throw LoadError({}, 0, "field options", "decoupledForceMax must be finite and > 0");
+  if (!std::isfinite(options.dampingGain) || options.dampingGain < 0.0)
+    throw LoadError({}, 0, "field options", "dampingGain must be finite and ≥ 0");
+}
+
+double proximityRange(const FieldOptions& options) {
+  double range = options.obstacle.rho0();
+  for (const ObstacleBarrier& o : options.obstacleOverrides)
+    range = std::max(range, o.barrier.rho0());
+  if (options.selfCollision) range = std::max(range, options.self.rho0());
+  return range;
+}
+
+double addJointLimitField(const Model& model, const FieldOptions& options, const VectorX& q,
+                          VectorX& tau, int& active) {
+  double energy = 0.0;
+  active = 0;
+  for (int i = 1; i < model.nbodies; ++i) {
+    if (model.jointType[i] == JointType::Floating) continue;
+    const Barrier& barrier =
+        model.jointType[i] == JointType::Revolute ? options.jointRevolute : options.jointPrismatic;
+    const int iq = model.idxQ[i];
+    // ρ = q − q_lower pushes q up, ρ = q_upper − q pushes it down; an infinite limit gives ρ = ∞.
+    const BarrierValue lower = barrier.evaluate(q[iq] - model.lowerPosition[iq]);
+    const BarrierValue upper = barrier.evaluate(model.upperPosition[iq] - q[iq]);
+    tau[model.idxV[i]] += lower.force - upper.force;
+    energy += lower.potential + upper.potential;
+    active += (lower.active ? 1 : 0) + (upper.active ? 1 : 0);
+  }
+  return energy;
+}
+
+FieldResult computeFields(const Model& model, const Data& robotData, const CollisionModel& cmodel,
+                          const CollisionData& cdata, const FieldOptions& options,
+                          FieldData& fieldData, const VectorX& q, const VectorX& v,
+                          const MatrixX* Minv) {
+  FieldData& fd = fieldData;
+  FieldStatus& s = fd.status;
+  s.obstacleEnergy = s.selfEnergy = s.jointLimitEnergy = 0.0;
+  s.minDistance = s.minSelfDistance = kInfinity;
+  std::fill(s.bodyDistance.begin(), s.bodyDistance.end(), kInfinity);
+  s.activePairs = s.saturatedPairs = s.penetratingPairs = s.activeJointLimits = 0;
+  s.nonFiniteProximities = 0;
+  fd.tau.setZero();
+  if (!q.allFinite() || !v.allFinite()) return FieldResult::NonFinite;
+  const bool decoupled = options.mapping == FieldMapping::Decoupled;
+
+  for (int k = 0; k < cdata.count; ++k) {
+    const Proximity& p = cdata.proximities[k];
+    if (!usable(p)) {
+      ++s.nonFiniteProximities;
+      continue;
+    }
+    const bool self = p.obstacle < 0;
+    const int otherBody = self ? cmodel.geometries[p.otherGeometry].body : -1;
+    double& bodyMin = s.bodyDistance[p.body];
+    bodyMin = std::min(bodyMin, p.distance);
+    if (self) {
+      s.minSelfDistance = std::min(s.minSelfDistance, p.distance);
+      s.bodyDistance[otherBody] = std::min(s.bodyDistance[otherBody], p.distance);
+      if (!options.selfCollision) continue;
+    } else {
+      s.minDistance = std::min(s.minDistance, p.distance);
+    }
+    if (p.distance <= 0.0) ++s.penetratingPairs;
+    const Barrier& barrier = self ? options.self : obstacleBarrier(options, p.obstacle);
+    const BarrierValue b = barrier.evaluate(p.distance);
+    if (!b.active) continue;
+
+    // J_rel: the linear Jacobian of the link point, minus the other link point's for a self pair.
+    bodyPointJacobian(model, robotData, p.body, p.pointOnLink, fd.Ja);
+    fd.Jrel = fd.Ja.topRows<3>();
+    if (self) {
+      bodyPointJacobian(model, robotData, otherBody, p.pointOnOther, fd.Jb);
+      fd.Jrel -= fd.Jb.topRows<3>();
+    }
+
+    // Direction-aware damping: F_d = −k_d a(ρ) min(0, ρ̇) n, ρ̇ = n·(v_p − v_o), capped at F_max.
+    double damping = 0.0;
+    if (options.damping) {
+      const Vector3 relativeVelocity = fd.Jrel * v - p.otherVelocity;
+      const double rhoDot = p.normal.dot(relativeVelocity);
+      const double a = 1.0 - std::max(p.distance, 0.0) / barrier.rho0();
+      damping = std::min(barrier.forceMax(), options.dampingGain * a * a * std::max(0.0, -rhoDot));
+    }
+
+    Vector3 force = (b.force + damping) * p.normal;  // F (Jacobian) or F* (decoupled)
+    if (decoupled) {
+      // Λ_p = (J_p M⁻¹ J_pᵀ)⁻¹ (khatib eq. 27 for the point), singular directions dropped.
+      if (Minv == nullptr) Minv = &computeMinverse(model, fd.dynamics, q);
+      fd.MinvJt.noalias() = *Minv * fd.Jrel.transpose();
+      fd.LambdaInv.noalias() = fd.Jrel * fd.MinvJt;
+      fd.lambdaInverse.compute(fd.LambdaInv, fd.Lambda);
+      force = fd.Lambda * force;
+      const double norm = force.norm();
+      if (norm > options.decoupledForceMax) force *= options.decoupledForceMax / norm;
+    }
+    fd.tau.noalias() += fd.Jrel.transpose() * force;  // Γ = J_pᵀ F (− J_bᵀ F for a self pair)
+
+    PairField& out = fd.forces[s.activePairs++];
+    out.proximity = k;
+    out.geometry = p.geometry;
+    out.body = p.body;
+    out.obstacle = p.obstacle;
+    out.otherGeometry = p.otherGeometry;
+    out.otherBody = otherBody;
+    out.distance = p.distance;
+    out.point = p.pointOnLink;
+    out.normal = p.normal;
+    out.potential = b.potential;
+    out.barrierForce = b.force;
+    out.dampingForce = damping;
+    out.force = force;
+    out.saturated = b.saturated;
+    if (b.saturated) ++s.saturatedPairs;
+    (self ? s.selfEnergy : s.obstacleEnergy) += b.potential;
+  }
+
+  if (options.jointLimits)
+    s.jointLimitEnergy = addJointLimitField(model, options, q, fd.tau, s.activeJointLimits);
+  s.energy = s.obstacleEnergy + s.selfEnergy + s.jointLimitEnergy;
+
+  if (!fd.tau.allFinite()) {
+    fd.tau.setZero();
+    return FieldResult::NonFinite;
+  }
+  if (s.nonFiniteProximities > 0) return FieldResult::NonFinite;
+  if (s.penetratingPairs > 0) return FieldResult::Penetration;
+  if (s.saturatedPairs > 0) return FieldResult::Saturated;
+  return FieldResult::Ok;
+}
+
+}  // namespace cosmos
