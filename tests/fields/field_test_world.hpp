@@ -24,6 +24,16 @@ inline VectorX pumaReady() {
   return q;
 }
 
+/// The PUMA's self pairs that are always within a few centimetres of each other (the wrist
+/// primitives link3–link5, link3–link6, link4–link6 overlap by design; the shoulder cylinder of
+/// link2 stays 8 cm above the base): disabled, as a world file would.
+inline CollisionOptions pumaSelfExclusions() {
+  CollisionOptions o;
+  o.disabledLinkPairs = {
+      {"link3", "link5"}, {"link3", "link6"}, {"link4", "link6"}, {"base_link", "link2"}};
+  return o;
+}
+
 /// A robot, its collision world and the data of the three avoidance stages.
 struct FieldWorld {
   Model model;
