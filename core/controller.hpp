@@ -65,6 +65,9 @@ class Controller {
   const OperationalSpace& operationalSpace() const { return os_; }
   /// The operational point as measured by the last computeTorque().
   const TaskState& taskState() const { return x_; }
+  /// The controller's workspace. After updateCoefficients(q, v) it holds M⁻¹(q) in Minv (read by
+  /// the decoupled mapping of fields/fields.hpp instead of computing it again).
+  const Data& data() const { return data_; }
 
  protected:
   /// The control law proper; data_ holds forwardKinematics(q, v) and x_ the measured task.

@@ -1,6 +1,7 @@
 #include "core/controller_khatib.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace cosmos {
@@ -29,6 +30,14 @@ void KhatibController::control(const VectorX& q, const VectorX& v, const TaskRef
     const double speed = xdDesired.norm();
     nu_ = speed > options_.vMax ? options_.vMax / speed : 1.0;
     xr_.head<3>() = -k.Kd.cwiseProduct(x_.pd - nu_ * xdDesired);
+  }
+  if (options_.attractor && config_.task != TaskType::Position && std::isfinite(options_.wMax)) {
+    // The same velocity limit on the angular rows, toward the goal orientation.
+    const Vector3 wDesired = -k.Ko.cwiseQuotient(k.Ka).cwiseProduct(
+        quaternionError(reference.orientation, x_.orientation));
+    const double speed = wDesired.norm();
+    const double nuO = speed > options_.wMax ? options_.wMax / speed : 1.0;
+    xr_.segment<3>(position ? 3 : 0) = -k.Ka.cwiseProduct(x_.w - nuO * wDesired);
   }
   if (config_.task == TaskType::Position) {
     xdot_ = x_.pd;

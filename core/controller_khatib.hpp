@@ -4,12 +4,16 @@
 // angular rows with the quaternion error of nakanishi 72), or the velocity-limited goal attractor
 //   ẋ_d = (k_p / k_v)(x_d − x),  ν = min(1, V_max / |ẋ_d|),  F*_m = −k_v (ẋ − ν ẋ_d)   (khatib
 //   20-21)
-// on the position rows, so that far from the goal the hand travels a straight line at V_max. Ω is
+// on the position rows, so that far from the goal the hand travels a straight line at V_max, and
+// the same limit on the angular rows when W_max is finite: ω_d = −(k_o / k_a) e_o (nakanishi 72),
+// ν_o = min(1, W_max / |ω_d|), F*_o = −k_a (ω − ν_o ω_d). Ω is
 // the selection matrix of motion-controlled rows, Ω̄ = I − Ω the force-controlled ones (khatib 17).
 // The redundant arm is stabilised in the null space, Γ₀ = −ξ_q M q̇ − α ∇g (khatib 34-38 with the
 // posture cost of nakanishi 9). Singular directions are dropped from Λ (khatib §5,
 // core/operational_space).
 #pragma once
+
+#include <limits>
 
 #include "core/controller.hpp"
 
@@ -18,8 +22,11 @@ namespace cosmos {
 struct KhatibOptions {
   bool attractor = false;  ///< goal attractor (khatib 20-21) instead of trajectory tracking (19)
   double vMax = 0.3;       ///< attractor speed limit V_max [m/s]
-  TaskVector selection;    ///< Ω diagonal, 1 = motion, 0 = force row; empty = all motion
-  TaskVector forceTarget;  ///< F_d on the force rows [N, N·m]; empty = zero
+  /// Attractor angular speed limit W_max [rad/s] (Pose and Orientation tasks); ∞ = the
+  /// orientation rows track the goal orientation with the gains alone.
+  double wMax = std::numeric_limits<double>::infinity();
+  TaskVector selection;        ///< Ω diagonal, 1 = motion, 0 = force row; empty = all motion
+  TaskVector forceTarget;      ///< F_d on the force rows [N, N·m]; empty = zero
   double forceDamping = 20.0;  ///< k_vf on the force rows [1/s]
   double xi = 10.0;            ///< ξ_q, null-space velocity damping [1/s]
 };
