@@ -45,7 +45,7 @@ void scatterObstacles(CollisionModel& world, int n, const std::vector<Data>& pos
     const Shape shape = k % 2 ? Shape::box(s, s, s) : Shape::sphere(s);
     const SE3 X(Eigen::Quaterniond::UnitRandom().toRotationMatrix(), p);
     if (r < 0.3 || r > 1.0 || !clearOfArm(arm, postures, shape, X)) continue;
-    world.addObstacle("o" + std::to_string(k++), shape, X);
+    world.addObstacle(std::string("obstacle ").append(std::to_string(k++)), shape, X);
   }
 }
 
