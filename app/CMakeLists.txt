@@ -6,16 +6,18 @@ add_library(cosmos_app
   atomic_file.cpp
   compare_command.cpp
   dynamics_command.cpp
+  episode.cpp
   posture_gains.cpp
+  run_command.cpp
+  run_file.cpp
   tracking.cpp
   world.cpp
   world_node.cpp
 )
 find_package(Threads REQUIRED)
-target_link_libraries(cosmos_app PUBLIC cosmos_core cosmos_collision nlohmann_json::nlohmann_json
-                                         Threads::Threads)
-# yaml-cpp stays inside app/world_node.cpp. episode.cpp, run_file.cpp and run_command.cpp (cosmos
-# run / export) need cosmos_fields and are built once fields/ is merged.
+target_link_libraries(cosmos_app PUBLIC cosmos_core cosmos_collision cosmos_fields
+                                         nlohmann_json::nlohmann_json Threads::Threads)
+# yaml-cpp stays inside app/world_node.cpp.
 target_link_libraries(cosmos_app PRIVATE yaml-cpp)
 
 add_executable(cosmos main.cpp)

@@ -2,13 +2,16 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "app/atomic_file.hpp"
 #include "app/compare_command.hpp"
 #include "app/dynamics_command.hpp"
+#include "app/run_command.hpp"
 #include "app/world.hpp"
 #include "core/error.hpp"
 #include "core/urdf.hpp"
@@ -139,6 +142,32 @@ int main(int argc, char** argv) {
       "(exit 2 if any)");
   validate->add_option("worlds", validateFiles, "WORLD.yaml files")->required();
 
+  cosmos::RunArguments runArgs;
+  std::uint64_t runSeed = 0;
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "Run one world: print a summary; exit 0 if its success criteria hold, 1 if not, 2 for bad "
+      "input");
+  run->add_option("world", runArgs.world, "WORLD.yaml")->required();
+  CLI::Option* seedOption =
+      run->add_option("--seed", runSeed, "Seed (default: simulation.seed of the world)");
+  run->add_option("--controller", runArgs.controller,
+                  "Control law instead of the world's: khatib or a nakanishi law");
+  run->add_option("--out", runArgs.out,
+                  "Record every sample: FILE.json (run file) or FILE.csv (+ FILE.pairs.csv, "
+                  "FILE.events.csv)");
+  run->add_option("--summary", runArgs.summary, "Write the summary as JSON");
+  run->add_flag("--quiet", runArgs.quiet, "Print nothing (exit code and files only)");
+
+  std::string exportRun, exportFormat = "csv", exportOut;
+  CLI::App* exportCommand = app.add_subcommand(
+      "export", "Convert a run file (cosmos run --out RUN.json) to CSV or JSON, losslessly");
+  exportCommand->add_option("run", exportRun, "RUN.json")->required();
+  exportCommand->add_option("--format", exportFormat, "csv or json")
+      ->check(CLI::IsMember({"csv", "json"}));
+  exportCommand->add_option("--out", exportOut,
+                            "Output file (default: RUN.csv, or RUN.export.json)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -148,10 +177,18 @@ int main(int argc, char** argv) {
   try {
     if (*dynamics) return runDynamics(urdf, states, frame, out, floating);
     if (*validate) return runValidate(validateFiles);
+    if (*run) {
+      if (*seedOption) runArgs.seed = runSeed;
+      return cosmos::runWorld(runArgs);
+    }
+    if (*exportCommand) return cosmos::runExport(exportRun, exportFormat, exportOut);
     if (*compare) {
       if (cosmos1987) compareOptions.rates = cosmos::RateOptions::cosmos1987();
       return runCompare(compareOptions, compareJson);
     }
+  } catch (const cosmos::WorldError& e) {
+    for (const cosmos::Problem& p : e.problems()) std::cerr << p.format() << "\n";
+    return 2;
   } catch (const cosmos::LoadError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

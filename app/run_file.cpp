@@ -29,10 +29,11 @@ json pose(const SE3& X) {
 // Finite numbers as numbers, the rest (no value) as null.
 json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
-json shapeJson(const ObstacleSpec& o) {
+// A shape as the replay page draws it: the primitive's sizes, or a mesh's triangles inline.
+json shapeJson(const Shape& shape) {
   json j;
-  const Vector3& s = o.shape.size;
-  switch (o.shape.type) {
+  const Vector3& s = shape.size;
+  switch (shape.type) {
     case ShapeType::Sphere:
       j = {{"type", "sphere"}, {"radius", s.x()}};
       break;
@@ -51,6 +52,18 @@ json shapeJson(const ObstacleSpec& o) {
     case ShapeType::HalfSpace:
       j = {{"type", "half_space"}};
       break;
+    case ShapeType::Mesh:
+    case ShapeType::ConvexMesh: {
+      json vertices = json::array(), triangles = json::array();
+      for (const Vector3& v : shape.triangleMesh->vertices) vertices.push_back(vec3(v));
+      for (const auto& t : shape.triangleMesh->triangles) {
+        triangles.push_back({t[0], t[1], t[2]});
+      }
+      j = {{"type", shape.type == ShapeType::Mesh ? "mesh" : "convex_mesh"},
+           {"vertices", vertices},
+           {"triangles", triangles}};
+      break;
+    }
   }
   return j;
 }
@@ -172,9 +185,7 @@ json runDocument(const Episode& episode, const EpisodeResult& r) {
   for (int i = 0; i < model.nbodies; ++i) links.push_back(model.bodyName[i]);
   json geometry = json::array();
   for (const LinkGeometry& g : cmodel.geometries) {
-    ObstacleSpec as;
-    as.shape = g.shape;
-    json j = shapeJson(as);
+    json j = shapeJson(g.shape);
     j["link"] = g.link;
     j["body"] = g.body;
     j["placement"] = pose(g.placement);
@@ -182,7 +193,11 @@ json runDocument(const Episode& episode, const EpisodeResult& r) {
   }
   json obstacles = json::array();
   for (const ObstacleSpec& o : w.obstacles) {
-    json j = shapeJson(o);
+    json j = shapeJson(o.shape);
+    if (o.kind == ObstacleKind::Mesh) {
+      j["file"] = o.file;
+      j["scale"] = vec3(o.scale);
+    }
     j["name"] = o.name;
     j["pose"] = pose(o.pose);
     j["motion"] = motionJson(o.motion);

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "collision/collision_model.hpp"
+#include "collision/mesh.hpp"
 #include "core/controller_factory.hpp"
 #include "core/error.hpp"
 #include "core/trajectory.hpp"
@@ -584,26 +585,39 @@ void parseObstacle(Parser& P, const std::string& name, const WorldNode& node, Ob
     o.shape = Shape::halfSpace();
   } else if (type == "mesh") {
     o.kind = ObstacleKind::Mesh;
-    if (const WorldNode* n = r.require("file")) {
+    const WorldNode* fileNode = r.require("file");
+    if (fileNode != nullptr) {
       std::string file;
-      if (readString(*n, r.path("file"), P.problems(), file)) o.file = P.resolvePath(*n, file);
+      if (readString(*fileNode, r.path("file"), P.problems(), file)) {
+        o.file = P.resolvePath(*fileNode, file);
+      }
     }
+    bool scaleOk = true;
     if (const WorldNode* n = r.get("scale")) {
       if (n->isScalar()) {
         double s = 1.0;
-        if (readNumber(*n, r.path("scale"), P.problems(), s)) o.scale = Vector3::Constant(s);
+        scaleOk = readNumber(*n, r.path("scale"), P.problems(), s);
+        if (scaleOk) o.scale = Vector3::Constant(s);
       } else {
-        P.vector3(r, "scale", o.scale);
+        scaleOk = P.vector3(r, "scale", o.scale);
       }
-      if ((o.scale.array() <= 0.0).any()) {
-        P.problems().add(n->where, r.path("scale") + ": must be > 0");
+      if (scaleOk && (o.scale.array() == 0.0).any()) {
+        P.problems().add(n->where, r.path("scale") + ": a scale factor cannot be zero");
+        scaleOk = false;
       }
     }
     P.boolean(r, "convex", o.convex);
-    P.problems().add(r.node().find("type")->where,
-                     r.path("type") +
-                         ": mesh obstacles are not available in this build yet "
-                         "(collision/ has no mesh shape)");
+    if (!o.file.empty() && scaleOk) {
+      // The mesh is read here, once: every episode (and every batch thread) shares it.
+      try {
+        const std::string element = "obstacles." + name;
+        std::shared_ptr<const TriangleMesh> mesh = loadMesh(o.file, o.scale, element);
+        o.shape = o.convex ? Shape::convexMesh(convexHull(*mesh, element, o.file))
+                           : Shape::mesh(std::move(mesh));
+      } catch (const LoadError& e) {
+        P.problems().add(fileNode->where, r.path("file") + ": " + e.what());
+      }
+    }
   } else if (type == "octomap") {
     o.kind = ObstacleKind::OccupancyMap;
     if (const WorldNode* n = r.require("file")) {
@@ -945,7 +959,7 @@ WorldSpec loadWorld(const std::string& path) {
       if (!obstacleRead[k]) continue;
       const ObstacleSpec& o = w.obstacles[k];
       try {
-        if (o.kind == ObstacleKind::Primitive) checkShape(o.shape, "obstacles." + o.name);
+        if (o.kind != ObstacleKind::OccupancyMap) checkShape(o.shape, "obstacles." + o.name);
         checkMotion(o.motion, "obstacles." + o.name + ".motion");
       } catch (const LoadError& e) {
         problems.add(o.where, e.what());
