@@ -40,6 +40,7 @@ namespace {
 constexpr std::size_t kEventCapacity = 4096;
 constexpr std::size_t kPairsPerSample = 8;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kSelfContactRange = 1e-3;  // [m], self pairs without the self field
 
 // One seed for each random stream of an episode, from the episode seed ("nois", "merr"), so
 // that the streams are independent of each other and of the world randomisation ("worl").
@@ -154,6 +155,23 @@ CollisionModel buildCollision(const WorldSpec& w, const Model& model) {
   return cmodel;
 }
 
+// Without the self-collision field, self pairs are only checked for contact: they move to a model
+// of their own queried at kSelfContactRange, instead of at the fields' range where the many
+// neighbouring links of an arm would all go through the narrow phase. Returns that model (no
+// pairs when the field is on).
+CollisionModel takeSelfPairs(CollisionModel& cmodel, bool selfField) {
+  CollisionModel self;
+  if (selfField) return self;
+  self.geometries = cmodel.geometries;
+  self.selfPairs = std::move(cmodel.selfPairs);
+  cmodel.selfPairs.clear();
+  return self;
+}
+
+bool selfFieldOn(const WorldSpec& w) {
+  return w.fields.selfCollision.value_or(FieldOptions{}.selfCollision);
+}
+
 Barrier barrierFrom(const Barrier& base, const BarrierSpec& spec, const char* element) {
   return Barrier(spec.eta.value_or(base.eta()), spec.rho0.value_or(base.rho0()),
                  spec.forceCap.value_or(base.forceMax()), element);
@@ -207,8 +225,11 @@ struct Episode::State {
         plant(model, plantOptions(w, model)),
         schedule(w.simulation.dt, w.simulation.rates),
         cmodel(buildCollision(w, controlModel)),
+        selfModel(takeSelfPairs(cmodel, selfFieldOn(w))),
         cdata(cmodel),
         truthCdata(cmodel),
+        selfData(selfModel),
+        truthSelfData(selfModel),
         fieldOptions(buildFieldOptions(w, cmodel)),
         fieldData(controlModel, cmodel),
         data(controlModel),
@@ -227,7 +248,10 @@ struct Episode::State {
       controller = makeController(law, controlModel, config);
     }
     separateTruth = w.simulation.noiseQ > 0.0 || w.simulation.noiseV > 0.0;
+    proximityWithCoefficients = w.simulation.proximityWithCoefficients;
     range = std::max(proximityRange(fieldOptions), w.success.minClearance.value_or(0.0));
+    separateSelf = !selfModel.selfPairs.empty();
+    selfRange = separateSelf ? kSelfContactRange : range;
     duration = w.simulation.duration;
     totalSteps = std::lround(duration / w.simulation.dt);
     vMax = w.fields.vMax;
@@ -251,7 +275,7 @@ struct Episode::State {
     forwardKinematics(model, truthData, plant.q());
     segmentStart = framePlacement(model, truthData, frame).p;
     clearance.distance = range;
-    selfDistance = range;
+    selfDistance = selfRange;
 
     record = options.record;
     if (record) {
@@ -346,26 +370,33 @@ struct Episode::State {
     }
   }
 
-  // Contacts, clearance and per-body distances of the true state's proximities.
-  void evaluateProximities(double t, const CollisionData& c) {
+  // Contacts, clearance and per-body distances of the true state's proximities: the obstacle
+  // (and self) pairs of `c`, the self pairs of `self` when they are kept apart.
+  void evaluateProximities(double t, const CollisionData& c, const CollisionData* self) {
     std::fill(bodyDistance.begin(), bodyDistance.end(), kInf);
     const Proximity* firstContact = nullptr;
-    for (int k = 0; k < c.count; ++k) {
-      const Proximity& p = c.proximities[static_cast<std::size_t>(k)];
-      bodyDistance[static_cast<std::size_t>(p.body)] =
-          std::min(bodyDistance[static_cast<std::size_t>(p.body)], p.distance);
-      if (p.obstacle < 0) {
-        const int other = cmodel.geometries[static_cast<std::size_t>(p.otherGeometry)].body;
-        bodyDistance[static_cast<std::size_t>(other)] =
-            std::min(bodyDistance[static_cast<std::size_t>(other)], p.distance);
-        selfDistance = std::min(selfDistance, p.distance);
-      } else if (p.distance < clearance.distance) {
-        clearance.distance = p.distance;
-        clearance.geometry = p.geometry;
-        clearance.obstacle = p.obstacle;
-        clearance.time = t;
+    for (const CollisionData* set : {&c, self}) {
+      if (set == nullptr) continue;
+      for (int k = 0; k < set->count; ++k) {
+        const Proximity& p = set->proximities[static_cast<std::size_t>(k)];
+        // Geometry fixed to the world (the base) against an obstacle cannot move: not a contact
+        // the controller could cause or avoid (a base standing on a floor touches it throughout).
+        if (p.body == 0 && p.obstacle >= 0) continue;
+        bodyDistance[static_cast<std::size_t>(p.body)] =
+            std::min(bodyDistance[static_cast<std::size_t>(p.body)], p.distance);
+        if (p.obstacle < 0) {
+          const int other = cmodel.geometries[static_cast<std::size_t>(p.otherGeometry)].body;
+          bodyDistance[static_cast<std::size_t>(other)] =
+              std::min(bodyDistance[static_cast<std::size_t>(other)], p.distance);
+          selfDistance = std::min(selfDistance, p.distance);
+        } else if (p.distance < clearance.distance) {
+          clearance.distance = p.distance;
+          clearance.geometry = p.geometry;
+          clearance.obstacle = p.obstacle;
+          clearance.time = t;
+        }
+        if (p.distance <= 0.0 && firstContact == nullptr) firstContact = &p;
       }
-      if (p.distance <= 0.0 && firstContact == nullptr) firstContact = &p;
     }
     if (firstContact != nullptr && !inContact) {
       ++collisions;
@@ -400,6 +431,7 @@ struct Episode::State {
     for (const double d : bodyDistance) r.bodyDistance.push_back(d);
     for (int k = 0; k < fieldData.status.activePairs; ++k) {
       const PairField& f = fieldData.forces[static_cast<std::size_t>(k)];
+      if (f.body == 0 && f.obstacle >= 0) continue;  // the base's geometry: it never moves
       RecordedPair p;
       p.body = f.body;
       p.obstacle = f.obstacle;
@@ -415,25 +447,32 @@ struct Episode::State {
 
   void servoTick(double t) {
     plant.measure(q, v);
-    computeJointJacobians(controlModel, data, q);
-    computeProximity(cmodel, cdata, data, range, t);
-    if (computeFields(controlModel, data, cmodel, cdata, fieldOptions, fieldData, q, v) ==
-        FieldResult::NonFinite) {
-      ++nonFiniteTicks;
+    const bool coefficientTick = schedule.coefficientsDue(t);
+    // The proximity set and the fields: every servo tick, or with the coefficients (khatib §7,
+    // DESIGN.md "optionally the proximity set"), their torques held in between.
+    const bool proximityTick = !proximityWithCoefficients || coefficientTick;
+    if (proximityTick) {
+      computeJointJacobians(controlModel, data, q);
+      computeProximity(cmodel, cdata, data, range, t);
+      if (computeFields(controlModel, data, cmodel, cdata, fieldOptions, fieldData, q, v) ==
+          FieldResult::NonFinite) {
+        ++nonFiniteTicks;
+      }
     }
-    if (schedule.coefficientsDue(t)) controller->updateCoefficients(q, v);
+    if (coefficientTick) controller->updateCoefficients(q, v);
 
-    // Evaluation on the true state.
-    const Data* truth = &data;
-    const CollisionData* truthProximity = &cdata;
-    if (separateTruth) {
-      forwardKinematics(model, truthData, plant.q());
-      computeProximity(cmodel, truthCdata, truthData, range, t);
-      truth = &truthData;
-      truthProximity = &truthCdata;
+    // Evaluation on the true state: the hand every servo tick, contacts and clearance with the
+    // proximity set.
+    forwardKinematics(model, truthData, plant.q());
+    const SE3 hand = framePlacement(model, truthData, frame);
+    if (proximityTick) {
+      const Data& state = separateTruth ? truthData : data;
+      CollisionData& obstacles = separateTruth ? truthCdata : cdata;
+      CollisionData& self = separateTruth ? truthSelfData : selfData;
+      if (separateTruth) computeProximity(cmodel, obstacles, state, range, t);
+      if (separateSelf) computeProximity(selfModel, self, state, selfRange, t);
+      evaluateProximities(t, obstacles, separateSelf ? &self : nullptr);
     }
-    const SE3 hand = framePlacement(model, *truth, frame);
-    evaluateProximities(t, *truthProximity);
 
     const bool goalMode = !trajectory.has_value();
     if (goalMode) {
@@ -515,8 +554,8 @@ struct Episode::State {
   int frame;
   Plant plant;
   RateSchedule schedule;
-  CollisionModel cmodel;
-  CollisionData cdata, truthCdata;
+  CollisionModel cmodel, selfModel;
+  CollisionData cdata, truthCdata, selfData, truthSelfData;
   FieldOptions fieldOptions;
   FieldData fieldData;
   Data data, truthData;
@@ -525,6 +564,9 @@ struct Episode::State {
   std::vector<GoalSpec> goals;
 
   bool separateTruth = false;
+  bool proximityWithCoefficients = false;
+  bool separateSelf = false;  ///< self pairs in selfModel, checked for contact only
+  double selfRange = 0.0;     ///< [m]
   double range = 0.0, duration = 0.0, vMax = 0.3, stallSpeed = 0.0, stallTime = 0.0;
   bool stopAtGoal = true, limitEffort = true, record = false;
   long totalSteps = 0, steps = 0;
@@ -627,6 +669,7 @@ EpisodeResult Episode::result() const {
     r.clearanceTime = s.clearance.time;
   }
   r.minSelfDistance = s.selfDistance;
+  r.selfRange = s.selfRange;
   r.peakTorque = s.peakTorque;
   if (s.peakJoint >= 0) r.peakTorqueJoint = s.model.jointName[s.model.bodyOfDof[s.peakJoint]];
   r.saturations = s.plant.saturations();

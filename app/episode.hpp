@@ -19,6 +19,9 @@
 // (any link geometry at distance ≤ 0 from an obstacle or from another link), the link–obstacle
 // clearance, the stall detector. Without sensor noise the controller's measurement is the true
 // state and one proximity query serves both; with noise a second query on the true state is made.
+// Without the self-collision field the self pairs are only checked for contact (at 1 mm), in a
+// query of their own: at the fields' range the neighbouring links of an arm would all reach the
+// narrow phase (half the PUMA's step time).
 //
 // After construction, step() allocates nothing (tests/app/episode_test.cpp counts): the recorder
 // writes into buffers reserved for the whole episode (one sample per servo tick, or per
@@ -114,8 +117,11 @@ struct EpisodeResult {
   double clearanceRange = 0.0;    ///< distance up to which proximities are computed [m]
   std::string clearanceLink, clearanceObstacle;  ///< where minClearance happened ("" if capped)
   double clearanceTime = -1.0;                   ///< when [s]
-  double minSelfDistance = 0.0;  ///< smallest link–link distance, capped at clearanceRange
-  double peakTorque = 0.0;       ///< max |τ_i| applied [N·m]
+  double minSelfDistance = 0.0;  ///< smallest link–link distance, capped at selfRange
+  /// Self pairs' query range [m]: the fields' range, or 1 mm (contact only) without the
+  /// self-collision field.
+  double selfRange = 0.0;
+  double peakTorque = 0.0;  ///< max |τ_i| applied [N·m]
   std::string peakTorqueJoint;
   long saturations = 0;  ///< joint-ticks clamped at the effort limit
   int stalls = 0;

@@ -126,6 +126,7 @@ json summaryJson(const EpisodeResult& r) {
        r.clearanceObstacle.empty() ? json(nullptr) : json(r.clearanceObstacle)},
       {"clearance_time", r.clearanceTime >= 0.0 ? json(r.clearanceTime) : json(nullptr)},
       {"min_self_distance", r.minSelfDistance},
+      {"self_range", r.selfRange},
       {"peak_torque", r.peakTorque},
       {"peak_torque_joint", r.peakTorqueJoint},
       {"saturations", r.saturations},
@@ -165,7 +166,8 @@ std::string formatSummary(const EpisodeResult& r) {
     s << fixed(r.minClearance, 4) << " m (" << r.clearanceLink << " to " << r.clearanceObstacle
       << " at " << fixed(r.clearanceTime, 3) << " s)";
   }
-  s << ", self " << fixed(r.minSelfDistance, 4) << " m\n";
+  s << ", self " << (r.minSelfDistance >= r.selfRange ? "≥ " : "") << fixed(r.minSelfDistance, 4)
+    << " m\n";
   s << "torque      peak " << fixed(r.peakTorque, 2) << " N·m"
     << (r.peakTorqueJoint.empty() ? "" : " (" + r.peakTorqueJoint + ")") << ", " << r.saturations
     << " saturated joint-ticks\n";

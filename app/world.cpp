@@ -324,6 +324,16 @@ void parseSimulation(Parser& P, const WorldNode& node, SimulationSpec& sim, Pend
       }
     }
   }
+  std::string proximity;
+  if (const WorldNode* n = r.get("proximity");
+      n != nullptr && readString(*n, "simulation.proximity", P.problems(), proximity)) {
+    if (proximity == "servo" || proximity == "coefficients") {
+      sim.proximityWithCoefficients = proximity == "coefficients";
+    } else {
+      P.problems().add(n->where, "simulation.proximity: expected servo or coefficients, got '" +
+                                     proximity + "'");
+    }
+  }
   P.vector3(r, "gravity", sim.gravity);
   if (const WorldNode* n = r.get("seed")) {
     long seed = 0;

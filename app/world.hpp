@@ -50,7 +50,10 @@ struct PushSpec {
 struct SimulationSpec {
   double dt = 1e-3;  ///< plant step [s]
   Integrator integrator = Integrator::SemiImplicitEuler;
-  RateOptions rates;                           ///< servo / coefficient rates [Hz], 0 = every tick
+  RateOptions rates;  ///< servo / coefficient rates [Hz], 0 = every tick
+  /// Compute the proximity set and the fields with the coefficients instead of every servo tick
+  /// (their torques are held in between).
+  bool proximityWithCoefficients = false;
   double duration = 0.0;                       ///< episode length [s] (required)
   Vector3 gravity = Vector3(0.0, 0.0, -9.81);  ///< [m/s²], world frame
   std::uint64_t seed = 0;                      ///< default seed (cosmos run --seed overrides)
