@@ -714,6 +714,10 @@ EpisodeResult Episode::result() const {
     r.failures.push_back("tracking error " + fixed(r.maxTrackingError, 4) + " m > " +
                          fixed(*c.maxTrackingError, 4) + " m");
   }
+  if (c.rmsTrackingError && r.rmsTrackingError > *c.rmsTrackingError) {
+    r.failures.push_back("RMS tracking error " + fixed(r.rmsTrackingError, 4) + " m > " +
+                         fixed(*c.rmsTrackingError, 4) + " m");
+  }
   r.success = r.failures.empty();
   return r;
 }

@@ -733,6 +733,7 @@ void parseSuccess(Parser& P, const WorldNode& node, SuccessSpec& s) {
   P.optionalNumber(r, "min_clearance", s.minClearance, Bound::Any, "[m]");
   P.boolean(r, "no_saturation", s.noSaturation);
   P.optionalNumber(r, "max_tracking_error", s.maxTrackingError, Bound::Positive, "[m]");
+  P.optionalNumber(r, "rms_tracking_error", s.rmsTrackingError, Bound::Positive, "[m]");
   std::string expect;
   if (const WorldNode* n = r.get("expect");
       n != nullptr && readString(*n, "success.expect", P.problems(), expect)) {

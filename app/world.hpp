@@ -75,7 +75,7 @@ struct ControllerSpec {
   std::optional<Vector3> kp, kd, ko, ka;
   double xi = 10.0;           ///< khatib null-space damping ξ_q [1/s]
   VectorX posture;            ///< null-space rest posture, size nv (default: the start q)
-  double postureOmega = 5.0;  ///< ω of the default posture gains [rad/s] (app/posture_gains.hpp)
+  double postureOmega = 10.0; ///< ω of the default posture gains [rad/s] (app/posture_gains.hpp)
   VectorX postureWeight;      ///< K_w, size nv (default: from postureOmega)
   double postureGain = 1.0;   ///< α
   VectorX jointDamping;       ///< K_q,d, size nv (default: from postureOmega)
@@ -157,6 +157,7 @@ struct SuccessSpec {
   std::optional<double> minClearance;      ///< smallest obstacle distance ≥ this [m]
   bool noSaturation = false;               ///< no torque ever clamped at the effort limit
   std::optional<double> maxTrackingError;  ///< trajectories: max ‖p_d − p‖ ≤ this [m]
+  std::optional<double> rmsTrackingError;  ///< trajectories: RMS of ‖p_d − p‖ ≤ this [m]
   bool expectFailure = false;  ///< the criteria are expected to fail (e.g. a trap without planner)
   std::string expectReason;    ///< why, for reports
 };

@@ -40,10 +40,13 @@ if(COSMOS_BUILD_TESTS)
   target_compile_definitions(test_fields PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
   gtest_discover_tests(test_fields DISCOVERY_TIMEOUT 60)
 
-  add_executable(test_app app/dynamics_command_test.cpp app/compare_command_test.cpp
-                          app/world_test.cpp)
+  add_executable(test_app allocation_counter.cpp app/dynamics_command_test.cpp
+                          app/compare_command_test.cpp app/world_test.cpp app/episode_test.cpp
+                          app/run_command_test.cpp)
   target_link_libraries(test_app PRIVATE cosmos_app GTest::gtest_main)
+  target_include_directories(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_app PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
+                                               COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
                                                COSMOS_EXE="$<TARGET_FILE:cosmos>")
   add_dependencies(test_app cosmos)
   gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60)

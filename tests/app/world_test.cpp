@@ -8,6 +8,7 @@
 #include "app/world.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"
+#include "temp_dir.hpp"
 
 namespace cosmos {
 namespace {
@@ -16,18 +17,8 @@ const std::string kRobots = COSMOS_ROBOTS_DIR;
 
 class WorldFiles : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir = std::filesystem::temp_directory_path() /
-          ("cosmos_world_test_" +
-           std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    std::filesystem::create_directories(dir);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir); }
-
   std::string write(const std::string& name, const std::string& text) {
-    const std::string path = (dir / name).string();
-    std::ofstream(path) << text;
-    return path;
+    return tmp.write(name, text);
   }
 
   // The problems of a world that must not load, formatted.
@@ -43,7 +34,8 @@ class WorldFiles : public ::testing::Test {
     return {};
   }
 
-  std::filesystem::path dir;
+  test::TempDir tmp;
+  const std::filesystem::path& dir = tmp.path();
 };
 
 // A PUMA world: one box and one goal unless the blocks are replaced.
