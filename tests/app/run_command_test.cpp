@@ -81,8 +81,8 @@ TEST_F(RunCommand, BadWorldExitsTwoWithEveryProblem) {
   const std::string w = tmp.write("bad.yaml", world("[5, 0, 0]") + "simulaton: {}\n");
   const test::CommandResult r = test::runCosmos("run " + w);
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.out.find(w + ":10:9: goals[0]: [5, 0, 0] is "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find(w + ":11:1: unknown key 'simulaton' (did you mean 'simulation'?)"),
+  EXPECT_NE(r.out.find(w + ":9:9: goals[0]: [5, 0, 0] is "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(w + ":10:1: unknown key 'simulaton' (did you mean 'simulation'?)"),
             std::string::npos)
       << r.out;
 }
@@ -96,7 +96,7 @@ TEST_F(RunCommand, ValidateListsEveryFileAndExitsTwoOnAnyProblem) {
   const test::CommandResult both = test::runCosmos("validate " + good + " " + bad);
   EXPECT_EQ(both.exitCode, 2);
   EXPECT_NE(both.out.find(good + ": ok"), std::string::npos);
-  EXPECT_NE(both.out.find(bad + ":10:20: goals[0].position: expected 3 numbers, got 2"),
+  EXPECT_NE(both.out.find(bad + ":9:20: goals[0].position: expected 3 numbers, got 2"),
             std::string::npos)
       << both.out;
   EXPECT_NE(both.out.find("1 of 2 world files have problems"), std::string::npos);
