@@ -4,6 +4,8 @@ find_package(yaml-cpp REQUIRED)
 
 add_library(cosmos_app
   atomic_file.cpp
+  batch.cpp
+  batch_command.cpp
   compare_command.cpp
   dynamics_command.cpp
   episode.cpp

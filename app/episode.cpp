@@ -242,6 +242,7 @@ struct Episode::State {
       KhatibOptions k;
       k.attractor = !trajectory.has_value();
       k.vMax = w.fields.vMax;
+      if (w.fields.wMax) k.wMax = *w.fields.wMax;
       k.xi = w.controller.xi;
       controller = std::make_unique<KhatibController>(controlModel, config, k);
     } else {

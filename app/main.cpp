@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "app/atomic_file.hpp"
+#include "app/batch_command.hpp"
 #include "app/compare_command.hpp"
 #include "app/dynamics_command.hpp"
 #include "app/run_command.hpp"
@@ -168,6 +169,39 @@ int main(int argc, char** argv) {
   exportCommand->add_option("--out", exportOut,
                             "Output file (default: RUN.csv, or RUN.export.json)");
 
+  cosmos::BatchArguments batchArgs;
+  batchArgs.options.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  CLI::App* batch = app.add_subcommand(
+      "batch",
+      "Run every world × seed in parallel; table, JSON report (resumable), JUnit XML, CSV; exit 0 "
+      "only if every run finished as its world expects");
+  batch->add_option("worlds", batchArgs.options.worlds, "WORLD.yaml files")->required();
+  batch->add_option("--seeds", batchArgs.options.seeds, "Seeds per world (default 10)")
+      ->check(CLI::PositiveNumber);
+  batch->add_option("--first-seed", batchArgs.options.firstSeed,
+                    "First seed (default 0): seeds first … first + seeds − 1");
+  batch->add_option("--jobs", batchArgs.options.jobs, "Worker threads (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  batch->add_option("--shard", batchArgs.shard,
+                    "K/N: run only the runs i with i mod N = K (0 ≤ K < N), for array jobs");
+  batch->add_option("--controller", batchArgs.options.controller,
+                    "Control law instead of each world's");
+  batch->add_option("--report", batchArgs.report,
+                    "Write the report here (JSON); an existing report of the same batch is "
+                    "resumed");
+  batch->add_option("--junit", batchArgs.junit, "Write JUnit XML (one test case per run)");
+  batch->add_option("--csv-dir", batchArgs.options.csvDir,
+                    "Write every run's trajectory as CSV here, and runs.csv");
+  batch->add_flag("--quiet", batchArgs.quiet, "No progress and no table");
+
+  std::vector<std::string> mergeFiles;
+  std::string mergeOut, mergeJunit;
+  CLI::App* merge = app.add_subcommand(
+      "merge", "Combine the shard reports of one batch; exit 0 if complete and all as expected");
+  merge->add_option("reports", mergeFiles, "REPORT.json files of the shards")->required();
+  merge->add_option("--report", mergeOut, "Write the merged report here");
+  merge->add_option("--junit", mergeJunit, "Write the merged JUnit XML here");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -181,6 +215,8 @@ int main(int argc, char** argv) {
       if (*seedOption) runArgs.seed = runSeed;
       return cosmos::runWorld(runArgs);
     }
+    if (*batch) return cosmos::runBatchCommand(batchArgs);
+    if (*merge) return cosmos::runMergeCommand(mergeFiles, mergeOut, mergeJunit);
     if (*exportCommand) return cosmos::runExport(exportRun, exportFormat, exportOut);
     if (*compare) {
       if (cosmos1987) compareOptions.rates = cosmos::RateOptions::cosmos1987();

@@ -467,6 +467,7 @@ void parseFields(Parser& P, const WorldNode& node, FieldSpec& f, Pending& pendin
   P.optionalNumber(r, "decoupled_force_max", f.decoupledForceMax, Bound::Positive, "[N]");
   P.optionalNumber(r, "damping", f.damping, Bound::NonNegative, "[N·s/m]");
   P.number(r, "v_max", f.vMax, Bound::Positive, "[m/s]");
+  P.optionalNumber(r, "w_max", f.wMax, Bound::Positive, "[rad/s]");
   if (const WorldNode* n = r.get("joint_limits")) {
     if (n->isScalar()) {
       bool on = true;
@@ -474,8 +475,8 @@ void parseFields(Parser& P, const WorldNode& node, FieldSpec& f, Pending& pendin
     } else {
       MapReader j(*n, "fields.joint_limits", P.problems());
       bool on = true;
-      f.jointLimits = P.boolean(j, "enabled", on) ? on : true;
       parseBarrier(P, j, f.jointLimit, "[N·m·rad²]", "[rad]", "[N·m]");
+      f.jointLimits = P.boolean(j, "enabled", on) ? on : true;
     }
   }
   if (const WorldNode* n = r.get("self_collision")) {
@@ -484,9 +485,15 @@ void parseFields(Parser& P, const WorldNode& node, FieldSpec& f, Pending& pendin
       if (readBool(*n, "fields.self_collision", P.problems(), on)) f.selfCollision = on;
     } else {
       MapReader s(*n, "fields.self_collision", P.problems());
+      // `enabled`, else on when a barrier key is given; disabled_pairs alone changes nothing
+      // else (they also apply to contact detection).
       bool on = true;
-      f.selfCollision = P.boolean(s, "enabled", on) ? on : true;
       parseBarrier(P, s, f.self, "[N·m³]", "[m]", "[N]");
+      if (P.boolean(s, "enabled", on)) {
+        f.selfCollision = on;
+      } else if (f.self.eta || f.self.rho0 || f.self.forceCap) {
+        f.selfCollision = true;
+      }
       if (const WorldNode* pairs = s.get("disabled_pairs")) {
         if (!pairs->isSequence()) {
           P.problems().add(pairs->where,

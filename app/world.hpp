@@ -73,13 +73,13 @@ struct ControllerSpec {
   TaskType task = TaskType::Position;
   /// Task gains; unset entries take the law family's defaults (see worlds/SCHEMA.md).
   std::optional<Vector3> kp, kd, ko, ka;
-  double xi = 10.0;           ///< khatib null-space damping ξ_q [1/s]
-  VectorX posture;            ///< null-space rest posture, size nv (default: the start q)
-  double postureOmega = 10.0; ///< ω of the default posture gains [rad/s] (app/posture_gains.hpp)
-  VectorX postureWeight;      ///< K_w, size nv (default: from postureOmega)
-  double postureGain = 1.0;   ///< α
-  VectorX jointDamping;       ///< K_q,d, size nv (default: from postureOmega)
-  VectorX jointStiffness;     ///< K_q,p of the velocity-based law (14), size nv (default: idem)
+  double xi = 10.0;            ///< khatib null-space damping ξ_q [1/s]
+  VectorX posture;             ///< null-space rest posture, size nv (default: the start q)
+  double postureOmega = 10.0;  ///< ω of the default posture gains [rad/s] (app/posture_gains.hpp)
+  VectorX postureWeight;       ///< K_w, size nv (default: from postureOmega)
+  double postureGain = 1.0;    ///< α
+  VectorX jointDamping;        ///< K_q,d, size nv (default: from postureOmega)
+  VectorX jointStiffness;      ///< K_q,p of the velocity-based law (14), size nv (default: idem)
 };
 
 /// Overrides of one FIRAS barrier of fields/ (η, ρ0, F_max); unset entries keep FieldOptions'
@@ -97,6 +97,8 @@ struct FieldSpec {
   std::optional<double> decoupledForceMax;  ///< [N]
   std::optional<double> damping;            ///< approach damping gain [N·s/m]; 0 switches it off
   double vMax = 0.3;                        ///< attractor speed limit V_max [m/s] (khatib 20-21)
+  /// Attractor angular speed limit W_max [rad/s] of the khatib law's orientation rows; unset = ∞.
+  std::optional<double> wMax;
   std::optional<bool> selfCollision;
   BarrierSpec self;
   /// Link-name pairs never checked for self-collision.

@@ -1,0 +1,21 @@
+name: puma_trap
+description: >-
+  A local minimum of the pure potential field: a wide wall stands square across the straight line
+  from the hand to the goal. The attractor pulls the hand into the wall, the FIRAS field pushes it
+  back, and the two balance in front of the wall: the arm stalls. The planner (planner/) frees it
+  with intermediate goals around the wall; without it the criteria are expected to fail.
+include: common/puma560.yaml
+simulation:
+  duration: 8
+obstacles:
+  wall:
+    type: box
+    size: [0.6, 0.04, 1.0]
+    position: [0.62, -0.05, 0.6]
+goals:
+  - position: [0.55, 0.35, 0.6]
+success:
+  within: 8
+  min_clearance: 0.02
+  expect: fail
+  reason: a pure potential field stalls in front of the wall (local minimum); needs the planner
