@@ -199,6 +199,36 @@ bool closestOnTetrahedron(Simplex& s, Vector3& v) {
   return true;
 }
 
+bool sweptPointOrSegment(const Shape& s) {
+  return s.type == ShapeType::Sphere || s.type == ShapeType::Capsule;
+}
+
+/// Cores that are points or segments touching at c: their Minkowski difference is flat (a point,
+/// segment or parallelogram) and contains the origin, so the swept shapes' penetration depth is
+/// exactly ra + rb, along the normal of that flat set, oriented from B's centre towards A's.
+void flatCoresInContact(const Shape& a, const SE3& X_WA, const Shape& b, const SE3& X_WB,
+                        const Vector3& c, ShapeDistance& out) {
+  const Vector3 centres = X_WA.p - X_WB.p;
+  const bool segmentA = a.type == ShapeType::Capsule, segmentB = b.type == ShapeType::Capsule;
+  const Vector3 axisA = X_WA.R.col(2), axisB = X_WB.R.col(2);
+  Vector3 n = Vector3::Zero();
+  if (segmentA && segmentB) n = axisA.cross(axisB);
+  if (n.squaredNorm() < 1e-24 && (segmentA || segmentB)) {
+    const Vector3& axis = segmentA ? axisA : axisB;
+    n = centres - centres.dot(axis) * axis;  // perpendicular to the (common) axis
+    if (n.squaredNorm() < 1e-24) n = axis.unitOrthogonal();
+  }
+  if (!segmentA && !segmentB) n = centres;
+  if (n.squaredNorm() < 1e-24) n = Vector3::UnitZ();
+  n.normalize();
+  if (n.dot(centres) < 0.0) n = -n;
+  const double ra = margin(a), rb = margin(b);
+  out.distance = -(ra + rb);
+  out.normal = n;
+  out.pointOnA = c - ra * n;
+  out.pointOnB = c + rb * n;
+}
+
 }  // namespace
 
 bool hasConvexCore(const Shape& shape) {
@@ -229,7 +259,7 @@ bool convexCoreDistance(const Shape& a, const SE3& X_WA, const Shape& b, const S
   Vector3 v = s.vertex[0].w;
   for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
     const double vv = v.squaredNorm();
-    if (vv <= kContact) return false;
+    if (vv <= kContact) break;
     const Vertex w = support(a, X_WA, b, X_WB, -v);
     if (vv - v.dot(w.w) <= kRelativeGap * vv) break;
     bool repeated = false;
@@ -258,7 +288,11 @@ bool convexCoreDistance(const Shape& a, const SE3& X_WA, const Shape& b, const S
     pB += s.lambda[i] * s.vertex[i].b;
   }
   const double coreDistance = v.norm();
-  if (coreDistance * coreDistance <= kContact) return false;
+  if (coreDistance * coreDistance <= kContact) {
+    if (!sweptPointOrSegment(a) || !sweptPointOrSegment(b)) return false;  // EPA's case
+    flatCoresInContact(a, X_WA, b, X_WB, 0.5 * (pA + pB), out);
+    return true;
+  }
   const Vector3 n = v / coreDistance;
   const double ra = margin(a), rb = margin(b);
   out.distance = coreDistance - ra - rb;

@@ -18,9 +18,10 @@ namespace cosmos::detail {
 /// mesh.
 bool hasConvexCore(const Shape& shape);
 
-/// Signed distance of A and B from the distance of their cores. Returns false, leaving `out`
-/// unspecified, when the cores intersect (penetration deeper than the margins): the caller then
-/// needs a penetration-depth method (EPA).
+/// Signed distance of A and B from the distance of their cores. Spheres and capsules whose cores
+/// touch are exact too (depth = the summed radii). Returns false, leaving `out` unspecified, when
+/// other cores intersect (penetration deeper than the margins): the caller then needs a
+/// penetration-depth method (EPA).
 bool convexCoreDistance(const Shape& a, const SE3& X_WA, const Shape& b, const SE3& X_WB,
                         ShapeDistance& out);
 

@@ -119,14 +119,37 @@ TEST(Gjk, ConvexMeshOfABoxIsTheBox) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int k = 0; k < 100; ++k) {
     const SE3 X_WA(randomRotation(rng), Vector3::Zero());
-    const SE3 X_WB(randomRotation(rng),
-                   Vector3(u(rng), u(rng), u(rng)).normalized() * 0.9);
+    const SE3 X_WB(randomRotation(rng), Vector3(u(rng), u(rng), u(rng)).normalized() * 0.9);
     const Shape other = k % 2 ? Shape::capsule(0.05, 0.2) : Shape::box(0.05, 0.1, 0.05);
     const ShapeDistance a = computeShapeDistance(hull, X_WA, other, X_WB);
     const ShapeDistance b = computeShapeDistance(box, X_WA, other, X_WB);
     EXPECT_NEAR(a.distance, b.distance, 1e-13);
     EXPECT_LT((a.pointOnA - b.pointOnA).norm(), 1e-9);
   }
+}
+
+TEST(Gjk, TouchingPointAndSegmentCoresPenetrateByTheSummedRadii) {
+  // Concentric spheres (FCL's EPA does not return here), a sphere centred on a capsule's axis,
+  // crossing capsules, parallel overlapping capsules.
+  const ShapeDistance s = computeShapeDistance(Shape::sphere(0.1), at(0.3, 0.2, 0.1),
+                                               Shape::sphere(0.05), at(0.3, 0.2, 0.1));
+  EXPECT_DOUBLE_EQ(s.distance, -0.15);
+  EXPECT_NEAR(s.normal.norm(), 1.0, 1e-15);
+  const ShapeDistance a = computeShapeDistance(Shape::sphere(0.05), at(0, 0, 0.1),
+                                               Shape::capsule(0.1, 0.4), at(0, 0, 0));
+  EXPECT_DOUBLE_EQ(a.distance, -0.15);
+  EXPECT_NEAR(a.normal.z(), 0.0, 1e-15);  // perpendicular to the axis
+  const SE3 across(Eigen::AngleAxisd(M_PI / 2, Vector3::UnitX()).toRotationMatrix(),
+                   Vector3(0, 0, 0.05));
+  const ShapeDistance c = computeShapeDistance(Shape::capsule(0.1, 0.4), at(0, 0, 0),
+                                               Shape::capsule(0.05, 0.6), across);
+  EXPECT_DOUBLE_EQ(c.distance, -0.15);
+  EXPECT_NEAR(std::abs(c.normal.x()), 1.0, 1e-15);  // normal of the plane of both axes
+  EXPECT_LT((c.pointOnA - c.pointOnB).norm() - 0.15, 1e-15);
+  const ShapeDistance p = computeShapeDistance(Shape::capsule(0.1, 0.4), at(0, 0, 0),
+                                               Shape::capsule(0.1, 0.4), at(0, 0, 0.2));
+  EXPECT_DOUBLE_EQ(p.distance, -0.2);
+  EXPECT_NEAR(p.normal.z(), 0.0, 1e-15);
 }
 
 // ---- Optimality certificate for random poses --------------------------------------------------
@@ -145,10 +168,8 @@ TEST(Gjk, RandomPairsSatisfyTheSeparatingPlaneCertificate) {
   for (const Shape& a : shapes) {
     for (const Shape& b : shapes) {
       for (int k = 0; k < 300; ++k) {
-        const SE3 X_WA(randomRotation(rng),
-                       Vector3(u(rng), u(rng), u(rng)) * 0.3);
-        const SE3 X_WB(randomRotation(rng),
-                       Vector3(u(rng), u(rng), u(rng)) * 0.3);
+        const SE3 X_WA(randomRotation(rng), Vector3(u(rng), u(rng), u(rng)) * 0.3);
+        const SE3 X_WB(randomRotation(rng), Vector3(u(rng), u(rng), u(rng)) * 0.3);
         const ShapeDistance d = computeShapeDistance(a, X_WA, b, X_WB);
         if (d.distance <= 1e-3) continue;  // penetration: EPA's business, not this certificate
         ++checked;

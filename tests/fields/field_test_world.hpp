@@ -29,6 +29,7 @@ inline VectorX pumaReady() {
 /// link2 stays 8 cm above the base): disabled, as a world file would.
 inline CollisionOptions pumaSelfExclusions() {
   CollisionOptions o;
+  o.fuseCapsules = false;
   o.disabledLinkPairs = {
       {"link3", "link5"}, {"link3", "link6"}, {"link4", "link6"}, {"base_link", "link2"}};
   return o;
@@ -39,7 +40,13 @@ struct FieldWorld {
   Model model;
   CollisionModel world;
 
-  explicit FieldWorld(const CollisionOptions& options = {})
+  /// The tests name the URDF's own primitives (link4_collision_1 is the wrist sphere): no fusing.
+  static CollisionOptions unfused() {
+    CollisionOptions o;
+    o.fuseCapsules = false;
+    return o;
+  }
+  explicit FieldWorld(const CollisionOptions& options = unfused())
       : model(loadUrdf(kPumaUrdf)), world(loadCollisionModel(model, kPumaUrdf, options)) {}
   FieldWorld(Model m, CollisionModel w) : model(std::move(m)), world(std::move(w)) {}
 
