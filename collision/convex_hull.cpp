@@ -198,12 +198,7 @@ class Quickhull {
 std::shared_ptr<const TriangleMesh> convexHull(const TriangleMesh& mesh, const std::string& element,
                                                const std::string& file) {
   checkMesh(mesh, element, file);
-  Vector3 lo = mesh.vertices.front(), hi = lo;
-  for (const Vector3& v : mesh.vertices) {
-    lo = lo.cwiseMin(v);
-    hi = hi.cwiseMax(v);
-  }
-  Quickhull hull(mesh.vertices, 1e-10 * (hi - lo).norm());
+  Quickhull hull(mesh.vertices, 1e-10 * meshSize(mesh));
   if (!hull.build())
     throw LoadError(file, 0, element,
                     "mesh '" + mesh.name + "' is flat: its convex hull has no volume",

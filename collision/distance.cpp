@@ -31,9 +31,11 @@ std::shared_ptr<fcl::CollisionGeometryd> makeFclGeometry(const Shape& shape) {
       return std::make_shared<fcl::Halfspaced>(Vector3::UnitZ(), 0.0);
     case ShapeType::Mesh: {
       const TriangleMesh& mesh = *shape.triangleMesh;
+      const double size = meshSize(mesh);
       std::vector<fcl::Triangle> triangles;
       triangles.reserve(mesh.triangles.size());
-      for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+      for (const auto& t : mesh.triangles)
+        if (!zeroArea(mesh, t, size)) triangles.emplace_back(t[0], t[1], t[2]);
       auto bvh = std::make_shared<MeshBvh>();
       bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(mesh.vertices.size()));
       bvh->addSubModel(mesh.vertices, triangles);
@@ -124,8 +126,8 @@ bool inBox(const fcl::AABBd& box, const Vector3& p, double tolerance) {
          (p.array() <= box.max_.array() + tolerance).all();
 }
 
-/// The normal (pA − pB) / d, or, when |d| gives no direction, the direction between the shape
-/// frame origins.
+/// (pA − pB) / d into out.normal, or, when |d| ≤ 1e-9 m gives no direction, the direction
+/// between the shape frame origins.
 void setNormal(const SE3& X_WA, const SE3& X_WB, ShapeDistance& out) {
   constexpr double kMinDistance = 1e-9;  // [m] below this the points give no direction
   if (std::abs(out.distance) > kMinDistance) {
@@ -138,28 +140,6 @@ void setNormal(const SE3& X_WA, const SE3& X_WB, ShapeDistance& out) {
   }
   const Vector3 centres = X_WA.p - X_WB.p;
   out.normal = centres.norm() > 0.0 ? Vector3(centres.normalized()) : Vector3(Vector3::UnitZ());
-}
-
-/// A = general mesh, B = any shape but a half-space. The mesh goes first to FCL (see the header
-/// on swapped points).
-void meshDistance(const Shape& a, const SE3& X_WA, const fcl::CollisionObjectd& objA,
-                  const Shape& b, const SE3& X_WB, const fcl::CollisionObjectd& objB,
-                  const DistanceRequests& requests, fcl::DistanceResultd& result,
-                  fcl::CollisionResultd& contacts, ShapeDistance& out) {
-  if (b.type == ShapeType::Sphere) {
-    meshSphereDistance(a, X_WA, objA, b.size.x(), X_WB.p, out);
-    return;
-  }
-  result.clear();
-  fcl::distance(&objA, &objB, requests.separated, result);
-  if (result.min_distance > 0.0) {
-    out.distance = result.min_distance;
-    out.pointOnA = result.nearest_points[0];
-    out.pointOnB = result.nearest_points[1];
-    setNormal(X_WA, X_WB, out);
-    return;
-  }
-  meshPenetration(a, X_WA, objA, b, X_WB, objB, requests.triangleContacts, contacts, out);
 }
 
 }  // namespace

@@ -40,8 +40,10 @@
 //    and the point on the mesh s + δ_t n_t. For two meshes the triangles of both are tried. This
 //    is a separating-axis estimate over the face normals in contact: exact for a face contact
 //    with a convex mesh, an upper bound on the penetration depth in general;
-//  - surfaces reported touching but with no triangle in contact (tangency): distance 0, both
-//    points at the centre of the overlap of the bounding boxes.
+//  - surfaces touching, within GJK's tolerance (1e-6 m: FCL's distance reports contact, its
+//    collision test none) or to round-off (|d| ≤ 1e-9 m, where the points give no direction):
+//    distance 0 (or FCL's d), the normal of the face estimate above over the triangles FCL's
+//    distance found.
 #pragma once
 
 #include "collision/geometry.hpp"

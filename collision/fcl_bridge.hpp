@@ -24,7 +24,8 @@ namespace cosmos::detail {
 using MeshBvh = fcl::BVHModel<fcl::OBBRSSd>;
 
 /// The FCL geometry of a shape (half-space: the plane z = 0 with normal +z, solid below; Mesh: a
-/// MeshBvh whose triangle k is the mesh's triangle k; ConvexMesh: fcl::Convexd).
+/// MeshBvh of the mesh's vertices and its triangles of non-zero area (zeroArea), in order;
+/// ConvexMesh: fcl::Convexd).
 std::shared_ptr<fcl::CollisionGeometryd> makeFclGeometry(const Shape& shape);
 
 inline fcl::Transform3d toFcl(const SE3& X) {
@@ -62,19 +63,11 @@ void shapeDistance(const Shape& a, const SE3& X_WA, const fcl::CollisionObjectd&
 /// farthest along u (for a mesh, its vertex farthest along u), both in the shape frame.
 Vector3 supportPoint(const Shape& shape, const Vector3& u);
 
-/// General mesh M (objM holds its MeshBvh) against a sphere of radius r centred at c_W: the
-/// closest point of M's surface to the centre by a depth-first walk of the hierarchy (children
-/// nearest first, pruned by the distance to their oriented boxes), then the distance to the
-/// surface minus r. Writes `out` with A = the mesh, B = the sphere.
-void meshSphereDistance(const Shape& mesh, const SE3& X_WM, const fcl::CollisionObjectd& objM,
-                        double radius, const Vector3& c_W, ShapeDistance& out);
-
-/// General mesh M against a shape X (anything but a sphere or a half-space) whose surfaces
-/// intersect: the penetration estimate of distance.hpp from the triangles fcl::collide reports.
-/// Writes `out` with A = the mesh, B = X.
-void meshPenetration(const Shape& mesh, const SE3& X_WM, const fcl::CollisionObjectd& objM,
-                     const Shape& other, const SE3& X_WX, const fcl::CollisionObjectd& objX,
-                     const fcl::CollisionRequestd& request, fcl::CollisionResultd& contacts,
-                     ShapeDistance& out);
+/// A = general mesh (objA holds its MeshBvh), B = any shape but a half-space, as shapeDistance
+/// (collision/mesh_distance.cpp).
+void meshDistance(const Shape& a, const SE3& X_WA, const fcl::CollisionObjectd& objA,
+                  const Shape& b, const SE3& X_WB, const fcl::CollisionObjectd& objB,
+                  const DistanceRequests& requests, fcl::DistanceResultd& result,
+                  fcl::CollisionResultd& contacts, ShapeDistance& out);
 
 }  // namespace cosmos::detail

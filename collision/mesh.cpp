@@ -27,17 +27,6 @@ std::string format(const Vector3& v) {
   return out.str();
 }
 
-/// Length of the bounding-box diagonal of the vertices [m], the scale of mesh tolerances.
-double meshSize(const TriangleMesh& mesh) {
-  if (mesh.vertices.empty()) return 0.0;
-  Vector3 lo = mesh.vertices.front(), hi = lo;
-  for (const Vector3& v : mesh.vertices) {
-    lo = lo.cwiseMin(v);
-    hi = hi.cwiseMax(v);
-  }
-  return (hi - lo).norm();
-}
-
 /// Twice the triangle's area times its unit normal: (b − a) × (c − a).
 Vector3 areaVector(const TriangleMesh& mesh, const std::array<int, 3>& t) {
   const Vector3& a = mesh.vertices[t[0]];
@@ -76,6 +65,20 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
 }
 
 }  // namespace
+
+double meshSize(const TriangleMesh& mesh) {
+  if (mesh.vertices.empty()) return 0.0;
+  Vector3 lo = mesh.vertices.front(), hi = lo;
+  for (const Vector3& v : mesh.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  return (hi - lo).norm();
+}
+
+bool zeroArea(const TriangleMesh& mesh, const std::array<int, 3>& triangle, double size) {
+  return areaVector(mesh, triangle).norm() <= 1e-18 * size * size;
+}
 
 std::shared_ptr<const TriangleMesh> loadMesh(const std::string& path, const Vector3& scale,
                                              const std::string& element) {
@@ -128,11 +131,9 @@ void checkMesh(const TriangleMesh& mesh, const std::string& element, const std::
                         "mesh '" + mesh.name + "' triangle " + std::to_string(t) +
                             " has vertex index " + std::to_string(v) + " but the mesh has " +
                             std::to_string(n) + " vertices");
-  // Zero area relative to the mesh size: |(b − a) × (c − a)| ≤ 1e-18 L².
   const double size = meshSize(mesh);
-  const double minTwiceArea = 1e-18 * size * size;
   for (const auto& t : mesh.triangles)
-    if (areaVector(mesh, t).norm() > minTwiceArea) return;
+    if (!zeroArea(mesh, t, size)) return;
   throw LoadError(file, 0, element, "mesh '" + mesh.name + "' has only zero-area triangles",
                   "check the mesh scale and that the file holds surfaces");
 }
@@ -166,10 +167,8 @@ void checkConvexMesh(const TriangleMesh& mesh, const std::string& element,
     const auto& tri = mesh.triangles[t];
     const Vector3& a = mesh.vertices[tri[0]];
     sixVolume += a.dot(mesh.vertices[tri[1]].cross(mesh.vertices[tri[2]]));
-    const Vector3 area = areaVector(mesh, tri);
-    const double twiceArea = area.norm();
-    if (twiceArea <= 1e-18 * size * size) continue;  // no plane
-    const Vector3 normal = area / twiceArea;
+    if (zeroArea(mesh, tri, size)) continue;  // no plane
+    const Vector3 normal = areaVector(mesh, tri).normalized();
     for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
       const double height = normal.dot(mesh.vertices[v] - a);
       if (height > tolerance) {

@@ -22,6 +22,14 @@ struct TriangleMesh {
   std::vector<std::array<int, 3>> triangles;  ///< indices into vertices
 };
 
+/// Length of the bounding-box diagonal of the vertices [m], 0 without vertices: the scale of the
+/// mesh tolerances.
+double meshSize(const TriangleMesh& mesh);
+
+/// Whether the triangle has zero area at the mesh's scale `size` (meshSize):
+/// |(b − a) × (c − a)| ≤ 1e-18 size². Such triangles are allowed in a mesh but never queried.
+bool zeroArea(const TriangleMesh& mesh, const std::array<int, 3>& triangle, double size);
+
 /// Reads every mesh of a file with assimp, each placed by its node transforms (for COLLADA the
 /// <unit> scale is applied and <up_axis> ignored, as ROS tools read URDF meshes), and scales the
 /// vertices by `scale` (per axis; a negative factor mirrors the mesh, and the triangles are

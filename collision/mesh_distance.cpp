@@ -153,23 +153,24 @@ void addPseudoNormal(const MeshBvh& bvh, int node, PseudoNormal& pn) {
   ++pn.count;
 }
 
-/// Outward unit normal of triangle k of the mesh in the world, zero for a zero-area triangle.
-Vector3 triangleNormal(const TriangleMesh& mesh, int k, const SE3& X_WM) {
-  const auto& t = mesh.triangles[k];
-  const Vector3& a = mesh.vertices[t[0]];
-  const Vector3 area = (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a);
-  const double norm = area.norm();
-  return norm > 0.0 ? Vector3(X_WM.R * (area / norm)) : Vector3(Vector3::Zero());
+const MeshBvh& bvhOf(const fcl::CollisionObjectd& object) {
+  return static_cast<const MeshBvh&>(*object.collisionGeometry());
 }
 
-/// Triangle k of mesh M (pose X_WM) pushing shape X (pose X_WX) out along its normal n: the
-/// depth δ = n · v − n · s with s X's support point in −n. Keeps the triangle of smallest δ
-/// in `best` and writes the points with A = M when `meshIsA`, A = X otherwise.
-void tryTriangle(const Shape& m, const SE3& X_WM, int k, const Shape& x, const SE3& X_WX,
+/// Outward unit normal of the hierarchy's triangle k (never of zero area) in the world.
+Vector3 triangleNormal(const MeshBvh& bvh, int k, const SE3& X_WM) {
+  const fcl::Triangle& t = bvh.tri_indices[k];
+  const Vector3& a = bvh.vertices[t[0]];
+  return X_WM.R * (bvh.vertices[t[1]] - a).cross(bvh.vertices[t[2]] - a).normalized();
+}
+
+/// Triangle k of mesh M (hierarchy `bvh`, pose X_WM) pushing shape X (pose X_WX) out along its
+/// normal n: the depth δ = n · v − n · s with s X's support point in −n. Keeps the triangle of
+/// smallest δ in `best` and writes the points with A = M when `meshIsA`, A = X otherwise.
+void tryTriangle(const MeshBvh& bvh, const SE3& X_WM, int k, const Shape& x, const SE3& X_WX,
                  bool meshIsA, double& best, ShapeDistance& out) {
-  const Vector3 n = triangleNormal(*m.triangleMesh, k, X_WM);
-  if (n.isZero()) return;
-  const Vector3 v = X_WM.actPoint(m.triangleMesh->vertices[m.triangleMesh->triangles[k][0]]);
+  const Vector3 n = triangleNormal(bvh, k, X_WM);
+  const Vector3 v = X_WM.actPoint(bvh.vertices[bvh.tri_indices[k][0]]);
   const Vector3 s = X_WX.actPoint(supportPoint(x, X_WX.R.transpose() * (-n)));
   const double depth = n.dot(v - s);
   if (depth >= best) return;
@@ -186,11 +187,27 @@ void tryTriangle(const Shape& m, const SE3& X_WM, int k, const Shape& x, const S
   }
 }
 
-}  // namespace
+/// The face-normal estimate over the triangles FCL's distance found (b1 of mesh M, and b2 when
+/// X is a mesh too): the direction for surfaces that touch, where neither the points nor the
+/// contacts give one.
+ShapeDistance touchingFace(const SE3& X_WM, const fcl::CollisionObjectd& objM, const Shape& x,
+                           const SE3& X_WX, const fcl::CollisionObjectd& objX,
+                           const fcl::DistanceResultd& result, const Shape& m) {
+  ShapeDistance face;
+  double best = std::numeric_limits<double>::infinity();
+  tryTriangle(bvhOf(objM), X_WM, result.b1, x, X_WX, true, best, face);
+  if (x.type == ShapeType::Mesh)
+    tryTriangle(bvhOf(objX), X_WX, result.b2, m, X_WM, false, best, face);
+  return face;
+}
 
-void meshSphereDistance(const Shape& mesh, const SE3& X_WM, const fcl::CollisionObjectd& objM,
-                        double radius, const Vector3& c_W, ShapeDistance& out) {
-  const auto& bvh = static_cast<const MeshBvh&>(*objM.collisionGeometry());
+/// General mesh M (objM holds its MeshBvh) against a sphere of radius r centred at c_W: the
+/// closest point of M's surface to the centre by a depth-first walk of the hierarchy (children
+/// nearest first, pruned by the distance to their oriented boxes), then distance.hpp's rule.
+/// Writes `out` with A = the mesh, B = the sphere.
+void meshSphereDistance(const SE3& X_WM, const fcl::CollisionObjectd& objM, double radius,
+                        const Vector3& c_W, ShapeDistance& out) {
+  const MeshBvh& bvh = bvhOf(objM);
   PointQuery q;
   q.p = X_WM.actInvPoint(c_W);
   closestOnHierarchy(bvh, 0, q);
@@ -200,9 +217,8 @@ void meshSphereDistance(const Shape& mesh, const SE3& X_WM, const fcl::Collision
   // the surface with c outside: the same, distance d − r; with c inside: from c through p,
   // distance −(d + r). A centre on the surface leaves along the triangle's normal.
   constexpr double kMinDistance = 1e-12;  // [m] below this c − p gives no direction
-  Vector3 n = d > kMinDistance ? Vector3((c_W - closest_W) / d)
-                               : triangleNormal(*mesh.triangleMesh, q.triangle, X_WM);
-  if (n.isZero()) n = Vector3::UnitZ();  // a centre on a zero-area triangle
+  Vector3 n =
+      d > kMinDistance ? Vector3((c_W - closest_W) / d) : triangleNormal(bvh, q.triangle, X_WM);
   out.distance = d - radius;
   if (d < radius && d > kMinDistance) {
     PseudoNormal pn{q.p, q.closest, std::pow(d + kFeatureTolerance, 2)};
@@ -217,28 +233,65 @@ void meshSphereDistance(const Shape& mesh, const SE3& X_WM, const fcl::Collision
   out.normal = -n;
 }
 
-void meshPenetration(const Shape& mesh, const SE3& X_WM, const fcl::CollisionObjectd& objM,
-                     const Shape& other, const SE3& X_WX, const fcl::CollisionObjectd& objX,
-                     const fcl::CollisionRequestd& request, fcl::CollisionResultd& contacts,
-                     ShapeDistance& out) {
+/// General mesh M against a shape X (anything but a sphere or a half-space) whose surfaces
+/// intersect or touch by FCL's distance `touching` (≤ 0, mesh first): the penetration estimate
+/// of distance.hpp from the triangles fcl::collide reports. Writes `out` with A = the mesh,
+/// B = X.
+void meshPenetration(const Shape& m, const SE3& X_WM, const fcl::CollisionObjectd& objM,
+                     const Shape& x, const SE3& X_WX, const fcl::CollisionObjectd& objX,
+                     const fcl::DistanceResultd& touching, const fcl::CollisionRequestd& request,
+                     fcl::CollisionResultd& contacts, ShapeDistance& out) {
   contacts.clear();
   fcl::collide(&objM, &objX, request, contacts);
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < contacts.numContacts(); ++k) {
     const fcl::Contactd& contact = contacts.getContact(k);
-    tryTriangle(mesh, X_WM, contact.b1, other, X_WX, true, best, out);
-    if (other.type == ShapeType::Mesh)
-      tryTriangle(other, X_WX, contact.b2, mesh, X_WM, false, best, out);
+    tryTriangle(bvhOf(objM), X_WM, contact.b1, x, X_WX, true, best, out);
+    if (x.type == ShapeType::Mesh)
+      tryTriangle(bvhOf(objX), X_WX, contact.b2, m, X_WM, false, best, out);
   }
   if (best < std::numeric_limits<double>::infinity()) return;
-  // Touching without a triangle in contact: distance 0 at the middle of the boxes' overlap.
-  const fcl::AABBd& boxM = objM.getAABB();
-  const fcl::AABBd& boxX = objX.getAABB();
+  // No triangle in contact: the surfaces touch, within GJK's tolerance (1e-6 m) where FCL's
+  // distance reports contact (−1, no points) and fcl::collide none, or exactly (two meshes:
+  // distance 0 with points). Distance 0, the face estimate's normal, FCL's points if it gave
+  // them, else the middle of the face estimate's.
+  const ShapeDistance face = touchingFace(X_WM, objM, x, X_WX, objX, touching, m);
   out.distance = 0.0;
-  out.pointOnA = 0.5 * (boxM.min_.cwiseMax(boxX.min_) + boxM.max_.cwiseMin(boxX.max_));
-  out.pointOnB = out.pointOnA;
-  const Vector3 centres = X_WM.p - X_WX.p;
-  out.normal = centres.norm() > 0.0 ? Vector3(centres.normalized()) : Vector3(Vector3::UnitZ());
+  out.normal = face.normal;
+  if (touching.min_distance == 0.0) {
+    out.pointOnA = touching.nearest_points[0];
+    out.pointOnB = touching.nearest_points[1];
+  } else {
+    out.pointOnA = 0.5 * (face.pointOnA + face.pointOnB);
+    out.pointOnB = out.pointOnA;
+  }
+}
+
+}  // namespace
+
+// The mesh goes first to FCL: see distance.hpp on swapped points.
+void meshDistance(const Shape& a, const SE3& X_WA, const fcl::CollisionObjectd& objA,
+                  const Shape& b, const SE3& X_WB, const fcl::CollisionObjectd& objB,
+                  const DistanceRequests& requests, fcl::DistanceResultd& result,
+                  fcl::CollisionResultd& contacts, ShapeDistance& out) {
+  if (b.type == ShapeType::Sphere) {
+    meshSphereDistance(X_WA, objA, b.size.x(), X_WB.p, out);
+    return;
+  }
+  result.clear();
+  fcl::distance(&objA, &objB, requests.separated, result);
+  if (result.min_distance <= 0.0) {
+    meshPenetration(a, X_WA, objA, b, X_WB, objB, result, requests.triangleContacts, contacts, out);
+    return;
+  }
+  out.distance = result.min_distance;
+  out.pointOnA = result.nearest_points[0];
+  out.pointOnB = result.nearest_points[1];
+  // Touching to round-off: the points give no direction (setNormal's 1e-9 m), the faces do.
+  constexpr double kMinDistance = 1e-9;  // [m]
+  out.normal = result.min_distance > kMinDistance
+                   ? Vector3((out.pointOnA - out.pointOnB).normalized())
+                   : touchingFace(X_WA, objA, b, X_WB, objB, result, a).normal;
 }
 
 }  // namespace cosmos::detail

@@ -472,6 +472,55 @@ TEST(MeshDistance, FacePenetrationOfTwoMeshes) {
   EXPECT_LT((c.normal - z).norm(), kExact);
 }
 
+// Resting on the top face within GJK's tolerance (1e-6 m), where FCL's distance reports contact
+// and its collision test finds no triangle: distance 0 to within that tolerance, the face's
+// normal, the points on the face.
+TEST(MeshDistance, TouchingWithinTheGjkTolerance) {
+  const Shape mesh = Shape::mesh(share(boxMesh(0.1, 0.1, 0.1)));
+  const SE3 X_WM = rotated(Vector3(1, 2, 3), 0.7, {1, 2, 3});
+  const Vector3 z = X_WM.R.col(2);
+  for (const double gap : {-1e-8, 0.0, 1e-8, 1e-7, 5e-7}) {
+    const std::vector<PrimitiveCase> resting = {
+        {"capsule", Shape::capsule(0.05, 0.1), X_WM * at(0.03, 0.02, 0.2 + gap)},
+        {"cylinder", Shape::cylinder(0.03, 0.1), X_WM * at(0.03, 0.02, 0.15 + gap)},
+        {"box", Shape::box(0.02, 0.03, 0.04), X_WM * at(0.03, 0.02, 0.14 + gap)},
+        {"mesh", Shape::mesh(share(boxMesh(0.02, 0.03, 0.04))), X_WM * at(0.03, 0.02, 0.14 + gap)},
+    };
+    for (const PrimitiveCase& c : resting) {
+      const std::string what = std::string(c.name) + " gap " + std::to_string(gap);
+      const ShapeDistance r = computeShapeDistance(mesh, X_WM, c.other, c.X_WO);
+      EXPECT_NEAR(r.distance, gap, 1e-6) << what;
+      EXPECT_LT((r.normal + z).norm(), 1e-6) << what;
+      for (const Vector3& p : {r.pointOnA, r.pointOnB}) {
+        const Vector3 local = X_WM.actInvPoint(p);
+        EXPECT_NEAR(local.z(), 0.1, 1e-6) << what;
+        EXPECT_LE((local.head<2>() - Vector3(0.03, 0.02, 0).head<2>()).norm(), 0.05) << what;
+      }
+      if (c.other.type == ShapeType::Capsule) {
+        EXPECT_LT((X_WM.actInvPoint(r.pointOnA) - Vector3(0.03, 0.02, 0.1)).norm(), 1e-5) << what;
+      }
+      const ShapeDistance s = computeShapeDistance(c.other, c.X_WO, mesh, X_WM);
+      EXPECT_NEAR(s.distance, r.distance, 1e-6) << what;
+      EXPECT_LT((s.normal - z).norm(), 1e-6) << what;
+    }
+  }
+}
+
+// Zero-area triangles (allowed in a general mesh) are left out of the hierarchy: the same
+// distances in and out of contact.
+TEST(MeshDistance, ZeroAreaTrianglesChangeNothing) {
+  TriangleMesh slivers = boxMesh(0.1, 0.1, 0.1);
+  slivers.vertices.emplace_back(0.0, 0.0, 0.1);  // on the top face, between corners 4 and 7
+  slivers.triangles.insert(slivers.triangles.end(), {{4, 7, 8}, {4, 4, 5}, {8, 8, 8}});
+  const Shape clean = Shape::mesh(share(boxMesh(0.1, 0.1, 0.1)));
+  const Shape withSlivers = Shape::mesh(share(slivers));
+  for (const PrimitiveCase& c : aroundTheCube(SE3{})) {
+    const ShapeDistance a = computeShapeDistance(clean, SE3{}, c.other, c.X_WO);
+    const ShapeDistance b = computeShapeDistance(withSlivers, SE3{}, c.other, c.X_WO);
+    expectSame(b, a, 1e-12, 1e-12, 1e-12, c.name);
+  }
+}
+
 // ---- Brute force on sampled surfaces ---------------------------------------------------------
 
 // A general mesh against a sphere, a capsule and a box at random poses: the reported distance
