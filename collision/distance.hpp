@@ -20,30 +20,33 @@
 //    convex meshes) distances to about 1e-6 m.
 //  - mesh–sphere: FCL's sphere–triangle routine returns points in the sphere's and the mesh's
 //    own frames and leaves the distance uninitialised when the sphere cuts a triangle; COSMOS
-//    walks FCL's hierarchy itself with an exact point–triangle distance (Ericson, Real-Time
-//    Collision Detection, 2005, §5.1.5) instead.
+//    walks FCL's hierarchy itself with exact point–triangle distances (Ericson, Real-Time
+//    Collision Detection, 2005, §5.1.5) instead, and does the same for a capsule's axis
+//    (segment–triangle, §5.1.9), about 15 times faster than FCL's GJK per triangle.
 //
 // Meshes. A convex mesh (ShapeType::ConvexMesh) is a solid handled like a primitive: GJK, and EPA
 // when penetrating. A general mesh (ShapeType::Mesh) is a surface: FCL's hierarchy gives the
 // exact distance between surfaces, which cannot tell inside from outside. So:
 //  - separated surfaces: the distance between them (positive), also when B lies wholly inside a
 //    closed mesh A, which this representation cannot detect (use a convex mesh when it matters);
-//  - a sphere (centre c, radius r) cutting the surface, p the surface point closest to c at
-//    distance d < r: with c outside (the side the triangles face, by the angle-weighted
-//    pseudo-normal at p) distance d − r, normal along c − p; with c inside, distance −(d + r),
-//    normal along p − c (out through the nearest surface point). Exact for a convex mesh;
-//  - any other shape X cutting the surface: for each triangle t that fcl::collide reports in
-//    contact (up to 256), with outward unit normal n_t (counter-clockwise winding, as STL and
-//    OBJ store it) and a vertex v_t, the depth δ_t = n_t · v_t − min_{x∈X} n_t · x moves X
-//    along n_t until it is wholly in front of t's plane; the reported distance is −min_t δ_t,
-//    the normal that n_t, the point on X its support point s (the point of X deepest behind t)
-//    and the point on the mesh s + δ_t n_t. For two meshes the triangles of both are tried. This
-//    is a separating-axis estimate over the face normals in contact: exact for a face contact
-//    with a convex mesh, an upper bound on the penetration depth in general;
+//  - a sphere (centre c, radius r) or a capsule (c the point of its axis closest to the
+//    surface) cutting the surface, p the surface point closest to c at distance 0 < d < r:
+//    with c outside (the side the triangles face, by the angle-weighted pseudo-normal at p)
+//    distance d − r, normal along c − p; with c inside, distance −(d + r), normal along p − c
+//    (out through the nearest surface point). Exact for a convex mesh;
+//  - any other shape X, or a capsule whose axis meets the surface, cutting the surface: for
+//    each triangle t that fcl::collide reports in contact (up to 256), with outward unit
+//    normal n_t (counter-clockwise winding, as STL and OBJ store it) and a vertex v_t, the
+//    depth δ_t = n_t · v_t − min_{x∈X} n_t · x moves X along n_t until it is wholly in front
+//    of t's plane; the reported distance is −min_t δ_t, the normal that n_t, the point on X
+//    its support point s (the point of X deepest behind t) and the point on the mesh
+//    s + δ_t n_t. For two meshes the triangles of both are tried. This is a separating-axis
+//    estimate over the face normals in contact: exact for a face contact with a convex mesh,
+//    an upper bound on the penetration depth in general;
 //  - surfaces touching, within GJK's tolerance (1e-6 m: FCL's distance reports contact, its
-//    collision test none) or to round-off (|d| ≤ 1e-9 m, where the points give no direction):
-//    distance 0 (or FCL's d), the normal of the face estimate above over the triangles FCL's
-//    distance found.
+//    collision test none) or to round-off (|d| ≤ 1e-9 m, where the points give no
+//    direction): distance 0 (or FCL's d), the normal of the face estimate above over the
+//    triangles FCL's distance found.
 #pragma once
 
 #include "collision/geometry.hpp"

@@ -1,13 +1,20 @@
-// General-mesh narrow phase that FCL 0.7 does not give (see distance.hpp): the closest surface
-// point to a sphere's centre over FCL's bounding-volume hierarchy, and the penetration estimate
-// from the triangles in contact.
+// General-mesh narrow phase that FCL 0.7 does not give (see distance.hpp): the closest points of
+// the surface and a segment (a sphere's centre, a capsule's axis) over FCL's bounding-volume
+// hierarchy, and the penetration estimate from the triangles in contact.
 //
-// Inside or outside, for a sphere cutting the surface: the sign of (c − p) · N at the surface
-// point p closest to the centre c, with N the angle-weighted pseudo-normal of the feature p lies
-// on (Bærentzen & Aanæs, "Signed distance computation using the angle weighted pseudonormal",
-// IEEE TVCG 11(3), 2005): Σ α_t n_t over the triangles t containing p, α_t the angle of t at p
-// (2π inside a face, π on an edge, the corner angle at a vertex). It is exact for a closed,
-// consistently oriented mesh, where a single face normal is not at an edge or a vertex.
+// The walk is depth first, the nearer child first, pruned by a lower bound on the distance from
+// the segment to a node's oriented box: the distance from the box to the segment's bounding box
+// in the box's axes (exact for a point). At a leaf, the closest points of segment PQ and
+// triangle abc: zero where PQ crosses the triangle, else the nearest of P and Q to the triangle
+// and of PQ to its three edges (Ericson, Real-Time Collision Detection, 2005, §5.1.9 for two
+// segments, §5.1.5 below for a point and a triangle).
+//
+// Inside or outside, for a sphere or capsule cutting the surface: the sign of (c − p) · N at the
+// surface point p closest to the segment point c, with N the angle-weighted pseudo-normal of the
+// feature p lies on (Bærentzen & Aanæs, "Signed distance computation using the angle weighted
+// pseudonormal", IEEE TVCG 11(3), 2005): Σ α_t n_t over the triangles t containing p, α_t the angle
+// of t at p (2π inside a face, π on an edge, the corner angle at a vertex). It is exact for a
+// closed, consistently oriented mesh, where a single face normal is not at an edge or a vertex.
 //
 // Closest point of a triangle (a, b, c) to p (Ericson, Real-Time Collision Detection, 2005,
 // §5.1.5): with ab = b − a, ac = c − a and the dot products d1…d6 of ab, ac with p − a, p − b,
@@ -64,11 +71,101 @@ Vector3 closestPointOnTriangle(const Vector3& p, const Vector3& a, const Vector3
   return a + ab * (vb * denominator) + ac * (vc * denominator);
 }
 
-/// Squared distance from p to an oriented box (centre To, axes the columns of `axis`,
-/// half-extents `extent`), zero inside.
-double boxDistance2(const fcl::OBBd& box, const Vector3& p) {
-  const Vector3 local = box.axis.transpose() * (p - box.To);
-  return (local.cwiseAbs() - box.extent).cwiseMax(0.0).squaredNorm();
+/// Closest points of segments p1q1 and p2q2 (Ericson §5.1.9): p1 + s d1 and p2 + t d2 with
+/// s, t ∈ [0, 1] minimising the distance; a zero-length segment is its point.
+void closestSegmentSegment(const Vector3& p1, const Vector3& q1, const Vector3& p2,
+                           const Vector3& q2, Vector3& c1, Vector3& c2) {
+  const Vector3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0.0, t = 0.0;
+  if (a == 0.0 && e == 0.0) {
+  } else if (a == 0.0) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e == 0.0) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denominator = a * e - b * b;
+      s = denominator > 0.0 ? std::clamp((b * f - c * e) / denominator, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  c1 = p1 + s * d1;
+  c2 = p2 + t * d2;
+}
+
+/// Closest points of the segment PQ and the hierarchy's triangle k (never of zero area).
+struct SegmentQuery {
+  Vector3 P, Q;  // mesh frame; P = Q for a point
+  double best2 = std::numeric_limits<double>::infinity();
+  Vector3 onSegment = Vector3::Zero();
+  Vector3 onMesh = Vector3::Zero();
+  int triangle = -1;
+};
+
+void closestSegmentTriangle(const MeshBvh& bvh, int k, SegmentQuery& q) {
+  const fcl::Triangle& t = bvh.tri_indices[k];
+  const Vector3 v[3] = {bvh.vertices[t[0]], bvh.vertices[t[1]], bvh.vertices[t[2]]};
+  const auto consider = [&](const Vector3& onSegment, const Vector3& onMesh) {
+    const double d2 = (onSegment - onMesh).squaredNorm();
+    if (d2 < q.best2) {
+      q.best2 = d2;
+      q.onSegment = onSegment;
+      q.onMesh = onMesh;
+      q.triangle = k;
+    }
+  };
+  consider(q.P, closestPointOnTriangle(q.P, v[0], v[1], v[2]));
+  if (q.P == q.Q) return;
+  consider(q.Q, closestPointOnTriangle(q.Q, v[0], v[1], v[2]));
+  for (int e = 0; e < 3; ++e) {
+    Vector3 onSegment, onEdge;
+    closestSegmentSegment(q.P, q.Q, v[e], v[(e + 1) % 3], onSegment, onEdge);
+    consider(onSegment, onEdge);
+  }
+  // PQ crossing the triangle's plane inside the triangle.
+  const Vector3 n = (v[1] - v[0]).cross(v[2] - v[0]);
+  const double hP = n.dot(q.P - v[0]), hQ = n.dot(q.Q - v[0]);
+  if ((hP > 0.0) == (hQ > 0.0) || hP == hQ) return;
+  const Vector3 X = q.P + hP / (hP - hQ) * (q.Q - q.P);
+  for (int e = 0; e < 3; ++e)
+    if ((v[(e + 1) % 3] - v[e]).cross(X - v[e]).dot(n) < 0.0) return;
+  consider(X, X);
+}
+
+/// Lower bound on the squared distance from the segment to an oriented box (centre To, axes the
+/// columns of `axis`, half-extents `extent`): from the box to the segment's bounding box in the
+/// box's axes; exact for a point.
+double boxLowerBound2(const fcl::OBBd& box, const SegmentQuery& q) {
+  const Vector3 p = box.axis.transpose() * (q.P - box.To);
+  const Vector3 r = box.axis.transpose() * (q.Q - box.To);
+  const Vector3 gap = (p.cwiseMin(r) - box.extent).cwiseMax(-box.extent - p.cwiseMax(r));
+  return gap.cwiseMax(0.0).squaredNorm();
+}
+
+void closestOnHierarchy(const MeshBvh& bvh, int node, SegmentQuery& q) {
+  const fcl::BVNode<fcl::OBBRSSd>& n = bvh.getBV(node);
+  if (n.isLeaf()) {
+    closestSegmentTriangle(bvh, n.primitiveId(), q);
+    return;
+  }
+  int near = n.leftChild(), far = n.rightChild();
+  double nearBound = boxLowerBound2(bvh.getBV(near).bv.obb, q);
+  double farBound = boxLowerBound2(bvh.getBV(far).bv.obb, q);
+  if (farBound < nearBound) {
+    std::swap(near, far);
+    std::swap(nearBound, farBound);
+  }
+  if (nearBound < q.best2) closestOnHierarchy(bvh, near, q);
+  if (farBound < q.best2) closestOnHierarchy(bvh, far, q);
 }
 
 Vector3 closestOnTriangle(const MeshBvh& bvh, int k, const Vector3& p) {
@@ -76,35 +173,10 @@ Vector3 closestOnTriangle(const MeshBvh& bvh, int k, const Vector3& p) {
   return closestPointOnTriangle(p, bvh.vertices[t[0]], bvh.vertices[t[1]], bvh.vertices[t[2]]);
 }
 
-/// Closest point of the mesh surface to p, all in the mesh frame.
-struct PointQuery {
-  Vector3 p;
-  double best2 = std::numeric_limits<double>::infinity();
-  Vector3 closest = Vector3::Zero();
-  int triangle = -1;
-};
-
-void closestOnHierarchy(const MeshBvh& bvh, int node, PointQuery& q) {
-  const fcl::BVNode<fcl::OBBRSSd>& n = bvh.getBV(node);
-  if (n.isLeaf()) {
-    const Vector3 c = closestOnTriangle(bvh, n.primitiveId(), q.p);
-    const double d2 = (c - q.p).squaredNorm();
-    if (d2 < q.best2) {
-      q.best2 = d2;
-      q.closest = c;
-      q.triangle = n.primitiveId();
-    }
-    return;
-  }
-  int near = n.leftChild(), far = n.rightChild();
-  double nearBound = boxDistance2(bvh.getBV(near).bv.obb, q.p);
-  double farBound = boxDistance2(bvh.getBV(far).bv.obb, q.p);
-  if (farBound < nearBound) {
-    std::swap(near, far);
-    std::swap(nearBound, farBound);
-  }
-  if (nearBound < q.best2) closestOnHierarchy(bvh, near, q);
-  if (farBound < q.best2) closestOnHierarchy(bvh, far, q);
+/// Squared distance from p to an oriented box, zero inside.
+double boxDistance2(const fcl::OBBd& box, const Vector3& p) {
+  const Vector3 local = box.axis.transpose() * (p - box.To);
+  return (local.cwiseAbs() - box.extent).cwiseMax(0.0).squaredNorm();
 }
 
 constexpr double kFeatureTolerance = 1e-9;  // [m] a triangle within this of p contains p
@@ -201,36 +273,44 @@ ShapeDistance touchingFace(const SE3& X_WM, const fcl::CollisionObjectd& objM, c
   return face;
 }
 
-/// General mesh M (objM holds its MeshBvh) against a sphere of radius r centred at c_W: the
-/// closest point of M's surface to the centre by a depth-first walk of the hierarchy (children
-/// nearest first, pruned by the distance to their oriented boxes), then distance.hpp's rule.
-/// Writes `out` with A = the mesh, B = the sphere.
-void meshSphereDistance(const SE3& X_WM, const fcl::CollisionObjectd& objM, double radius,
-                        const Vector3& c_W, ShapeDistance& out) {
+/// General mesh M (objM holds its MeshBvh) against the sphere of radius r swept along the
+/// segment P_W Q_W (a sphere: P = Q; a capsule: its axis): the closest points of M's surface and
+/// the segment by the walk of the hierarchy, then distance.hpp's rule. Writes `out` with A = the
+/// mesh, B = the swept sphere, and returns true; returns false, with the triangle it meets in
+/// `crossed`, when a capsule's axis meets the surface (the caller estimates that penetration).
+bool meshSweptSphereDistance(const SE3& X_WM, const fcl::CollisionObjectd& objM, const Vector3& P_W,
+                             const Vector3& Q_W, double radius, ShapeDistance& out, int& crossed) {
   const MeshBvh& bvh = bvhOf(objM);
-  PointQuery q;
-  q.p = X_WM.actInvPoint(c_W);
+  SegmentQuery q;
+  q.P = X_WM.actInvPoint(P_W);
+  q.Q = P_W == Q_W ? q.P : X_WM.actInvPoint(Q_W);
   closestOnHierarchy(bvh, 0, q);
   const double d = std::sqrt(q.best2);
-  const Vector3 closest_W = X_WM.actPoint(q.closest);
-  // n: the direction the sphere leaves the surface along. Separated: from p towards c. Cutting
-  // the surface with c outside: the same, distance d − r; with c inside: from c through p,
-  // distance −(d + r). A centre on the surface leaves along the triangle's normal.
+  const Vector3 onMesh_W = X_WM.actPoint(q.onMesh), onSegment_W = X_WM.actPoint(q.onSegment);
+  // n: the direction the swept sphere leaves the surface along, c its segment's closest point.
+  // Separated: from p towards c. Cutting the surface with c outside: the same, distance d − r;
+  // with c inside: from c through p, distance −(d + r). A sphere's centre on the surface leaves
+  // along the triangle's normal.
   constexpr double kMinDistance = 1e-12;  // [m] below this c − p gives no direction
-  Vector3 n =
-      d > kMinDistance ? Vector3((c_W - closest_W) / d) : triangleNormal(bvh, q.triangle, X_WM);
+  if (d <= kMinDistance && q.P != q.Q) {
+    crossed = q.triangle;
+    return false;
+  }
+  Vector3 n = d > kMinDistance ? Vector3((onSegment_W - onMesh_W) / d)
+                               : triangleNormal(bvh, q.triangle, X_WM);
   out.distance = d - radius;
   if (d < radius && d > kMinDistance) {
-    PseudoNormal pn{q.p, q.closest, std::pow(d + kFeatureTolerance, 2)};
+    PseudoNormal pn{q.onSegment, q.onMesh, std::pow(d + kFeatureTolerance, 2)};
     addPseudoNormal(bvh, 0, pn);
-    if ((q.p - q.closest).dot(pn.sum) < 0.0) {
+    if ((q.onSegment - q.onMesh).dot(pn.sum) < 0.0) {
       n = -n;
       out.distance = -(d + radius);
     }
   }
-  out.pointOnA = closest_W;
-  out.pointOnB = c_W - radius * n;
+  out.pointOnA = onMesh_W;
+  out.pointOnB = onSegment_W - radius * n;
   out.normal = -n;
+  return true;
 }
 
 /// General mesh M against a shape X (anything but a sphere or a half-space) whose surfaces
@@ -274,8 +354,16 @@ void meshDistance(const Shape& a, const SE3& X_WA, const fcl::CollisionObjectd& 
                   const Shape& b, const SE3& X_WB, const fcl::CollisionObjectd& objB,
                   const DistanceRequests& requests, fcl::DistanceResultd& result,
                   fcl::CollisionResultd& contacts, ShapeDistance& out) {
-  if (b.type == ShapeType::Sphere) {
-    meshSphereDistance(X_WA, objA, b.size.x(), X_WB.p, out);
+  if (b.type == ShapeType::Sphere || b.type == ShapeType::Capsule) {
+    const Vector3 halfAxis = 0.5 * b.size.z() * X_WB.R.col(2);  // zero for a sphere
+    int crossed = -1;
+    if (meshSweptSphereDistance(X_WA, objA, X_WB.p - halfAxis, X_WB.p + halfAxis, b.size.x(), out,
+                                crossed))
+      return;
+    result.clear();  // as FCL's distance reports a contact: no points, the triangle met
+    result.update(-1.0, objA.collisionGeometry().get(), objB.collisionGeometry().get(), crossed,
+                  fcl::DistanceResultd::NONE);
+    meshPenetration(a, X_WA, objA, b, X_WB, objB, result, requests.triangleContacts, contacts, out);
     return;
   }
   result.clear();

@@ -315,6 +315,7 @@ std::vector<PrimitiveCase> aroundTheCube(const SE3& X_WC) {
       {"sphere_penetrating_face", Shape::sphere(0.05), place(at(0.03, 0.02, 0.13))},
       {"capsule_tilted", Shape::capsule(0.03, 0.2), place(rotated({1, 0, 0}, 0.3, {0.02, 0, 0.3}))},
       {"capsule_penetrating_face", Shape::capsule(0.05, 0.1), place(at(0.03, 0.02, 0.18))},
+      {"capsule_axis_through_face", Shape::capsule(0.03, 0.1), place(at(0.03, 0.02, 0.1))},
       {"box_tilted", Shape::box(0.05, 0.06, 0.07), place(at(0.05, 0.3, 0.1) * tilt)},
       {"box_penetrating_face", Shape::box(0.05, 0.05, 0.05), place(at(0.02, 0.01, 0.13))},
       {"cylinder_tilted", Shape::cylinder(0.04, 0.2), place(at(-0.3, 0.05, 0.1) * tilt)},
@@ -506,12 +507,14 @@ TEST(MeshDistance, TouchingWithinTheGjkTolerance) {
   }
 }
 
-// Zero-area triangles (allowed in a general mesh) are left out of the hierarchy: the same
-// distances in and out of contact.
-TEST(MeshDistance, ZeroAreaTrianglesChangeNothing) {
+// Zero-area triangles (allowed in a general mesh) are left out of the hierarchy, and a sliver
+// on a face (sin of its angles below 1e-12: its edges stand in for it) changes nothing: the
+// same distances in and out of contact.
+TEST(MeshDistance, ZeroAreaTrianglesAndSliversChangeNothing) {
   TriangleMesh slivers = boxMesh(0.1, 0.1, 0.1);
-  slivers.vertices.emplace_back(0.0, 0.0, 0.1);  // on the top face, between corners 4 and 7
-  slivers.triangles.insert(slivers.triangles.end(), {{4, 7, 8}, {4, 4, 5}, {8, 8, 8}});
+  slivers.vertices.emplace_back(0.0, 0.0, 0.1);       // on the top face, between corners 4 and 7
+  slivers.vertices.emplace_back(-7e-14, 7e-14, 0.1);  // 1e-13 off that diagonal, on the face
+  slivers.triangles.insert(slivers.triangles.end(), {{4, 7, 8}, {4, 4, 5}, {8, 8, 8}, {4, 7, 9}});
   const Shape clean = Shape::mesh(share(boxMesh(0.1, 0.1, 0.1)));
   const Shape withSlivers = Shape::mesh(share(slivers));
   for (const PrimitiveCase& c : aroundTheCube(SE3{})) {

@@ -1,0 +1,150 @@
+// One mesh distance query through computeProximity: a CollisionModel with one link geometry
+// (sphere or capsule on the hand of the Panda) and one obstacle, prepared once, so each
+// iteration is the placement, the AABB test and the narrow phase of exactly one pair. The
+// obstacles are the bundled bin (worlds/meshes/bin.dae, 60 triangles) as a general mesh and as
+// its convex hull, and a 1280-triangle icosphere as a general mesh; the link geometry hangs 2 cm
+// above the bin's bottom, the hull's top or the sphere's top, with ρ0 = 0.1 m.
+//
+// Median over repetitions, as reported:
+//   ./build/tests/bench_collision_mesh --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "collision/collision_model.hpp"
+#include "core/kinematics.hpp"
+#include "core/urdf.hpp"
+
+namespace {
+
+using namespace cosmos;
+
+constexpr double kRho0 = 0.1;  // [m]
+
+/// Icosahedron subdivided `levels` times onto the sphere of radius r (20 · 4^levels triangles).
+std::shared_ptr<const TriangleMesh> icosphere(double r, int levels) {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  TriangleMesh m;
+  m.name = "icosphere";
+  for (const Vector3& v :
+       {Vector3(-1, t, 0), Vector3(1, t, 0), Vector3(-1, -t, 0), Vector3(1, -t, 0),
+        Vector3(0, -1, t), Vector3(0, 1, t), Vector3(0, -1, -t), Vector3(0, 1, -t),
+        Vector3(t, 0, -1), Vector3(t, 0, 1), Vector3(-t, 0, -1), Vector3(-t, 0, 1)})
+    m.vertices.push_back(r * v.normalized());
+  m.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                 {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                 {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                 {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (int level = 0; level < levels; ++level) {
+    std::map<std::pair<int, int>, int> midpoint;
+    const auto middle = [&](int a, int b) {
+      const std::pair<int, int> key(std::min(a, b), std::max(a, b));
+      const auto it = midpoint.find(key);
+      if (it != midpoint.end()) return it->second;
+      m.vertices.push_back(r * (m.vertices[a] + m.vertices[b]).normalized());
+      return midpoint[key] = static_cast<int>(m.vertices.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> finer;
+    for (const auto& [a, b, c] : m.triangles) {
+      const int ab = middle(a, b), bc = middle(b, c), ca = middle(c, a);
+      finer.insert(finer.end(), {{a, ab, ca}, {b, bc, ab}, {c, ca, bc}, {ab, bc, ca}});
+    }
+    m.triangles = finer;
+  }
+  return std::make_shared<const TriangleMesh>(std::move(m));
+}
+
+struct Scene {
+  Model model = loadUrdf(std::string(COSMOS_ROBOTS_DIR) + "/panda.urdf");
+  Data data{model};
+  CollisionModel world;
+  std::unique_ptr<CollisionData> cdata;
+
+  /// `link` at the hand, its lowest point `linkReachBelow` under the hand's origin; `obstacle`
+  /// placed so that the point `surface` of its frame is 2 cm under that lowest point.
+  Scene(const Shape& link, double linkReachBelow, const Shape& obstacle, const Vector3& surface) {
+    VectorX q(model.nq);
+    q << 0.3, -0.4, 0.2, -2.0, 0.1, 1.6, 0.7;
+    forwardKinematics(model, data, q);
+    constexpr int kHand = 7;
+    const SE3& X_WH = data.oMi[kHand];
+    const Vector3 bottom = X_WH.p - Vector3(0, 0, linkReachBelow);  // lowest point of the link
+    // World-aligned at the hand's origin.
+    const SE3 placement = X_WH.inverse() * SE3{Matrix3::Identity(), X_WH.p};
+    world.geometries.push_back({"probe", "panda_link7", kHand, placement, link});
+    world.addObstacle("obstacle", obstacle,
+                      SE3{Matrix3::Identity(), bottom - Vector3(0, 0, 0.02) - surface});
+    cdata = std::make_unique<CollisionData>(world);
+    computeProximity(world, *cdata, data, kRho0);
+    if (cdata->count != 1 || cdata->proximities[0].distance <= 0.0)
+      throw std::runtime_error("bench scene: expected one separated pair within ρ0");
+  }
+};
+
+void runProximity(benchmark::State& state, Scene& scene) {
+  for (auto _ : state) {
+    computeProximity(scene.world, *scene.cdata, scene.data, kRho0);
+    benchmark::DoNotOptimize(scene.cdata->proximities[0].distance);
+  }
+}
+
+const Shape& sphereProbe() {
+  static const Shape s = Shape::sphere(0.05);
+  return s;
+}
+const Shape& capsuleProbe() {  // vertical: its lowest point is 0.1 below the hand
+  static const Shape s = Shape::capsule(0.05, 0.1);
+  return s;
+}
+
+// The bin's bottom plate top face is at z = 0.01 in its frame; the probe hangs above its centre.
+std::shared_ptr<const TriangleMesh> bin() {
+  static const auto mesh =
+      loadMesh(std::string(COSMOS_ROBOTS_DIR) + "/../meshes/bin.dae", Vector3::Ones(), "bin");
+  return mesh;
+}
+
+void BM_MeshSphere_Bin(benchmark::State& state) {
+  static Scene scene(sphereProbe(), 0.05, Shape::mesh(bin()), {0, 0, 0.01});
+  runProximity(state, scene);
+}
+void BM_MeshCapsule_Bin(benchmark::State& state) {
+  static Scene scene(capsuleProbe(), 0.1, Shape::mesh(bin()), {0, 0, 0.01});
+  runProximity(state, scene);
+}
+// The hull's top face is the bin's rim at z = 0.2.
+void BM_ConvexSphere_BinHull(benchmark::State& state) {
+  static Scene scene(sphereProbe(), 0.05, Shape::convexMesh(convexHull(*bin(), "bin")),
+                     {0, 0, 0.2});
+  runProximity(state, scene);
+}
+void BM_ConvexCapsule_BinHull(benchmark::State& state) {
+  static Scene scene(capsuleProbe(), 0.1, Shape::convexMesh(convexHull(*bin(), "bin")),
+                     {0, 0, 0.2});
+  runProximity(state, scene);
+}
+// The icosphere's top is at z ≤ r (no vertex at the pole): the pair is 2 to 3 cm apart.
+void BM_MeshSphere_Icosphere1280(benchmark::State& state) {
+  static Scene scene(sphereProbe(), 0.05, Shape::mesh(icosphere(0.2, 3)), {0, 0, 0.2});
+  runProximity(state, scene);
+}
+void BM_MeshCapsule_Icosphere1280(benchmark::State& state) {
+  static Scene scene(capsuleProbe(), 0.1, Shape::mesh(icosphere(0.2, 3)), {0, 0, 0.2});
+  runProximity(state, scene);
+}
+
+BENCHMARK(BM_MeshSphere_Bin);
+BENCHMARK(BM_MeshCapsule_Bin);
+BENCHMARK(BM_ConvexSphere_BinHull);
+BENCHMARK(BM_ConvexCapsule_BinHull);
+BENCHMARK(BM_MeshSphere_Icosphere1280);
+BENCHMARK(BM_MeshCapsule_Icosphere1280);
+
+}  // namespace
+
+BENCHMARK_MAIN();
