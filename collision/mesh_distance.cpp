@@ -181,9 +181,9 @@ double boxDistance2(const fcl::OBBd& box, const Vector3& p) {
 
 constexpr double kFeatureTolerance = 1e-9;  // [m] a triangle within this of p contains p
 
-/// Angle-weighted pseudo-normal at the closest point of q (mesh frame, unnormalised): the
-/// triangles whose closest point to q.p is q.closest, each weighted by its angle there. Up to
-/// 64 triangles (a vertex of higher valence is sampled).
+/// Angle-weighted pseudo-normal at `closest`, the surface point closest to `p` (mesh frame,
+/// unnormalised): the sum over the triangles whose closest point to p is `closest` of their unit
+/// normal times their angle there. Up to 64 triangles (a vertex of higher valence is sampled).
 struct PseudoNormal {
   const Vector3& p;        // the query point
   const Vector3& closest;  // its closest surface point
@@ -209,9 +209,8 @@ void addPseudoNormal(const MeshBvh& bvh, int node, PseudoNormal& pn) {
     return;
   const fcl::Triangle& t = bvh.tri_indices[n.primitiveId()];
   const Vector3 v[3] = {bvh.vertices[t[0]], bvh.vertices[t[1]], bvh.vertices[t[2]]};
-  const Vector3 area = (v[1] - v[0]).cross(v[2] - v[0]);
-  if (area.norm() == 0.0) return;
-  double angle = 2.0 * M_PI;  // inside the face
+  const Vector3 normal = (v[1] - v[0]).cross(v[2] - v[0]).normalized();  // never zero area
+  double angle = 2.0 * M_PI;                                             // inside the face
   for (int k = 0; k < 3; ++k) {
     if ((pn.closest - v[k]).norm() <= kFeatureTolerance) {
       angle = angleAt(v[k], v[(k + 1) % 3], v[(k + 2) % 3]);
@@ -221,7 +220,7 @@ void addPseudoNormal(const MeshBvh& bvh, int node, PseudoNormal& pn) {
         kFeatureTolerance)
       angle = M_PI;
   }
-  pn.sum += angle * area.normalized();
+  pn.sum += angle * normal;
   ++pn.count;
 }
 
