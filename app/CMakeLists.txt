@@ -13,3 +13,6 @@ target_link_libraries(cosmos_app PUBLIC cosmos_core nlohmann_json::nlohmann_json
 add_executable(cosmos main.cpp)
 target_link_libraries(cosmos PRIVATE cosmos_app CLI11::CLI11)
 target_compile_definitions(cosmos PRIVATE COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
+
+# The replay page (replay.cpp, and the embedded page when Node.js and npm are found).
+include(replay_page/replay_page.cmake)

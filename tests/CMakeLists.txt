@@ -39,6 +39,24 @@ if(COSMOS_BUILD_TESTS)
                                                COSMOS_EXE="$<TARGET_FILE:cosmos>")
   add_dependencies(test_app cosmos)
   gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60)
+
+  # The replay page: scene JSON and recording always; the written page only when it is embedded
+  # (Node.js and npm at configure time); the browser test only when Chromium is found.
+  find_package(PNG REQUIRED)
+  find_program(COSMOS_CHROMIUM NAMES chromium chromium-browser)
+  add_executable(test_replay app/replay_page_test.cpp)
+  target_link_libraries(test_replay PRIVATE cosmos_app PNG::PNG GTest::gtest_main)
+  target_compile_definitions(test_replay PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
+                                                  COSMOS_CHROMIUM="${COSMOS_CHROMIUM}")
+  set(COSMOS_REPLAY_TESTS "*")
+  if(NOT COSMOS_HAVE_REPLAY_PAGE)
+    set(COSMOS_REPLAY_TESTS "-ReplayPage.*:ReplayBrowser.*")
+  elseif(NOT COSMOS_CHROMIUM)
+    set(COSMOS_REPLAY_TESTS "-ReplayBrowser.*")
+    message(STATUS "Chromium not found: the replay page's browser test is not registered")
+  endif()
+  gtest_discover_tests(test_replay TEST_FILTER "${COSMOS_REPLAY_TESTS}" DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600)
 endif()
 
 if(COSMOS_BUILD_BENCHMARKS)

@@ -1,0 +1,580 @@
+#include "app/replay.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "app/atomic_file.hpp"
+#include "collision/collision_model.hpp"
+#include "core/error.hpp"
+#include "core/kinematics.hpp"
+#ifdef COSMOS_HAVE_REPLAY_PAGE
+#include "app/replay_page/assets.hpp"
+#endif
+
+namespace cosmos {
+
+namespace {
+
+using json = nlohmann::json;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// ---- numbers as the page gets them ----------------------------------------------------------
+// Rounded so that the JSON stays small (nlohmann prints the shortest text that reads back the
+// same double): positions 10 µm, quaternion components 1e-6, plot values 6 significant digits,
+// times 1 µs. NaN and ±inf print as null.
+
+double roundTo(double x, double step) { return std::isfinite(x) ? std::round(x / step) * step : x; }
+
+double roundSignificant(double x, int digits) {
+  if (!std::isfinite(x) || x == 0.0) return x;
+  const double scale = std::pow(10.0, digits - 1 - std::floor(std::log10(std::abs(x))));
+  return std::round(x * scale) / scale;
+}
+
+void appendPoint(json& flat, const ReplayPoint& p) {
+  for (double c : p) flat.push_back(roundTo(c, 1e-5));
+}
+
+void appendPose(json& flat, const ReplayPose& X) {
+  appendPoint(flat, X.position);
+  for (double c : X.orientation) flat.push_back(roundTo(c, 1e-6));
+}
+
+json limitJson(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+const char* shapeTypeKey(ReplayShapeType type) {
+  switch (type) {
+    case ReplayShapeType::Sphere:
+      return "sphere";
+    case ReplayShapeType::Box:
+      return "box";
+    case ReplayShapeType::Cylinder:
+      return "cylinder";
+    case ReplayShapeType::Capsule:
+      return "capsule";
+    case ReplayShapeType::Cone:
+      return "cone";
+    case ReplayShapeType::HalfSpace:
+      return "half-space";
+    case ReplayShapeType::Mesh:
+      return "mesh";
+  }
+  return "sphere";
+}
+
+json shapeJson(const ReplayShape& shape) {
+  json j = {{"type", shapeTypeKey(shape.type)}};
+  if (shape.type == ReplayShapeType::Mesh) {
+    json v = json::array();
+    for (float c : shape.vertices) v.push_back(roundTo(c, 1e-5));
+    j["vertices"] = std::move(v);
+    j["triangles"] = shape.triangles;
+  } else {
+    j["size"] = {shape.size[0], shape.size[1], shape.size[2]};
+  }
+  return j;
+}
+
+// ---- decimation ----------------------------------------------------------------------------
+
+// Ticks shown in the 3-D view: the first, then each tick at least 1/rate after the last one
+// kept, and always the last.
+std::vector<std::size_t> viewTicks(const std::vector<double>& times, double rate) {
+  std::vector<std::size_t> kept;
+  if (times.empty()) return kept;
+  const double period = rate > 0.0 ? 1.0 / rate : 0.0;
+  kept.push_back(0);
+  for (std::size_t i = 1; i < times.size(); ++i)
+    if (times[i] - times[kept.back()] >= period * (1.0 - 1e-9)) kept.push_back(i);
+  if (kept.back() != times.size() - 1) kept.push_back(times.size() - 1);
+  return kept;
+}
+
+// Plot buckets: consecutive ticks in the same 1/rate window of time. A bucket of one tick keeps
+// it; a longer one keeps two points at its first and last tick's times carrying each series'
+// minimum and maximum in the order they occurred (an envelope: no extreme is lost).
+struct Bucket {
+  std::size_t first = 0;
+  std::size_t end = 0;  // one past the last tick
+};
+
+std::vector<Bucket> plotBuckets(const std::vector<double>& times, double rate) {
+  std::vector<Bucket> buckets;
+  if (rate <= 0.0) {
+    for (std::size_t i = 0; i < times.size(); ++i) buckets.push_back({i, i + 1});
+    return buckets;
+  }
+  auto bucketOf = [&](std::size_t i) {
+    return static_cast<long long>(std::floor((times[i] - times.front()) * rate));
+  };
+  std::size_t first = 0;
+  for (std::size_t i = 1; i <= times.size(); ++i)
+    if (i == times.size() || bucketOf(i) != bucketOf(first)) {
+      buckets.push_back({first, i});
+      first = i;
+    }
+  return buckets;
+}
+
+void appendEnvelope(json& out, const std::vector<double>& v, const Bucket& b) {
+  if (b.end - b.first == 1) {
+    out.push_back(roundSignificant(v[b.first], 6));
+    return;
+  }
+  std::size_t lo = b.end, hi = b.end;
+  for (std::size_t i = b.first; i < b.end; ++i) {
+    if (std::isnan(v[i])) continue;
+    if (lo == b.end || v[i] < v[lo]) lo = i;
+    if (hi == b.end || v[i] > v[hi]) hi = i;
+  }
+  if (lo == b.end) {
+    out.push_back(kNaN);
+    out.push_back(kNaN);
+    return;
+  }
+  const std::size_t a = std::min(lo, hi), c = std::max(lo, hi);
+  out.push_back(roundSignificant(v[a], 6));
+  out.push_back(roundSignificant(v[c], 6));
+}
+
+// ---- checks --------------------------------------------------------------------------------
+
+[[noreturn]] void fail(const std::string& element, const std::string& reason) {
+  throw LoadError("", 0, "replay scene: " + element, reason);
+}
+
+void checkCount(std::size_t have, std::size_t ticks, const std::string& element) {
+  if (have != ticks)
+    fail(element, std::to_string(have) + " entries for " + std::to_string(ticks) + " ticks");
+}
+
+void checkFinite(const ReplayPose& X, const std::string& element) {
+  for (double c : X.position)
+    if (!std::isfinite(c)) fail(element, "pose has a non-finite position");
+  double n2 = 0.0;
+  for (double c : X.orientation) {
+    if (!std::isfinite(c)) fail(element, "pose has a non-finite quaternion");
+    n2 += c * c;
+  }
+  if (std::abs(n2 - 1.0) > 1e-6)
+    fail(element, "pose quaternion is not unit (|q|² = " + std::to_string(n2) + ")");
+}
+
+void checkShapeData(const ReplayShape& s, const std::string& element) {
+  if (s.type == ReplayShapeType::Mesh) {
+    if (s.vertices.size() % 3 != 0 || s.triangles.size() % 3 != 0)
+      fail(element, "mesh arrays are not whole vertices and triangles");
+    const std::size_t nv = s.vertices.size() / 3;
+    for (std::uint32_t k : s.triangles)
+      if (k >= nv) fail(element, "mesh triangle index " + std::to_string(k) + " out of range");
+    for (float c : s.vertices)
+      if (!std::isfinite(c)) fail(element, "mesh has a non-finite vertex");
+    return;
+  }
+  for (double c : s.size)
+    if (!std::isfinite(c) || c < 0.0) fail(element, "shape size must be finite and ≥ 0");
+}
+
+Eigen::Quaterniond toQuaternion(const Matrix3& R) {
+  Eigen::Quaterniond q(R);
+  q.normalize();
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // one of ±q, for stable files
+  return q;
+}
+
+ReplayPose toPose(const SE3& X) {
+  const Eigen::Quaterniond q = toQuaternion(X.R);
+  return {{X.p.x(), X.p.y(), X.p.z()}, {q.w(), q.x(), q.y(), q.z()}};
+}
+
+ReplayShape toReplayShape(const Shape& s) {
+  ReplayShape r;
+  switch (s.type) {
+    case ShapeType::Sphere:
+      r.type = ReplayShapeType::Sphere;
+      break;
+    case ShapeType::Box:
+      r.type = ReplayShapeType::Box;
+      break;
+    case ShapeType::Cylinder:
+      r.type = ReplayShapeType::Cylinder;
+      break;
+    case ShapeType::Capsule:
+      r.type = ReplayShapeType::Capsule;
+      break;
+    case ShapeType::Cone:
+      r.type = ReplayShapeType::Cone;
+      break;
+    case ShapeType::HalfSpace:
+      r.type = ReplayShapeType::HalfSpace;
+      break;
+  }
+  r.size = {s.size.x(), s.size.y(), s.size.z()};
+  return r;
+}
+
+std::string htmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+// Degrees of freedom with a plotted joint: all but a floating base's six.
+int firstJointDof(const Model& model) { return model.hasFloatingBase() ? 6 : 0; }
+int firstJointQ(const Model& model) { return model.hasFloatingBase() ? 7 : 0; }
+
+std::string formatMillimetres(double metres) {
+  std::ostringstream s;
+  s.precision(1);
+  s << std::fixed << metres * 1e3 << " mm";
+  return s.str();
+}
+
+}  // namespace
+
+const char* replayEventKindName(ReplayEventKind kind) {
+  switch (kind) {
+    case ReplayEventKind::GoalReached:
+      return "goal_reached";
+    case ReplayEventKind::Replan:
+      return "replan";
+    case ReplayEventKind::Saturation:
+      return "saturation";
+    case ReplayEventKind::Collision:
+      return "collision";
+    case ReplayEventKind::Stall:
+      return "stall";
+  }
+  return "goal_reached";
+}
+
+void checkReplayScene(const ReplayScene& scene) {
+  const std::size_t n = scene.times.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(scene.times[i])) fail("times", "tick " + std::to_string(i) + " not finite");
+    if (i > 0 && !(scene.times[i] > scene.times[i - 1]))
+      fail("times", "not increasing at tick " + std::to_string(i));
+  }
+  if (!(scene.rho0 > 0.0) || !std::isfinite(scene.rho0)) fail("rho0", "must be finite and > 0");
+  for (const ReplayBody& b : scene.bodies) {
+    const std::string e = "body '" + b.name + "'";
+    checkCount(b.poses.size(), n, e + " poses");
+    for (const ReplayPart& p : b.parts) {
+      checkShapeData(p.shape, e + " part '" + p.name + "'");
+      checkFinite(p.placement, e + " part '" + p.name + "'");
+    }
+    for (const ReplayPose& X : b.poses) checkFinite(X, e);
+  }
+  for (const ReplayObstacle& o : scene.obstacles) {
+    const std::string e = "obstacle '" + o.name + "'";
+    if (o.poses.size() != 1) checkCount(o.poses.size(), n, e + " poses (or exactly 1 if fixed)");
+    checkShapeData(o.shape, e);
+    for (const ReplayPose& X : o.poses) checkFinite(X, e);
+  }
+  for (const ReplayVoxels& v : scene.voxels)
+    if (!(v.size > 0.0) || !std::isfinite(v.size))
+      fail("voxels '" + v.name + "'", "voxel size must be finite and > 0");
+  checkCount(scene.activeGoal.size(), n, "activeGoal");
+  for (int g : scene.activeGoal)
+    if (g < -1 || g >= static_cast<int>(scene.goals.size()))
+      fail("activeGoal", "index " + std::to_string(g) + " is not a goal");
+  checkCount(scene.endEffector.size(), n, "endEffector");
+  for (const ReplayPoint& p : scene.endEffector)
+    for (double c : p)
+      if (!std::isfinite(c)) fail("endEffector", "non-finite position");
+  checkCount(scene.pairs.size(), n, "pairs");
+  for (const ReplayPlot& plot : scene.plots)
+    for (const ReplaySeries& s : plot.series)
+      checkCount(s.values.size(), n, "plot '" + plot.id + "' series '" + s.name + "'");
+}
+
+std::string replaySceneJson(const ReplayScene& scene, const ReplayDecimation& decimation) {
+  checkReplayScene(scene);
+  const std::vector<std::size_t> view = viewTicks(scene.times, decimation.viewRate);
+  const std::vector<Bucket> buckets = plotBuckets(scene.times, decimation.plotRate);
+
+  json j;
+  j["format"] = "cosmos-replay";
+  j["version"] = 1;
+  j["title"] = scene.title;
+  j["rho0"] = scene.rho0;
+  j["ticks"] = scene.times.size();
+  j["duration"] = scene.times.empty() ? 0.0 : scene.times.back() - scene.times.front();
+
+  json times = json::array();
+  for (std::size_t i : view) times.push_back(roundTo(scene.times[i], 1e-6));
+  j["view"] = {{"rate", decimation.viewRate}, {"times", std::move(times)}};
+
+  json bodies = json::array();
+  for (const ReplayBody& b : scene.bodies) {
+    json parts = json::array();
+    for (const ReplayPart& p : b.parts) {
+      json placement = json::array();
+      appendPose(placement, p.placement);
+      parts.push_back({{"name", p.name}, {"shape", shapeJson(p.shape)}, {"placement", placement}});
+    }
+    json poses = json::array();
+    if (!b.parts.empty())
+      for (std::size_t i : view) appendPose(poses, b.poses[i]);
+    bodies.push_back({{"name", b.name}, {"parts", std::move(parts)}, {"poses", std::move(poses)}});
+  }
+  j["bodies"] = std::move(bodies);
+
+  json obstacles = json::array();
+  for (const ReplayObstacle& o : scene.obstacles) {
+    json poses = json::array();
+    if (o.poses.size() == 1)
+      appendPose(poses, o.poses.front());
+    else
+      for (std::size_t i : view) appendPose(poses, o.poses[i]);
+    obstacles.push_back({{"name", o.name},
+                         {"shape", shapeJson(o.shape)},
+                         {"moving", o.poses.size() != 1},
+                         {"poses", std::move(poses)}});
+  }
+  j["obstacles"] = std::move(obstacles);
+
+  json voxels = json::array();
+  for (const ReplayVoxels& v : scene.voxels) {
+    json centres = json::array();
+    for (const ReplayPoint& c : v.centres) appendPoint(centres, c);
+    voxels.push_back({{"name", v.name}, {"size", v.size}, {"centres", std::move(centres)}});
+  }
+  j["voxels"] = std::move(voxels);
+
+  json goals = json::array();
+  for (const ReplayGoal& g : scene.goals) {
+    json position = json::array();
+    appendPoint(position, g.position);
+    goals.push_back({{"name", g.name},
+                     {"position", std::move(position)},
+                     {"orientation", g.orientation ? json(*g.orientation) : json(nullptr)},
+                     {"intermediate", g.intermediate}});
+  }
+  j["goals"] = std::move(goals);
+
+  json active = json::array(), hand = json::array(), pairs = json::array();
+  for (std::size_t i : view) {
+    active.push_back(scene.activeGoal[i]);
+    appendPoint(hand, scene.endEffector[i]);
+    json tick = json::array();
+    for (const ReplayPair& p : scene.pairs[i]) {
+      appendPoint(tick, p.pointOnLink);
+      appendPoint(tick, p.pointOnOther);
+      tick.push_back(roundTo(p.distance, 1e-6));
+    }
+    pairs.push_back(std::move(tick));
+  }
+  j["activeGoal"] = std::move(active);
+  j["endEffector"] = std::move(hand);
+  j["pairs"] = std::move(pairs);
+
+  json plotTimes = json::array();
+  for (const Bucket& b : buckets) {
+    plotTimes.push_back(roundTo(scene.times[b.first], 1e-6));
+    if (b.end - b.first > 1) plotTimes.push_back(roundTo(scene.times[b.end - 1], 1e-6));
+  }
+  json plots = json::array();
+  for (const ReplayPlot& plot : scene.plots) {
+    json series = json::array();
+    for (const ReplaySeries& s : plot.series) {
+      json values = json::array();
+      for (const Bucket& b : buckets) appendEnvelope(values, s.values, b);
+      series.push_back({{"name", s.name},
+                        {"lower", limitJson(s.lower)},
+                        {"upper", limitJson(s.upper)},
+                        {"values", std::move(values)}});
+    }
+    plots.push_back({{"id", plot.id},
+                     {"title", plot.title},
+                     {"unit", plot.unit},
+                     {"reference", plot.reference ? json(*plot.reference) : json(nullptr)},
+                     {"referenceLabel", plot.referenceLabel},
+                     {"series", std::move(series)}});
+  }
+  j["plots"] = {{"rate", decimation.plotRate}, {"times", std::move(plotTimes)}, {"list", plots}};
+
+  json events = json::array();
+  for (const ReplayEvent& e : scene.events)
+    events.push_back({{"time", e.time}, {"kind", replayEventKindName(e.kind)}, {"text", e.text}});
+  j["events"] = std::move(events);
+
+  if (scene.minClearance)
+    j["minClearance"] = {{"value", scene.minClearance->value},
+                         {"time", scene.minClearance->time},
+                         {"link", scene.minClearance->link},
+                         {"text", formatMillimetres(scene.minClearance->value)}};
+  else
+    j["minClearance"] = nullptr;
+  return j.dump();
+}
+
+#ifdef COSMOS_HAVE_REPLAY_PAGE
+bool replayPageAvailable() { return true; }
+
+void writeReplayHtml(const ReplayScene& scene, const std::string& path,
+                     const ReplayDecimation& decimation) {
+  std::string data = replaySceneJson(scene, decimation);
+  // Inside <script type="application/json"> only "</" can end the element early; "\/" is a
+  // valid JSON escape of '/', and "</" can occur only inside JSON strings.
+  for (std::size_t at = data.find("</"); at != std::string::npos; at = data.find("</", at + 3))
+    data.replace(at, 2, "<\\/");
+  std::string page = replay_page::htmlShell();
+  auto substitute = [&](const std::string& marker, const std::string& text) {
+    const std::size_t at = page.find(marker);
+    if (at == std::string::npos)
+      throw std::logic_error("replay page shell lacks the marker " + marker);
+    page.replace(at, marker.size(), text);
+  };
+  substitute("@COSMOS_TITLE@", htmlEscape(scene.title));
+  substitute("@COSMOS_DATA@", data);
+  writeFileAtomically(path, page);
+}
+#else
+bool replayPageAvailable() { return false; }
+
+void writeReplayHtml(const ReplayScene&, const std::string& path, const ReplayDecimation&) {
+  throw std::runtime_error(path +
+                           ": this cosmos was built without the replay page (Node.js and npm "
+                           "were not found when CMake ran; install the Debian packages nodejs "
+                           "and npm and configure again)");
+}
+#endif
+
+ReplayScene makeReplayScene(const Model& model, const CollisionModel& collision, double rho0,
+                            std::string title) {
+  ReplayScene scene;
+  scene.title = std::move(title);
+  scene.rho0 = rho0;
+  scene.bodies.resize(model.nbodies);
+  for (int i = 0; i < model.nbodies; ++i) scene.bodies[i].name = model.bodyName[i];
+  for (const LinkGeometry& g : collision.geometries)
+    scene.bodies[g.body].parts.push_back({g.name, toReplayShape(g.shape), toPose(g.placement)});
+  for (const Obstacle& o : collision.obstacles)
+    scene.obstacles.push_back({o.name, toReplayShape(o.shape), {}});
+
+  scene.plots.resize(5);
+  ReplayPlot& error = scene.plots[kTaskErrorPlot];
+  error = {"task_error", "Task-space error", "m", {{"error", {}, -kInf, kInf}}, {}, {}};
+  ReplayPlot& clearance = scene.plots[kClearancePlot];
+  clearance = {"clearance", "Minimum clearance per link", "m", {}, rho0, "ρ0"};
+  for (const ReplayBody& b : scene.bodies)
+    if (!b.parts.empty()) clearance.series.push_back({b.name, {}, -kInf, kInf});
+  ReplayPlot& torque = scene.plots[kTorquePlot];
+  torque = {"torque", "Joint torques", "N·m", {}, {}, {}};
+  ReplayPlot& position = scene.plots[kJointPositionPlot];
+  position = {"joint_position", "Joint positions", "rad", {}, {}, {}};
+  for (int k = firstJointDof(model), iq = firstJointQ(model); k < model.nv; ++k, ++iq) {
+    const std::string& joint = model.jointName[model.bodyOfDof[k]];
+    torque.series.push_back({joint, {}, -model.effortLimit[k], model.effortLimit[k]});
+    position.series.push_back({joint, {}, model.lowerPosition[iq], model.upperPosition[iq]});
+  }
+  scene.plots[kFieldEnergyPlot] = {"energy", "Field energy", "J", {{"energy", {}, -kInf, kInf}}, {},
+                                   {}};
+  return scene;
+}
+
+void recordReplayTick(ReplayScene& scene, const Model& model, const Data& robotData,
+                      const CollisionModel& collision, const CollisionData& collisionData,
+                      int endEffectorFrame, const ReplayTickValues& values) {
+  const std::string element = "replay tick at t = " + std::to_string(values.time) + " s";
+  if (values.q.size() != static_cast<std::size_t>(model.nq) ||
+      values.tau.size() != static_cast<std::size_t>(model.nv))
+    throw LoadError("", 0, element,
+                    "q has " + std::to_string(values.q.size()) + " and τ " +
+                        std::to_string(values.tau.size()) + " entries, the model nq = " +
+                        std::to_string(model.nq) + " and nv = " + std::to_string(model.nv));
+  if (scene.bodies.size() != static_cast<std::size_t>(model.nbodies) ||
+      scene.obstacles.size() != collision.obstacles.size() || scene.plots.size() != 5)
+    throw LoadError("", 0, element, "the scene was not made by makeReplayScene for this model");
+  if (endEffectorFrame < 0 || endEffectorFrame >= static_cast<int>(model.frames.size()))
+    throw LoadError(
+        "", 0, element,
+        "end-effector frame " + std::to_string(endEffectorFrame) + " is not a frame of the model");
+
+  const std::size_t previous = scene.times.size();  // index of the last tick, if any
+  scene.times.push_back(values.time);
+  for (int i = 0; i < model.nbodies; ++i) scene.bodies[i].poses.push_back(toPose(robotData.oMi[i]));
+  for (std::size_t k = 0; k < collision.obstacles.size(); ++k)
+    if (collision.obstacles[k].motion.moving() || scene.obstacles[k].poses.empty())
+      scene.obstacles[k].poses.push_back(toPose(collisionData.oMo[k]));
+  const Vector3 hand = framePlacement(model, robotData, endEffectorFrame).p;
+  scene.endEffector.push_back({hand.x(), hand.y(), hand.z()});
+  scene.activeGoal.push_back(values.activeGoal);
+
+  // Pairs closer than ρ0, and each body's closest distance (self pairs count for both bodies).
+  std::vector<double> bodyMin(model.nbodies, kInf);
+  std::vector<ReplayPair>& drawn = scene.pairs.emplace_back();
+  for (int k = 0; k < collisionData.count; ++k) {
+    const Proximity& p = collisionData.proximities[k];
+    bodyMin[p.body] = std::min(bodyMin[p.body], p.distance);
+    if (p.otherGeometry >= 0) {
+      const int other = collision.geometries[p.otherGeometry].body;
+      bodyMin[other] = std::min(bodyMin[other], p.distance);
+    }
+    if (p.distance < scene.rho0)
+      drawn.push_back({{p.pointOnLink.x(), p.pointOnLink.y(), p.pointOnLink.z()},
+                       {p.pointOnOther.x(), p.pointOnOther.y(), p.pointOnOther.z()},
+                       p.distance});
+  }
+  std::vector<ReplaySeries>& clearance = scene.plots[kClearancePlot].series;
+  double tickMin = kInf, previousMin = kInf;
+  int tickMinBody = -1;
+  std::size_t s = 0;
+  for (int i = 0; i < model.nbodies; ++i) {
+    if (scene.bodies[i].parts.empty()) continue;
+    if (previous > 0 && !std::isnan(clearance[s].values[previous - 1]))
+      previousMin = std::min(previousMin, clearance[s].values[previous - 1]);
+    clearance[s++].values.push_back(std::isfinite(bodyMin[i]) ? bodyMin[i] : kNaN);
+    if (bodyMin[i] < tickMin) {
+      tickMin = bodyMin[i];
+      tickMinBody = i;
+    }
+  }
+  if (tickMinBody >= 0 && (!scene.minClearance || tickMin < scene.minClearance->value))
+    scene.minClearance = ReplayMinimum{tickMin, values.time, model.bodyName[tickMinBody]};
+  if (tickMin < 0.0 && !(previousMin < 0.0))
+    scene.events.push_back(
+        {values.time, ReplayEventKind::Collision,
+         model.bodyName[tickMinBody] + " penetrates by " + formatMillimetres(-tickMin)});
+
+  std::vector<ReplaySeries>& torque = scene.plots[kTorquePlot].series;
+  std::vector<ReplaySeries>& position = scene.plots[kJointPositionPlot].series;
+  for (int k = firstJointDof(model), iq = firstJointQ(model), j = 0; k < model.nv; ++k, ++iq, ++j) {
+    const double limit = model.effortLimit[k];
+    const bool saturated = std::abs(values.tau[k]) >= limit;
+    if (saturated && (previous == 0 || std::abs(torque[j].values[previous - 1]) < limit)) {
+      std::ostringstream text;
+      text << torque[j].name << " at its effort limit " << limit << " N·m";
+      scene.events.push_back({values.time, ReplayEventKind::Saturation, text.str()});
+    }
+    torque[j].values.push_back(values.tau[k]);
+    position[j].values.push_back(values.q[iq]);
+  }
+  scene.plots[kTaskErrorPlot].series[0].values.push_back(values.taskError);
+  scene.plots[kFieldEnergyPlot].series[0].values.push_back(values.fieldEnergy);
+}
+
+}  // namespace cosmos

@@ -1,0 +1,476 @@
+// The replay page: the scene JSON and its decimation (extremes kept, frame rate bounded), a scene
+// built from the libraries' own data (PUMA 560 kinematics, link geometry, proximity, RNEA
+// torques), the page size of a 20 s run at 1 kHz, and the page as a person sees it: rendered in
+// headless Chromium at two slider positions, without console errors, with a 3-D view that is not
+// blank and changes with time, and plots that show the recorded minimum clearance.
+#include <gtest/gtest.h>
+#include <png.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/replay.hpp"
+#include "collision/collision_model.hpp"
+#include "core/error.hpp"
+#include "core/kinematics.hpp"
+#include "core/rnea.hpp"
+#include "core/urdf.hpp"
+
+namespace cosmos {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+const std::string kPuma = std::string(COSMOS_ROBOTS_DIR) + "/puma560.urdf";
+constexpr double kRho0 = 0.15;  // [m]
+
+// ---- the example scene: real data from core and collision ------------------------------------
+
+// Minimum-jerk blend s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on τ ∈ [0, 1] and its first two derivatives.
+struct Blend {
+  double s, ds, dds;
+};
+Blend minimumJerk(double tau) {
+  const double t2 = tau * tau, t3 = t2 * tau;
+  return {10 * t3 - 15 * t3 * tau + 6 * t3 * t2, 30 * t2 - 60 * t3 + 30 * t2 * t2,
+          60 * tau - 180 * t2 + 120 * t3};
+}
+
+// FIRAS potential U = ½ η (1/ρ − 1/ρ0)² for ρ < ρ0 (khatib §6), summed over the pairs in range.
+double firasEnergy(const CollisionData& data, double eta, double rho0) {
+  double U = 0.0;
+  for (int k = 0; k < data.count; ++k) {
+    const double rho = std::max(data.proximities[k].distance, 1e-3);
+    if (rho < rho0) U += 0.5 * eta * std::pow(1.0 / rho - 1.0 / rho0, 2);
+  }
+  return U;
+}
+
+struct PumaRun {
+  Model model;
+  CollisionModel collision;
+  ReplayScene scene;
+};
+
+// The PUMA 560 sweeps its arm on a minimum-jerk joint path (q(t) = qA + s(t/T)(qB − qA)) while a
+// ball crosses in front of it; every tick runs forwardKinematics, computeProximity (query radius
+// 0.6 m so the clearance plot has values beyond ρ0), rnea for the torque that path needs, and the
+// FIRAS energy of the pairs within ρ0. Goals: the hand's position half way (intermediate) and at
+// the end.
+PumaRun makePumaRun(double duration, double dt) {
+  PumaRun run{loadUrdf(kPuma), {}, {}};
+  const Model& model = run.model;
+  run.collision = loadCollisionModel(model, kPuma);
+  const SE3 ballStart{Matrix3::Identity(), Vector3(0.55, -0.7, 0.45)};
+  ObstacleMotion crossing;
+  crossing.type = MotionType::ConstantVelocity;
+  crossing.velocity = Vector3(0.0, 1.4 / duration, 0.0);
+  run.collision.addObstacle("ball", Shape::sphere(0.08), ballStart, crossing);
+  run.collision.addObstacle("table", Shape::box(0.3, 0.4, 0.02),
+                            {Matrix3::Identity(), Vector3(0.75, 0.0, 0.02)});
+
+  Data data(model);
+  CollisionData collisionData(run.collision);
+  const int flange = model.frameIndex("flange");
+  VectorX qA(6), qB(6);
+  qA << -0.9, 0.3, -2.4, 0.0, 0.6, 0.0;
+  qB << 0.9, 0.5, -2.0, 0.4, 0.9, 0.5;
+  auto jointsAt = [&](double t, VectorX& q, VectorX& v, VectorX& a) {
+    const Blend b = minimumJerk(std::clamp(t / duration, 0.0, 1.0));
+    q = qA + b.s * (qB - qA);
+    v = b.ds / duration * (qB - qA);
+    a = b.dds / (duration * duration) * (qB - qA);
+  };
+  VectorX q, v, a;
+  auto handAt = [&](double t) {
+    jointsAt(t, q, v, a);
+    forwardKinematics(model, data, q);
+    return framePlacement(model, data, flange).p;
+  };
+  const Vector3 halfWay = handAt(duration / 2), end = handAt(duration);
+  run.scene = makeReplayScene(model, run.collision, kRho0, "PUMA 560 sweep past a moving ball");
+  run.scene.goals = {{"half way", {halfWay.x(), halfWay.y(), halfWay.z()}, std::nullopt, true},
+                     {"goal", {end.x(), end.y(), end.z()}, std::array{1.0, 0.0, 0.0, 0.0}, false}};
+
+  const int ticks = static_cast<int>(std::lround(duration / dt)) + 1;
+  int goal = 0;
+  for (int i = 0; i < ticks; ++i) {
+    const double t = i * dt;
+    jointsAt(t, q, v, a);
+    const VectorX tau = rnea(model, data, q, v, a);
+    forwardKinematics(model, data, q);
+    computeProximity(run.collision, collisionData, data, 0.6, t);
+    const Vector3 target = goal == 0 ? halfWay : end;
+    const double error = (framePlacement(model, data, flange).p - target).norm();
+    if (goal < 2 && error < 1e-3) {
+      run.scene.events.push_back({t, ReplayEventKind::GoalReached,
+                                  goal == 0 ? "hand at the half-way goal" : "hand at the goal"});
+      ++goal;
+    }
+    recordReplayTick(run.scene, model, data, run.collision, collisionData, flange,
+                     {t,
+                      {q.data(), 6},
+                      {tau.data(), 6},
+                      error,
+                      firasEnergy(collisionData, 1e-3, kRho0),
+                      std::min(goal, 1)});
+  }
+  return run;
+}
+
+// ---- scene JSON ----------------------------------------------------------------------------
+
+// A 1 s scene at 1 kHz with one body, one fixed obstacle and a plot with a one-tick spike.
+ReplayScene spikeScene() {
+  ReplayScene s;
+  s.title = "spike </script>";
+  s.rho0 = 0.1;
+  ReplayBody body{"b", {{"ball", {ReplayShapeType::Sphere, {0.05, 0, 0}, {}, {}}, {}}}, {}};
+  ReplaySeries series{"x", {}, -1.0, 1.0};
+  for (int i = 0; i <= 1000; ++i) {
+    s.times.push_back(i * 1e-3);
+    body.poses.push_back({{i * 1e-3, 0.0, 0.5}, {1, 0, 0, 0}});
+    s.activeGoal.push_back(-1);
+    s.endEffector.push_back({i * 1e-3, 0.0, 0.5});
+    s.pairs.emplace_back();
+    series.values.push_back(i == 437 ? 7.25 : (i == 811 ? -3.5 : 0.01 * std::sin(i * 0.01)));
+  }
+  s.bodies.push_back(body);
+  s.obstacles.push_back({"wall", {ReplayShapeType::Box, {0.1, 1, 1}, {}, {}}, {{}}});
+  s.plots.push_back({"p", "P", "u", {series}, std::nullopt, ""});
+  return s;
+}
+
+TEST(ReplayJson, ViewFramesAtMostViewRateAndPlotsKeepEveryExtreme) {
+  const json j = json::parse(replaySceneJson(spikeScene(), {50.0, 100.0}));
+  EXPECT_EQ(j["format"], "cosmos-replay");
+  EXPECT_EQ(j["ticks"], 1001);
+  const json& times = j["view"]["times"];
+  ASSERT_EQ(times.size(), 51u);  // 0, 0.02, …, 1.0
+  for (std::size_t k = 1; k < times.size(); ++k)
+    EXPECT_NEAR(times[k].get<double>() - times[k - 1].get<double>(), 0.02, 1e-9);
+  EXPECT_EQ(j["bodies"][0]["poses"].size(), 7u * 51u);
+  EXPECT_EQ(j["obstacles"][0]["poses"].size(), 7u);  // fixed: one pose
+  EXPECT_EQ(j["obstacles"][0]["moving"], false);
+  // 100 buckets of 10 ticks (two points each) and the last tick alone.
+  const json& plotTimes = j["plots"]["times"];
+  const json& values = j["plots"]["list"][0]["series"][0]["values"];
+  ASSERT_EQ(plotTimes.size(), 201u);
+  ASSERT_EQ(values.size(), 201u);
+  double hi = -1e9, lo = 1e9;
+  for (const json& v : values) {
+    hi = std::max(hi, v.get<double>());
+    lo = std::min(lo, v.get<double>());
+  }
+  EXPECT_EQ(hi, 7.25);  // the one-tick spikes survive a 10× decimation
+  EXPECT_EQ(lo, -3.5);
+  EXPECT_EQ(j["plots"]["list"][0]["series"][0]["upper"], 1.0);
+  EXPECT_TRUE(j["minClearance"].is_null());
+}
+
+TEST(ReplayJson, RejectsInconsistentScenesNamingTheElement) {
+  ReplayScene s = spikeScene();
+  s.bodies[0].poses.pop_back();
+  try {
+    replaySceneJson(s);
+    FAIL() << "expected LoadError";
+  } catch (const LoadError& e) {
+    EXPECT_STREQ(e.what(), "replay scene: body 'b' poses: 1000 entries for 1001 ticks");
+  }
+  s = spikeScene();
+  s.activeGoal[3] = 2;
+  try {
+    replaySceneJson(s);
+    FAIL() << "expected LoadError";
+  } catch (const LoadError& e) {
+    EXPECT_STREQ(e.what(), "replay scene: activeGoal: index 2 is not a goal");
+  }
+  s = spikeScene();
+  s.times[5] = s.times[4];
+  EXPECT_THROW(replaySceneJson(s), LoadError);
+}
+
+// ---- a scene from the libraries ------------------------------------------------------------
+
+TEST(ReplayScene, RecordsPosesPairsAndClearanceFromTheLibraries) {
+  const PumaRun run = makePumaRun(2.0, 0.01);
+  const ReplayScene& s = run.scene;
+  const Model& model = run.model;
+  ASSERT_EQ(s.times.size(), 201u);
+  ASSERT_EQ(s.bodies.size(), static_cast<std::size_t>(model.nbodies));
+  std::size_t parts = 0;
+  for (const ReplayBody& b : s.bodies) parts += b.parts.size();
+  EXPECT_EQ(parts, run.collision.geometries.size());
+  EXPECT_NO_THROW(checkReplayScene(s));
+
+  // Tick 120 again by hand: each body's pose is oMi (the quaternion gives back R), the moving
+  // ball is where obstaclePoseAt puts it, and every drawn pair is closer than ρ0.
+  const std::size_t k = 120;
+  Data data(model);
+  CollisionData cd(run.collision);
+  VectorX q(6);
+  for (int j = 0; j < 6; ++j) q[j] = s.plots[kJointPositionPlot].series[j].values[k];
+  forwardKinematics(model, data, q);
+  computeProximity(run.collision, cd, data, 0.6, s.times[k]);
+  for (int i = 0; i < model.nbodies; ++i) {
+    const ReplayPose& X = s.bodies[i].poses[k];
+    const auto& o = X.orientation;
+    const Eigen::Quaterniond quat(o[0], o[1], o[2], o[3]);
+    EXPECT_LT((quat.toRotationMatrix() - data.oMi[i].R).norm(), 1e-12) << "body " << i;
+    EXPECT_LT((Vector3(X.position[0], X.position[1], X.position[2]) - data.oMi[i].p).norm(), 1e-12);
+  }
+  const Vector3 ball =
+      obstaclePoseAt(run.collision.obstacles[0].pose, run.collision.obstacles[0].motion, s.times[k])
+          .p;
+  EXPECT_LT((Vector3(s.obstacles[0].poses[k].position.data()) - ball).norm(), 1e-12);
+  EXPECT_EQ(s.obstacles[1].poses.size(), 1u);  // the table does not move
+
+  int within = 0;
+  double lowest = 1e9;
+  for (int p = 0; p < cd.count; ++p) {
+    within += cd.proximities[p].distance < kRho0;
+    lowest = std::min(lowest, cd.proximities[p].distance);
+  }
+  EXPECT_EQ(s.pairs[k].size(), static_cast<std::size_t>(within));
+  double plotted = 1e9;
+  for (const ReplaySeries& series : s.plots[kClearancePlot].series)
+    if (!std::isnan(series.values[k])) plotted = std::min(plotted, series.values[k]);
+  EXPECT_EQ(plotted, lowest);
+
+  // The recorded minimum is the lowest value of the clearance plot over all ticks.
+  ASSERT_TRUE(s.minClearance.has_value());
+  double overall = 1e9;
+  for (const ReplaySeries& series : s.plots[kClearancePlot].series)
+    for (double v : series.values)
+      if (!std::isnan(v)) overall = std::min(overall, v);
+  EXPECT_EQ(s.minClearance->value, overall);
+  EXPECT_GT(overall, 0.0);    // the sweep passes the ball without touching it …
+  EXPECT_LT(overall, kRho0);  // … but inside its region of influence
+  // Torques are RNEA's: at rest at t = 0 they hold the arm against gravity.
+  data.tau.setZero();
+  VectorX q0(6), zero = VectorX::Zero(6);
+  for (int j = 0; j < 6; ++j) q0[j] = s.plots[kJointPositionPlot].series[j].values[0];
+  computeGeneralizedGravity(model, data, q0);
+  for (int j = 0; j < 6; ++j)
+    EXPECT_NEAR(s.plots[kTorquePlot].series[j].values[0], data.g[j], 1e-9);
+  // Both goals were reached, in order.
+  ASSERT_EQ(s.events.size(), 2u);
+  EXPECT_NEAR(s.events[0].time, 1.0, 0.02);
+  EXPECT_EQ(s.events[1].text, "hand at the goal");
+}
+
+// ---- the page ------------------------------------------------------------------------------
+
+fs::path freshDir(const std::string& name) {
+  const fs::path dir = fs::path(testing::TempDir()) / ("cosmos_replay_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string readText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(ReplayPage, TwentySecondsAtOneKilohertzStaysSmall) {
+  const PumaRun run = makePumaRun(20.0, 1e-3);
+  ASSERT_EQ(run.scene.times.size(), 20001u);
+  const fs::path page = freshDir("size") / "puma_20s.html";
+  writeReplayHtml(run.scene, page.string());
+  const auto bytes = fs::file_size(page);
+  std::cout << "replay page of a 20 s run at 1 kHz: " << bytes << " bytes (" << page.string()
+            << ")\n";
+  EXPECT_LT(bytes, 10u * 1024u * 1024u);
+  const std::string html = readText(page);
+  // One file: no external script, style or module, and the title escaped.
+  EXPECT_EQ(html.find("<script src"), std::string::npos);
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  EXPECT_EQ(html.find("import "), std::string::npos);
+  EXPECT_NE(html.find("PUMA 560 sweep past a moving ball"), std::string::npos);
+}
+
+TEST(ReplayPage, ScriptTextInTheDataCannotCloseTheDataElement) {
+  const fs::path page = freshDir("escape") / "spike.html";
+  writeReplayHtml(spikeScene(), page.string());
+  const std::string html = readText(page);
+  EXPECT_NE(html.find("<title>spike &lt;/script&gt; — COSMOS replay</title>"), std::string::npos);
+  EXPECT_NE(html.find("\"spike <\\/script>\""), std::string::npos);  // "\/" in the JSON
+  EXPECT_EQ(html.find("spike </script>"), std::string::npos);
+}
+
+// ---- in a browser --------------------------------------------------------------------------
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<unsigned char> rgb;
+};
+
+Image readPng(const fs::path& path) {
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&png, path.c_str())) {
+    ADD_FAILURE() << path << ": " << png.message;
+    return {};
+  }
+  png.format = PNG_FORMAT_RGB;
+  Image image{static_cast<int>(png.width), static_cast<int>(png.height), {}};
+  image.rgb.resize(PNG_IMAGE_SIZE(png));
+  if (!png_image_finish_read(&png, nullptr, image.rgb.data(), 0, nullptr)) {
+    ADD_FAILURE() << path << ": " << png.message;
+    return {};
+  }
+  return image;
+}
+
+struct Rect {
+  int x = 0, y = 0, w = 0, h = 0;
+};
+
+// Variance of the grey level inside r: 0 for a blank (one-colour) canvas.
+double greyVariance(const Image& im, const Rect& r) {
+  double sum = 0, sum2 = 0;
+  long n = 0;
+  for (int y = r.y; y < r.y + r.h && y < im.height; ++y)
+    for (int x = r.x; x < r.x + r.w && x < im.width; ++x) {
+      const unsigned char* p = &im.rgb[3 * (static_cast<std::size_t>(y) * im.width + x)];
+      const double g = (p[0] + p[1] + p[2]) / 3.0;
+      sum += g;
+      sum2 += g * g;
+      ++n;
+    }
+  return n ? sum2 / n - (sum / n) * (sum / n) : 0.0;
+}
+
+// Fraction of the pixels inside r whose colour differs between a and b.
+double changedFraction(const Image& a, const Image& b, const Rect& r) {
+  long changed = 0, n = 0;
+  for (int y = r.y; y < r.y + r.h && y < a.height && y < b.height; ++y)
+    for (int x = r.x; x < r.x + r.w && x < a.width && x < b.width; ++x) {
+      const std::size_t at = 3 * (static_cast<std::size_t>(y) * a.width + x);
+      changed += a.rgb[at] != b.rgb[at] || a.rgb[at + 1] != b.rgb[at + 1] ||
+                 a.rgb[at + 2] != b.rgb[at + 2];
+      ++n;
+    }
+  return n ? static_cast<double>(changed) / n : 0.0;
+}
+
+struct BrowserRun {
+  std::string out, err;
+  double seconds = 0;
+};
+
+// One headless Chromium with a fresh profile, the flags of the issue plus: software WebGL opted
+// into explicitly (no GPU here), logging of the page's console to stderr, and a time limit.
+BrowserRun runChromium(const fs::path& dir, const std::string& name, const std::string& action,
+                       const std::string& url) {
+  const fs::path profile = dir / ("profile_" + name);
+  fs::create_directories(profile);
+  const fs::path out = dir / (name + ".out"), err = dir / (name + ".err");
+  const std::string command =
+      "timeout 120 '" + std::string(COSMOS_CHROMIUM) +
+      "' --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking"
+      " --disable-component-update --disable-sync --enable-unsafe-swiftshader"
+      " --hide-scrollbars --enable-logging=stderr --v=0 --window-size=1200,900"
+      " --user-data-dir='" +
+      profile.string() + "' " + action + " '" + url + "' > '" + out.string() + "' 2> '" +
+      err.string() + "'";
+  const auto start = std::chrono::steady_clock::now();
+  const int status = std::system(command.c_str());
+  BrowserRun run{readText(out), readText(err),
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+  EXPECT_EQ(status, 0) << command << "\n" << run.err;
+  return run;
+}
+
+// The page's console messages as Chromium logs them: `…:CONSOLE…] "TEXT", source: …`.
+std::vector<std::string> consoleMessages(const std::string& err) {
+  std::vector<std::string> messages;
+  const std::regex line(R"re(:CONSOLE[^\]]*\] "(.*)", source: )re");
+  std::istringstream in(err);
+  for (std::string l; std::getline(in, l);) {
+    std::smatch m;
+    if (std::regex_search(l, m, line)) messages.push_back(m[1]);
+  }
+  return messages;
+}
+
+std::string attribute(const std::string& dom, const std::string& pattern) {
+  std::smatch m;
+  if (!std::regex_search(dom, m, std::regex(pattern))) return {};
+  return m[1];
+}
+
+TEST(ReplayBrowser, RendersWithoutErrorsMovesWithTimeAndShowsTheMinimumClearance) {
+  const PumaRun run = makePumaRun(6.0, 1e-3);
+  const fs::path dir = freshDir("browser");
+  const fs::path page = dir / "puma.html";
+  writeReplayHtml(run.scene, page.string());
+  const std::string url = "file://" + page.string();
+
+  struct Shot {
+    double time;
+    std::string dom;
+    Image image;
+  };
+  std::vector<Shot> shots;
+  for (double t : {1.0, 4.5}) {
+    std::ostringstream hash;
+    hash << "#t=" << t;
+    const std::string name = "t" + std::to_string(static_cast<int>(t * 10));
+    const BrowserRun dom = runChromium(dir, name + "_dom", "--dump-dom", url + hash.str());
+    const BrowserRun shot =
+        runChromium(dir, name + "_png", "--screenshot='" + (dir / (name + ".png")).string() + "'",
+                    url + hash.str());
+    std::cout << "page load + render at " << hash.str() << ": " << dom.seconds << " s (dump-dom), "
+              << shot.seconds << " s (screenshot)\n";
+    // No console errors: none caught by the page (uncaught errors, rejections, console.error)
+    // and none logged by Chromium as uncaught.
+    for (const std::string& m : consoleMessages(dom.err + shot.err))
+      EXPECT_EQ(m.find("Uncaught"), std::string::npos) << m;
+    EXPECT_EQ(attribute(dom.out, R"re(<html[^>]*data-errors="([0-9]+)")re"), "0")
+        << dom.out.substr(0, 4000);
+    EXPECT_EQ(attribute(dom.out, R"re(<html[^>]*data-ready="([a-z]+)")re"), "true");
+    const double shown = std::stod(attribute(dom.out, R"re(<html[^>]*data-time="([-0-9.e]+)")re"));
+    EXPECT_NEAR(shown, t, 0.021);  // the view frame nearest below t at 50 Hz
+    shots.push_back({t, dom.out, readPng(dir / (name + ".png"))});
+  }
+
+  // The recorded minimum clearance, as the header shows it and as the clearance plot draws it
+  // (the plot keeps values to 6 significant digits).
+  const double recorded = run.scene.minClearance->value;
+  for (const Shot& s : shots) {
+    EXPECT_DOUBLE_EQ(
+        std::stod(attribute(s.dom, R"re(id="min-clearance" data-value="([-0-9.e]+)")re")),
+        recorded);
+    EXPECT_NEAR(std::stod(attribute(s.dom, R"re(class="plot-min" data-value="([-0-9.e]+)")re")),
+                recorded, 1e-5 * recorded);
+    EXPECT_NE(s.dom.find("id=\"plot-clearance\""), std::string::npos);
+  }
+
+  // The 3-D view: where the page says its canvas is, not blank, and different at the two times.
+  const std::string rect = attribute(shots[0].dom, R"re(id="view-canvas" data-rect="([0-9,]+)")re");
+  Rect r;
+  ASSERT_EQ(std::sscanf(rect.c_str(), "%d,%d,%d,%d", &r.x, &r.y, &r.w, &r.h), 4) << rect;
+  ASSERT_GT(r.w, 400);
+  ASSERT_GT(r.h, 300);
+  ASSERT_EQ(shots[0].image.width, 1200);
+  for (const Shot& s : shots) EXPECT_GT(greyVariance(s.image, r), 50.0) << "t = " << s.time;
+  EXPECT_GT(changedFraction(shots[0].image, shots[1].image, r), 0.01);
+}
+
+}  // namespace
+}  // namespace cosmos
