@@ -524,41 +524,40 @@ void recordReplayTick(ReplayScene& scene, const Model& model, const Data& robotD
   scene.endEffector.push_back({hand.x(), hand.y(), hand.z()});
   scene.activeGoal.push_back(values.activeGoal);
 
-  // Pairs closer than ρ0, and each body's closest distance (self pairs count for both bodies).
+  // Pairs closer than ρ0 (obstacle and self pairs), each body's clearance to the obstacles, and
+  // the deepest penetration of any pair.
+  const bool wasColliding =
+      !scene.pairs.empty() && std::any_of(scene.pairs.back().begin(), scene.pairs.back().end(),
+                                          [](const ReplayPair& p) { return p.distance < 0.0; });
   std::vector<double> bodyMin(model.nbodies, kInf);
+  double deepest = kInf;
+  int deepestBody = -1;
   std::vector<ReplayPair>& drawn = scene.pairs.emplace_back();
   for (int k = 0; k < collisionData.count; ++k) {
     const Proximity& p = collisionData.proximities[k];
-    bodyMin[p.body] = std::min(bodyMin[p.body], p.distance);
-    if (p.otherGeometry >= 0) {
-      const int other = collision.geometries[p.otherGeometry].body;
-      bodyMin[other] = std::min(bodyMin[other], p.distance);
+    if (p.obstacle >= 0) bodyMin[p.body] = std::min(bodyMin[p.body], p.distance);
+    if (p.distance < deepest) {
+      deepest = p.distance;
+      deepestBody = p.body;
     }
     if (p.distance < scene.rho0)
       drawn.push_back({{p.pointOnLink.x(), p.pointOnLink.y(), p.pointOnLink.z()},
                        {p.pointOnOther.x(), p.pointOnOther.y(), p.pointOnOther.z()},
                        p.distance});
   }
+  if (deepest < 0.0 && !wasColliding)
+    scene.events.push_back(
+        {values.time, ReplayEventKind::Collision,
+         model.bodyName[deepestBody] + " penetrates by " + formatMillimetres(-deepest)});
   std::vector<ReplaySeries>& clearance = scene.plots[kClearancePlot].series;
-  double tickMin = kInf, previousMin = kInf;
-  int tickMinBody = -1;
   std::size_t s = 0;
   for (int i = 0; i < model.nbodies; ++i) {
     if (scene.bodies[i].parts.empty()) continue;
-    if (previous > 0 && !std::isnan(clearance[s].values[previous - 1]))
-      previousMin = std::min(previousMin, clearance[s].values[previous - 1]);
     clearance[s++].values.push_back(std::isfinite(bodyMin[i]) ? bodyMin[i] : kNaN);
-    if (bodyMin[i] < tickMin) {
-      tickMin = bodyMin[i];
-      tickMinBody = i;
-    }
+    if (std::isfinite(bodyMin[i]) &&
+        (!scene.minClearance || bodyMin[i] < scene.minClearance->value))
+      scene.minClearance = ReplayMinimum{bodyMin[i], values.time, model.bodyName[i]};
   }
-  if (tickMinBody >= 0 && (!scene.minClearance || tickMin < scene.minClearance->value))
-    scene.minClearance = ReplayMinimum{tickMin, values.time, model.bodyName[tickMinBody]};
-  if (tickMin < 0.0 && !(previousMin < 0.0))
-    scene.events.push_back(
-        {values.time, ReplayEventKind::Collision,
-         model.bodyName[tickMinBody] + " penetrates by " + formatMillimetres(-tickMin)});
 
   std::vector<ReplaySeries>& torque = scene.plots[kTorquePlot].series;
   std::vector<ReplaySeries>& position = scene.plots[kJointPositionPlot].series;

@@ -116,7 +116,8 @@ struct ReplayPlot {
   std::string referenceLabel;
 };
 
-/// The lowest clearance of the whole run (every recorded tick, not only displayed ones).
+/// The lowest clearance between a link and an obstacle over the whole run (every recorded tick,
+/// not only displayed ones).
 struct ReplayMinimum {
   double value = std::numeric_limits<double>::infinity();  ///< [m]
   double time = 0.0;                                       ///< [s]
@@ -191,11 +192,11 @@ struct ReplayTickValues {
 /// Appends one tick to a scene made by makeReplayScene: body poses from robotData.oMi (call
 /// forwardKinematics first), the hand from frame `endEffectorFrame`, obstacle poses from
 /// collisionData.oMo and the pairs from collisionData.proximities (call computeProximity at
-/// values.time first; a query radius larger than scene.rho0 gives the clearance plot values
-/// beyond ρ0, the drawn pairs are those closer than ρ0), each body's minimum distance (NaN when
-/// none of its pairs was in range), q, τ, task error and field energy. Adds a collision event
-/// when a distance turns negative and a saturation event when |τ| reaches a joint's effort
-/// limit (on the tick where it starts); updates scene.minClearance.
+/// values.time first). Drawn pairs: obstacle and self pairs closer than scene.rho0. Clearance
+/// plot: each body's minimum distance to the obstacles (NaN when none was within the query
+/// radius; a radius larger than ρ0 gives values beyond ρ0). Then q, τ, task error and field
+/// energy. Adds a collision event when any pair starts penetrating and a saturation event when
+/// |τ| reaches a joint's effort limit (on the tick where it starts); updates scene.minClearance.
 void recordReplayTick(ReplayScene& scene, const Model& model, const Data& robotData,
                       const CollisionModel& collision, const CollisionData& collisionData,
                       int endEffectorFrame, const ReplayTickValues& values);

@@ -72,10 +72,11 @@ PumaRun makePumaRun(double duration, double dt) {
   PumaRun run{loadUrdf(kPuma), {}, {}};
   const Model& model = run.model;
   run.collision = loadCollisionModel(model, kPuma);
-  const SE3 ballStart{Matrix3::Identity(), Vector3(0.55, -0.7, 0.45)};
+  // The ball crosses under the hand's path, passing it about 4 cm below just after half time.
+  const SE3 ballStart{Matrix3::Identity(), Vector3(0.85, 0.7, 0.58)};
   ObstacleMotion crossing;
   crossing.type = MotionType::ConstantVelocity;
-  crossing.velocity = Vector3(0.0, 1.4 / duration, 0.0);
+  crossing.velocity = Vector3(0.0, -1.4 / duration, 0.0);
   run.collision.addObstacle("ball", Shape::sphere(0.08), ballStart, crossing);
   run.collision.addObstacle("table", Shape::box(0.3, 0.4, 0.02),
                             {Matrix3::Identity(), Vector3(0.75, 0.0, 0.02)});
@@ -240,7 +241,7 @@ TEST(ReplayScene, RecordsPosesPairsAndClearanceFromTheLibraries) {
   double lowest = 1e9;
   for (int p = 0; p < cd.count; ++p) {
     within += cd.proximities[p].distance < kRho0;
-    lowest = std::min(lowest, cd.proximities[p].distance);
+    if (cd.proximities[p].obstacle >= 0) lowest = std::min(lowest, cd.proximities[p].distance);
   }
   EXPECT_EQ(s.pairs[k].size(), static_cast<std::size_t>(within));
   double plotted = 1e9;
@@ -431,22 +432,21 @@ TEST(ReplayBrowser, RendersWithoutErrorsMovesWithTimeAndShowsTheMinimumClearance
     std::ostringstream hash;
     hash << "#t=" << t;
     const std::string name = "t" + std::to_string(static_cast<int>(t * 10));
-    const BrowserRun dom = runChromium(dir, name + "_dom", "--dump-dom", url + hash.str());
-    const BrowserRun shot =
-        runChromium(dir, name + "_png", "--screenshot='" + (dir / (name + ".png")).string() + "'",
-                    url + hash.str());
-    std::cout << "page load + render at " << hash.str() << ": " << dom.seconds << " s (dump-dom), "
-              << shot.seconds << " s (screenshot)\n";
+    const fs::path png = dir / (name + ".png");
+    const BrowserRun dom =
+        runChromium(dir, name, "--dump-dom --screenshot='" + png.string() + "'", url + hash.str());
+    std::cout << "page load, render, DOM and screenshot at " << hash.str() << ": " << dom.seconds
+              << " s\n";
     // No console errors: none caught by the page (uncaught errors, rejections, console.error)
     // and none logged by Chromium as uncaught.
-    for (const std::string& m : consoleMessages(dom.err + shot.err))
+    for (const std::string& m : consoleMessages(dom.err))
       EXPECT_EQ(m.find("Uncaught"), std::string::npos) << m;
     EXPECT_EQ(attribute(dom.out, R"re(<html[^>]*data-errors="([0-9]+)")re"), "0")
         << dom.out.substr(0, 4000);
     EXPECT_EQ(attribute(dom.out, R"re(<html[^>]*data-ready="([a-z]+)")re"), "true");
     const double shown = std::stod(attribute(dom.out, R"re(<html[^>]*data-time="([-0-9.e]+)")re"));
     EXPECT_NEAR(shown, t, 0.021);  // the view frame nearest below t at 50 Hz
-    shots.push_back({t, dom.out, readPng(dir / (name + ".png"))});
+    shots.push_back({t, dom.out, readPng(png)});
   }
 
   // The recorded minimum clearance, as the header shows it and as the clearance plot draws it
@@ -454,15 +454,16 @@ TEST(ReplayBrowser, RendersWithoutErrorsMovesWithTimeAndShowsTheMinimumClearance
   const double recorded = run.scene.minClearance->value;
   for (const Shot& s : shots) {
     EXPECT_DOUBLE_EQ(
-        std::stod(attribute(s.dom, R"re(id="min-clearance" data-value="([-0-9.e]+)")re")),
+        std::stod(attribute(s.dom, R"re(id="min-clearance"[^>]*data-value="([-0-9.e]+)")re")),
         recorded);
-    EXPECT_NEAR(std::stod(attribute(s.dom, R"re(class="plot-min" data-value="([-0-9.e]+)")re")),
+    EXPECT_NEAR(std::stod(attribute(s.dom, R"re(class="plot-min"[^>]*data-value="([-0-9.e]+)")re")),
                 recorded, 1e-5 * recorded);
     EXPECT_NE(s.dom.find("id=\"plot-clearance\""), std::string::npos);
   }
 
   // The 3-D view: where the page says its canvas is, not blank, and different at the two times.
-  const std::string rect = attribute(shots[0].dom, R"re(id="view-canvas" data-rect="([0-9,]+)")re");
+  const std::string rect =
+      attribute(shots[0].dom, R"re(id="view-canvas"[^>]*data-rect="([0-9,]+)")re");
   Rect r;
   ASSERT_EQ(std::sscanf(rect.c_str(), "%d,%d,%d,%d", &r.x, &r.y, &r.w, &r.h), 4) << rect;
   ASSERT_GT(r.w, 400);
