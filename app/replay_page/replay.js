@@ -39,8 +39,18 @@ $('pair-legend-range').textContent = `0 … ρ0 = ${rho0} m`;
 
 // ---- 3-D scene ------------------------------------------------------------------------------
 const canvas = $('view-canvas');
-const renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
-renderer.setPixelRatio(window.devicePixelRatio || 1);
+// Without WebGL (some headless or locked-down browsers) the page still shows the plots.
+let renderer = null;
+try {
+  renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
+  renderer.setPixelRatio(window.devicePixelRatio || 1);
+} catch (e) {
+  const note = document.createElement('p');
+  note.id = 'no-webgl';
+  note.textContent = `The 3-D view needs WebGL, which this browser could not start (${e.message}). ` +
+    'The plots below still work.';
+  $('view').appendChild(note);
+}
 const scene = new THREE.Scene();
 scene.background = new THREE.Color(0xf7f8fa);
 const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 200);
@@ -388,7 +398,7 @@ function frameAt(t) {  // last frame at or before t
   return k;
 }
 
-function render() { renderer.render(scene, camera); }
+function render() { if (renderer) renderer.render(scene, camera); }
 
 function showFrame(k) {
   frame = Math.min(Math.max(0, k), Math.max(0, frameCount - 1));
@@ -487,7 +497,7 @@ if (!data.events.length) $('events').hidden = true;
 
 function layout() {
   const w = canvas.clientWidth, h = canvas.clientHeight;
-  renderer.setSize(w, h, false);
+  if (renderer) renderer.setSize(w, h, false);
   camera.aspect = w / Math.max(1, h);
   camera.updateProjectionMatrix();
   for (const plot of plots) drawPlotBase(plot);
@@ -506,3 +516,4 @@ window.addEventListener('hashchange', fromHash);
 layout();
 fromHash();
 document.documentElement.dataset.ready = 'true';
+document.documentElement.dataset.loadMs = String(Math.round(performance.now()));  // since navigation

@@ -416,7 +416,7 @@ std::string attribute(const std::string& dom, const std::string& pattern) {
 }
 
 TEST(ReplayBrowser, RendersWithoutErrorsMovesWithTimeAndShowsTheMinimumClearance) {
-  const PumaRun run = makePumaRun(6.0, 1e-3);
+  const PumaRun run = makePumaRun(20.0, 1e-3);  // the issue's 20 s at 1 kHz
   const fs::path dir = freshDir("browser");
   const fs::path page = dir / "puma.html";
   writeReplayHtml(run.scene, page.string());
@@ -428,15 +428,16 @@ TEST(ReplayBrowser, RendersWithoutErrorsMovesWithTimeAndShowsTheMinimumClearance
     Image image;
   };
   std::vector<Shot> shots;
-  for (double t : {1.0, 4.5}) {
+  for (double t : {4.0, 15.0}) {
     std::ostringstream hash;
     hash << "#t=" << t;
     const std::string name = "t" + std::to_string(static_cast<int>(t * 10));
     const fs::path png = dir / (name + ".png");
     const BrowserRun dom =
         runChromium(dir, name, "--dump-dom --screenshot='" + png.string() + "'", url + hash.str());
-    std::cout << "page load, render, DOM and screenshot at " << hash.str() << ": " << dom.seconds
-              << " s\n";
+    std::cout << "page at " << hash.str() << ": ready "
+              << attribute(dom.out, R"re(<html[^>]*data-load-ms="([0-9]+)")re")
+              << " ms after navigation; Chromium start to exit " << dom.seconds << " s\n";
     // No console errors: none caught by the page (uncaught errors, rejections, console.error)
     // and none logged by Chromium as uncaught.
     for (const std::string& m : consoleMessages(dom.err))
