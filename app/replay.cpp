@@ -218,29 +218,6 @@ ReplayShape toReplayShape(const Shape& s) {
   return r;
 }
 
-std::string htmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 // Degrees of freedom with a plotted joint: all but a floating base's six.
 int firstJointDof(const Model& model) { return model.hasFloatingBase() ? 6 : 0; }
 int firstJointQ(const Model& model) { return model.hasFloatingBase() ? 7 : 0; }
@@ -432,6 +409,31 @@ std::string replaySceneJson(const ReplayScene& scene, const ReplayDecimation& de
 }
 
 #ifdef COSMOS_HAVE_REPLAY_PAGE
+namespace {
+std::string htmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+}  // namespace
+
 bool replayPageAvailable() { return true; }
 
 void writeReplayHtml(const ReplayScene& scene, const std::string& path,
