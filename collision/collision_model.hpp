@@ -23,7 +23,7 @@
 
 namespace cosmos {
 
-/// One primitive rigidly attached to a robot body.
+/// One primitive or mesh rigidly attached to a robot body.
 struct LinkGeometry {
   std::string name;  ///< URDF collision name, or LINK_collision_K when unnamed
   std::string link;  ///< URDF link it came from
@@ -59,6 +59,9 @@ struct CollisionOptions {
   /// (Model::neutralConfiguration): geometry that always overlaps by design, such as the links
   /// around a spherical wrist centre, as MoveIt's setup assistant disables "default" collisions.
   bool disableTouchingAtNeutral = true;
+  /// Load each URDF <mesh> as the convex hull of its vertices (ShapeType::ConvexMesh: GJK/EPA,
+  /// signed, faster) instead of the general triangle mesh (ShapeType::Mesh).
+  bool convexMeshes = false;
 };
 
 struct CollisionModel {
@@ -80,10 +83,12 @@ struct CollisionModel {
   std::vector<CollisionPair> allPairs() const;
 };
 
-/// Reads the <collision> elements of every link of `urdfPath` (box, sphere, cylinder) and attaches
-/// each to the body its link was merged into, found through model.frames (capsules fused as in
-/// CollisionOptions::fuseCapsules). Throws LoadError for a
-/// link without a frame in `model`, a degenerate shape, or a mesh ("meshes not supported yet").
+/// Reads the <collision> elements of every link of `urdfPath` (box, sphere, cylinder, and mesh:
+/// the file resolved by resolveUrdfResource, read by loadMesh with the <mesh> scale, a general
+/// mesh or its convex hull per CollisionOptions::convexMeshes) and attaches each to the body its
+/// link was merged into, found through model.frames (capsules fused as in
+/// CollisionOptions::fuseCapsules). Throws LoadError for a link without a frame in `model`, a
+/// degenerate shape, or a mesh file loadMesh or convexHull rejects.
 CollisionModel loadCollisionModel(const Model& model, const std::string& urdfPath,
                                   const CollisionOptions& options = {});
 
