@@ -9,6 +9,7 @@
 
 #include "app/atomic_file.hpp"
 #include "collision/collision_model.hpp"
+#include "collision/mesh.hpp"
 #include "core/error.hpp"
 #include "core/kinematics.hpp"
 #ifdef COSMOS_HAVE_REPLAY_PAGE
@@ -213,8 +214,19 @@ ReplayShape toReplayShape(const Shape& s) {
     case ShapeType::HalfSpace:
       r.type = ReplayShapeType::HalfSpace;
       break;
+    case ShapeType::Mesh:
+    case ShapeType::ConvexMesh:
+      r.type = ReplayShapeType::Mesh;
+      break;
   }
   r.size = {s.size.x(), s.size.y(), s.size.z()};
+  if (r.type == ReplayShapeType::Mesh && s.triangleMesh) {
+    for (const Vector3& v : s.triangleMesh->vertices)
+      r.vertices.insert(r.vertices.end(), {static_cast<float>(v.x()), static_cast<float>(v.y()),
+                                           static_cast<float>(v.z())});
+    for (const std::array<int, 3>& t : s.triangleMesh->triangles)
+      for (int k : t) r.triangles.push_back(static_cast<std::uint32_t>(k));
+  }
   return r;
 }
 

@@ -52,7 +52,7 @@ if(COSMOS_BUILD_TESTS)
   find_package(PNG REQUIRED)
   find_program(COSMOS_CHROMIUM NAMES chromium chromium-browser)
   add_executable(test_replay app/replay_page_test.cpp)
-  target_link_libraries(test_replay PRIVATE cosmos_app PNG::PNG GTest::gtest_main)
+  target_link_libraries(test_replay PRIVATE cosmos_app cosmos_fields PNG::PNG GTest::gtest_main)
   target_compile_definitions(test_replay PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
                                                   COSMOS_CHROMIUM="${COSMOS_CHROMIUM}")
   set(COSMOS_REPLAY_TESTS "*")

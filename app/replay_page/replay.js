@@ -113,9 +113,11 @@ const obstacleMaterial = new THREE.MeshStandardMaterial({
 const planeMaterial = new THREE.MeshStandardMaterial({
   color: 0x8c96a3, transparent: true, opacity: 0.25, side: THREE.DoubleSide, depthWrite: false,
 });
+const openMeshMaterial = obstacleMaterial.clone();  // a mesh need not be closed: show both sides
+openMeshMaterial.side = THREE.DoubleSide;
+const obstacleMaterials = { 'half-space': planeMaterial, mesh: openMeshMaterial };
 const obstacles = data.obstacles.map((o) => {
-  const mesh = new THREE.Mesh(geometryFor(o.shape),
-    o.shape.type === 'half-space' ? planeMaterial : obstacleMaterial);
+  const mesh = new THREE.Mesh(geometryFor(o.shape), obstacleMaterials[o.shape.type] || obstacleMaterial);
   setPose(mesh, o.poses, 0);
   scene.add(mesh);
   return { mesh, poses: o.poses, moving: o.moving };

@@ -21,10 +21,13 @@
 
 #include "app/replay.hpp"
 #include "collision/collision_model.hpp"
+#include "collision/mesh.hpp"
 #include "core/error.hpp"
+#include "core/jacobian.hpp"
 #include "core/kinematics.hpp"
 #include "core/rnea.hpp"
 #include "core/urdf.hpp"
+#include "fields/fields.hpp"
 
 namespace cosmos {
 namespace {
@@ -33,6 +36,7 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 const std::string kPuma = std::string(COSMOS_ROBOTS_DIR) + "/puma560.urdf";
+const std::string kBin = std::string(COSMOS_ROBOTS_DIR) + "/../meshes/bin.dae";
 constexpr double kRho0 = 0.15;  // [m]
 
 // ---- the example scene: real data from core and collision ------------------------------------
@@ -47,16 +51,6 @@ Blend minimumJerk(double tau) {
           60 * tau - 180 * t2 + 120 * t3};
 }
 
-// FIRAS potential U = ½ η (1/ρ − 1/ρ0)² for ρ < ρ0 (khatib §6), summed over the pairs in range.
-double firasEnergy(const CollisionData& data, double eta, double rho0) {
-  double U = 0.0;
-  for (int k = 0; k < data.count; ++k) {
-    const double rho = std::max(data.proximities[k].distance, 1e-3);
-    if (rho < rho0) U += 0.5 * eta * std::pow(1.0 / rho - 1.0 / rho0, 2);
-  }
-  return U;
-}
-
 struct PumaRun {
   Model model;
   CollisionModel collision;
@@ -64,10 +58,10 @@ struct PumaRun {
 };
 
 // The PUMA 560 sweeps its arm on a minimum-jerk joint path (q(t) = qA + s(t/T)(qB − qA)) while a
-// ball crosses in front of it; every tick runs forwardKinematics, computeProximity (query radius
-// 0.6 m so the clearance plot has values beyond ρ0), rnea for the torque that path needs, and the
-// FIRAS energy of the pairs within ρ0. Goals: the hand's position half way (intermediate) and at
-// the end.
+// ball crosses in front of it; every tick runs rnea for the torque that path needs,
+// computeJointJacobians, computeProximity (query radius 0.6 m so that the clearance plot has
+// values beyond ρ0) and computeFields for the obstacle field's energy (FIRAS barrier with ρ0 =
+// 0.15 m). Goals: the hand's position half way (intermediate) and at the end.
 PumaRun makePumaRun(double duration, double dt) {
   PumaRun run{loadUrdf(kPuma), {}, {}};
   const Model& model = run.model;
@@ -78,11 +72,15 @@ PumaRun makePumaRun(double duration, double dt) {
   crossing.type = MotionType::ConstantVelocity;
   crossing.velocity = Vector3(0.0, -1.4 / duration, 0.0);
   run.collision.addObstacle("ball", Shape::sphere(0.08), ballStart, crossing);
-  run.collision.addObstacle("table", Shape::box(0.3, 0.4, 0.02),
-                            {Matrix3::Identity(), Vector3(0.75, 0.0, 0.02)});
+  // A fixed triangle-mesh obstacle (worlds/meshes/bin.dae, a 0.4 × 0.3 × 0.2 m box without lid).
+  run.collision.addObstacle("bin", Shape::mesh(loadMesh(kBin, Vector3::Ones(), "bin")),
+                            {Matrix3::Identity(), Vector3(0.7, 0.1, 0.0)});
 
   Data data(model);
   CollisionData collisionData(run.collision);
+  FieldOptions fields;
+  fields.obstacle = Barrier(0.005, kRho0, 200.0, "obstacle barrier");
+  FieldData fieldData(model, run.collision);
   const int flange = model.frameIndex("flange");
   VectorX qA(6), qB(6);
   qA << -0.9, 0.3, -2.4, 0.0, 0.6, 0.0;
@@ -110,8 +108,9 @@ PumaRun makePumaRun(double duration, double dt) {
     const double t = i * dt;
     jointsAt(t, q, v, a);
     const VectorX tau = rnea(model, data, q, v, a);
-    forwardKinematics(model, data, q);
+    computeJointJacobians(model, data, q);  // placements and joint Jacobians at q
     computeProximity(run.collision, collisionData, data, 0.6, t);
+    computeFields(model, data, run.collision, collisionData, fields, fieldData, q, v);
     const Vector3 target = goal == 0 ? halfWay : end;
     const double error = (framePlacement(model, data, flange).p - target).norm();
     if (goal < 2 && error < 1e-3) {
@@ -124,7 +123,7 @@ PumaRun makePumaRun(double duration, double dt) {
                       {q.data(), 6},
                       {tau.data(), 6},
                       error,
-                      firasEnergy(collisionData, 1e-3, kRho0),
+                      fieldData.status.obstacleEnergy,
                       std::min(goal, 1)});
   }
   return run;
@@ -235,7 +234,10 @@ TEST(ReplayScene, RecordsPosesPairsAndClearanceFromTheLibraries) {
       obstaclePoseAt(run.collision.obstacles[0].pose, run.collision.obstacles[0].motion, s.times[k])
           .p;
   EXPECT_LT((Vector3(s.obstacles[0].poses[k].position.data()) - ball).norm(), 1e-12);
-  EXPECT_EQ(s.obstacles[1].poses.size(), 1u);  // the table does not move
+  EXPECT_EQ(s.obstacles[1].poses.size(), 1u);  // the bin does not move
+  EXPECT_EQ(s.obstacles[1].shape.type, ReplayShapeType::Mesh);
+  EXPECT_EQ(s.obstacles[1].shape.vertices.size(),
+            3 * run.collision.obstacles[1].shape.triangleMesh->vertices.size());
 
   int within = 0;
   double lowest = 1e9;
