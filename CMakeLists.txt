@@ -20,6 +20,7 @@ find_package(urdfdom REQUIRED)
 # Every include is rooted at the repository: #include "core/model.hpp".
 add_subdirectory(core)
 add_subdirectory(collision)
+add_subdirectory(planner)
 add_subdirectory(app)
 
 if(COSMOS_BUILD_TESTS OR COSMOS_BUILD_BENCHMARKS)

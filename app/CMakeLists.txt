@@ -3,12 +3,14 @@ find_package(nlohmann_json 3.10 REQUIRED)
 
 add_library(cosmos_app
   atomic_file.cpp
+  benchmark_command.cpp
   compare_command.cpp
   dynamics_command.cpp
   tracking.cpp
 )
 find_package(Threads REQUIRED)
 target_link_libraries(cosmos_app PUBLIC cosmos_core nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(cosmos_app PUBLIC cosmos_planner)
 
 add_executable(cosmos main.cpp)
 target_link_libraries(cosmos PRIVATE cosmos_app CLI11::CLI11)

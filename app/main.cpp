@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "app/atomic_file.hpp"
+#include "app/benchmark_command.hpp"
 #include "app/compare_command.hpp"
 #include "app/dynamics_command.hpp"
 #include "core/error.hpp"
@@ -67,6 +68,23 @@ int runCompare(cosmos::CompareOptions options, const std::string& json) {
   return 0;
 }
 
+int runBenchmarkMbm(const cosmos::MbmBenchmarkOptions& options, const std::string& report) {
+  const bool tty = isatty(fileno(stderr)) != 0;
+  const cosmos::MbmBenchmarkReport result =
+      cosmos::runMbmBenchmark(options, [tty](int done, int total) {
+        if (tty) {
+          std::cerr << "\r" << done << "/" << total << " problems" << std::flush;
+          if (done == total) std::cerr << "\n";
+        } else if (done == total || done % 100 == 0) {
+          std::cerr << done << "/" << total << " problems\n";
+        }
+      });
+  std::cout << cosmos::formatMbmReport(result, options);
+  if (!report.empty())
+    cosmos::writeFileAtomically(report, cosmos::mbmReportJson(result, options).dump(2) + "\n");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -105,6 +123,28 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   compare->add_flag("--cosmos1987", cosmos1987, "225 Hz servo, 100 Hz coefficients (khatib §7)");
 
+  cosmos::MbmBenchmarkOptions mbmOptions;
+  mbmOptions.robot = std::string(COSMOS_WORLDS_DIR) + "/robots/panda_hand.urdf";
+  std::string mbmReport;
+  CLI::App* benchmark = app.add_subcommand("benchmark", "Benchmarks on public problem sets");
+  benchmark->require_subcommand(1);
+  CLI::App* mbm = benchmark->add_subcommand(
+      "mbm", "MotionBenchMaker problems: OMPL plan success and planning time per family");
+  mbm->add_option("dir", mbmOptions.dir, "Folder with index.json, FAMILY.json, validity.json")
+      ->required();
+  mbm->add_option("--family", mbmOptions.family, "Only this family");
+  mbm->add_option("--limit", mbmOptions.limit, "First N problems of each family (0: all)")
+      ->check(CLI::NonNegativeNumber);
+  mbm->add_option("--jobs", mbmOptions.jobs, "Worker threads (default 1: reproducible plans)")
+      ->check(CLI::PositiveNumber);
+  mbm->add_option("--report", mbmReport, "Write the results as JSON");
+  mbm->add_option("--robot", mbmOptions.robot, "Panda with hand URDF (default: bundled)");
+  mbm->add_option("--planner", mbmOptions.planner.algorithm, "OMPL geometric planner");
+  mbm->add_option("--time-limit", mbmOptions.planner.timeLimit, "Planning time limit [s]");
+  mbm->add_option("--clearance", mbmOptions.planner.clearance, "Planning clearance [m]");
+  mbm->add_option("--resolution", mbmOptions.planner.resolution, "Motion check step [rad]");
+  mbm->add_option("--seed", mbmOptions.planner.seed, "OMPL seed (0: time-based)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -117,6 +157,7 @@ int main(int argc, char** argv) {
       if (cosmos1987) compareOptions.rates = cosmos::RateOptions::cosmos1987();
       return runCompare(compareOptions, compareJson);
     }
+    if (*mbm) return runBenchmarkMbm(mbmOptions, mbmReport);
   } catch (const cosmos::LoadError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -1,0 +1,319 @@
+#include "app/benchmark_command.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <iomanip>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "core/error.hpp"
+#include "core/urdf.hpp"
+
+namespace cosmos {
+
+namespace {
+
+using nlohmann::json;
+
+json readJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in)
+    throw LoadError(path, 0, "", "cannot open file",
+                    "give the MotionBenchMaker folder, e.g. shared/benchmarks/mbm");
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw LoadError(path, 0, "", std::string("malformed JSON: ") + e.what());
+  }
+}
+
+/// obj[key], which must exist and have the given type.
+const json& field(const json& obj, const char* key, json::value_t type, const std::string& file,
+                  const std::string& element) {
+  if (!obj.is_object() || !obj.contains(key))
+    throw LoadError(file, 0, element, std::string("missing field '") + key + "'");
+  const json& v = obj.at(key);
+  const bool numberOk = type == json::value_t::number_float && v.is_number();
+  if (v.type() != type && !numberOk)
+    throw LoadError(file, 0, element + "." + key,
+                    std::string("expected ") + json(type).type_name() + ", found " + v.type_name());
+  return v;
+}
+
+double number(const json& obj, const char* key, const std::string& file,
+              const std::string& element) {
+  return field(obj, key, json::value_t::number_float, file, element).get<double>();
+}
+
+VectorX numbers(const json& array, int size, const std::string& file, const std::string& element) {
+  if (!array.is_array() || static_cast<int>(array.size()) != size)
+    throw LoadError(file, 0, element, "expected an array of " + std::to_string(size) + " numbers");
+  VectorX v(size);
+  for (int i = 0; i < size; ++i) {
+    if (!array[i].is_number())
+      throw LoadError(file, 0, element, "entry " + std::to_string(i) + " is not a number");
+    v[i] = array[i].get<double>();
+  }
+  return v;
+}
+
+MbmObstacle readObstacle(const json& o, const std::string& file, const std::string& element) {
+  MbmObstacle obstacle;
+  obstacle.name = field(o, "name", json::value_t::string, file, element).get<std::string>();
+  const std::string where = element + " '" + obstacle.name + "'";
+  const std::string type = field(o, "type", json::value_t::string, file, where).get<std::string>();
+  const VectorX p = numbers(field(o, "position", json::value_t::array, file, where), 3, file,
+                            where + ".position");
+  const VectorX q = numbers(field(o, "quat_wxyz", json::value_t::array, file, where), 4, file,
+                            where + ".quat_wxyz");
+  // The source quaternions are unit to 1e-9 and not renormalised by the converter (README).
+  obstacle.pose.R = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  obstacle.pose.p = p;
+  if (type == "box") {
+    const VectorX h = numbers(field(o, "half_extents", json::value_t::array, file, where), 3, file,
+                              where + ".half_extents");
+    obstacle.shape = Shape::box(h[0], h[1], h[2]);
+  } else if (type == "cylinder") {
+    obstacle.shape =
+        Shape::cylinder(number(o, "radius", file, where), number(o, "length", file, where));
+  } else if (type == "sphere") {
+    obstacle.shape = Shape::sphere(number(o, "radius", file, where));
+  } else {
+    throw LoadError(file, 0, where + ".type", "unknown obstacle type '" + type + "'",
+                    "box, cylinder or sphere");
+  }
+  checkShape(obstacle.shape, where, file);
+  return obstacle;
+}
+
+std::string seconds(double s) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(2) << 1e3 * s;
+  return out.str();
+}
+
+}  // namespace
+
+std::vector<std::string> loadMbmFamilyNames(const std::string& dir) {
+  const std::string file = dir + "/index.json";
+  const json index = readJson(file);
+  std::vector<std::string> names;
+  for (const auto& [name, entry] :
+       field(index, "families", json::value_t::object, file, "index").items())
+    names.push_back(name);
+  return names;
+}
+
+std::vector<MbmProblem> loadMbmFamily(const std::string& file) {
+  const json doc = readJson(file);
+  const std::string family =
+      field(doc, "family", json::value_t::string, file, "family file").get<std::string>();
+  std::vector<MbmProblem> problems;
+  const json& list = field(doc, "problems", json::value_t::array, file, "family file");
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const json& p = list[k];
+    MbmProblem problem;
+    const std::string element = "problems[" + std::to_string(k) + "]";
+    problem.id = field(p, "id", json::value_t::string, file, element).get<std::string>();
+    const std::string where = "problem '" + problem.id + "'";
+    problem.family = family;
+    const json& start = field(p, "start", json::value_t::array, file, where);
+    problem.start = numbers(start, static_cast<int>(start.size()), file, where + ".start");
+    const json& goals = field(p, "goals", json::value_t::array, file, where);
+    if (goals.size() != 1)
+      throw LoadError(file, 0, where + ".goals", "expected exactly one goal configuration",
+                      "MotionBenchMaker problems as VAMP packs them have one joint goal");
+    problem.goal =
+        numbers(goals[0], static_cast<int>(problem.start.size()), file, where + ".goals[0]");
+    const json& obstacles = field(p, "obstacles", json::value_t::array, file, where);
+    for (std::size_t j = 0; j < obstacles.size(); ++j)
+      problem.obstacles.push_back(
+          readObstacle(obstacles[j], file, where + " obstacle " + std::to_string(j)));
+    problems.push_back(std::move(problem));
+  }
+  return problems;
+}
+
+std::vector<std::pair<std::string, std::string>> loadMbmDisabledPairs(const std::string& file) {
+  const json doc = readJson(file);
+  const json& self = field(doc, "self_collision", json::value_t::object, file, "robot");
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (const json& p : field(self, "disabled_pairs", json::value_t::array, file, "self_collision"))
+    pairs.emplace_back(
+        field(p, "link1", json::value_t::string, file, "disabled pair").get<std::string>(),
+        field(p, "link2", json::value_t::string, file, "disabled pair").get<std::string>());
+  return pairs;
+}
+
+std::map<std::string, MbmReferenceValidity> loadMbmValidity(const std::string& file) {
+  const json doc = readJson(file);
+  std::map<std::string, MbmReferenceValidity> validity;
+  for (const auto& [id, entry] :
+       field(doc, "problems", json::value_t::object, file, "validity").items()) {
+    const json& capsule = field(entry, "urdf_capsule", json::value_t::object, file, id);
+    validity[id] = {field(capsule, "start_valid", json::value_t::boolean, file, id).get<bool>(),
+                    field(capsule, "goal_valid", json::value_t::boolean, file, id).get<bool>()};
+  }
+  return validity;
+}
+
+MbmBenchmarkReport runMbmBenchmark(const MbmBenchmarkOptions& options,
+                                   const std::function<void(int, int)>& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  checkPlannerOptions(options.planner);
+  const Model model = loadUrdf(options.robot);
+  CollisionOptions collisionOptions;
+  collisionOptions.disabledLinkPairs = loadMbmDisabledPairs(options.dir + "/panda_spheres.json");
+  const CollisionModel robot = loadCollisionModel(model, options.robot, collisionOptions);
+  const std::map<std::string, MbmReferenceValidity> reference =
+      loadMbmValidity(options.dir + "/validity.json");
+
+  std::vector<std::string> families = loadMbmFamilyNames(options.dir);
+  if (!options.family.empty()) {
+    if (std::find(families.begin(), families.end(), options.family) == families.end()) {
+      std::string known;
+      for (const std::string& f : families) known += (known.empty() ? "" : ", ") + f;
+      throw LoadError(options.dir + "/index.json", 0, "--family " + options.family,
+                      "no such family", "one of " + known);
+    }
+    families = {options.family};
+  }
+  std::vector<MbmProblem> problems;
+  for (const std::string& f : families) {
+    std::vector<MbmProblem> list = loadMbmFamily(options.dir + "/" + f + ".json");
+    if (options.limit > 0 && static_cast<int>(list.size()) > options.limit)
+      list.resize(options.limit);
+    for (MbmProblem& p : list) {
+      if (p.start.size() != model.nq)
+        throw LoadError(options.dir + "/" + f + ".json", 0, "problem '" + p.id + "'",
+                        "start has " + std::to_string(p.start.size()) + " joints, the robot " +
+                            std::to_string(model.nq));
+      problems.push_back(std::move(p));
+    }
+  }
+
+  // Problems are independent: workers take them in turn (one planner per problem and thread).
+  MbmBenchmarkReport report;
+  const int total = static_cast<int>(problems.size());
+  report.outcomes.resize(total);
+  std::atomic<int> next{0};
+  std::mutex progressMutex;
+  int done = 0;
+  auto worker = [&] {
+    for (int k = next++; k < total; k = next++) {
+      report.outcomes[k] = planMbmProblem(model, robot, problems[k], options.planner);
+      const std::lock_guard<std::mutex> lock(progressMutex);
+      ++done;
+      if (progress) progress(done, total);
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (int k = 1; k < std::max(1, options.jobs); ++k) pool.emplace_back(worker);
+    worker();
+  }
+
+  for (const MbmOutcome& o : report.outcomes) {
+    const auto it = reference.find(o.id);
+    if (it == reference.end()) {
+      report.validityDisagreements.push_back(o.id + ": not in validity.json");
+      continue;
+    }
+    const std::pair<const char*, std::pair<bool, bool>> states[] = {
+        {"start", {o.startValid, it->second.startValid}},
+        {"goal", {o.goalValid, it->second.goalValid}}};
+    for (const auto& [name, verdicts] : states) {
+      ++report.validityStates;
+      if (verdicts.first == verdicts.second) {
+        ++report.validityAgreements;
+      } else {
+        report.validityDisagreements.push_back(
+            o.id + " " + name + ": ours " + (verdicts.first ? "valid" : "invalid") +
+            ", validity.json " + (verdicts.second ? "valid" : "invalid"));
+      }
+    }
+  }
+  report.summaries = summarizeMbm(report.outcomes);
+  report.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmarkOptions& options) {
+  std::ostringstream s;
+  const PlannerOptions& p = options.planner;
+  s << "MotionBenchMaker, OMPL " << p.algorithm << " (time limit " << p.timeLimit
+    << " s, clearance " << p.clearance << " m, resolution " << p.resolution << " rad, "
+    << (p.simplify ? (p.smooth ? "shortcut + B-spline" : "shortcut") : "no simplification")
+    << ", seed " << p.seed << ")\nrobot " << options.robot << "\n\n";
+  s << std::left << std::setw(18) << "family" << std::right << std::setw(9) << "problems"
+    << std::setw(9) << "skipped" << std::setw(14) << "plan success" << std::setw(13)
+    << "median [ms]" << std::setw(10) << "p95 [ms]"
+    << "\n";
+  for (const MbmFamilySummary& f : report.summaries) {
+    std::ostringstream rate;
+    rate << std::fixed << std::setprecision(1) << 100.0 * f.planSuccessRate << " %";
+    s << std::left << std::setw(18) << f.family << std::right << std::setw(9) << f.problems
+      << std::setw(9) << f.skipped << std::setw(14) << rate.str() << std::setw(13)
+      << seconds(f.planTimeMedian) << std::setw(10) << seconds(f.planTimeP95) << "\n";
+  }
+  s << "\nvalidity.json (urdf_capsule): " << report.validityAgreements << " of "
+    << report.validityStates << " start/goal verdicts agree\n";
+  for (const std::string& d : report.validityDisagreements) s << "  disagrees: " << d << "\n";
+  int failures = 0;
+  for (const MbmOutcome& o : report.outcomes) {
+    if (o.skipped) s << "  skipped " << o.id << " (" << o.skipReason << ")\n";
+    if (!o.skipped && !o.planSuccess) ++failures;
+  }
+  for (const MbmOutcome& o : report.outcomes)
+    if (!o.skipped && !o.planSuccess) s << "  not planned " << o.id << ": " << o.status << "\n";
+  s << "planning failures: " << failures << "\nwall time " << std::fixed << std::setprecision(1)
+    << report.wallTime << " s\n";
+  return s.str();
+}
+
+nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmarkOptions& options) {
+  auto summaryJson = [](const MbmFamilySummary& f) {
+    return json{{"problems", f.problems},
+                {"skipped", f.skipped},
+                {"plan_success", f.planSuccessRate},
+                {"plan_time_median", f.planTimeMedian},
+                {"plan_time_p95", f.planTimeP95}};
+  };
+  json families = json::object(), problems = json::array(), skipped = json::array();
+  json all;
+  for (const MbmFamilySummary& f : report.summaries) {
+    if (f.family == "all")
+      all = summaryJson(f);
+    else
+      families[f.family] = summaryJson(f);
+  }
+  for (const MbmOutcome& o : report.outcomes) {
+    if (o.skipped)
+      skipped.push_back({{"id", o.id}, {"reason", o.skipReason}});
+    else
+      problems.push_back(
+          {{"id", o.id}, {"plan_success", o.planSuccess}, {"plan_time", o.planTime}});
+  }
+  const PlannerOptions& p = options.planner;
+  return {{"families", families},
+          {"all", all},
+          {"problems", problems},
+          {"skipped", skipped},
+          {"validity",
+           {{"states", report.validityStates},
+            {"agree", report.validityAgreements},
+            {"disagreements", report.validityDisagreements}}},
+          {"planner",
+           {{"algorithm", p.algorithm},
+            {"time_limit", p.timeLimit},
+            {"clearance", p.clearance},
+            {"resolution", p.resolution},
+            {"simplify", p.simplify},
+            {"smooth", p.smooth},
+            {"seed", p.seed}}}};
+}
+
+}  // namespace cosmos

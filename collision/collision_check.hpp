@@ -1,0 +1,49 @@
+// A boolean collision check with early exit, for sampling-based planning: is any link closer than a
+// margin to an obstacle or to another link? It answers the question computeProximity answers for
+// every pair, but stops at the first pair closer than the margin and skips most pairs with exact
+// bounding-volume tests before the narrow phase:
+//
+//   body bounding sphere vs obstacle box  →  geometry bounding sphere vs obstacle box
+//     →  narrow phase (FCL collide at margin 0, the signed distance of distance.hpp otherwise)
+//
+// A bounding sphere (centre c, radius r) and an obstacle's oriented bounding box (half-extents h,
+// pose X) are separated by more than m when ‖max(|Xᵀc| − h, 0)‖ > r + m (the distance from a point
+// to a box). The pair that collided last is tested first: consecutive queries of a planner (states
+// along one motion) tend to collide on the same pair.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "collision/collision_model.hpp"
+
+namespace cosmos {
+
+/// Workspace of inCollision, sized from a CollisionModel (made after its last addObstacle): one per
+/// thread.
+struct CollisionCheckData {
+  explicit CollisionCheckData(const CollisionModel& model);
+  ~CollisionCheckData();
+  CollisionCheckData(CollisionCheckData&&) noexcept;
+  CollisionCheckData& operator=(CollisionCheckData&&) noexcept;
+  CollisionCheckData(const CollisionCheckData&) = delete;
+  CollisionCheckData& operator=(const CollisionCheckData&) = delete;
+
+  std::vector<SE3> oMg;  ///< X_world,shape of the link geometries placed at the last call
+  std::vector<SE3> oMo;  ///< X_world,shape of each obstacle at the last call
+  /// The pair found closer than the margin at the last call (valid when it returned true).
+  CollisionPair hit;
+  int narrowPhaseCount = 0;  ///< pairs that reached the narrow phase at the last call
+
+  struct Impl;  ///< bounding volumes, FCL objects and requests (private)
+  std::unique_ptr<Impl> impl;
+};
+
+/// True when some robot geometry is closer than `margin` [m] to an obstacle placed at `time` [s]
+/// (obstaclePoseAt), or to a geometry of a self pair. margin = 0 asks for contact (touching
+/// counts); margin > 0 for a clearance, margin < 0 tolerates that much penetration. Reads
+/// robotData.oMi (run forwardKinematics first). `data` must come from `model`. Allocates nothing.
+bool inCollision(const CollisionModel& model, CollisionCheckData& data, const Data& robotData,
+                 double margin, double time = 0.0);
+
+}  // namespace cosmos

@@ -1,0 +1,138 @@
+// Intermediate goals of a path and the tolerance-switched goal sequence with stall detection.
+#include "planner/goal_sequencer.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "core/kinematics.hpp"
+
+namespace cosmos {
+
+std::vector<VectorX> intermediateGoals(const std::vector<VectorX>& path, double maxJointStep) {
+  if (path.empty()) throw std::invalid_argument("intermediateGoals: empty path");
+  std::vector<VectorX> goals;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const VectorX delta = path[k] - path[k - 1];
+    const int pieces =
+        maxJointStep > 0.0
+            ? std::max(1, static_cast<int>(std::ceil(delta.cwiseAbs().maxCoeff() / maxJointStep)))
+            : 1;
+    for (int j = 1; j < pieces; ++j) goals.push_back(path[k - 1] + delta * (double(j) / pieces));
+    goals.push_back(path[k]);
+  }
+  if (goals.empty()) goals.push_back(path.front());  // a one-state path: its state is the goal
+  return goals;
+}
+
+std::vector<SE3> goalPoses(const Model& model, int frame, const std::vector<VectorX>& goals) {
+  Data data(model);
+  std::vector<SE3> poses;
+  for (const VectorX& q : goals) {
+    forwardKinematics(model, data, q);
+    poses.push_back(framePlacement(model, data, frame));
+  }
+  return poses;
+}
+
+const char* sequencerEventName(SequencerEventType type) {
+  switch (type) {
+    case SequencerEventType::Started:
+      return "started";
+    case SequencerEventType::Switched:
+      return "switched";
+    case SequencerEventType::Stalled:
+      return "stalled";
+    case SequencerEventType::Replanned:
+      return "replanned";
+    case SequencerEventType::ReplanFailed:
+      return "replan_failed";
+    case SequencerEventType::Reached:
+      return "reached";
+    case SequencerEventType::GaveUp:
+      return "gave_up";
+  }
+  return "unknown";
+}
+
+GoalSequencer::GoalSequencer(SequencerOptions options) : options_(options) {}
+
+void GoalSequencer::record(SequencerEventType type, double t, double distance) {
+  events_.push_back({type, t, current_, goalCount(), distance, replans_});
+}
+
+void GoalSequencer::restartStallWatch(double t) {
+  lastProgress_ = t;
+  quietSince_ = -1.0;
+  holdSince_ = -1.0;
+  fresh_ = true;
+}
+
+void GoalSequencer::setGoals(std::vector<VectorX> goals, double t) {
+  if (goals.empty()) throw std::invalid_argument("GoalSequencer::setGoals: empty goal list");
+  goals_ = std::move(goals);
+  current_ = 0;
+  status_ = SequencerStatus::Tracking;
+  restartStallWatch(t);
+  // Room for every event update() can record before the next setGoals: one switch per goal and
+  // one stall, gave-up or reached event.
+  events_.reserve(events_.size() + goals_.size() + 3);
+  if (started_) ++replans_;
+  record(started_ ? SequencerEventType::Replanned : SequencerEventType::Started, t, 0.0);
+  started_ = true;
+}
+
+void GoalSequencer::reportReplanFailure(double t) {
+  ++replans_;
+  status_ = SequencerStatus::Tracking;
+  restartStallWatch(t);
+  events_.reserve(events_.size() + goals_.size() + 3);
+  record(SequencerEventType::ReplanFailed, t, 0.0);
+}
+
+SequencerStatus GoalSequencer::update(double t, const VectorX& q, double commandNorm) {
+  if (status_ != SequencerStatus::Tracking || goals_.empty()) return status_;
+  double distance = (q - goals_[current_]).cwiseAbs().maxCoeff();
+  // Pass every intermediate goal already within tolerance (several at once when they are close).
+  while (!finalGoalActive() && distance <= options_.waypointTolerance) {
+    ++current_;
+    restartStallWatch(t);
+    distance = (q - goals_[current_]).cwiseAbs().maxCoeff();
+    record(SequencerEventType::Switched, t, distance);
+  }
+  if (finalGoalActive() && distance <= options_.goalTolerance) {
+    if (holdSince_ < 0.0) holdSince_ = t;
+    // 1e-9 s: ticks accumulate rounding in t.
+    if (t - holdSince_ >= options_.holdTime - 1e-9) {
+      status_ = SequencerStatus::Reached;
+      record(SequencerEventType::Reached, t, distance);
+    }
+    return status_;
+  }
+  holdSince_ = -1.0;
+
+  const double progressDistance = (q - goals_[current_]).norm();
+  if (fresh_ || progressDistance < bestDistance_ - options_.minProgress) {
+    bestDistance_ = progressDistance;
+    lastProgress_ = t;
+    fresh_ = false;
+  }
+  if (commandNorm < options_.stallCommand) {
+    if (quietSince_ < 0.0) quietSince_ = t;
+  } else {
+    quietSince_ = -1.0;
+  }
+  const bool noProgress = t - lastProgress_ >= options_.stallTime;
+  const bool noCommand = quietSince_ >= 0.0 && t - quietSince_ >= options_.stallTime;
+  if (noProgress || noCommand) {
+    if (replans_ < options_.maxReplans) {
+      status_ = SequencerStatus::ReplanNeeded;
+      record(SequencerEventType::Stalled, t, distance);
+    } else {
+      status_ = SequencerStatus::Failed;
+      record(SequencerEventType::GaveUp, t, distance);
+    }
+  }
+  return status_;
+}
+
+}  // namespace cosmos

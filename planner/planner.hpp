@@ -1,0 +1,110 @@
+// Joint-space motion planning with OMPL geometric planners on the collision world (khatib §6: the
+// high level that gives the field a global strategy as intermediate goals).
+//
+// A state q is valid when every joint is within its limits (1e-9 rad tolerance, inclusive) and no
+// link geometry comes closer than the clearance to an obstacle (placed at the planning time) or to
+// the other geometry of a self pair (collision/collision_check.hpp). A motion between two valid
+// states is valid when the states on the straight joint-space segment, spaced at most
+// `resolution` apart in the Euclidean joint distance ‖Δq‖₂, are valid (OMPL's discrete motion
+// validator; MotionBenchMaker/VAMP check at 1/32 rad). Planning is outside the servo loop: it
+// allocates.
+//
+// Determinism: with seed > 0 the planner calls ompl::RNG::setSeed(seed) before it builds the OMPL
+// objects of a query, so the same model, world, query, options and seed give the same path, and
+// the same number of states checked, when queries run one at a time in the process. OMPL draws
+// every RNG seed from one process-wide generator: queries planned concurrently on several threads
+// take seeds in an order that depends on timing, and are reproducible only by planning them again
+// one at a time. A planner that stops on a time limit rather than on its first solution
+// (optimize = true) gives a machine-dependent result.
+//
+// OMPL's console messages are switched off by the first planner made (its outcome is reported in
+// PlanResult::status).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "collision/collision_model.hpp"
+#include "core/model.hpp"
+
+namespace cosmos {
+
+struct PlannerOptions {
+  std::string algorithm = "RRTConnect";  ///< an OMPL geometric planner by name, see plannerNames()
+  double timeLimit = 1.0;                ///< [s] for the planner's search
+  double clearance = 0.0;                ///< [m] minimum distance of every link to the world
+  double resolution = 1.0 / 32.0;  ///< [rad] largest ‖Δq‖₂ between states checked on a motion
+  bool simplify = true;            ///< shortcut the path (OMPL PathSimplifier)
+  bool smooth = false;             ///< and smooth it with B-splines (many more waypoints)
+  double simplifyTimeLimit = 0.1;  ///< [s] for the simplification
+  bool optimize = false;   ///< asymptotically optimal planners: false stops at the first solution,
+                           ///< true refines it until the time limit
+  std::uint32_t seed = 1;  ///< OMPL RNG seed; 0 leaves OMPL's time-based seed (nondeterministic)
+};
+
+/// Names accepted by PlannerOptions::algorithm: RRTConnect, RRT, RRTstar, PRM, BITstar, KPIECE1, …
+const std::vector<std::string>& plannerNames();
+
+/// Throws LoadError naming the option when the algorithm is unknown (the message lists the known
+/// names) or a number is out of range.
+void checkPlannerOptions(const PlannerOptions& options);
+
+/// Why a configuration is invalid for the planner, or that it is valid.
+struct StateCheck {
+  bool valid = true;
+  int joint = -1;          ///< first joint outside its limits, −1 if none
+  bool collision = false;  ///< some pair closer than the clearance
+  CollisionPair pair;      ///< the pair, when collision
+  std::string reason;      ///< empty when valid, else e.g. "panda_joint4 = 0.0166 above its upper
+                           ///< limit -0.0698" or "panda_hand_collision_0 (panda_hand) within
+                           ///< 0 m of obstacle 'Cube1'"
+};
+
+struct PlanResult {
+  bool success = false;
+  std::string status;         ///< OMPL's status ("Exact solution", "Timeout", …) or the invalid
+                              ///< start or goal
+  std::vector<VectorX> path;  ///< start, waypoints, goal (size nq each); empty when no success
+  double planningTime = 0.0;  ///< [s] the planner's search
+  double simplifyTime = 0.0;  ///< [s]
+  double totalTime = 0.0;     ///< [s] the whole query: checks, setup, search, simplification
+  long statesChecked = 0;     ///< state validity checks of the query (search and simplification)
+};
+
+/// A planner on one robot and collision world (both must outlive it). Holds its own kinematics and
+/// collision workspaces: one per thread.
+class JointSpacePlanner {
+ public:
+  /// Throws LoadError for bad options (checkPlannerOptions), a floating-base model or a joint
+  /// without finite limits.
+  JointSpacePlanner(const Model& model, const CollisionModel& collision, PlannerOptions options);
+  ~JointSpacePlanner();
+  JointSpacePlanner(JointSpacePlanner&&) noexcept;
+  JointSpacePlanner& operator=(JointSpacePlanner&&) noexcept;
+
+  const PlannerOptions& options() const;
+
+  /// A collision-free path from start to goal (size nq each) with obstacles frozen at their poses
+  /// at `time` [s]. An invalid start or goal is reported in status without searching.
+  PlanResult plan(const VectorX& start, const VectorX& goal, double time = 0.0);
+  /// The same to the first reachable of several goal configurations (IK solutions of one pose).
+  PlanResult plan(const VectorX& start, const std::vector<VectorX>& goals, double time = 0.0);
+
+  /// Validity of one configuration as plan() judges it, with the reason when invalid.
+  StateCheck checkState(const VectorX& q, double time = 0.0);
+  /// Whether the straight joint-space segment from a to b is valid when checked at spacing
+  /// `resolution` [rad] (the planner's own when ≤ 0), both ends included.
+  bool checkMotion(const VectorX& a, const VectorX& b, double time = 0.0, double resolution = 0.0);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// One query with a planner made for it.
+PlanResult planPath(const Model& model, const CollisionModel& collision, const VectorX& start,
+                    const VectorX& goal, const PlannerOptions& options = {}, double time = 0.0);
+
+}  // namespace cosmos
