@@ -248,16 +248,20 @@ std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmark
     << " s, clearance " << p.clearance << " m, resolution " << p.resolution << " rad, "
     << (p.simplify ? (p.smooth ? "shortcut + B-spline" : "shortcut") : "no simplification")
     << ", seed " << p.seed << ")\nrobot " << options.robot << "\n\n";
+  s << "times: wall clock of the whole query, median and 95th percentile; CPU: median thread CPU\n"
+       "time (below the wall clock on a loaded machine); states: median states checked\n\n";
   s << std::left << std::setw(18) << "family" << std::right << std::setw(9) << "problems"
     << std::setw(9) << "skipped" << std::setw(14) << "plan success" << std::setw(13)
-    << "median [ms]" << std::setw(10) << "p95 [ms]"
+    << "median [ms]" << std::setw(10) << "p95 [ms]" << std::setw(10) << "CPU [ms]" << std::setw(9)
+    << "states"
     << "\n";
   for (const MbmFamilySummary& f : report.summaries) {
     std::ostringstream rate;
     rate << std::fixed << std::setprecision(1) << 100.0 * f.planSuccessRate << " %";
     s << std::left << std::setw(18) << f.family << std::right << std::setw(9) << f.problems
       << std::setw(9) << f.skipped << std::setw(14) << rate.str() << std::setw(13)
-      << seconds(f.planTimeMedian) << std::setw(10) << seconds(f.planTimeP95) << "\n";
+      << seconds(f.planTimeMedian) << std::setw(10) << seconds(f.planTimeP95) << std::setw(10)
+      << seconds(f.planCpuTimeMedian) << std::setw(9) << f.statesCheckedMedian << "\n";
   }
   s << "\nvalidity.json (urdf_capsule): " << report.validityAgreements << " of "
     << report.validityStates << " start/goal verdicts agree\n";
@@ -280,7 +284,9 @@ nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmar
                 {"skipped", f.skipped},
                 {"plan_success", f.planSuccessRate},
                 {"plan_time_median", f.planTimeMedian},
-                {"plan_time_p95", f.planTimeP95}};
+                {"plan_time_p95", f.planTimeP95},
+                {"plan_cpu_time_median", f.planCpuTimeMedian},
+                {"states_checked_median", f.statesCheckedMedian}};
   };
   json families = json::object(), problems = json::array(), skipped = json::array();
   json all;
@@ -294,8 +300,11 @@ nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmar
     if (o.skipped)
       skipped.push_back({{"id", o.id}, {"reason", o.skipReason}});
     else
-      problems.push_back(
-          {{"id", o.id}, {"plan_success", o.planSuccess}, {"plan_time", o.planTime}});
+      problems.push_back({{"id", o.id},
+                          {"plan_success", o.planSuccess},
+                          {"plan_time", o.planTime},
+                          {"plan_cpu_time", o.planCpuTime},
+                          {"states_checked", o.statesChecked}});
   }
   const PlannerOptions& p = options.planner;
   return {{"families", families},

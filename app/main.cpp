@@ -143,6 +143,7 @@ int main(int argc, char** argv) {
   mbm->add_option("--time-limit", mbmOptions.planner.timeLimit, "Planning time limit [s]");
   mbm->add_option("--clearance", mbmOptions.planner.clearance, "Planning clearance [m]");
   mbm->add_option("--resolution", mbmOptions.planner.resolution, "Motion check step [rad]");
+  mbm->add_option("--range", mbmOptions.planner.range, "Planner range [rad] (0: OMPL default)");
   mbm->add_option("--seed", mbmOptions.planner.seed, "OMPL seed (0: time-based)");
 
   try {

@@ -1,5 +1,11 @@
-// Early-exit collision check: bounding spheres of bodies and geometries against obstacle boxes,
-// then the narrow phase of distance.cpp (through fcl_bridge.hpp) on the pairs that remain.
+// Early-exit collision check: bounding spheres of links and parts against obstacle boxes and each
+// other, then the narrow phase of distance.cpp (through fcl_bridge.hpp) on the pairs that remain.
+//
+// Parts: a URDF capsule is written as a cylinder plus two spheres of its radius centred on the end
+// caps (worlds/robots/README.md); their union is exactly a capsule, so the check tests one FCL
+// capsule instead of three primitives (the end-sphere centres must lie within kCapsuleTolerance
+// of the cap centres). Every other geometry is a part of its own. A pair of parts is checked for
+// self-collision when the CollisionModel lists a self pair between their geometries.
 #include "collision/collision_check.hpp"
 
 #include <fcl/narrowphase/collision.h>
@@ -7,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "collision/fcl_bridge.hpp"
 
@@ -15,6 +22,7 @@ namespace cosmos {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kCapsuleTolerance = 1e-7;  // [m] end-sphere centre and radius vs the cylinder's
 
 /// Radius of the smallest sphere about the shape frame's origin that contains the shape (every
 /// shape but the half-space is centred on its origin; see ShapeType).
@@ -36,8 +44,7 @@ double boundingRadius(const Shape& shape) {
   return kInfinity;
 }
 
-/// Half-extents of the shape's box in its own frame (the box bounds the shape); infinite for a
-/// half-space.
+/// Half-extents of a box in the shape frame that contains the shape; infinite for a half-space.
 Vector3 boundingHalfExtents(const Shape& shape) {
   const Vector3& s = shape.size;
   switch (shape.type) {
@@ -56,32 +63,61 @@ Vector3 boundingHalfExtents(const Shape& shape) {
   return Vector3::Constant(kInfinity);
 }
 
+/// Index of a sphere geometry of the same link with radius r centred at c (body frame), or −1.
+int findCapSphere(const CollisionModel& model, const std::vector<bool>& used,
+                  const std::string& link, double r, const Vector3& c) {
+  for (int g = 0; g < static_cast<int>(model.geometries.size()); ++g) {
+    const LinkGeometry& s = model.geometries[g];
+    if (used[g] || s.link != link || s.shape.type != ShapeType::Sphere) continue;
+    if (std::abs(s.shape.size.x() - r) <= kCapsuleTolerance &&
+        (s.placement.p - c).norm() <= kCapsuleTolerance)
+      return g;
+  }
+  return -1;
+}
+
 }  // namespace
 
 struct CollisionCheckData::Impl {
-  struct Body {
+  /// One FCL object: a geometry, or a capsule merged from three.
+  struct Part {
+    int geometry = 0;  ///< the geometry reported in `hit` (the cylinder of a merged capsule)
     int body = 0;
-    std::vector<int> geometries;
-    Vector3 centre = Vector3::Zero();  ///< bounding-sphere centre in the body frame
+    SE3 placement;  ///< X_body,shape
+    Shape shape;
+    double radius = 0.0;  ///< bounding sphere about placement.p
+  };
+  /// The parts of one link, with a bounding sphere.
+  struct Group {
+    int body = 0;
+    std::vector<int> parts;
+    Vector3 centre = Vector3::Zero();  ///< body frame
     double radius = 0.0;
   };
-  struct BodyPair {
-    int a = 0, b = 0;        ///< indices into bodies
-    int begin = 0, end = 0;  ///< range of selfPairs
+  struct GroupPair {
+    int a = 0, b = 0;        ///< groups
+    int begin = 0, end = 0;  ///< range of partPairs
   };
-  std::vector<Body> bodies;
-  std::vector<BodyPair> bodyPairs;
-  std::vector<CollisionPair> selfPairs;  ///< sorted by body pair
-  std::vector<double> geometryRadius;
-  std::vector<Vector3> geometryCentre;  ///< world bounding-sphere centre at the last call
-  std::vector<Vector3> bodyCentre;      ///< world, per entry of bodies
+  std::vector<Part> parts;
+  std::vector<Group> groups;  ///< distal bodies first: they collide most often
+  std::vector<GroupPair> groupPairs;
+  std::vector<std::pair<int, int>> partPairs;  ///< self pairs of parts, by group pair
+  std::vector<int> partOfGeometry;
+
+  // Per call.
+  std::vector<Vector3> partCentre;   ///< world
+  std::vector<Vector3> groupCentre;  ///< world
+  std::vector<SE3> partPose;         ///< world, valid when placedAt == call
+  std::vector<long> placedAt;
+  long call = 0;
+  bool hasHit = false;  ///< a pair collided at some earlier call: lastHit
+  std::pair<int, int> lastHit{0, 0};
+  bool lastHitSelf = false;
+
   std::vector<Vector3> obstacleHalfExtents;
   std::vector<bool> obstacleHalfSpace;
-  std::vector<long> placedAt;  ///< call number at which each geometry's FCL object was placed
-  long call = 0;
-  bool hasHit = false;  ///< whether CollisionCheckData::hit holds a pair from an earlier call
-
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> geometryObjects;
+  std::vector<Vector3> obstacleLower, obstacleUpper;  ///< world AABB of the box at the last call
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> partObjects;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacleObjects;
   detail::DistanceRequests requests;
   fcl::DistanceResultd distanceResult;
@@ -90,63 +126,122 @@ struct CollisionCheckData::Impl {
   ShapeDistance distance;
 };
 
+namespace {
+
+/// The world AABB of obstacle o's box at pose X: centre X.p, half-widths |R| h (half-space:
+/// everything).
+void updateObstacleBox(CollisionCheckData::Impl& I, int o, const SE3& X) {
+  if (I.obstacleHalfSpace[o]) {
+    I.obstacleLower[o].setConstant(-kInfinity);
+    I.obstacleUpper[o].setConstant(kInfinity);
+    return;
+  }
+  const Vector3 w = X.R.cwiseAbs() * I.obstacleHalfExtents[o];
+  I.obstacleLower[o] = X.p - w;
+  I.obstacleUpper[o] = X.p + w;
+}
+
+}  // namespace
+
 CollisionCheckData::CollisionCheckData(const CollisionModel& model)
-    : oMg(model.geometries.size()), oMo(model.obstacles.size()), impl(std::make_unique<Impl>()) {
+    : oMo(model.obstacles.size()), impl(std::make_unique<Impl>()) {
   Impl& I = *impl;
   const int ngeom = static_cast<int>(model.geometries.size());
-  I.geometryRadius.resize(ngeom);
-  I.geometryCentre.resize(ngeom);
-  I.placedAt.assign(ngeom, -1);
-  std::vector<int> entryOfBody;
+  I.partOfGeometry.assign(ngeom, -1);
+  std::vector<bool> used(ngeom, false);
   for (int g = 0; g < ngeom; ++g) {
     const LinkGeometry& geometry = model.geometries[g];
-    I.geometryRadius[g] = boundingRadius(geometry.shape);
-    if (geometry.body >= static_cast<int>(entryOfBody.size()))
-      entryOfBody.resize(geometry.body + 1, -1);
-    if (entryOfBody[geometry.body] < 0) {
-      entryOfBody[geometry.body] = static_cast<int>(I.bodies.size());
-      I.bodies.push_back({geometry.body, {}, Vector3::Zero(), 0.0});
+    if (geometry.shape.type != ShapeType::Cylinder) continue;
+    const double r = geometry.shape.size.x();
+    const Vector3 half = geometry.placement.R.col(2) * (0.5 * geometry.shape.size.z());
+    used[g] = true;
+    const int top = findCapSphere(model, used, geometry.link, r, geometry.placement.p + half);
+    if (top >= 0) used[top] = true;
+    const int bottom = findCapSphere(model, used, geometry.link, r, geometry.placement.p - half);
+    if (top < 0 || bottom < 0) {
+      used[g] = false;
+      if (top >= 0) used[top] = false;
+      continue;
     }
-    I.bodies[entryOfBody[geometry.body]].geometries.push_back(g);
-    I.geometryObjects.push_back(std::make_unique<fcl::CollisionObjectd>(
-        detail::makeFclGeometry(geometry.shape), detail::toFcl(geometry.placement)));
+    used[bottom] = true;
+    const int part = static_cast<int>(I.parts.size());
+    const Shape capsule = Shape::capsule(r, geometry.shape.size.z());
+    I.parts.push_back({g, geometry.body, geometry.placement, capsule, boundingRadius(capsule)});
+    for (int k : {g, top, bottom}) I.partOfGeometry[k] = part;
   }
-  // A body's sphere: centred on the mean of its geometry centres, radius reaching every
-  // geometry's sphere.
-  for (Impl::Body& body : I.bodies) {
-    for (int g : body.geometries) body.centre += model.geometries[g].placement.p;
-    body.centre /= static_cast<double>(body.geometries.size());
-    for (int g : body.geometries)
-      body.radius = std::max(body.radius, (model.geometries[g].placement.p - body.centre).norm() +
-                                              I.geometryRadius[g]);
+  for (int g = 0; g < ngeom; ++g) {
+    if (I.partOfGeometry[g] >= 0) continue;
+    const LinkGeometry& geometry = model.geometries[g];
+    I.partOfGeometry[g] = static_cast<int>(I.parts.size());
+    I.parts.push_back(
+        {g, geometry.body, geometry.placement, geometry.shape, boundingRadius(geometry.shape)});
   }
-  I.bodyCentre.resize(I.bodies.size());
 
-  I.selfPairs = model.selfPairs;
-  auto bodyPairKey = [&](const CollisionPair& p) {
-    return std::pair(entryOfBody[model.geometries[p.geometry].body],
-                     entryOfBody[model.geometries[p.other].body]);
+  // Groups: the parts of each link, distal bodies first.
+  std::map<std::string, int> groupOfLink;
+  std::vector<int> groupOfPart(I.parts.size());
+  std::vector<int> order(I.parts.size());
+  for (std::size_t p = 0; p < order.size(); ++p) order[p] = static_cast<int>(p);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return I.parts[a].body > I.parts[b].body; });
+  for (int p : order) {
+    const std::string& link = model.geometries[I.parts[p].geometry].link;
+    auto [it, inserted] = groupOfLink.emplace(link, static_cast<int>(I.groups.size()));
+    if (inserted) I.groups.push_back({I.parts[p].body, {}, Vector3::Zero(), 0.0});
+    I.groups[it->second].parts.push_back(p);
+    groupOfPart[p] = it->second;
+  }
+  // A group's sphere: centred on the mean of its part centres, radius reaching every part's.
+  for (Impl::Group& group : I.groups) {
+    for (int p : group.parts) group.centre += I.parts[p].placement.p;
+    group.centre /= static_cast<double>(group.parts.size());
+    for (int p : group.parts)
+      group.radius = std::max(group.radius,
+                              (I.parts[p].placement.p - group.centre).norm() + I.parts[p].radius);
+  }
+
+  // Self pairs of parts, ordered by group pair.
+  std::vector<std::pair<int, int>> pairs;
+  for (const CollisionPair& s : model.selfPairs) {
+    int a = I.partOfGeometry[s.geometry], b = I.partOfGeometry[s.other];
+    if (groupOfPart[a] > groupOfPart[b] || (groupOfPart[a] == groupOfPart[b] && a > b))
+      std::swap(a, b);
+    pairs.emplace_back(a, b);
+  }
+  auto key = [&](const std::pair<int, int>& p) {
+    return std::tuple(groupOfPart[p.first], groupOfPart[p.second], p.first, p.second);
   };
-  std::stable_sort(I.selfPairs.begin(), I.selfPairs.end(),
-                   [&](const CollisionPair& x, const CollisionPair& y) {
-                     return bodyPairKey(x) < bodyPairKey(y);
-                   });
-  for (int k = 0; k < static_cast<int>(I.selfPairs.size()); ++k) {
-    const auto [a, b] = bodyPairKey(I.selfPairs[k]);
-    if (I.bodyPairs.empty() || I.bodyPairs.back().a != a || I.bodyPairs.back().b != b)
-      I.bodyPairs.push_back({a, b, k, k});
-    I.bodyPairs.back().end = k + 1;
+  std::sort(pairs.begin(), pairs.end(),
+            [&](const auto& x, const auto& y) { return key(x) < key(y); });
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  I.partPairs = pairs;
+  for (int k = 0; k < static_cast<int>(pairs.size()); ++k) {
+    const int a = groupOfPart[pairs[k].first], b = groupOfPart[pairs[k].second];
+    if (I.groupPairs.empty() || I.groupPairs.back().a != a || I.groupPairs.back().b != b)
+      I.groupPairs.push_back({a, b, k, k});
+    I.groupPairs.back().end = k + 1;
   }
 
+  I.partCentre.resize(I.parts.size());
+  I.partPose.resize(I.parts.size());
+  I.placedAt.assign(I.parts.size(), -1);
+  I.groupCentre.resize(I.groups.size());
+  for (const Impl::Part& part : I.parts)
+    I.partObjects.push_back(std::make_unique<fcl::CollisionObjectd>(
+        detail::makeFclGeometry(part.shape), detail::toFcl(part.placement)));
   for (const Obstacle& o : model.obstacles) {
     I.obstacleHalfExtents.push_back(boundingHalfExtents(o.shape));
     I.obstacleHalfSpace.push_back(o.shape.type == ShapeType::HalfSpace);
     oMo[I.obstacleObjects.size()] = o.pose;
+    I.obstacleLower.emplace_back();
+    I.obstacleUpper.emplace_back();
     auto object = std::make_unique<fcl::CollisionObjectd>(detail::makeFclGeometry(o.shape),
                                                           detail::toFcl(o.pose));
     object->computeAABB();
     I.obstacleObjects.push_back(std::move(object));
   }
+  for (std::size_t o = 0; o < model.obstacles.size(); ++o)
+    updateObstacleBox(I, static_cast<int>(o), oMo[o]);
 }
 
 CollisionCheckData::~CollisionCheckData() = default;
@@ -155,73 +250,75 @@ CollisionCheckData& CollisionCheckData::operator=(CollisionCheckData&&) noexcept
 
 namespace {
 
-/// Whether a sphere (world centre c, radius r) may come closer than `margin` to obstacle o.
-bool sphereNearObstacle(const CollisionCheckData& data, int o, const Vector3& c, double r,
-                        double margin) {
-  const CollisionCheckData::Impl& I = *data.impl;
-  const SE3& X = data.oMo[o];
-  const Vector3 local = X.actInvPoint(c);
+using Impl = CollisionCheckData::Impl;
+
+/// Whether a sphere (world centre c, radius r) may come closer than `margin` to obstacle o: the
+/// distance from c to the obstacle's box, ‖max(|Xᵀc| − h, 0)‖, is at most r + margin.
+/// The world AABB test comes first: it is cheaper and rejects most pairs.
+inline bool sphereNearObstacle(const CollisionCheckData& data, int o, const Vector3& c, double r,
+                               double margin) {
+  const Impl& I = *data.impl;
+  const double reach = r + margin;
+  if ((c.array() + reach < I.obstacleLower[o].array()).any() ||
+      (c.array() - reach > I.obstacleUpper[o].array()).any())
+    return false;
+  const Vector3 local = data.oMo[o].actInvPoint(c);
   if (I.obstacleHalfSpace[o]) return local.z() <= r + margin;
   const Vector3 outside = (local.cwiseAbs() - I.obstacleHalfExtents[o]).cwiseMax(0.0);
-  const double reach = r + margin;
   return outside.squaredNorm() <= reach * reach;
 }
 
-/// Places geometry g's FCL object at its pose of this call (once per call).
-void placeGeometry(const CollisionModel& model, CollisionCheckData& data, const Data& robotData,
-                   int g) {
-  CollisionCheckData::Impl& I = *data.impl;
-  if (I.placedAt[g] == I.call) return;
-  I.placedAt[g] = I.call;
-  const LinkGeometry& geometry = model.geometries[g];
-  data.oMg[g] = robotData.oMi[geometry.body] * geometry.placement;
-  fcl::CollisionObjectd& object = *I.geometryObjects[g];
-  object.setTransform(data.oMg[g].R, data.oMg[g].p);
+inline bool spheresNear(const Vector3& a, double ra, const Vector3& b, double rb, double margin) {
+  const double reach = ra + rb + margin;
+  return (a - b).squaredNorm() <= reach * reach;
+}
+
+/// Places part p's FCL object at its pose of this call (once per call).
+void placePart(Impl& I, const Data& robotData, int p) {
+  if (I.placedAt[p] == I.call) return;
+  I.placedAt[p] = I.call;
+  const Impl::Part& part = I.parts[p];
+  I.partPose[p] = robotData.oMi[part.body] * part.placement;
+  fcl::CollisionObjectd& object = *I.partObjects[p];
+  object.setTransform(I.partPose[p].R, I.partPose[p].p);
   object.computeAABB();
 }
 
-/// Narrow phase of one pair whose FCL objects are placed: closer than margin?
-bool pairCloserThan(const CollisionModel& model, CollisionCheckData& data,
-                    const CollisionPair& pair, double margin) {
-  CollisionCheckData::Impl& I = *data.impl;
+/// Narrow phase of part p against obstacle o (self = false) or part o (self = true): closer
+/// than margin? Places the parts first.
+bool closerThan(const CollisionModel& model, CollisionCheckData& data, const Data& robotData, int p,
+                int o, bool self, double margin) {
+  Impl& I = *data.impl;
+  placePart(I, robotData, p);
+  if (self) placePart(I, robotData, o);
   ++data.narrowPhaseCount;
-  const fcl::CollisionObjectd& objA = *I.geometryObjects[pair.geometry];
-  const fcl::CollisionObjectd& objB =
-      pair.self ? *I.geometryObjects[pair.other] : *I.obstacleObjects[pair.other];
+  const fcl::CollisionObjectd& objA = *I.partObjects[p];
+  const fcl::CollisionObjectd& objB = self ? *I.partObjects[o] : *I.obstacleObjects[o];
+  bool hit = false;
   if (margin == 0.0) {
     I.collisionResult.clear();
     fcl::collide(&objA, &objB, I.collisionRequest, I.collisionResult);
-    return I.collisionResult.isCollision();
+    hit = I.collisionResult.isCollision();
+  } else {
+    const Shape& shapeB = self ? I.parts[o].shape : model.obstacles[o].shape;
+    const SE3& X_WB = self ? I.partPose[o] : data.oMo[o];
+    detail::shapeDistance(I.parts[p].shape, I.partPose[p], objA, shapeB, X_WB, objB, I.requests,
+                          I.distanceResult, I.distance);
+    hit = I.distance.distance < margin;
   }
-  const Shape& shapeB =
-      pair.self ? model.geometries[pair.other].shape : model.obstacles[pair.other].shape;
-  const SE3& X_WB = pair.self ? data.oMg[pair.other] : data.oMo[pair.other];
-  detail::shapeDistance(model.geometries[pair.geometry].shape, data.oMg[pair.geometry], objA,
-                        shapeB, X_WB, objB, I.requests, I.distanceResult, I.distance);
-  return I.distance.distance < margin;
-}
-
-bool hit(CollisionCheckData& data, const CollisionPair& pair) {
-  data.hit = pair;
-  data.impl->hasHit = true;
+  if (!hit) return false;
+  I.hasHit = true;
+  I.lastHit = {p, o};
+  I.lastHitSelf = self;
+  data.hit = {I.parts[p].geometry, self ? I.parts[o].geometry : o, self};
   return true;
-}
-
-/// Whether the bounding spheres of a pair's two shapes come closer than margin.
-bool boundsNear(const CollisionCheckData& data, const CollisionPair& pair, double margin) {
-  const CollisionCheckData::Impl& I = *data.impl;
-  if (!pair.self)
-    return sphereNearObstacle(data, pair.other, I.geometryCentre[pair.geometry],
-                              I.geometryRadius[pair.geometry], margin);
-  const double r = I.geometryRadius[pair.geometry] + I.geometryRadius[pair.other] + margin;
-  return (I.geometryCentre[pair.geometry] - I.geometryCentre[pair.other]).squaredNorm() <= r * r;
 }
 
 }  // namespace
 
 bool inCollision(const CollisionModel& model, CollisionCheckData& data, const Data& robotData,
                  double margin, double time) {
-  CollisionCheckData::Impl& I = *data.impl;
+  Impl& I = *data.impl;
   ++I.call;
   data.narrowPhaseCount = 0;
   for (std::size_t o = 0; o < model.obstacles.size(); ++o) {
@@ -231,46 +328,47 @@ bool inCollision(const CollisionModel& model, CollisionCheckData& data, const Da
     fcl::CollisionObjectd& object = *I.obstacleObjects[o];
     object.setTransform(data.oMo[o].R, data.oMo[o].p);
     object.computeAABB();
+    updateObstacleBox(I, static_cast<int>(o), data.oMo[o]);
   }
-  for (std::size_t b = 0; b < I.bodies.size(); ++b) {
-    const CollisionCheckData::Impl::Body& body = I.bodies[b];
-    const SE3& X = robotData.oMi[body.body];
-    I.bodyCentre[b] = X.actPoint(body.centre);
-    for (int g : body.geometries) I.geometryCentre[g] = X.actPoint(model.geometries[g].placement.p);
+  for (std::size_t k = 0; k < I.groups.size(); ++k) {
+    const Impl::Group& group = I.groups[k];
+    const SE3& X = robotData.oMi[group.body];
+    I.groupCentre[k] = X.actPoint(group.centre);
+    for (int p : group.parts) I.partCentre[p] = X.actPoint(I.parts[p].placement.p);
   }
 
   // The pair that collided at an earlier call first.
-  if (I.hasHit && boundsNear(data, data.hit, margin)) {
-    placeGeometry(model, data, robotData, data.hit.geometry);
-    if (data.hit.self) placeGeometry(model, data, robotData, data.hit.other);
-    if (pairCloserThan(model, data, data.hit, margin)) return true;
+  if (I.hasHit) {
+    const auto [p, o] = I.lastHit;
+    const bool near = I.lastHitSelf
+                          ? spheresNear(I.partCentre[p], I.parts[p].radius, I.partCentre[o],
+                                        I.parts[o].radius, margin)
+                          : sphereNearObstacle(data, o, I.partCentre[p], I.parts[p].radius, margin);
+    if (near && closerThan(model, data, robotData, p, o, I.lastHitSelf, margin)) return true;
   }
 
   const int nobs = static_cast<int>(model.obstacles.size());
-
-  for (std::size_t b = 0; b < I.bodies.size(); ++b) {
-    const CollisionCheckData::Impl::Body& body = I.bodies[b];
+  for (std::size_t k = 0; k < I.groups.size(); ++k) {
+    const Impl::Group& group = I.groups[k];
     for (int o = 0; o < nobs; ++o) {
-      if (!sphereNearObstacle(data, o, I.bodyCentre[b], body.radius, margin)) continue;
-      for (int g : body.geometries) {
-        if (!sphereNearObstacle(data, o, I.geometryCentre[g], I.geometryRadius[g], margin))
-          continue;
-        placeGeometry(model, data, robotData, g);
-        const CollisionPair pair{g, o, false};
-        if (pairCloserThan(model, data, pair, margin)) return hit(data, pair);
+      if (!sphereNearObstacle(data, o, I.groupCentre[k], group.radius, margin)) continue;
+      for (int p : group.parts) {
+        if (!sphereNearObstacle(data, o, I.partCentre[p], I.parts[p].radius, margin)) continue;
+        if (closerThan(model, data, robotData, p, o, false, margin)) return true;
       }
     }
   }
 
-  for (const CollisionCheckData::Impl::BodyPair& bp : I.bodyPairs) {
-    const double reach = I.bodies[bp.a].radius + I.bodies[bp.b].radius + margin;
-    if ((I.bodyCentre[bp.a] - I.bodyCentre[bp.b]).squaredNorm() > reach * reach) continue;
-    for (int k = bp.begin; k < bp.end; ++k) {
-      const CollisionPair& pair = I.selfPairs[k];
-      if (!boundsNear(data, pair, margin)) continue;
-      placeGeometry(model, data, robotData, pair.geometry);
-      placeGeometry(model, data, robotData, pair.other);
-      if (pairCloserThan(model, data, pair, margin)) return hit(data, pair);
+  for (const Impl::GroupPair& gp : I.groupPairs) {
+    if (!spheresNear(I.groupCentre[gp.a], I.groups[gp.a].radius, I.groupCentre[gp.b],
+                     I.groups[gp.b].radius, margin))
+      continue;
+    for (int k = gp.begin; k < gp.end; ++k) {
+      const auto [p, q] = I.partPairs[k];
+      if (!spheresNear(I.partCentre[p], I.parts[p].radius, I.partCentre[q], I.parts[q].radius,
+                       margin))
+        continue;
+      if (closerThan(model, data, robotData, p, q, true, margin)) return true;
     }
   }
   return false;

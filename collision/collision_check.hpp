@@ -3,8 +3,13 @@
 // every pair, but stops at the first pair closer than the margin and skips most pairs with exact
 // bounding-volume tests before the narrow phase:
 //
-//   body bounding sphere vs obstacle box  →  geometry bounding sphere vs obstacle box
+//   link bounding sphere vs obstacle box (or vs the other link's sphere)
+//     →  part bounding sphere vs obstacle box (or sphere)
 //     →  narrow phase (FCL collide at margin 0, the signed distance of distance.hpp otherwise)
+//
+// A part is one geometry, or the capsule that a URDF cylinder and its two end-cap spheres of the
+// same radius make together (the bundled robots write capsules that way): one FCL capsule instead
+// of three primitives, the same solid.
 //
 // A bounding sphere (centre c, radius r) and an obstacle's oriented bounding box (half-extents h,
 // pose X) are separated by more than m when ‖max(|Xᵀc| − h, 0)‖ > r + m (the distance from a point
@@ -29,9 +34,9 @@ struct CollisionCheckData {
   CollisionCheckData(const CollisionCheckData&) = delete;
   CollisionCheckData& operator=(const CollisionCheckData&) = delete;
 
-  std::vector<SE3> oMg;  ///< X_world,shape of the link geometries placed at the last call
   std::vector<SE3> oMo;  ///< X_world,shape of each obstacle at the last call
-  /// The pair found closer than the margin at the last call (valid when it returned true).
+  /// The pair found closer than the margin at the last call (valid when it returned true). A
+  /// merged capsule is named by its cylinder: the contact may be on one of its end spheres.
   CollisionPair hit;
   int narrowPhaseCount = 0;  ///< pairs that reached the narrow phase at the last call
 

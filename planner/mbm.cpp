@@ -34,6 +34,7 @@ MbmOutcome planMbmProblem(const Model& model, const CollisionModel& robot,
   PlanResult plan = planner.plan(problem.start, problem.goal);
   out.planSuccess = plan.success;
   out.planTime = plan.totalTime;
+  out.planCpuTime = plan.cpuTime;
   out.statesChecked = plan.statesChecked;
   out.status = plan.status;
   out.path = std::move(plan.path);
@@ -52,7 +53,7 @@ namespace {
 MbmFamilySummary summarize(const std::string& family, const std::vector<const MbmOutcome*>& rows) {
   MbmFamilySummary s;
   s.family = family;
-  std::vector<double> times;
+  std::vector<double> times, cpuTimes, states;
   for (const MbmOutcome* o : rows) {
     ++s.problems;
     if (o->skipped) {
@@ -60,12 +61,16 @@ MbmFamilySummary summarize(const std::string& family, const std::vector<const Mb
       continue;
     }
     times.push_back(o->planTime);
+    cpuTimes.push_back(o->planCpuTime);
+    states.push_back(static_cast<double>(o->statesChecked));
     if (o->planSuccess) ++s.planSuccesses;
   }
   const int planned = s.problems - s.skipped;
   s.planSuccessRate = planned > 0 ? static_cast<double>(s.planSuccesses) / planned : 0.0;
   s.planTimeMedian = percentile(times, 50.0);
   s.planTimeP95 = percentile(times, 95.0);
+  s.planCpuTimeMedian = percentile(cpuTimes, 50.0);
+  s.statesCheckedMedian = percentile(states, 50.0);
   return s;
 }
 

@@ -36,7 +36,8 @@ struct MbmOutcome {
   std::string skipReason;                    ///< "start: …" or "goal: …" (StateCheck::reason)
   bool startValid = true, goalValid = true;  ///< our model's verdicts (limits + collision at 0 m)
   bool planSuccess = false;
-  double planTime = 0.0;  ///< [s] the whole query (PlanResult::totalTime)
+  double planTime = 0.0;     ///< [s] the whole query (PlanResult::totalTime)
+  double planCpuTime = 0.0;  ///< [s] its CPU time (PlanResult::cpuTime)
   long statesChecked = 0;
   std::string status;  ///< PlanResult::status
   std::vector<VectorX> path;
@@ -49,12 +50,14 @@ MbmOutcome planMbmProblem(const Model& model, const CollisionModel& robot,
 
 struct MbmFamilySummary {
   std::string family;
-  int problems = 0;              ///< in the family (as loaded)
-  int skipped = 0;               ///< start or goal invalid under our model
-  int planSuccesses = 0;         ///< among problems − skipped
-  double planSuccessRate = 0.0;  ///< planSuccesses / (problems − skipped); 0 when none planned
-  double planTimeMedian = 0.0;   ///< [s] over the planned problems, failures at their time spent
-  double planTimeP95 = 0.0;      ///< [s] same, 95th percentile (nearest rank)
+  int problems = 0;                ///< in the family (as loaded)
+  int skipped = 0;                 ///< start or goal invalid under our model
+  int planSuccesses = 0;           ///< among problems − skipped
+  double planSuccessRate = 0.0;    ///< planSuccesses / (problems − skipped); 0 when none planned
+  double planTimeMedian = 0.0;     ///< [s] over the planned problems, failures at their time spent
+  double planTimeP95 = 0.0;        ///< [s] same, 95th percentile (nearest rank)
+  double planCpuTimeMedian = 0.0;  ///< [s] median CPU time of the same queries
+  double statesCheckedMedian = 0.0;
 };
 
 /// Per family, in order of first appearance; then one "all" row pooling every problem.

@@ -51,6 +51,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <mutex>
 #include <sstream>
@@ -186,6 +187,12 @@ class ValidityChecker final : public ob::StateValidityChecker {
   PlanningWorld& world_;
 };
 
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -213,6 +220,7 @@ void checkPlannerOptions(const PlannerOptions& options) {
   requireFinite(options.timeLimit, true, "time limit");
   requireFinite(options.clearance, false, "clearance");
   requireFinite(options.resolution, true, "resolution");
+  if (options.range != 0.0) requireFinite(options.range, true, "range");
   requireFinite(options.simplifyTimeLimit, true, "simplification time limit");
 }
 
@@ -339,6 +347,7 @@ PlanResult JointSpacePlanner::plan(const VectorX& start, const VectorX& goal, do
 PlanResult JointSpacePlanner::plan(const VectorX& start, const std::vector<VectorX>& goals,
                                    double time) {
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = threadCpuSeconds();
   Impl& I = *impl_;
   PlanningWorld& w = I.world;
   w.checks = 0;
@@ -348,6 +357,7 @@ PlanResult JointSpacePlanner::plan(const VectorX& start, const std::vector<Vecto
     result.status = std::move(status);
     result.statesChecked = w.checks;
     result.totalTime = secondsSince(t0);
+    result.cpuTime = threadCpuSeconds() - cpu0;
     return result;
   };
 
@@ -384,6 +394,8 @@ PlanResult JointSpacePlanner::plan(const VectorX& start, const std::vector<Vecto
     pdef->setOptimizationObjective(objective);
   }
   const ob::PlannerPtr planner = I.factory(I.si);
+  if (I.options.range > 0.0 && planner->params().hasParam("range"))
+    planner->params().setParam("range", std::to_string(I.options.range));
   planner->setProblemDefinition(pdef);
   planner->setup();
 

@@ -32,16 +32,30 @@
 namespace cosmos {
 
 struct PlannerOptions {
-  std::string algorithm = "RRTConnect";  ///< an OMPL geometric planner by name, see plannerNames()
-  double timeLimit = 1.0;                ///< [s] for the planner's search
-  double clearance = 0.0;                ///< [m] minimum distance of every link to the world
-  double resolution = 1.0 / 32.0;  ///< [rad] largest ‖Δq‖₂ between states checked on a motion
-  bool simplify = true;            ///< shortcut the path (OMPL PathSimplifier)
-  bool smooth = false;             ///< and smooth it with B-splines (many more waypoints)
-  double simplifyTimeLimit = 0.1;  ///< [s] for the simplification
-  bool optimize = false;   ///< asymptotically optimal planners: false stops at the first solution,
-                           ///< true refines it until the time limit
-  std::uint32_t seed = 1;  ///< OMPL RNG seed; 0 leaves OMPL's time-based seed (nondeterministic)
+  /// An OMPL geometric planner by name, see plannerNames().
+  std::string algorithm = "RRTConnect";
+  /// [s] for the planner's search (wall clock).
+  double timeLimit = 1.0;
+  /// [m] minimum distance of every link to the world and to the links of its self pairs.
+  double clearance = 0.0;
+  /// [rad] largest ‖Δq‖₂ between the states checked on a motion (VAMP/MBM: 1/32).
+  double resolution = 1.0 / 32.0;
+  /// [rad] longest motion of one tree extension (OMPL's "range") for the planners that have one;
+  /// 0: OMPL's default, 0.2 × the space's L2 diameter (2.6 rad for the Panda). 0.5 rad halves
+  /// the states checked on the MotionBenchMaker problems.
+  double range = 0.5;
+  /// Shortcut the path (OMPL PathSimplifier: vertex and segment shortcuts, at most 5 passes each).
+  bool simplify = true;
+  /// Then smooth it with B-splines (OMPL's full simplify(): many more waypoints).
+  bool smooth = false;
+  /// [s] bound on the simplification; the passes are bounded, so it binds only on slow machines
+  /// (and then the path depends on the machine).
+  double simplifyTimeLimit = 1.0;
+  /// Asymptotically optimal planners: false stops at the first solution, true refines it until
+  /// the time limit (machine-dependent).
+  bool optimize = false;
+  /// OMPL RNG seed (ompl::RNG::setSeed); 0 keeps OMPL's time-based seed (nondeterministic).
+  std::uint32_t seed = 1;
 };
 
 /// Names accepted by PlannerOptions::algorithm: RRTConnect, RRT, RRTstar, PRM, BITstar, KPIECE1, …
@@ -70,6 +84,8 @@ struct PlanResult {
   double planningTime = 0.0;  ///< [s] the planner's search
   double simplifyTime = 0.0;  ///< [s]
   double totalTime = 0.0;     ///< [s] the whole query: checks, setup, search, simplification
+  double cpuTime = 0.0;       ///< [s] CPU time of the calling thread over the whole query (on a
+                              ///< loaded machine: below totalTime)
   long statesChecked = 0;     ///< state validity checks of the query (search and simplification)
 };
 

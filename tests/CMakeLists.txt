@@ -1,6 +1,9 @@
 # Tests: one GoogleTest executable per module, run by CTest. Benchmarks are built here too but never
 # run by CTest: timing never decides a test.
 set(COSMOS_ROBOTS_DIR "${PROJECT_SOURCE_DIR}/worlds/robots")
+# The MotionBenchMaker problems (not in the repository): the planner's MBM test and benchmark.
+set(COSMOS_MBM_DIR "${PROJECT_SOURCE_DIR}/../shared/benchmarks/mbm" CACHE PATH
+    "MotionBenchMaker problems folder (index.json, FAMILY.json, validity.json)")
 
 if(COSMOS_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -33,6 +36,15 @@ if(COSMOS_BUILD_TESTS)
   target_compile_definitions(test_collision PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
   gtest_discover_tests(test_collision DISCOVERY_TIMEOUT 60)
 
+  # The planner suite; its MotionBenchMaker test reads COSMOS_MBM_DIR (skipped when absent).
+  file(GLOB COSMOS_PLANNER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/planner/*.cpp)
+  add_executable(test_planner allocation_counter.cpp ${COSMOS_PLANNER_TESTS})
+  target_link_libraries(test_planner PRIVATE cosmos_planner cosmos_app GTest::gtest_main)
+  target_include_directories(test_planner PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_planner PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
+                                                  COSMOS_MBM_DIR="${COSMOS_MBM_DIR}")
+  gtest_discover_tests(test_planner DISCOVERY_TIMEOUT 60)
+
   add_executable(test_app app/dynamics_command_test.cpp app/compare_command_test.cpp)
   target_link_libraries(test_app PRIVATE cosmos_app GTest::gtest_main)
   target_compile_definitions(test_app PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
@@ -49,4 +61,8 @@ if(COSMOS_BUILD_BENCHMARKS)
   add_executable(bench_control bench/bench_control.cpp)
   target_link_libraries(bench_control PRIVATE cosmos_core benchmark::benchmark)
   target_compile_definitions(bench_control PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
+  add_executable(bench_planner bench/bench_planner.cpp)
+  target_link_libraries(bench_planner PRIVATE cosmos_app benchmark::benchmark)
+  target_compile_definitions(bench_planner PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
+                                                   COSMOS_MBM_DIR="${COSMOS_MBM_DIR}")
 endif()
