@@ -204,7 +204,8 @@ MbmBenchmarkReport runMbmBenchmark(const MbmBenchmarkOptions& options,
   int done = 0;
   auto worker = [&] {
     for (int k = next++; k < total; k = next++) {
-      report.outcomes[k] = planMbmProblem(model, robot, problems[k], options.planner);
+      report.outcomes[k] =
+          planMbmProblem(model, robot, problems[k], options.planner, options.recheckResolution);
       const std::lock_guard<std::mutex> lock(progressMutex);
       ++done;
       if (progress) progress(done, total);
@@ -249,7 +250,8 @@ std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmark
     << (p.simplify ? (p.smooth ? "shortcut + B-spline" : "shortcut") : "no simplification")
     << ", seed " << p.seed << ")\nrobot " << options.robot << "\n\n";
   s << "times: wall clock of the whole query, median and 95th percentile; CPU: median thread CPU\n"
-       "time (below the wall clock on a loaded machine); states: median states checked\n\n";
+       "time (below the wall clock on a loaded machine); states: median states checked; recheck:\n"
+       "paths with an invalid state when re-checked at the --recheck resolution\n\n";
   s << std::left << std::setw(18) << "family" << std::right << std::setw(9) << "problems"
     << std::setw(9) << "skipped" << std::setw(14) << "plan success" << std::setw(13)
     << "median [ms]" << std::setw(10) << "p95 [ms]" << std::setw(10) << "CPU [ms]" << std::setw(9)
@@ -261,7 +263,8 @@ std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmark
     s << std::left << std::setw(18) << f.family << std::right << std::setw(9) << f.problems
       << std::setw(9) << f.skipped << std::setw(14) << rate.str() << std::setw(13)
       << seconds(f.planTimeMedian) << std::setw(10) << seconds(f.planTimeP95) << std::setw(10)
-      << seconds(f.planCpuTimeMedian) << std::setw(9) << f.statesCheckedMedian << "\n";
+      << seconds(f.planCpuTimeMedian) << std::setw(9) << f.statesCheckedMedian << std::setw(9)
+      << f.recheckFailures << "\n";
   }
   s << "\nvalidity.json (urdf_capsule): " << report.validityAgreements << " of "
     << report.validityStates << " start/goal verdicts agree\n";
@@ -286,7 +289,8 @@ nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmar
                 {"plan_time_median", f.planTimeMedian},
                 {"plan_time_p95", f.planTimeP95},
                 {"plan_cpu_time_median", f.planCpuTimeMedian},
-                {"states_checked_median", f.statesCheckedMedian}};
+                {"states_checked_median", f.statesCheckedMedian},
+                {"recheck_failures", f.recheckFailures}};
   };
   json families = json::object(), problems = json::array(), skipped = json::array();
   json all;
@@ -304,7 +308,8 @@ nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmar
                           {"plan_success", o.planSuccess},
                           {"plan_time", o.planTime},
                           {"plan_cpu_time", o.planCpuTime},
-                          {"states_checked", o.statesChecked}});
+                          {"states_checked", o.statesChecked},
+                          {"recheck_valid", o.recheckValid}});
   }
   const PlannerOptions& p = options.planner;
   return {{"families", families},
@@ -322,7 +327,9 @@ nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmar
             {"resolution", p.resolution},
             {"simplify", p.simplify},
             {"smooth", p.smooth},
-            {"seed", p.seed}}}};
+            {"seed", p.seed},
+            {"range", p.range},
+            {"recheck_resolution", options.recheckResolution}}}};
 }
 
 }  // namespace cosmos

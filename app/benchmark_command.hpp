@@ -22,6 +22,7 @@ struct MbmBenchmarkOptions {
   int limit = 0;       ///< the first N problems of each family; 0: all
   int jobs = 1;        ///< worker threads (plans stay the same only with 1, see planner.hpp)
   PlannerOptions planner;
+  double recheckResolution = 1.0 / 320.0;  ///< [rad] dense re-check of every path; 0: none
 };
 
 /// validity.json's verdict under the `urdf_capsule` model.
@@ -58,9 +59,11 @@ MbmBenchmarkReport runMbmBenchmark(const MbmBenchmarkOptions& options,
 std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmarkOptions& options);
 
 /// {"families": {name: {"problems", "skipped", "plan_success", "plan_time_median",
-/// "plan_time_p95"}}, "all": {…the same pooled…}, "problems": [{"id", "plan_success",
-/// "plan_time"}], "skipped": [{"id", "reason"}], "validity": {"states", "agree", "disagreements"},
-/// "planner": {…options…}}. Times in seconds.
+/// "plan_time_p95", "plan_cpu_time_median", "states_checked_median", "recheck_failures"}},
+/// "all": {…the same pooled…}, "problems": [{"id", "plan_success", "plan_time", "plan_cpu_time",
+/// "states_checked", "recheck_valid"}], "skipped": [{"id", "reason"}], "validity": {"states",
+/// "agree", "disagreements"}, "planner": {…options…}}. Times in seconds. The closed-loop
+/// fields come with the closed loop.
 nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmarkOptions& options);
 
 }  // namespace cosmos

@@ -24,9 +24,10 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kCapsuleTolerance = 1e-7;  // [m] end-sphere centre and radius vs the cylinder's
 
-/// Radius of the smallest sphere about the shape frame's origin that contains the shape (every
-/// shape but the half-space is centred on its origin; see ShapeType).
-double boundingRadius(const Shape& shape) {
+}  // namespace
+
+// Every shape but the half-space is centred on its frame's origin (ShapeType).
+double shapeBoundingRadius(const Shape& shape) {
   const Vector3& s = shape.size;
   switch (shape.type) {
     case ShapeType::Sphere:
@@ -43,6 +44,8 @@ double boundingRadius(const Shape& shape) {
   }
   return kInfinity;
 }
+
+namespace {
 
 /// Half-extents of a box in the shape frame that contains the shape; infinite for a half-space.
 Vector3 boundingHalfExtents(const Shape& shape) {
@@ -166,15 +169,16 @@ CollisionCheckData::CollisionCheckData(const CollisionModel& model)
     used[bottom] = true;
     const int part = static_cast<int>(I.parts.size());
     const Shape capsule = Shape::capsule(r, geometry.shape.size.z());
-    I.parts.push_back({g, geometry.body, geometry.placement, capsule, boundingRadius(capsule)});
+    I.parts.push_back(
+        {g, geometry.body, geometry.placement, capsule, shapeBoundingRadius(capsule)});
     for (int k : {g, top, bottom}) I.partOfGeometry[k] = part;
   }
   for (int g = 0; g < ngeom; ++g) {
     if (I.partOfGeometry[g] >= 0) continue;
     const LinkGeometry& geometry = model.geometries[g];
     I.partOfGeometry[g] = static_cast<int>(I.parts.size());
-    I.parts.push_back(
-        {g, geometry.body, geometry.placement, geometry.shape, boundingRadius(geometry.shape)});
+    I.parts.push_back({g, geometry.body, geometry.placement, geometry.shape,
+                       shapeBoundingRadius(geometry.shape)});
   }
 
   // Groups: the parts of each link, distal bodies first.

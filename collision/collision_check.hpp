@@ -44,6 +44,10 @@ struct CollisionCheckData {
   std::unique_ptr<Impl> impl;
 };
 
+/// Radius [m] of the smallest sphere about the shape frame's origin that contains the shape
+/// (infinite for a half-space).
+double shapeBoundingRadius(const Shape& shape);
+
 /// True when some robot geometry is closer than `margin` [m] to an obstacle placed at `time` [s]
 /// (obstaclePoseAt), or to a geometry of a self pair. margin = 0 asks for contact (touching
 /// counts); margin > 0 for a clearance, margin < 0 tolerates that much penetration. Reads

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace cosmos {
 
@@ -13,14 +14,19 @@ CollisionModel mbmWorld(const CollisionModel& robot, const MbmProblem& problem) 
 }
 
 MbmOutcome planMbmProblem(const Model& model, const CollisionModel& robot,
-                          const MbmProblem& problem, const PlannerOptions& options) {
+                          const MbmProblem& problem, const PlannerOptions& options,
+                          double recheckResolution) {
   MbmOutcome out;
   out.id = problem.id;
   out.family = problem.family;
   const CollisionModel world = mbmWorld(robot, problem);
-  PlannerOptions judge = options;
-  judge.clearance = 0.0;
-  JointSpacePlanner checker(model, world, judge);
+  JointSpacePlanner planner(model, world, options);
+  PlannerOptions judgeOptions = options;
+  judgeOptions.clearance = 0.0;
+  std::unique_ptr<JointSpacePlanner> judge;
+  if (options.clearance != 0.0)
+    judge = std::make_unique<JointSpacePlanner>(model, world, judgeOptions);
+  JointSpacePlanner& checker = judge ? *judge : planner;
   const StateCheck start = checker.checkState(problem.start);
   const StateCheck goal = checker.checkState(problem.goal);
   out.startValid = start.valid;
@@ -30,7 +36,6 @@ MbmOutcome planMbmProblem(const Model& model, const CollisionModel& robot,
     out.skipReason = !start.valid ? "start: " + start.reason : "goal: " + goal.reason;
     return out;
   }
-  JointSpacePlanner planner(model, world, options);
   PlanResult plan = planner.plan(problem.start, problem.goal);
   out.planSuccess = plan.success;
   out.planTime = plan.totalTime;
@@ -38,6 +43,9 @@ MbmOutcome planMbmProblem(const Model& model, const CollisionModel& robot,
   out.statesChecked = plan.statesChecked;
   out.status = plan.status;
   out.path = std::move(plan.path);
+  if (out.planSuccess && recheckResolution > 0.0)
+    for (std::size_t k = 1; k < out.path.size() && out.recheckValid; ++k)
+      out.recheckValid = planner.checkMotion(out.path[k - 1], out.path[k], 0.0, recheckResolution);
   return out;
 }
 
@@ -64,6 +72,7 @@ MbmFamilySummary summarize(const std::string& family, const std::vector<const Mb
     cpuTimes.push_back(o->planCpuTime);
     states.push_back(static_cast<double>(o->statesChecked));
     if (o->planSuccess) ++s.planSuccesses;
+    if (o->planSuccess && !o->recheckValid) ++s.recheckFailures;
   }
   const int planned = s.problems - s.skipped;
   s.planSuccessRate = planned > 0 ? static_cast<double>(s.planSuccesses) / planned : 0.0;

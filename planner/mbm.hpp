@@ -41,12 +41,17 @@ struct MbmOutcome {
   long statesChecked = 0;
   std::string status;  ///< PlanResult::status
   std::vector<VectorX> path;
+  /// The path re-checked at a finer resolution (planMbmProblem's recheckResolution, the
+  /// planner's clearance): false when some re-checked state is invalid; true when not re-checked.
+  bool recheckValid = true;
 };
 
 /// Judges start and goal with the planner's state check at zero clearance (the validity.json
-/// `urdf_capsule` rule: limits inclusive, no contact), then plans when both are valid.
+/// `urdf_capsule` rule: limits inclusive, no contact), then plans when both are valid, and
+/// re-checks a found path at recheckResolution [rad] (0: no re-check).
 MbmOutcome planMbmProblem(const Model& model, const CollisionModel& robot,
-                          const MbmProblem& problem, const PlannerOptions& options);
+                          const MbmProblem& problem, const PlannerOptions& options,
+                          double recheckResolution = 0.0);
 
 struct MbmFamilySummary {
   std::string family;
@@ -58,6 +63,7 @@ struct MbmFamilySummary {
   double planTimeP95 = 0.0;        ///< [s] same, 95th percentile (nearest rank)
   double planCpuTimeMedian = 0.0;  ///< [s] median CPU time of the same queries
   double statesCheckedMedian = 0.0;
+  int recheckFailures = 0;  ///< planned paths whose re-check found an invalid state
 };
 
 /// Per family, in order of first appearance; then one "all" row pooling every problem.

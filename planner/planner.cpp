@@ -173,7 +173,65 @@ struct PlanningWorld {
     forwardKinematics(model, data, q);
     return !inCollision(collision, cdata, data, clearance, time);
   }
+
+  /// Some pair closer than `margin` at q (q within the limits).
+  bool closerThan(const VectorX& config, double margin) {
+    ++checks;
+    forwardKinematics(model, data, config);
+    return inCollision(collision, cdata, data, margin, time);
+  }
 };
+
+/// ρ_k: an upper bound on the distance of every robot geometry point from the axis of DOF k over
+/// all configurations — the length of the chain from the joint's origin to the point (joint
+/// offsets, prismatic travels, the geometry's offset and bounding radius); 1 for a prismatic DOF.
+/// A joint step Δq moves every robot point by at most Σ_k ρ_k |Δq_k|.
+VectorX reachBound(const Model& model, const CollisionModel& collision) {
+  VectorX rho = VectorX::Zero(model.nv);
+  for (int k = 0; k < model.nv; ++k) {
+    const int b = model.bodyOfDof[k];
+    if (model.jointType[b] == JointType::Prismatic) {
+      rho[k] = 1.0;
+      continue;
+    }
+    for (const LinkGeometry& g : collision.geometries) {
+      if (g.body < b || g.body >= model.subtreeEnd[b]) continue;
+      double length = g.placement.p.norm() + shapeBoundingRadius(g.shape);
+      for (int c = g.body; c != b; c = model.parent[c]) {
+        length += model.jointPlacement[c].p.norm();
+        if (model.jointType[c] == JointType::Prismatic) {
+          const int iq = model.idxQ[c];
+          length += std::max(std::abs(model.lowerPosition[iq]), std::abs(model.upperPosition[iq]));
+        }
+      }
+      rho[k] = std::max(rho[k], length);
+    }
+  }
+  return rho;
+}
+
+/// The straight motion a → b (both within the limits) checked at two levels. Coarse samples at
+/// spacing ≤ r (‖Δq‖₂) are tested for a margin clearance + D, D = Σ_k ρ_k |Δq_k| the largest
+/// motion of any robot point over one coarse step: a sample that passes certifies the half steps
+/// beside it (every point then moves ≤ D/2, a pair's distance changes by ≤ D). Steps with a sample
+/// that does not pass are sampled at spacing ≤ rf and each state is tested for the clearance.
+bool verifyMotion(PlanningWorld& w, const VectorX& rho, const VectorX& a, const VectorX& b,
+                  double r, double rf) {
+  const VectorX delta = b - a;
+  const int n = std::max(1, static_cast<int>(std::ceil(delta.norm() / r)));
+  const double D = rho.dot(delta.cwiseAbs()) / n;
+  std::vector<char> near(n + 1);
+  for (int k = 0; k <= n; ++k)
+    near[k] = w.closerThan(a + delta * (static_cast<double>(k) / n), w.clearance + D);
+  const int m = std::max(1, static_cast<int>(std::ceil(delta.norm() / n / rf)));
+  for (int k = 0; k < n; ++k) {
+    if (!near[k] && !near[k + 1]) continue;
+    for (int j = 0; j <= m; ++j)
+      if (w.closerThan(a + delta * ((k + static_cast<double>(j) / m) / n), w.clearance))
+        return false;
+  }
+  return true;
+}
 
 class ValidityChecker final : public ob::StateValidityChecker {
  public:
@@ -233,12 +291,80 @@ struct JointSpacePlanner::Impl {
   PlanningWorld world;
   PlannerFactory factory = nullptr;
   std::shared_ptr<ob::RealVectorStateSpace> space;
-  ob::SpaceInformationPtr si;
+  VectorX rho;  ///< reachBound
+
+  /// Space information whose motion validator checks at spacing ≤ resolution [rad].
+  ob::SpaceInformationPtr makeSpaceInformation(double resolution) {
+    auto si = std::make_shared<ob::SpaceInformation>(space);
+    si->setStateValidityChecker(std::make_shared<ValidityChecker>(si, world));
+    // OMPL's resolution is a fraction of the space's extent (its L2 diameter).
+    si->setStateValidityCheckingResolution(std::min(1.0, resolution / space->getMaximumExtent()));
+    si->setup();
+    return si;
+  }
 
   void setState(ob::State* state, const VectorX& q) const {
     for (int i = 0; i < model.nq; ++i)
       state->as<ob::RealVectorStateSpace::StateType>()->values[i] = q[i];
   }
+  /// One OMPL query at planning resolution r within timeLimit [s]: the simplified path in `path`
+  /// (empty when none), OMPL's status returned; times added to result.
+  std::string search(const VectorX& start, const std::vector<const VectorX*>& goals, double r,
+                     double timeLimit, PlanResult& result, std::vector<VectorX>& path) {
+    if (options.seed > 0) ompl::RNG::setSeed(options.seed);
+    const ob::SpaceInformationPtr si = makeSpaceInformation(r);
+    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+    ob::ScopedState<> state(space);
+    setState(state.get(), start);
+    pdef->addStartState(state);
+    auto goalStates = std::make_shared<ob::GoalStates>(si);
+    for (const VectorX* g : goals) {
+      setState(state.get(), *g);
+      goalStates->addState(state);
+    }
+    pdef->setGoal(goalStates);
+    if (!options.optimize) {
+      // An infinite cost threshold: the first solution satisfies the objective.
+      auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+      objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
+      pdef->setOptimizationObjective(objective);
+    }
+    const ob::PlannerPtr planner = factory(si);
+    if (options.range > 0.0 && planner->params().hasParam("range"))
+      planner->params().setParam("range", std::to_string(options.range));
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+
+    const auto tSearch = std::chrono::steady_clock::now();
+    const ob::PlannerStatus status = planner->solve(timeLimit);
+    result.planningTime += secondsSince(tSearch);
+    if (status != ob::PlannerStatus::EXACT_SOLUTION) return status.asString();
+
+    og::PathGeometric& solution = *pdef->getSolutionPath()->as<og::PathGeometric>();
+    if (options.simplify) {
+      const auto tSimplify = std::chrono::steady_clock::now();
+      og::PathSimplifier simplifier(si);
+      const ob::PlannerTerminationCondition ptc =
+          ob::timedPlannerTerminationCondition(options.simplifyTimeLimit);
+      if (options.smooth) {
+        simplifier.simplify(solution, ptc);
+      } else {
+        // OMPL's simplify() without its B-spline pass: random vertex shortcuts, then shortcuts
+        // between points inside segments, each repeated while it shortens the path (at most 5×).
+        bool shorter = true;
+        for (int k = 0; k < 5 && shorter && !ptc.eval(); ++k)
+          shorter = simplifier.reduceVertices(solution);
+        if (!ptc.eval()) simplifier.collapseCloseVertices(solution);
+        shorter = true;
+        for (int k = 0; k < 5 && shorter && !ptc.eval(); ++k)
+          shorter = simplifier.shortcutPath(solution);
+      }
+      result.simplifyTime += secondsSince(tSimplify);
+    }
+    for (const ob::State* s : solution.getStates()) path.push_back(toVector(s));
+    return status.asString();
+  }
+
   VectorX toVector(const ob::State* state) const {
     const double* v = state->as<ob::RealVectorStateSpace::StateType>()->values;
     return Eigen::Map<const VectorX>(v, model.nq);
@@ -268,14 +394,7 @@ JointSpacePlanner::JointSpacePlanner(const Model& model, const CollisionModel& c
     bounds.setHigh(i, model.upperPosition[i]);
   }
   I.space->setBounds(bounds);
-  I.si = std::make_shared<ob::SpaceInformation>(I.space);
-  I.si->setStateValidityChecker(std::make_shared<ValidityChecker>(I.si, I.world));
-  // OMPL's resolution is a fraction of the space's extent (its L2 diameter).
-  I.si->setStateValidityCheckingResolution(
-      std::min(1.0, I.options.resolution / I.space->getMaximumExtent()));
-  // The space's default projection (KPIECE, SBL, …) is random: seed it as the queries are.
-  if (I.options.seed > 0) ompl::RNG::setSeed(I.options.seed);
-  I.si->setup();
+  I.rho = reachBound(model, collision);
 }
 
 JointSpacePlanner::~JointSpacePlanner() = default;
@@ -376,57 +495,29 @@ PlanResult JointSpacePlanner::plan(const VectorX& start, const std::vector<Vecto
   }
   if (validGoals.empty()) return finish("invalid goal: " + goalReason);
 
-  if (I.options.seed > 0) ompl::RNG::setSeed(I.options.seed);
-  auto pdef = std::make_shared<ob::ProblemDefinition>(I.si);
-  ob::ScopedState<> state(I.space);
-  I.setState(state.get(), start);
-  pdef->addStartState(state);
-  auto goalStates = std::make_shared<ob::GoalStates>(I.si);
-  for (const VectorX* g : validGoals) {
-    I.setState(state.get(), *g);
-    goalStates->addState(state);
-  }
-  pdef->setGoal(goalStates);
-  if (!I.options.optimize) {
-    // An infinite cost threshold: the first solution satisfies the objective.
-    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(I.si);
-    objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
-    pdef->setOptimizationObjective(objective);
-  }
-  const ob::PlannerPtr planner = I.factory(I.si);
-  if (I.options.range > 0.0 && planner->params().hasParam("range"))
-    planner->params().setParam("range", std::to_string(I.options.range));
-  planner->setProblemDefinition(pdef);
-  planner->setup();
-
+  // Attempts at the planning resolution, halved after each path that fails the verification,
+  // until one passes or the resolution reaches the verification's (whose own check then
+  // suffices), all within the time limit.
   const auto tSearch = std::chrono::steady_clock::now();
-  const ob::PlannerStatus status = planner->solve(I.options.timeLimit);
-  result.planningTime = secondsSince(tSearch);
-  if (status != ob::PlannerStatus::EXACT_SOLUTION) return finish(status.asString());
-
-  og::PathGeometric& path = *pdef->getSolutionPath()->as<og::PathGeometric>();
-  if (I.options.simplify) {
-    const auto tSimplify = std::chrono::steady_clock::now();
-    og::PathSimplifier simplifier(I.si);
-    const ob::PlannerTerminationCondition ptc =
-        ob::timedPlannerTerminationCondition(I.options.simplifyTimeLimit);
-    if (I.options.smooth) {
-      simplifier.simplify(path, ptc);
-    } else {
-      // OMPL's simplify() without its B-spline pass: random vertex shortcuts, then shortcuts
-      // between points inside segments, each repeated while it shortens the path (at most 5×).
-      bool shorter = true;
-      for (int k = 0; k < 5 && shorter && !ptc.eval(); ++k)
-        shorter = simplifier.reduceVertices(path);
-      if (!ptc.eval()) simplifier.collapseCloseVertices(path);
-      shorter = true;
-      for (int k = 0; k < 5 && shorter && !ptc.eval(); ++k) shorter = simplifier.shortcutPath(path);
+  const double rf = I.options.verifyResolution;
+  for (double r = I.options.resolution;; r /= 2.0) {
+    ++result.attempts;
+    result.resolution = r;
+    const double remaining = I.options.timeLimit - secondsSince(tSearch);
+    if (remaining <= 0.0) return finish("Timeout");
+    std::vector<VectorX> path;
+    const std::string status = I.search(start, validGoals, r, remaining, result, path);
+    if (path.empty()) return finish(status);
+    const bool last = rf <= 0.0 || r <= rf;
+    bool verified = true;
+    for (std::size_t k = 1; k < path.size() && verified && !last; ++k)
+      verified = verifyMotion(w, I.rho, path[k - 1], path[k], r, rf);
+    if (verified) {
+      result.path = std::move(path);
+      result.success = true;
+      return finish(status);
     }
-    result.simplifyTime = secondsSince(tSimplify);
   }
-  for (const ob::State* s : path.getStates()) result.path.push_back(I.toVector(s));
-  result.success = true;
-  return finish(status.asString());
 }
 
 PlanResult planPath(const Model& model, const CollisionModel& collision, const VectorX& start,

@@ -40,6 +40,9 @@ struct PlannerOptions {
   double clearance = 0.0;
   /// [rad] largest ‖Δq‖₂ between the states checked on a motion (VAMP/MBM: 1/32).
   double resolution = 1.0 / 32.0;
+  /// [rad] every path found is verified at this finer spacing near obstacles (see the file
+  /// comment) and planned again at half the resolution if it fails; 0: no verification.
+  double verifyResolution = 1.0 / 320.0;
   /// [rad] longest motion of one tree extension (OMPL's "range") for the planners that have one;
   /// 0: OMPL's default, 0.2 × the space's L2 diameter (2.6 rad for the Panda). 0.5 rad halves
   /// the states checked on the MotionBenchMaker problems.
@@ -86,7 +89,9 @@ struct PlanResult {
   double totalTime = 0.0;     ///< [s] the whole query: checks, setup, search, simplification
   double cpuTime = 0.0;       ///< [s] CPU time of the calling thread over the whole query (on a
                               ///< loaded machine: below totalTime)
-  long statesChecked = 0;     ///< state validity checks of the query (search and simplification)
+  int attempts = 0;           ///< searches run (each failed verification adds one)
+  double resolution = 0.0;    ///< [rad] planning resolution of the last search
+  long statesChecked = 0;     ///< collision queries: search, simplification, verification
 };
 
 /// A planner on one robot and collision world (both must outlive it). Holds its own kinematics and
