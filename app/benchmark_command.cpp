@@ -309,7 +309,8 @@ nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmar
                           {"plan_time", o.planTime},
                           {"plan_cpu_time", o.planCpuTime},
                           {"states_checked", o.statesChecked},
-                          {"recheck_valid", o.recheckValid}});
+                          {"recheck_valid", o.recheckValid},
+                          {"attempts", o.attempts}});
   }
   const PlannerOptions& p = options.planner;
   return {{"families", families},
@@ -329,6 +330,7 @@ nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmar
             {"smooth", p.smooth},
             {"seed", p.seed},
             {"range", p.range},
+            {"verify_resolution", p.verifyResolution},
             {"recheck_resolution", options.recheckResolution}}}};
 }
 

@@ -61,9 +61,9 @@ std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmark
 /// {"families": {name: {"problems", "skipped", "plan_success", "plan_time_median",
 /// "plan_time_p95", "plan_cpu_time_median", "states_checked_median", "recheck_failures"}},
 /// "all": {…the same pooled…}, "problems": [{"id", "plan_success", "plan_time", "plan_cpu_time",
-/// "states_checked", "recheck_valid"}], "skipped": [{"id", "reason"}], "validity": {"states",
-/// "agree", "disagreements"}, "planner": {…options…}}. Times in seconds. The closed-loop
-/// fields come with the closed loop.
+/// "states_checked", "recheck_valid", "attempts"}], "skipped": [{"id", "reason"}], "validity":
+/// {"states", "agree", "disagreements"}, "planner": {…options…}}. Times in seconds. The issue's
+/// closed-loop fields come with the closed loop.
 nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmarkOptions& options);
 
 }  // namespace cosmos

@@ -145,6 +145,8 @@ int main(int argc, char** argv) {
   mbm->add_option("--resolution", mbmOptions.planner.resolution, "Motion check step [rad]");
   mbm->add_option("--range", mbmOptions.planner.range, "Planner range [rad] (0: OMPL default)");
   mbm->add_option("--seed", mbmOptions.planner.seed, "OMPL seed (0: time-based)");
+  mbm->add_option("--verify", mbmOptions.planner.verifyResolution,
+                  "Verify every path at this resolution near obstacles [rad] (0: no verification)");
   mbm->add_option("--recheck", mbmOptions.recheckResolution,
                   "Re-check every path at this resolution [rad] (0: no re-check)");
 

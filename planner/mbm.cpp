@@ -41,6 +41,7 @@ MbmOutcome planMbmProblem(const Model& model, const CollisionModel& robot,
   out.planTime = plan.totalTime;
   out.planCpuTime = plan.cpuTime;
   out.statesChecked = plan.statesChecked;
+  out.attempts = plan.attempts;
   out.status = plan.status;
   out.path = std::move(plan.path);
   if (out.planSuccess && recheckResolution > 0.0)

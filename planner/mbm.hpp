@@ -39,6 +39,7 @@ struct MbmOutcome {
   double planTime = 0.0;     ///< [s] the whole query (PlanResult::totalTime)
   double planCpuTime = 0.0;  ///< [s] its CPU time (PlanResult::cpuTime)
   long statesChecked = 0;
+  int attempts = 0;    ///< searches (PlanResult::attempts: > 1 when a path failed verification)
   std::string status;  ///< PlanResult::status
   std::vector<VectorX> path;
   /// The path re-checked at a finer resolution (planMbmProblem's recheckResolution, the

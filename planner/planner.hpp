@@ -3,19 +3,30 @@
 //
 // A state q is valid when every joint is within its limits (1e-9 rad tolerance, inclusive) and no
 // link geometry comes closer than the clearance to an obstacle (placed at the planning time) or to
-// the other geometry of a self pair (collision/collision_check.hpp). A motion between two valid
-// states is valid when the states on the straight joint-space segment, spaced at most
-// `resolution` apart in the Euclidean joint distance ‖Δq‖₂, are valid (OMPL's discrete motion
-// validator; MotionBenchMaker/VAMP check at 1/32 rad). Planning is outside the servo loop: it
-// allocates.
+// the other geometry of a self pair (collision/collision_check.hpp). During the search a motion
+// between two valid states is valid when the states on the straight joint-space segment, spaced
+// at most `resolution` apart in ‖Δq‖₂, are valid (OMPL's discrete motion validator;
+// MotionBenchMaker/VAMP check at 1/32 rad).
+//
+// Verification: a found path is checked again, segment by segment, at two levels. With ρ_k a bound
+// on the distance of any robot point from joint k's axis (the chain length from the joint to the
+// point), a joint step Δq moves every robot point by at most D = Σ_k ρ_k |Δq_k|. Each state at
+// the planning resolution is tested for clearance + D, D the bound of one such step: when it
+// passes, the half steps on either side are clear (a point moves ≤ D/2, a pair's distance changes
+// by ≤ D). Steps next to a state that does not pass are sampled at `verifyResolution` and tested
+// for the clearance. A path that fails is planned again at half the resolution (the same seed),
+// until one passes or the resolution reaches verifyResolution; so a returned path can violate the
+// clearance only between two states verifyResolution apart near an obstacle, by at most
+// ‖ρ‖₂ · verifyResolution / 2 (3.6 mm for the Panda at 1/320 rad), and is certified elsewhere.
+// Planning is outside the servo loop: it allocates.
 //
 // Determinism: with seed > 0 the planner calls ompl::RNG::setSeed(seed) before it builds the OMPL
-// objects of a query, so the same model, world, query, options and seed give the same path, and
-// the same number of states checked, when queries run one at a time in the process. OMPL draws
-// every RNG seed from one process-wide generator: queries planned concurrently on several threads
-// take seeds in an order that depends on timing, and are reproducible only by planning them again
-// one at a time. A planner that stops on a time limit rather than on its first solution
-// (optimize = true) gives a machine-dependent result.
+// objects of a search, so the same model, world, query, options and seed give the same path, and
+// the same number of states checked, when queries run one at a time in the process (and neither
+// the time limit nor simplifyTimeLimit cuts a search short). OMPL draws every RNG seed from one
+// process-wide generator: queries planned concurrently on several threads take seeds in an order
+// that depends on timing, and are reproducible only by planning them again one at a time. A
+// planner that refines until the time limit (optimize = true) gives a machine-dependent result.
 //
 // OMPL's console messages are switched off by the first planner made (its outcome is reported in
 // PlanResult::status).
