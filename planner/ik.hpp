@@ -1,6 +1,6 @@
 // Task-space goals as joint-space goals: damped-least-squares inverse kinematics from several
 // seeds (Wampler 1986; Buss, "Introduction to inverse kinematics with Jacobian transpose,
-// pseudoinverse and damped least squares methods", 2004, eq. 11):
+// pseudoinverse and damped least squares methods", 2004):
 //
 //   Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e,   e = [p_d − p ; θ u]   (θ u: rotation vector of R_d Rᵀ, world)
 //

@@ -17,7 +17,7 @@
 // for the clearance. A path that fails is planned again at half the resolution (the same seed),
 // until one passes or the resolution reaches verifyResolution; so a returned path can violate the
 // clearance only between two states verifyResolution apart near an obstacle, by at most
-// ‖ρ‖₂ · verifyResolution / 2 (3.6 mm for the Panda at 1/320 rad), and is certified elsewhere.
+// ‖ρ‖₂ · verifyResolution / 2 (≤ 3.3 mm for the Panda at 1/320 rad), and is certified elsewhere.
 // Planning is outside the servo loop: it allocates.
 //
 // Determinism: with seed > 0 the planner calls ompl::RNG::setSeed(seed) before it builds the OMPL

@@ -63,8 +63,8 @@ TEST(Mbm, CageSubsetLoadsJudgesAndPlans) {
     EXPECT_EQ(out.path.back(), p.goal);
     // Dense re-check at 1/640 rad with the full proximity query. The planner verified the path
     // at 1/320 rad near obstacles (planner.hpp); between two of its samples a robot point moves
-    // ≤ ‖ρ‖₂·(1/320)/2 ≈ 2.3 m · 1.6 mrad ≈ 3.6 mm (ρ: the Panda's reach bounds, ≤ 1.25 m per
-    // joint), the deepest contact the verification can miss.
+    // ≤ ‖ρ‖₂·(1/320)/2 ≤ 2.1 m · 1.56 mrad ≤ 3.3 mm (ρ: the Panda's reach bounds, ≤ 1.17 m per
+    // joint, planner.hpp), the deepest contact the verification can miss.
     const CollisionModel world = mbmWorld(robot, p);
     CollisionData cdata(world);
     Data data(model);
@@ -79,7 +79,7 @@ TEST(Mbm, CageSubsetLoadsJudgesAndPlans) {
           deepest = std::min(deepest, cdata.proximities[c].distance);
       }
     }
-    EXPECT_TRUE(deepest == std::numeric_limits<double>::infinity() || deepest > -0.0036)
+    EXPECT_TRUE(deepest == std::numeric_limits<double>::infinity() || deepest > -0.0033)
         << p.id << ": " << deepest << " m";
     outcomes.push_back(out);
   }

@@ -95,7 +95,7 @@ TEST(Planner, PathIsCollisionFreeWhenRecheckedDensely) {
 }
 
 // At clearance 0 the path is verified at 1/320 rad near obstacles: a re-check at 1/640 rad may
-// find at most a graze of the motion of half a verification step (‖ρ‖₂·(1/320)/2 ≈ 3.6 mm for the
+// find at most a graze of the motion of half a verification step (‖ρ‖₂·(1/320)/2 ≤ 3.3 mm for the
 // Panda, see mbm_test.cpp), and without the verification (1/32 rad only) the same bound would be
 // ten times larger.
 TEST(Planner, VerifiedPathAtZeroClearanceGrazesAtMostHalfAVerificationStep) {
@@ -103,20 +103,17 @@ TEST(Planner, VerifiedPathAtZeroClearanceGrazesAtMostHalfAVerificationStep) {
   const PlanResult plan = planPath(test::panda().model, world, kStart, kGoal, {});
   ASSERT_TRUE(plan.success) << plan.status;
   EXPECT_GE(plan.attempts, 1);
-  EXPECT_GT(denseCheck(world, plan.path, 1.0 / 640.0).minimumDistance, -0.0036);
+  EXPECT_GT(denseCheck(world, plan.path, 1.0 / 640.0).minimumDistance, -0.0033);
 }
 
 TEST(Planner, ClearanceIsKeptAlongThePath) {
   const CollisionModel world = test::wallWorld();
   PlannerOptions options;
   options.clearance = 0.05;
-  options.resolution = 0.01;  // [rad]: hand motion per step ≈ 1 cm, the dense re-check's slack
   const PlanResult plan = planPath(test::panda().model, world, kStart, kGoal, options);
   ASSERT_TRUE(plan.success) << plan.status;
-  const DenseCheck dense = denseCheck(world, plan.path, 0.0025);
-  // Between two checked states 0.01 rad apart a point of the arm moves ≤ 1.2 cm (reach ≈ 1.2 m),
-  // so the distance dips at most that far below the clearance.
-  EXPECT_GT(dense.minimumDistance, 0.05 - 0.012);
+  // Verified: below the clearance only between two states 1/320 rad apart, by ≤ 3.3 mm.
+  EXPECT_GT(denseCheck(world, plan.path, 1.0 / 640.0).minimumDistance, 0.05 - 0.0033);
 }
 
 TEST(Planner, SameSeedSamePlan) {
