@@ -1,11 +1,8 @@
 // Early-exit collision check: bounding spheres of links and parts against obstacle boxes and each
 // other, then the narrow phase of distance.cpp (through fcl_bridge.hpp) on the pairs that remain.
 //
-// Parts: a URDF capsule is written as a cylinder plus two spheres of its radius centred on the end
-// caps (worlds/robots/README.md); their union is exactly a capsule, so the check tests one FCL
-// capsule instead of three primitives (the end-sphere centres must lie within kCapsuleTolerance
-// of the cap centres). Every other geometry is a part of its own. A pair of parts is checked for
-// self-collision when the CollisionModel lists a self pair between their geometries.
+// Parts: every link geometry is a part (loadCollisionModel has already fused URDF capsules). A
+// pair of parts is checked for self-collision when the CollisionModel lists it as a self pair.
 #include "collision/collision_check.hpp"
 
 #include <fcl/narrowphase/collision.h>
@@ -16,13 +13,20 @@
 #include <map>
 
 #include "collision/fcl_bridge.hpp"
+#include "collision/mesh.hpp"
 
 namespace cosmos {
 
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-constexpr double kCapsuleTolerance = 1e-7;  // [m] end-sphere centre and radius vs the cylinder's
+
+/// Half-extents of the box centred on the shape frame's origin that holds a mesh's vertices.
+Vector3 meshHalfExtents(const TriangleMesh& mesh) {
+  Vector3 h = Vector3::Zero();
+  for (const Vector3& v : mesh.vertices) h = h.cwiseMax(v.cwiseAbs());
+  return h;
+}
 
 }  // namespace
 
@@ -39,6 +43,9 @@ double shapeBoundingRadius(const Shape& shape) {
       return std::hypot(s.x(), 0.5 * s.z());
     case ShapeType::Capsule:
       return s.x() + 0.5 * s.z();
+    case ShapeType::Mesh:
+    case ShapeType::ConvexMesh:
+      return meshHalfExtents(*shape.triangleMesh).norm();
     case ShapeType::HalfSpace:
       break;
   }
@@ -60,31 +67,21 @@ Vector3 boundingHalfExtents(const Shape& shape) {
       return {s.x(), s.x(), 0.5 * s.z()};
     case ShapeType::Capsule:
       return {s.x(), s.x(), 0.5 * s.z() + s.x()};
+    case ShapeType::Mesh:
+    case ShapeType::ConvexMesh:
+      return meshHalfExtents(*shape.triangleMesh);
     case ShapeType::HalfSpace:
       break;
   }
   return Vector3::Constant(kInfinity);
 }
 
-/// Index of a sphere geometry of the same link with radius r centred at c (body frame), or −1.
-int findCapSphere(const CollisionModel& model, const std::vector<bool>& used,
-                  const std::string& link, double r, const Vector3& c) {
-  for (int g = 0; g < static_cast<int>(model.geometries.size()); ++g) {
-    const LinkGeometry& s = model.geometries[g];
-    if (used[g] || s.link != link || s.shape.type != ShapeType::Sphere) continue;
-    if (std::abs(s.shape.size.x() - r) <= kCapsuleTolerance &&
-        (s.placement.p - c).norm() <= kCapsuleTolerance)
-      return g;
-  }
-  return -1;
-}
-
 }  // namespace
 
 struct CollisionCheckData::Impl {
-  /// One FCL object: a geometry, or a capsule merged from three.
+  /// One FCL object: a link geometry.
   struct Part {
-    int geometry = 0;  ///< the geometry reported in `hit` (the cylinder of a merged capsule)
+    int geometry = 0;  ///< the geometry reported in `hit`
     int body = 0;
     SE3 placement;  ///< X_body,shape
     Shape shape;
@@ -151,30 +148,7 @@ CollisionCheckData::CollisionCheckData(const CollisionModel& model)
   Impl& I = *impl;
   const int ngeom = static_cast<int>(model.geometries.size());
   I.partOfGeometry.assign(ngeom, -1);
-  std::vector<bool> used(ngeom, false);
   for (int g = 0; g < ngeom; ++g) {
-    const LinkGeometry& geometry = model.geometries[g];
-    if (geometry.shape.type != ShapeType::Cylinder) continue;
-    const double r = geometry.shape.size.x();
-    const Vector3 half = geometry.placement.R.col(2) * (0.5 * geometry.shape.size.z());
-    used[g] = true;
-    const int top = findCapSphere(model, used, geometry.link, r, geometry.placement.p + half);
-    if (top >= 0) used[top] = true;
-    const int bottom = findCapSphere(model, used, geometry.link, r, geometry.placement.p - half);
-    if (top < 0 || bottom < 0) {
-      used[g] = false;
-      if (top >= 0) used[top] = false;
-      continue;
-    }
-    used[bottom] = true;
-    const int part = static_cast<int>(I.parts.size());
-    const Shape capsule = Shape::capsule(r, geometry.shape.size.z());
-    I.parts.push_back(
-        {g, geometry.body, geometry.placement, capsule, shapeBoundingRadius(capsule)});
-    for (int k : {g, top, bottom}) I.partOfGeometry[k] = part;
-  }
-  for (int g = 0; g < ngeom; ++g) {
-    if (I.partOfGeometry[g] >= 0) continue;
     const LinkGeometry& geometry = model.geometries[g];
     I.partOfGeometry[g] = static_cast<int>(I.parts.size());
     I.parts.push_back({g, geometry.body, geometry.placement, geometry.shape,
@@ -307,7 +281,7 @@ bool closerThan(const CollisionModel& model, CollisionCheckData& data, const Dat
     const Shape& shapeB = self ? I.parts[o].shape : model.obstacles[o].shape;
     const SE3& X_WB = self ? I.partPose[o] : data.oMo[o];
     detail::shapeDistance(I.parts[p].shape, I.partPose[p], objA, shapeB, X_WB, objB, I.requests,
-                          I.distanceResult, I.distance);
+                          I.distanceResult, I.collisionResult, I.distance);
     hit = I.distance.distance < margin;
   }
   if (!hit) return false;
