@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "collision/fcl_bridge.hpp"
+#include "collision/occupancy_map.hpp"
 #include "core/error.hpp"
 
 namespace cosmos {
@@ -121,6 +122,7 @@ struct CollisionData::Impl {
   detail::DistanceRequests requests;
   fcl::DistanceResultd result;
   ShapeDistance distance;
+  OccupancyQuery occupancy;
 };
 
 CollisionData::CollisionData(const CollisionModel& model)
@@ -187,8 +189,14 @@ void computeProximity(const CollisionModel& model, CollisionData& data, const Da
     const Shape& shapeB =
         pair.self ? model.geometries[pair.other].shape : model.obstacles[pair.other].shape;
     const SE3& X_WB = pair.self ? data.oMg[pair.other] : data.oMo[pair.other];
-    detail::shapeDistance(geometry.shape, data.oMg[pair.geometry], objA, shapeB, X_WB, objB,
-                          impl.requests, impl.result, impl.distance);
+    if (shapeB.type == ShapeType::OccupancyMap) {
+      if (!occupancyDistance(*shapeB.map, X_WB, geometry.shape, data.oMg[pair.geometry], rho0,
+                             impl.occupancy, impl.distance))
+        continue;
+    } else {
+      detail::shapeDistance(geometry.shape, data.oMg[pair.geometry], objA, shapeB, X_WB, objB,
+                            impl.requests, impl.result, impl.distance);
+    }
     if (impl.distance.distance >= rho0) continue;
     Proximity& p = data.proximities[data.count++];
     p.geometry = pair.geometry;

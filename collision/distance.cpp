@@ -26,6 +26,8 @@ std::shared_ptr<fcl::CollisionGeometryd> makeFclGeometry(const Shape& shape) {
       return std::make_shared<fcl::Coned>(s.x(), s.z());
     case ShapeType::HalfSpace:
       return std::make_shared<fcl::Halfspaced>(Vector3::UnitZ(), 0.0);
+    case ShapeType::OccupancyMap:
+      return makeMapBoundsGeometry(*shape.map);
   }
   throw std::invalid_argument("makeFclGeometry: unknown shape type");
 }
@@ -63,9 +65,10 @@ Vector3 supportPoint(const Shape& shape, const Vector3& u) {
       return u.dot(apex) >= u.dot(rim) ? apex : rim;
     }
     case ShapeType::HalfSpace:
+    case ShapeType::OccupancyMap:
       break;
   }
-  throw std::invalid_argument("supportPoint: a half-space has no support point");
+  throw std::invalid_argument("supportPoint: a half-space or a map has no support point");
 }
 
 /// A = half-space, B = convex shape.
@@ -89,6 +92,8 @@ void shapeDistance(const Shape& a, const SE3& X_WA, const fcl::CollisionObjectd&
                    const Shape& b, const SE3& X_WB, const fcl::CollisionObjectd& objB,
                    const DistanceRequests& requests, fcl::DistanceResultd& result,
                    ShapeDistance& out) {
+  if (a.type == ShapeType::OccupancyMap || b.type == ShapeType::OccupancyMap)
+    throw std::invalid_argument("shapeDistance: occupancy maps are queried by occupancyDistance");
   if (a.type == ShapeType::HalfSpace || b.type == ShapeType::HalfSpace) {
     if (a.type == b.type)
       throw std::invalid_argument("shapeDistance: two half-spaces have no closest points");

@@ -17,8 +17,13 @@
 
 namespace cosmos::detail {
 
-/// The FCL geometry of a shape (half-space: the plane z = 0 with normal +z, solid below).
+/// The FCL geometry of a shape (half-space: the plane z = 0 with normal +z, solid below; occupancy
+/// map: makeMapBoundsGeometry).
 std::shared_ptr<fcl::CollisionGeometryd> makeFclGeometry(const Shape& shape);
+
+/// An occupancy map in the broad phase: a geometry whose local AABB is the map's bounds; its
+/// distances go through occupancyDistance (collision/occupancy_map.cpp).
+std::shared_ptr<fcl::CollisionGeometryd> makeMapBoundsGeometry(const OccupancyMap& map);
 
 inline fcl::Transform3d toFcl(const SE3& X) {
   fcl::Transform3d T = fcl::Transform3d::Identity();

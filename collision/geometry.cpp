@@ -23,6 +23,8 @@ const char* shapeTypeName(ShapeType type) {
       return "cone";
     case ShapeType::HalfSpace:
       return "half-space";
+    case ShapeType::OccupancyMap:
+      return "occupancy map";
   }
   return "unknown";
 }
@@ -60,6 +62,11 @@ void checkShape(const Shape& shape, const std::string& element, const std::strin
       requirePositive(shape.size.z(), "height", shape, element, file);
       return;
     case ShapeType::HalfSpace:
+      return;
+    case ShapeType::OccupancyMap:
+      if (!shape.map)
+        throw LoadError(file, 0, element, "occupancy map shape without a map",
+                        "make it with Shape::occupancyMap(loadOccupancyMap(path))");
       return;
   }
   throw LoadError(file, 0, element, "unknown shape type", {});

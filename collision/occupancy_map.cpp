@@ -1,0 +1,622 @@
+// OctoMap occupancy maps: loading, the branch-and-bound distance query over the occupied octree
+// (bound in collision/occupancy_map.hpp), the dynamicEDT3D field, and rasterizing primitives.
+//
+// Closest point of a convex primitive to a point p of its frame (for the bound and, through
+// "inside", for rasterizing): sphere r p/|p|; box the clamp of p to the half extents; capsule the
+// segment point clamp(p_z) pushed out by r; cylinder the radial part clamped to r and the axial
+// part to ±L/2; cone the nearer projection, in the half-plane of the axis through p, onto the
+// slant edge (apex–rim) and the base edge (base centre–rim).
+#include "collision/occupancy_map.hpp"
+
+#include <dynamicEDT3D/dynamicEDTOctomap.h>
+#include <octomap/OcTree.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_set>
+
+#include "collision/fcl_bridge.hpp"
+#include "core/error.hpp"
+
+namespace cosmos {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// Cubes whose bound is within this of the best distance are not opened: FCL's narrow phase is
+// itself good to about 1e-6 m, so ties (a link face-on to a wall of voxels) cost no extra calls.
+constexpr double kTieTolerance = 1e-6;  // [m]
+constexpr int kLevels = 17;  // OctoMap's 16-level tree: cube edge = resolution · 2^level
+
+/// OctoMap reports problems on std::cerr; while one of these lives its text is kept instead, to
+/// go into the LoadError.
+class CaptureCerr {
+ public:
+  CaptureCerr() : old_(std::cerr.rdbuf(text_.rdbuf())) {}
+  ~CaptureCerr() { std::cerr.rdbuf(old_); }
+  CaptureCerr(const CaptureCerr&) = delete;
+  CaptureCerr& operator=(const CaptureCerr&) = delete;
+  /// The first "ERROR: …" line OctoMap wrote, without the prefix, or "".
+  std::string firstError() const {
+    std::istringstream lines(text_.str());
+    for (std::string line; std::getline(lines, line);)
+      if (line.rfind("ERROR: ", 0) == 0) return line.substr(7);
+    return {};
+  }
+
+ private:
+  std::ostringstream text_;
+  std::streambuf* old_;
+};
+
+/// Closest point s of `shape` to p (both in the shape frame). Returns false, leaving s, when p is
+/// inside or on the shape.
+bool closestPoint(const Shape& shape, const Vector3& p, Vector3& s) {
+  const Vector3& size = shape.size;
+  const double r = size.x();
+  const double halfLength = 0.5 * size.z();
+  switch (shape.type) {
+    case ShapeType::Sphere: {
+      const double norm = p.norm();
+      if (norm <= r) return false;
+      s = (r / norm) * p;
+      return true;
+    }
+    case ShapeType::Box:
+      s = p.cwiseMax(-size).cwiseMin(size);
+      return s != p;
+    case ShapeType::Capsule: {
+      const Vector3 q(0.0, 0.0, std::clamp(p.z(), -halfLength, halfLength));
+      const double norm = (p - q).norm();
+      if (norm <= r) return false;
+      s = q + (r / norm) * (p - q);
+      return true;
+    }
+    case ShapeType::Cylinder: {
+      const double rho = std::hypot(p.x(), p.y());
+      if (rho <= r && std::abs(p.z()) <= halfLength) return false;
+      const double scale = rho > r ? r / rho : 1.0;
+      s = {scale * p.x(), scale * p.y(), std::clamp(p.z(), -halfLength, halfLength)};
+      return true;
+    }
+    case ShapeType::Cone: {
+      const double rho = std::hypot(p.x(), p.y());
+      const double z = p.z();
+      if (std::abs(z) <= halfLength && rho <= r * (halfLength - z) / size.z()) return false;
+      // In the half-plane (ρ, z): slant edge apex (0, L/2) – rim (r, −L/2), base edge
+      // (0, −L/2) – rim.
+      const Eigen::Vector2d q(rho, z), apex(0.0, halfLength), rim(r, -halfLength);
+      const Eigen::Vector2d edge = rim - apex;
+      const double t = std::clamp((q - apex).dot(edge) / edge.squaredNorm(), 0.0, 1.0);
+      Eigen::Vector2d best = apex + t * edge;
+      const Eigen::Vector2d onBase(std::clamp(rho, 0.0, r), -halfLength);
+      if ((q - onBase).squaredNorm() < (q - best).squaredNorm()) best = onBase;
+      const double scale = rho > 0.0 ? best.x() / rho : 0.0;
+      s = {scale * p.x(), scale * p.y(), best.y()};
+      if (rho == 0.0) s.x() = best.x();
+      return true;
+    }
+    case ShapeType::HalfSpace:
+    case ShapeType::OccupancyMap:
+      break;
+  }
+  throw std::invalid_argument(std::string("occupancy map query: unsupported shape ") +
+                              shapeTypeName(shape.type));
+}
+
+/// Lower bound on the distance from the shape at X_MS to the cube (centre c, half edge h) of the
+/// map frame, −∞ when the cube may touch it (header: d ≥ n·(c − s) − h ‖n‖₁).
+double lowerBound(const Shape& shape, const SE3& X_MS, const Vector3& c, double h) {
+  const Vector3 p = X_MS.actInvPoint(c);
+  Vector3 s;
+  if (!closestPoint(shape, p, s)) return -kInfinity;
+  const Vector3 v = p - s;
+  const double d = v.norm();
+  const Vector3 n = X_MS.R * (v / d);
+  const double bound = d - h * n.lpNorm<1>();
+  return bound > 0.0 ? bound : -kInfinity;
+}
+
+}  // namespace
+
+// ---- The map -----------------------------------------------------------------------------------
+
+/// A cube of the occupied octree: an occupied leaf, or an inner cube with an occupied leaf below.
+struct MapNode {
+  Vector3 center;      ///< map frame [m]
+  double half = 0.0;   ///< half edge [m]
+  int level = 0;       ///< edge = resolution · 2^level
+  int firstChild = 0;  ///< children are nodes[firstChild, firstChild + childCount)
+  int childCount = 0;  ///< 0 for an occupied leaf
+};
+
+struct OccupancyMap::Impl {
+  std::vector<MapNode> nodes;  ///< nodes[0] is the root; children contiguous
+  std::unique_ptr<octomap::OcTree> tree;
+};
+
+OccupancyMap::OccupancyMap() = default;
+OccupancyMap::~OccupancyMap() = default;
+OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
+OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
+
+namespace {
+
+/// Marks in `live` every node whose subtree holds an occupied leaf; returns whether `node`'s does.
+bool markOccupied(const octomap::OcTree& tree, const octomap::OcTreeNode* node,
+                  std::unordered_set<const octomap::OcTreeNode*>& live) {
+  bool any = false;
+  if (!tree.nodeHasChildren(node)) {
+    any = tree.isNodeOccupied(node);
+  } else {
+    for (unsigned i = 0; i < 8; ++i)
+      if (tree.nodeChildExists(node, i) && markOccupied(tree, tree.getNodeChild(node, i), live))
+        any = true;
+  }
+  if (any) live.insert(node);
+  return any;
+}
+
+/// The occupied part of `tree`, breadth first, children contiguous.
+std::vector<MapNode> flattenOccupied(const octomap::OcTree& tree) {
+  std::unordered_set<const octomap::OcTreeNode*> live;
+  const octomap::OcTreeNode* root = tree.getRoot();
+  if (!root || !markOccupied(tree, root, live)) return {};
+  struct Pending {
+    const octomap::OcTreeNode* node;
+    octomap::OcTreeKey key;
+    unsigned depth;
+  };
+  const unsigned maxDepth = tree.getTreeDepth();
+  const auto center = [&](const octomap::OcTreeKey& key, unsigned depth) {
+    return Vector3(tree.keyToCoord(key[0], depth), tree.keyToCoord(key[1], depth),
+                   tree.keyToCoord(key[2], depth));
+  };
+  const auto tree_max_val = static_cast<octomap::key_type>(1u << (maxDepth - 1));
+  const octomap::OcTreeKey rootKey(tree_max_val, tree_max_val, tree_max_val);
+  std::vector<MapNode> nodes;
+  nodes.reserve(live.size());
+  std::vector<Pending> queue;
+  queue.reserve(live.size());
+  nodes.push_back({center(rootKey, 0), 0.5 * tree.getNodeSize(0), static_cast<int>(maxDepth)});
+  queue.push_back({root, rootKey, 0});
+  for (std::size_t k = 0; k < queue.size(); ++k) {
+    const Pending item = queue[k];
+    if (!tree.nodeHasChildren(item.node)) continue;  // an occupied leaf
+    const int first = static_cast<int>(nodes.size());
+    const auto offset = static_cast<octomap::key_type>(tree_max_val >> (item.depth + 1));
+    for (unsigned i = 0; i < 8; ++i) {
+      if (!tree.nodeChildExists(item.node, i)) continue;
+      const octomap::OcTreeNode* child = tree.getNodeChild(item.node, i);
+      if (live.count(child) == 0) continue;
+      octomap::OcTreeKey key;
+      octomap::computeChildKey(i, offset, item.key, key);
+      const unsigned depth = item.depth + 1;
+      nodes.push_back(
+          {center(key, depth), 0.5 * tree.getNodeSize(depth), static_cast<int>(maxDepth - depth)});
+      queue.push_back({child, key, depth});
+    }
+    nodes[k].firstChild = first;
+    nodes[k].childCount = static_cast<int>(nodes.size()) - first;
+  }
+  return nodes;
+}
+
+std::string extensionOf(const std::string& path) {
+  return std::filesystem::path(path).extension().string();
+}
+
+}  // namespace
+
+std::shared_ptr<const OccupancyMap> loadOccupancyMap(const std::string& path,
+                                                     const std::string& element,
+                                                     double occupancyThreshold) {
+  if (!(occupancyThreshold > 0.0 && occupancyThreshold < 1.0)) {
+    std::ostringstream reason;
+    reason << "occupancy threshold is " << occupancyThreshold << " (must be between 0 and 1)";
+    throw LoadError(path, 0, element, reason.str(), "give a probability, 0.5 by default");
+  }
+  const std::string extension = extensionOf(path);
+  if (extension != ".bt" && extension != ".ot")
+    throw LoadError(path, 0, element, "unknown occupancy map format '" + extension + "'",
+                    "give an OctoMap file: .bt (binary) or .ot (with probabilities)");
+  std::error_code error;
+  if (!std::filesystem::exists(path, error))
+    throw LoadError(path, 0, element, "file not found",
+                    "check the path; relative paths are taken from the working directory");
+  if (std::filesystem::is_directory(path, error))
+    throw LoadError(path, 0, element, "is a directory, not an occupancy map file");
+  std::ifstream in(path, std::ios::binary);
+  std::string firstLine;
+  if (!in || !std::getline(in, firstLine))
+    throw LoadError(path, 0, element, "cannot read the file", "check its permissions");
+  const bool binary = extension == ".bt";
+  const std::string header = binary ? "# Octomap OcTree binary file" : "# Octomap OcTree file";
+  if (firstLine.rfind(header, 0) != 0)
+    throw LoadError(path, 0, element,
+                    std::string("not an OctoMap ") + (binary ? "binary (.bt)" : "full (.ot)") +
+                        " file: its first line does not start with '" + header + "'",
+                    binary ? "a .ot file must be named .ot" : "a .bt file must be named .bt");
+  in.seekg(0);
+
+  auto impl = std::make_unique<OccupancyMap::Impl>();
+  {
+    CaptureCerr capture;
+    std::string problem;
+    if (binary) {
+      impl->tree = std::make_unique<octomap::OcTree>(0.1);  // the file sets the resolution
+      if (!impl->tree->readBinary(in)) problem = capture.firstError();
+    } else {
+      std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(in));
+      if (!tree) {
+        problem = capture.firstError();
+      } else if (tree->getTreeType() != "OcTree") {
+        throw LoadError(path, 0, element,
+                        "the map is a " + tree->getTreeType() + ", expected an OcTree",
+                        "convert it to a plain occupancy OcTree");
+      } else {
+        impl->tree.reset(static_cast<octomap::OcTree*>(tree.release()));
+      }
+    }
+    if (!problem.empty() || !impl->tree)
+      throw LoadError(path, 0, element,
+                      "OctoMap cannot read it: " + (problem.empty() ? "truncated data" : problem),
+                      "the file may be truncated or corrupt");
+  }
+  impl->tree->setOccupancyThres(occupancyThreshold);
+  impl->nodes = flattenOccupied(*impl->tree);
+  if (impl->nodes.empty()) {
+    std::ostringstream reason;
+    reason << "no voxel is occupied at occupancy threshold " << occupancyThreshold << " ("
+           << impl->tree->getNumLeafNodes() << " leaves)";
+    throw LoadError(path, 0, element, reason.str(),
+                    "lower the threshold or check that the map is not empty");
+  }
+
+  auto map = std::make_shared<OccupancyMap>();
+  map->file = path;
+  map->resolution = impl->tree->getResolution();
+  map->occupancyThreshold = occupancyThreshold;
+  map->boundsMin = Vector3::Constant(kInfinity);
+  map->boundsMax = Vector3::Constant(-kInfinity);
+  for (const MapNode& node : impl->nodes) {
+    if (node.childCount != 0) continue;
+    ++map->occupiedLeaves;
+    map->boundsMin = map->boundsMin.cwiseMin(node.center - Vector3::Constant(node.half));
+    map->boundsMax = map->boundsMax.cwiseMax(node.center + Vector3::Constant(node.half));
+  }
+  map->impl = std::move(impl);
+  return map;
+}
+
+// ---- The exact query ---------------------------------------------------------------------------
+
+struct OccupancyQuery::Impl {
+  std::shared_ptr<fcl::Sphered> sphere = std::make_shared<fcl::Sphered>(1.0);
+  std::shared_ptr<fcl::Boxd> box = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
+  std::shared_ptr<fcl::Cylinderd> cylinder = std::make_shared<fcl::Cylinderd>(1.0, 1.0);
+  std::shared_ptr<fcl::Capsuled> capsule = std::make_shared<fcl::Capsuled>(1.0, 1.0);
+  std::shared_ptr<fcl::Coned> cone = std::make_shared<fcl::Coned>(1.0, 1.0);
+  fcl::CollisionObjectd sphereObject{sphere};
+  fcl::CollisionObjectd boxObject{box};
+  fcl::CollisionObjectd cylinderObject{cylinder};
+  fcl::CollisionObjectd capsuleObject{capsule};
+  fcl::CollisionObjectd coneObject{cone};
+  /// One voxel cube per level, resized when a map of another resolution is queried.
+  std::array<std::shared_ptr<fcl::Boxd>, kLevels> voxels;
+  std::array<std::unique_ptr<fcl::CollisionObjectd>, kLevels> voxelObjects;
+  detail::DistanceRequests requests;
+  fcl::DistanceResultd result;
+  ShapeDistance candidate;
+  struct Entry {
+    int node;
+    double bound;
+  };
+  /// Depth first: at most 7 pending siblings per level plus the 8 children of the last.
+  std::array<Entry, 8 * kLevels> stack;
+
+  Impl() {
+    for (int level = 0; level < kLevels; ++level) {
+      voxels[level] = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
+      voxelObjects[level] = std::make_unique<fcl::CollisionObjectd>(voxels[level]);
+    }
+  }
+
+  /// The FCL object of `shape` with its sizes, placed at X_WS.
+  fcl::CollisionObjectd& place(const Shape& shape, const SE3& X_WS) {
+    const Vector3& s = shape.size;
+    fcl::CollisionObjectd* object = nullptr;
+    switch (shape.type) {
+      case ShapeType::Sphere:
+        sphere->radius = s.x();
+        sphere->computeLocalAABB();
+        object = &sphereObject;
+        break;
+      case ShapeType::Box:
+        box->side = 2.0 * s;
+        box->computeLocalAABB();
+        object = &boxObject;
+        break;
+      case ShapeType::Cylinder:
+        cylinder->radius = s.x();
+        cylinder->lz = s.z();
+        cylinder->computeLocalAABB();
+        object = &cylinderObject;
+        break;
+      case ShapeType::Capsule:
+        capsule->radius = s.x();
+        capsule->lz = s.z();
+        capsule->computeLocalAABB();
+        object = &capsuleObject;
+        break;
+      case ShapeType::Cone:
+        cone->radius = s.x();
+        cone->lz = s.z();
+        cone->computeLocalAABB();
+        object = &coneObject;
+        break;
+      case ShapeType::HalfSpace:
+      case ShapeType::OccupancyMap:
+        throw std::invalid_argument(std::string("occupancyDistance: unsupported shape ") +
+                                    shapeTypeName(shape.type));
+    }
+    object->setTransform(X_WS.R, X_WS.p);
+    object->computeAABB();
+    return *object;
+  }
+
+  /// The voxel cube of `level` (half edge h) placed at X_WB.
+  fcl::CollisionObjectd& placeVoxel(int level, double h, const SE3& X_WB) {
+    fcl::Boxd& cube = *voxels[level];
+    if (cube.side.x() != 2.0 * h) {
+      cube.side.setConstant(2.0 * h);
+      cube.computeLocalAABB();
+    }
+    fcl::CollisionObjectd& object = *voxelObjects[level];
+    object.setTransform(X_WB.R, X_WB.p);
+    object.computeAABB();
+    return object;
+  }
+};
+
+OccupancyQuery::OccupancyQuery() : impl(std::make_unique<Impl>()) {}
+OccupancyQuery::~OccupancyQuery() = default;
+OccupancyQuery::OccupancyQuery(OccupancyQuery&&) noexcept = default;
+OccupancyQuery& OccupancyQuery::operator=(OccupancyQuery&&) noexcept = default;
+
+bool occupancyDistance(const OccupancyMap& map, const SE3& X_WM, const Shape& shape,
+                       const SE3& X_WS, double rho0, OccupancyQuery& query, ShapeDistance& out) {
+  OccupancyQuery::Impl& q = *query.impl;
+  const std::vector<MapNode>& nodes = map.impl->nodes;
+  const fcl::CollisionObjectd& objS = q.place(shape, X_WS);
+  const SE3 X_MS = X_WM.inverse() * X_WS;
+  query.nodesVisited = 1;
+  query.exactQueries = 0;
+
+  double best = rho0;
+  bool found = false;
+  int top = 0;
+  q.stack[top++] = {0, lowerBound(shape, X_MS, nodes[0].center, nodes[0].half)};
+  while (top > 0) {
+    const OccupancyQuery::Impl::Entry entry = q.stack[--top];
+    if (entry.bound >= best - kTieTolerance) continue;  // best improved since it was pushed
+    const MapNode& node = nodes[entry.node];
+    if (node.childCount == 0) {
+      const SE3 X_WB{X_WM.R, X_WM.actPoint(node.center)};
+      const fcl::CollisionObjectd& objB = q.placeVoxel(node.level, node.half, X_WB);
+      detail::shapeDistance(shape, X_WS, objS, Shape::box(node.half, node.half, node.half), X_WB,
+                            objB, q.requests, q.result, q.candidate);
+      ++query.exactQueries;
+      if (q.candidate.distance < best) {
+        best = q.candidate.distance;
+        out = q.candidate;
+        found = true;
+      }
+      continue;
+    }
+    // Children below the best, pushed largest bound first so that the smallest is opened next.
+    std::array<OccupancyQuery::Impl::Entry, 8> children;
+    int count = 0;
+    for (int c = node.firstChild; c < node.firstChild + node.childCount; ++c) {
+      const double bound = lowerBound(shape, X_MS, nodes[c].center, nodes[c].half);
+      ++query.nodesVisited;
+      if (bound < best - kTieTolerance) children[count++] = {c, bound};
+    }
+    for (int i = 1; i < count; ++i)  // insertion sort, largest bound first
+      for (int j = i; j > 0 && children[j - 1].bound < children[j].bound; --j)
+        std::swap(children[j - 1], children[j]);
+    for (int k = 0; k < count; ++k) q.stack[top++] = children[k];
+  }
+  return found;
+}
+
+// ---- The distance field ------------------------------------------------------------------------
+
+struct OccupancyEdt::Impl {
+  std::unique_ptr<octomap::OcTree> tree;  // a copy: DynamicEDTOctomap keeps a mutable pointer
+  std::unique_ptr<DynamicEDTOctomap> field;
+  Vector3 boxMin = Vector3::Zero();
+  Vector3 boxMax = Vector3::Zero();
+};
+
+OccupancyEdt::OccupancyEdt() = default;
+OccupancyEdt::~OccupancyEdt() = default;
+OccupancyEdt::OccupancyEdt(OccupancyEdt&&) noexcept = default;
+OccupancyEdt& OccupancyEdt::operator=(OccupancyEdt&&) noexcept = default;
+
+OccupancyEdt makeOccupancyEdt(const OccupancyMap& map, const Vector3& boxMin, const Vector3& boxMax,
+                              double maxDistance) {
+  if (!((boxMax.array() > boxMin.array()).all() && maxDistance > 0.0))
+    throw std::invalid_argument("makeOccupancyEdt: empty box or non-positive maximum distance");
+  OccupancyEdt edt;
+  edt.resolution = map.resolution;
+  edt.maxDistance = maxDistance;
+  edt.impl = std::make_unique<OccupancyEdt::Impl>();
+  edt.impl->tree = std::make_unique<octomap::OcTree>(*map.impl->tree);
+  edt.impl->boxMin = boxMin;
+  edt.impl->boxMax = boxMax;
+  const auto point = [](const Vector3& v) { return octomap::point3d(v.x(), v.y(), v.z()); };
+  edt.impl->field = std::make_unique<DynamicEDTOctomap>(
+      static_cast<float>(maxDistance), edt.impl->tree.get(), point(boxMin), point(boxMax), false);
+  edt.impl->field->update();
+  return edt;
+}
+
+bool edtDistance(const OccupancyEdt& edt, const SE3& X_WM, const Shape& shape, const SE3& X_WS,
+                 double rho0, ShapeDistance& out) {
+  double halfLength = 0.0;
+  switch (shape.type) {
+    case ShapeType::Sphere:
+      break;
+    case ShapeType::Capsule:
+    case ShapeType::Cylinder:
+      halfLength = 0.5 * shape.size.z();
+      break;
+    default:
+      throw std::invalid_argument(std::string("edtDistance: unsupported shape ") +
+                                  shapeTypeName(shape.type));
+  }
+  const double radius = shape.size.x();
+  const SE3 X_MS = X_WM.inverse() * X_WS;
+  const Vector3 axis = X_MS.R.col(2);
+  const int samples = 1 + static_cast<int>(std::ceil(2.0 * halfLength / edt.resolution));
+  const double h = 0.5 * edt.resolution;
+  const float maxDistance = static_cast<float>(edt.maxDistance);
+  double best = rho0;
+  bool found = false;
+  for (int k = 0; k < samples; ++k) {
+    const double t = samples == 1 ? 0.0 : -halfLength + 2.0 * halfLength * k / (samples - 1);
+    const Vector3 p = X_MS.p + t * axis;
+    if ((p.array() < edt.impl->boxMin.array()).any() ||
+        (p.array() > edt.impl->boxMax.array()).any())
+      continue;
+    float distance = 0.0f;
+    octomap::point3d obstacle;
+    edt.impl->field->getDistanceAndClosestObstacle(octomap::point3d(p.x(), p.y(), p.z()), distance,
+                                                   obstacle);
+    if (!(distance < maxDistance)) continue;  // nothing within the field's reach
+    const Vector3 c(obstacle.x(), obstacle.y(), obstacle.z());
+    const Vector3 onCube = p.cwiseMax(c - Vector3::Constant(h)).cwiseMin(c + Vector3::Constant(h));
+    const Vector3 v = p - onCube;
+    const double norm = v.norm();
+    if (norm - radius >= best) continue;
+    best = norm - radius;
+    const Vector3 n_M = norm > 0.0 ? Vector3(v / norm) : Vector3((p - c).normalized());
+    out.distance = best;
+    out.normal = X_WM.R * n_M;
+    out.pointOnB = X_WM.actPoint(onCube);
+    out.pointOnA = X_WM.actPoint(p) - radius * out.normal;
+    found = true;
+  }
+  return found;
+}
+
+// ---- Writing maps ------------------------------------------------------------------------------
+
+int makeOccupancyMap(const std::vector<MapPrimitive>& scene, double resolution,
+                     const std::string& path) {
+  const std::string element = "occupancy map";
+  if (!(std::isfinite(resolution) && resolution > 0.0))
+    throw LoadError(path, 0, element, "resolution must be positive and finite",
+                    "give the voxel edge in metres");
+  const std::string extension = extensionOf(path);
+  if (extension != ".bt" && extension != ".ot")
+    throw LoadError(path, 0, element, "unknown occupancy map format '" + extension + "'",
+                    "name the file .bt (binary) or .ot (with probabilities)");
+  octomap::OcTree tree(resolution);
+  for (std::size_t k = 0; k < scene.size(); ++k) {
+    const MapPrimitive& primitive = scene[k];
+    const std::string name =
+        "primitive " + std::to_string(k + 1) + " (" + shapeTypeName(primitive.shape.type) + ")";
+    if (primitive.shape.type == ShapeType::HalfSpace ||
+        primitive.shape.type == ShapeType::OccupancyMap)
+      throw LoadError(path, 0, name, "cannot be rasterized", "use boxes for walls and floors");
+    checkShape(primitive.shape, name, path);
+    checkPose(primitive.pose, name, path);
+    if (!(primitive.occupancy > 0.0 && primitive.occupancy <= 1.0))
+      throw LoadError(path, 0, name, "occupancy must be in (0, 1]");
+    const float logOdds = primitive.occupancy < 1.0 ? octomap::logodds(primitive.occupancy)
+                                                    : tree.getClampingThresMaxLog();
+    const fcl::CollisionObjectd object(detail::makeFclGeometry(primitive.shape),
+                                       detail::toFcl(primitive.pose));
+    const fcl::AABBd& aabb = object.getAABB();
+    octomap::OcTreeKey lo, hi;
+    if (!tree.coordToKeyChecked(aabb.min_.x(), aabb.min_.y(), aabb.min_.z(), lo) ||
+        !tree.coordToKeyChecked(aabb.max_.x(), aabb.max_.y(), aabb.max_.z(), hi))
+      throw LoadError(path, 0, name, "lies outside the range of an OctoMap at this resolution");
+    octomap::OcTreeKey key;
+    for (unsigned x = lo[0]; x <= hi[0]; ++x) {
+      for (unsigned y = lo[1]; y <= hi[1]; ++y) {
+        for (unsigned z = lo[2]; z <= hi[2]; ++z) {
+          key = octomap::OcTreeKey(x, y, z);
+          const Vector3 c(tree.keyToCoord(key[0]), tree.keyToCoord(key[1]),
+                          tree.keyToCoord(key[2]));
+          Vector3 s;
+          if (closestPoint(primitive.shape, primitive.pose.actInvPoint(c), s)) continue;
+          const octomap::OcTreeNode* node = tree.search(key);
+          if (node && node->getLogOdds() >= logOdds) continue;
+          tree.setNodeValue(key, logOdds, true);
+        }
+      }
+    }
+  }
+  tree.updateInnerOccupancy();
+  tree.prune();
+  int occupied = 0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it)
+    if (tree.isNodeOccupied(*it)) ++occupied;
+
+  const std::string temporary = path + ".tmp" + std::to_string(::getpid());
+  bool written = false;
+  {
+    CaptureCerr capture;  // OctoMap announces every write
+    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
+    if (file) written = extension == ".bt" ? tree.writeBinary(file) : tree.write(file);
+    file.close();
+    written = written && file.good();
+  }
+  std::error_code error;
+  if (written) std::filesystem::rename(temporary, path, error);
+  if (!written || error) {
+    std::filesystem::remove(temporary, error);
+    throw LoadError(path, 0, element, "cannot write the file",
+                    "check that the directory exists and is writable");
+  }
+  return occupied;
+}
+
+namespace detail {
+
+namespace {
+
+/// A map's stand-in in the broad phase: a geometry whose local box is the map's bounds.
+class MapBounds final : public fcl::CollisionGeometryd {
+ public:
+  MapBounds(const Vector3& min, const Vector3& max) : min_(min), max_(max) {}
+  void computeLocalAABB() override {
+    aabb_local = fcl::AABBd(min_, max_);
+    aabb_center = aabb_local.center();
+    aabb_radius = 0.5 * (max_ - min_).norm();
+  }
+
+ private:
+  Vector3 min_, max_;
+};
+
+}  // namespace
+
+std::shared_ptr<fcl::CollisionGeometryd> makeMapBoundsGeometry(const OccupancyMap& map) {
+  return std::make_shared<MapBounds>(map.boundsMin, map.boundsMax);
+}
+
+}  // namespace detail
+
+}  // namespace cosmos
