@@ -9,6 +9,9 @@
 #include "collision/occupancy_map.hpp"
 
 #include <dynamicEDT3D/dynamicEDTOctomap.h>
+#include <fcl/narrowphase/detail/convexity_based_algorithm/gjk_libccd.h>
+#include <fcl/narrowphase/detail/gjk_solver_libccd.h>
+#include <fcl/narrowphase/detail/primitive_shape_algorithm/sphere_box.h>
 #include <octomap/OcTree.h>
 #include <unistd.h>
 
@@ -250,26 +253,27 @@ std::shared_ptr<const OccupancyMap> loadOccupancyMap(const std::string& path,
   auto impl = std::make_unique<OccupancyMap::Impl>();
   {
     CaptureCerr capture;
-    std::string problem;
+    bool read = false;
     if (binary) {
       impl->tree = std::make_unique<octomap::OcTree>(0.1);  // the file sets the resolution
-      if (!impl->tree->readBinary(in)) problem = capture.firstError();
+      read = impl->tree->readBinary(in);
     } else {
       std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(in));
-      if (!tree) {
-        problem = capture.firstError();
-      } else if (tree->getTreeType() != "OcTree") {
+      if (tree && tree->getTreeType() != "OcTree") {
         throw LoadError(path, 0, element,
                         "the map is a " + tree->getTreeType() + ", expected an OcTree",
                         "convert it to a plain occupancy OcTree");
-      } else {
-        impl->tree.reset(static_cast<octomap::OcTree*>(tree.release()));
       }
+      read = tree != nullptr;
+      impl->tree.reset(static_cast<octomap::OcTree*>(tree.release()));
     }
-    if (!problem.empty() || !impl->tree)
-      throw LoadError(path, 0, element,
-                      "OctoMap cannot read it: " + (problem.empty() ? "truncated data" : problem),
-                      "the file may be truncated or corrupt");
+    // OctoMap reports some damage (a wrong tree type in a .bt) only on std::cerr.
+    const std::string problem = capture.firstError();
+    if (!read || !problem.empty())
+      throw LoadError(
+          path, 0, element,
+          problem.empty() ? "OctoMap cannot read its data" : "OctoMap cannot read it: " + problem,
+          "the file may be truncated or corrupt");
   }
   impl->tree->setOccupancyThres(occupancyThreshold);
   impl->nodes = flattenOccupied(*impl->tree);
@@ -316,6 +320,16 @@ struct OccupancyQuery::Impl {
   detail::DistanceRequests requests;
   fcl::DistanceResultd result;
   ShapeDistance candidate;
+  /// libccd support objects of the shape (set by place) and of the voxel cube, for GJK without
+  /// FCL's per-call allocation; the solver only carries FCL's iteration limit and tolerance.
+  fcl::detail::ccd_box_t ccdBox{}, ccdVoxel{};
+  fcl::detail::ccd_cap_t ccdCapsule{};
+  fcl::detail::ccd_cyl_t ccdCylinder{};
+  fcl::detail::ccd_cone_t ccdCone{};
+  void* ccdShape = nullptr;
+  ccd_support_fn supportShape = nullptr;
+  fcl::detail::GJKSolver_libccd<double> solver;
+  fcl::Transform3d tfShape = fcl::Transform3d::Identity();
   struct Entry {
     int node;
     double bound;
@@ -324,6 +338,7 @@ struct OccupancyQuery::Impl {
   std::array<Entry, 8 * kLevels> stack;
 
   Impl() {
+    solver.distance_tolerance = requests.separated.distance_tolerance;
     for (int level = 0; level < kLevels; ++level) {
       voxels[level] = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
       voxelObjects[level] = std::make_unique<fcl::CollisionObjectd>(voxels[level]);
@@ -370,16 +385,74 @@ struct OccupancyQuery::Impl {
     }
     object->setTransform(X_WS.R, X_WS.p);
     object->computeAABB();
+    tfShape = detail::toFcl(X_WS);
+    using fcl::detail::GJKInitializer;
+    switch (shape.type) {
+      case ShapeType::Box:
+        fcl::detail::boxToGJK(*box, tfShape, &ccdBox);
+        ccdShape = &ccdBox;
+        supportShape = GJKInitializer<double, fcl::Boxd>::getSupportFunction();
+        break;
+      case ShapeType::Cylinder:
+        fcl::detail::cylToGJK(*cylinder, tfShape, &ccdCylinder);
+        ccdShape = &ccdCylinder;
+        supportShape = GJKInitializer<double, fcl::Cylinderd>::getSupportFunction();
+        break;
+      case ShapeType::Capsule:
+        fcl::detail::capToGJK(*capsule, tfShape, &ccdCapsule);
+        ccdShape = &ccdCapsule;
+        supportShape = GJKInitializer<double, fcl::Capsuled>::getSupportFunction();
+        break;
+      case ShapeType::Cone:
+        fcl::detail::coneToGJK(*cone, tfShape, &ccdCone);
+        ccdShape = &ccdCone;
+        supportShape = GJKInitializer<double, fcl::Coned>::getSupportFunction();
+        break;
+      default:  // a sphere has FCL's closed form
+        break;
+    }
     return *object;
   }
 
-  /// The voxel cube of `level` (half edge h) placed at X_WB.
-  fcl::CollisionObjectd& placeVoxel(int level, double h, const SE3& X_WB) {
+  /// The voxel cube of `level` with half edge h.
+  fcl::Boxd& voxel(int level, double h) {
     fcl::Boxd& cube = *voxels[level];
     if (cube.side.x() != 2.0 * h) {
       cube.side.setConstant(2.0 * h);
       cube.computeLocalAABB();
     }
+    return cube;
+  }
+
+  /// The placed shape and the voxel cube (level, half edge h) at X_WB when they are apart: what
+  /// FCL's unsigned distance computes (its sphere–box closed form, else libccd GJK with its
+  /// iteration limit and tolerance) on objects placed once instead of allocated per call.
+  /// Returns false on contact, leaving `out` partly written.
+  bool separated(const Shape& shape, int level, double h, const SE3& X_WB, ShapeDistance& out) {
+    const fcl::Boxd& cube = voxel(level, h);
+    const fcl::Transform3d tfVoxel = detail::toFcl(X_WB);
+    bool apart = false;
+    if (shape.type == ShapeType::Sphere) {
+      apart = fcl::detail::sphereBoxDistance(*sphere, tfShape, cube, tfVoxel, &out.distance,
+                                             &out.pointOnA, &out.pointOnB);
+    } else {
+      fcl::detail::boxToGJK(cube, tfVoxel, &ccdVoxel);
+      apart = fcl::detail::GJKDistance<double>(
+          ccdShape, supportShape, &ccdVoxel,
+          fcl::detail::GJKInitializer<double, fcl::Boxd>::getSupportFunction(),
+          solver.max_distance_iterations, solver.distance_tolerance, &out.distance, &out.pointOnA,
+          &out.pointOnB);
+    }
+    const Vector3 gap = out.pointOnA - out.pointOnB;
+    constexpr double kMinDistance = 1e-9;  // [m] below this the points give no direction
+    if (!apart || out.distance <= kMinDistance || gap.norm() <= kMinDistance) return false;
+    out.normal = gap / gap.norm();
+    return true;
+  }
+
+  /// The voxel cube of `level` (half edge h) placed at X_WB.
+  fcl::CollisionObjectd& placeVoxel(int level, double h, const SE3& X_WB) {
+    voxel(level, h);
     fcl::CollisionObjectd& object = *voxelObjects[level];
     object.setTransform(X_WB.R, X_WB.p);
     object.computeAABB();
@@ -411,9 +484,12 @@ bool occupancyDistance(const OccupancyMap& map, const SE3& X_WM, const Shape& sh
     const MapNode& node = nodes[entry.node];
     if (node.childCount == 0) {
       const SE3 X_WB{X_WM.R, X_WM.actPoint(node.center)};
-      const fcl::CollisionObjectd& objB = q.placeVoxel(node.level, node.half, X_WB);
-      detail::shapeDistance(shape, X_WS, objS, Shape::box(node.half, node.half, node.half), X_WB,
-                            objB, q.requests, q.result, q.candidate);
+      if (!q.separated(shape, node.level, node.half, X_WB, q.candidate)) {
+        // Contact: FCL's signed distance (libccd EPA, which allocates its polytope).
+        const fcl::CollisionObjectd& objB = q.placeVoxel(node.level, node.half, X_WB);
+        detail::shapeDistance(shape, X_WS, objS, Shape::box(node.half, node.half, node.half), X_WB,
+                              objB, q.requests, q.result, q.candidate);
+      }
       ++query.exactQueries;
       if (q.candidate.distance < best) {
         best = q.candidate.distance;
@@ -569,6 +645,7 @@ int makeOccupancyMap(const std::vector<MapPrimitive>& scene, double resolution,
     }
   }
   tree.updateInnerOccupancy();
+  if (extension == ".bt") tree.toMaxLikelihood();  // what writeBinary stores
   tree.prune();
   int occupied = 0;
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it)

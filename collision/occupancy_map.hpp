@@ -75,8 +75,8 @@ struct OccupancyQuery {
 /// nearest voxel cube, world frame, as computeShapeDistance) and returns true; returns false
 /// (`out` untouched) when no occupied voxel is closer than ρ0. A shape overlapping voxels gets
 /// the most negative signed distance among them (EPA, one call per overlapping voxel). Exact to
-/// FCL's tolerance (1e-6 m). Allocates nothing. A half-space or map `shape` is rejected with
-/// std::invalid_argument.
+/// FCL's tolerance (1e-6 m). Allocates nothing while the shape is apart from the map; in contact,
+/// FCL's EPA allocates. A half-space or map `shape` is rejected with std::invalid_argument.
 bool occupancyDistance(const OccupancyMap& map, const SE3& X_WM, const Shape& shape,
                        const SE3& X_WS, double rho0, OccupancyQuery& query, ShapeDistance& out);
 

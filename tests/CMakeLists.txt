@@ -28,8 +28,13 @@ if(COSMOS_BUILD_TESTS)
   endif()
 
   file(GLOB COSMOS_COLLISION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/collision/*_test.cpp)
-  add_executable(test_collision ${COSMOS_COLLISION_TESTS})
-  target_link_libraries(test_collision PRIVATE cosmos_collision GTest::gtest_main)
+  # FCL and OctoMap directly too: the occupancy-map tests read maps back and try FCL's OcTree.
+  find_package(fcl REQUIRED)
+  find_package(octomap REQUIRED)
+  add_executable(test_collision allocation_counter.cpp ${COSMOS_COLLISION_TESTS})
+  target_link_libraries(test_collision PRIVATE cosmos_collision fcl octomap octomath
+                                               GTest::gtest_main)
+  target_include_directories(test_collision PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_collision PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
   gtest_discover_tests(test_collision DISCOVERY_TIMEOUT 60)
 

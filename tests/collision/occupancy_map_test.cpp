@@ -1,0 +1,697 @@
+// Occupancy maps: rasterizing primitives, load errors word for word, the occupancy threshold, the
+// exact voxel distance against brute force (every occupied leaf, read back independently with
+// OctoMap) and against the closed form of a box that rasterizes exactly, no allocation in the
+// query, computeProximity with a map obstacle, the dynamicEDT3D field's error bound, and FCL's own
+// OcTree distance checked against the same brute force.
+#include <fcl/geometry/octree/octree.h>
+#include <fcl/narrowphase/distance.h>
+#include <gtest/gtest.h>
+#include <octomap/ColorOcTree.h>
+#include <octomap/OcTree.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "allocation_counter.hpp"
+#include "collision/collision_model.hpp"
+#include "collision/occupancy_map.hpp"
+#include "core/error.hpp"
+#include "core/kinematics.hpp"
+#include "core/urdf.hpp"
+
+namespace cosmos {
+namespace {
+
+// FCL's narrow phase is exact for sphere–box and good to its GJK tolerance (1e-6 m) otherwise;
+// the query adds at most 1e-6 m by not opening tied cubes (occupancy_map.cpp).
+constexpr double kDistanceTol = 1e-5;  // [m]
+// EPA depths (penetrating pairs), as in collision_test.cpp.
+constexpr double kPenetrationTol = 1e-4;  // [m]
+constexpr double kResolution = 0.04;      // [m] of the test maps
+
+SE3 at(double x, double y, double z) { return {Matrix3::Identity(), Vector3(x, y, z)}; }
+SE3 rotated(const Vector3& axis, double angle, const Vector3& p) {
+  return {Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(), p};
+}
+
+std::string tempPath(const std::string& name) { return testing::TempDir() + name; }
+
+std::string messageOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "no LoadError";
+}
+
+// An aligned box whose faces lie on voxel boundaries (multiples of 0.04 and of 0.08), so that its
+// voxels fill it exactly: [0.16, 0.48] × [−0.08, 0.08] × [0, 0.24].
+const Shape kAlignedBox = Shape::box(0.16, 0.08, 0.12);
+const SE3 kAlignedPose = at(0.32, 0.0, 0.12);
+
+std::vector<MapPrimitive> threeShapes() {
+  return {{kAlignedBox, kAlignedPose},
+          {Shape::box(0.1, 0.1, 0.1), rotated(Vector3(0.2, 0.3, 1.0), 0.5, {-0.4, 0.3, 0.2})},
+          {Shape::sphere(0.12), at(0.0, -0.45, 0.3)}};
+}
+
+/// The map of threeShapes(), written once.
+const std::string& threeShapesMap() {
+  static const std::string path = [] {
+    const std::string p = tempPath("cosmos_three_shapes.bt");
+    makeOccupancyMap(threeShapes(), kResolution, p);
+    return p;
+  }();
+  return path;
+}
+
+// ---- Brute force, independent of the flattened octree ------------------------------------------
+
+struct Leaf {
+  Vector3 center;
+  double half;
+};
+
+/// Every occupied leaf of the file, read with OctoMap directly.
+std::vector<Leaf> occupiedLeaves(const std::string& path, double threshold) {
+  std::unique_ptr<octomap::OcTree> tree;
+  if (std::filesystem::path(path).extension() == ".bt") {
+    tree = std::make_unique<octomap::OcTree>(0.1);
+    EXPECT_TRUE(tree->readBinary(path));
+  } else {
+    tree.reset(dynamic_cast<octomap::OcTree*>(octomap::AbstractOcTree::read(path)));
+  }
+  tree->setOccupancyThres(threshold);
+  std::vector<Leaf> leaves;
+  for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
+    if (!tree->isNodeOccupied(*it)) continue;
+    const octomap::OcTreeKey key = it.getKey();
+    const unsigned depth = it.getDepth();
+    leaves.push_back({Vector3(tree->keyToCoord(key[0], depth), tree->keyToCoord(key[1], depth),
+                              tree->keyToCoord(key[2], depth)),
+                      0.5 * it.getSize()});
+  }
+  return leaves;
+}
+
+/// Minimum over all occupied leaves (solid cubes) of the exact signed shape–cube distance.
+ShapeDistance bruteForce(const std::vector<Leaf>& leaves, const SE3& X_WM, const Shape& shape,
+                         const SE3& X_WS) {
+  ShapeDistance best;
+  best.distance = std::numeric_limits<double>::infinity();
+  for (const Leaf& leaf : leaves) {
+    const ShapeDistance d =
+        computeShapeDistance(shape, X_WS, Shape::box(leaf.half, leaf.half, leaf.half),
+                             SE3{X_WM.R, X_WM.actPoint(leaf.center)});
+    if (d.distance < best.distance) best = d;
+  }
+  return best;
+}
+
+// ---- Rasterizing --------------------------------------------------------------------------------
+
+TEST(MakeOccupancyMap, AlignedBoxFillsExactly) {
+  const std::string path = tempPath("cosmos_aligned_box.bt");
+  const int leaves = makeOccupancyMap({{kAlignedBox, kAlignedPose}}, kResolution, path);
+  // 0.04 voxels merge into 0.08 cubes (the box is aligned to 0.08 but not to 0.16 in y):
+  // 4 × 2 × 3 cubes.
+  EXPECT_EQ(leaves, 24);
+  const auto map = loadOccupancyMap(path);
+  EXPECT_EQ(map->occupiedLeaves, 24);
+  EXPECT_DOUBLE_EQ(map->resolution, kResolution);
+  EXPECT_LT((map->boundsMin - Vector3(0.16, -0.08, 0.0)).norm(), 1e-12);
+  EXPECT_LT((map->boundsMax - Vector3(0.48, 0.08, 0.24)).norm(), 1e-12);
+  double volume = 0.0;
+  for (const Leaf& leaf : occupiedLeaves(path, 0.5)) volume += std::pow(2.0 * leaf.half, 3);
+  EXPECT_NEAR(volume, 0.32 * 0.16 * 0.24, 1e-12);
+  for (const auto& entry : std::filesystem::directory_iterator(testing::TempDir()))
+    EXPECT_EQ(entry.path().string().find(path + ".tmp"), std::string::npos) << entry.path();
+}
+
+// Every finest voxel whose centre lies in the primitive is occupied, and no other: checked with the
+// primitives' own inequalities.
+TEST(MakeOccupancyMap, VoxelCentresInsideArePainted) {
+  struct Case {
+    const char* name;
+    MapPrimitive primitive;
+    std::function<bool(const Vector3&)> inside;  // shape frame
+  };
+  const double r = 0.11, L = 0.3;
+  const std::vector<Case> cases = {
+      {"sphere",
+       {Shape::sphere(r), at(0.01, 0.02, 0.03)},
+       [&](const Vector3& p) { return p.norm() <= r; }},
+      {"rotated_box",
+       {Shape::box(0.1, 0.05, 0.15), rotated(Vector3(1, 2, 3), 0.7, {0.1, 0, 0})},
+       [](const Vector3& p) {
+         return std::abs(p.x()) <= 0.1 && std::abs(p.y()) <= 0.05 && std::abs(p.z()) <= 0.15;
+       }},
+      {"cylinder",
+       {Shape::cylinder(r, L), rotated(Vector3::UnitX(), 0.4, {0, 0.1, 0})},
+       [&](const Vector3& p) { return std::hypot(p.x(), p.y()) <= r && std::abs(p.z()) <= L / 2; }},
+      {"capsule",
+       {Shape::capsule(r, L), rotated(Vector3::UnitY(), 1.0, {0, 0, 0.2})},
+       [&](const Vector3& p) {
+         const Vector3 q(0, 0, std::clamp(p.z(), -L / 2, L / 2));
+         return (p - q).norm() <= r;
+       }},
+      {"cone",
+       {Shape::cone(r, L), rotated(Vector3::UnitX(), 2.5, {0.05, 0, 0})},
+       [&](const Vector3& p) {
+         return std::abs(p.z()) <= L / 2 && std::hypot(p.x(), p.y()) <= r * (L / 2 - p.z()) / L;
+       }},
+  };
+  for (const Case& c : cases) {
+    const std::string path = tempPath(std::string("cosmos_paint_") + c.name + ".bt");
+    makeOccupancyMap({c.primitive}, kResolution, path);
+    octomap::OcTree tree(0.1);
+    ASSERT_TRUE(tree.readBinary(path));
+    int painted = 0;
+    for (int i = -12; i < 12; ++i)
+      for (int j = -12; j < 12; ++j)
+        for (int k = -12; k < 12; ++k) {
+          const Vector3 centre = (Vector3(i, j, k) + Vector3::Constant(0.5)) * kResolution;
+          const bool inside = c.inside(c.primitive.pose.actInvPoint(centre));
+          const octomap::OcTreeNode* node = tree.search(centre.x(), centre.y(), centre.z());
+          const bool occupied = node && tree.isNodeOccupied(node);
+          EXPECT_EQ(occupied, inside) << c.name << " voxel " << centre.transpose();
+          painted += occupied;
+        }
+    EXPECT_GT(painted, 20) << c.name;
+  }
+}
+
+TEST(MakeOccupancyMap, Errors) {
+  const std::string path = tempPath("cosmos_bad.bt");
+  EXPECT_EQ(messageOf([&] { makeOccupancyMap({}, 0.0, path); }),
+            path +
+                ": occupancy map: resolution must be positive and finite (hint: give the voxel "
+                "edge in metres)");
+  EXPECT_EQ(messageOf([&] { makeOccupancyMap({}, 0.1, tempPath("cosmos_bad.txt")); }),
+            tempPath("cosmos_bad.txt") +
+                ": occupancy map: unknown occupancy map format '.txt' (hint: name the file .bt "
+                "(binary) or .ot (with probabilities))");
+  EXPECT_EQ(messageOf([&] {
+              makeOccupancyMap({{Shape::halfSpace(), SE3{}}}, 0.1, path);
+            }),
+            path +
+                ": primitive 1 (half-space): cannot be rasterized (hint: use boxes for walls "
+                "and floors)");
+  EXPECT_EQ(messageOf([&] {
+              makeOccupancyMap({{Shape::sphere(0.1), SE3{}}, {Shape::box(0.1, -1, 0.1), SE3{}}},
+                               0.1, path);
+            }),
+            path +
+                ": primitive 2 (box): box half-extent y is -1 (must be positive and finite) "
+                "(hint: give every size in metres, greater than zero)");
+  EXPECT_EQ(messageOf([&] {
+              makeOccupancyMap({{Shape::sphere(0.1), SE3{}, 1.5}}, 0.1, path);
+            }),
+            path + ": primitive 1 (sphere): occupancy must be in (0, 1]");
+  const std::string nowhere = tempPath("cosmos_no_such_dir/map.bt");
+  EXPECT_EQ(messageOf([&] {
+              makeOccupancyMap({{Shape::sphere(0.1), SE3{}}}, 0.1, nowhere);
+            }),
+            nowhere +
+                ": occupancy map: cannot write the file (hint: check that the directory "
+                "exists and is writable)");
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+// ---- Loading ------------------------------------------------------------------------------------
+
+TEST(LoadOccupancyMap, ErrorsNameTheFileAndTheObstacle) {
+  const std::string room = "obstacle 'room'";
+  const std::string missing = tempPath("cosmos_missing.bt");
+  EXPECT_EQ(messageOf([&] { loadOccupancyMap(missing, room); }),
+            missing +
+                ": obstacle 'room': file not found (hint: check the path; relative paths "
+                "are taken from the working directory)");
+
+  const std::string directory = tempPath("cosmos_map_dir.bt");
+  std::filesystem::create_directories(directory);
+  EXPECT_EQ(messageOf([&] { loadOccupancyMap(directory, room); }),
+            directory + ": obstacle 'room': is a directory, not an occupancy map file");
+
+  const std::string text = tempPath("cosmos_map.yaml");
+  std::ofstream(text) << "walls: 4\n";
+  EXPECT_EQ(messageOf([&] { loadOccupancyMap(text, room); }),
+            text +
+                ": obstacle 'room': unknown occupancy map format '.yaml' (hint: give an "
+                "OctoMap file: .bt (binary) or .ot (with probabilities))");
+
+  const std::string empty = tempPath("cosmos_empty_file.bt");
+  std::ofstream(empty).close();
+  EXPECT_EQ(messageOf([&] { loadOccupancyMap(empty, room); }),
+            empty + ": obstacle 'room': cannot read the file (hint: check its permissions)");
+
+  const std::string junk = tempPath("cosmos_junk.bt");
+  std::ofstream(junk) << "hello\n";
+  EXPECT_EQ(messageOf([&] { loadOccupancyMap(junk, room); }),
+            junk +
+                ": obstacle 'room': not an OctoMap binary (.bt) file: its first line does not "
+                "start with '# Octomap OcTree binary file' (hint: a .ot file must be named "
+                ".ot)");
+
+  // A full (.ot) map named .bt, and a binary one named .ot.
+  const std::string full = tempPath("cosmos_full.ot");
+  makeOccupancyMap(threeShapes(), kResolution, full);
+  const std::string fullAsBinary = tempPath("cosmos_full_renamed.bt");
+  std::filesystem::copy_file(full, fullAsBinary, std::filesystem::copy_options::overwrite_existing);
+  EXPECT_EQ(messageOf([&] { loadOccupancyMap(fullAsBinary, room); }),
+            fullAsBinary +
+                ": obstacle 'room': not an OctoMap binary (.bt) file: its first line does not "
+                "start with '# Octomap OcTree binary file' (hint: a .ot file must be named .ot)");
+  const std::string binaryAsFull = tempPath("cosmos_binary_renamed.ot");
+  std::filesystem::copy_file(threeShapesMap(), binaryAsFull,
+                             std::filesystem::copy_options::overwrite_existing);
+  EXPECT_EQ(messageOf([&] { loadOccupancyMap(binaryAsFull, room); }),
+            binaryAsFull +
+                ": obstacle 'room': not an OctoMap full (.ot) file: its first line does not start "
+                "with '# Octomap OcTree file' (hint: a .bt file must be named .bt)");
+
+  // A ColorOcTree is an OctoMap file of another tree type.
+  const std::string color = tempPath("cosmos_color.ot");
+  octomap::ColorOcTree colored(0.1);
+  colored.updateNode(octomap::point3d(0.05f, 0.05f, 0.05f), true);
+  {
+    testing::internal::CaptureStderr();  // OctoMap announces the write
+    ASSERT_TRUE(colored.write(color));
+    testing::internal::GetCapturedStderr();
+  }
+  EXPECT_EQ(messageOf([&] { loadOccupancyMap(color, room); }),
+            color +
+                ": obstacle 'room': the map is a ColorOcTree, expected an OcTree (hint: "
+                "convert it to a plain occupancy OcTree)");
+
+  // Header intact, data cut short.
+  const std::string oneVoxel = tempPath("cosmos_one_voxel.bt");
+  makeOccupancyMap({{Shape::sphere(0.01), at(0.05, 0.05, 0.05)}}, 0.1, oneVoxel);
+  const std::string truncated = tempPath("cosmos_truncated.bt");
+  {
+    std::ifstream in(oneVoxel, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    std::ofstream(truncated, std::ios::binary) << bytes.substr(0, bytes.find("data\n") + 5);
+  }
+  EXPECT_EQ(messageOf([&] { loadOccupancyMap(truncated, room); }),
+            truncated +
+                ": obstacle 'room': OctoMap cannot read its data (hint: the file may be "
+                "truncated or corrupt)");
+
+  // Only free space.
+  const std::string freeOnly = tempPath("cosmos_free.bt");
+  octomap::OcTree free(0.1);
+  free.updateNode(octomap::point3d(0.05f, 0.05f, 0.05f), false);
+  {
+    testing::internal::CaptureStderr();
+    ASSERT_TRUE(free.writeBinary(freeOnly));
+    testing::internal::GetCapturedStderr();
+  }
+  EXPECT_EQ(messageOf([&] { loadOccupancyMap(freeOnly, room); }),
+            freeOnly +
+                ": obstacle 'room': no voxel is occupied at occupancy threshold 0.5 (1 "
+                "leaves) (hint: lower the threshold or check that the map is not empty)");
+
+  EXPECT_EQ(messageOf([&] { loadOccupancyMap(threeShapesMap(), room, 1.0); }),
+            threeShapesMap() +
+                ": obstacle 'room': occupancy threshold is 1 (must be between 0 "
+                "and 1) (hint: give a probability, 0.5 by default)");
+
+  CollisionModel world;
+  EXPECT_EQ(messageOf([&] { world.addObstacle("room", Shape::occupancyMap(nullptr), SE3{}); }),
+            "obstacle 'room': occupancy map shape without a map (hint: make it with "
+            "Shape::occupancyMap(loadOccupancyMap(path)))");
+}
+
+// The threshold decides what is occupied: in a .ot file, the probabilities survive; in a .bt they
+// become occupied/free at 0.5.
+TEST(LoadOccupancyMap, ThresholdSelectsTheOccupiedVoxels) {
+  const std::vector<MapPrimitive> scene = {{kAlignedBox, kAlignedPose, 0.9},
+                                           {Shape::box(0.08, 0.08, 0.08), at(-0.4, 0, 0.08), 0.6}};
+  const std::string full = tempPath("cosmos_threshold.ot");
+  const std::string binary = tempPath("cosmos_threshold.bt");
+  makeOccupancyMap(scene, kResolution, full);
+  makeOccupancyMap(scene, kResolution, binary);
+  const Shape ball = Shape::sphere(0.05);
+  const SE3 nearSecond = at(-0.4, 0.0, 0.3);  // 0.14 m above the second box, 0.72 m from the first
+  OccupancyQuery query;
+  ShapeDistance d;
+
+  const auto both = loadOccupancyMap(full, "map", 0.5);
+  ASSERT_TRUE(occupancyDistance(*both, SE3{}, ball, nearSecond, 10.0, query, d));
+  EXPECT_NEAR(d.distance, 0.3 - 0.16 - 0.05, kDistanceTol);
+
+  const auto strong = loadOccupancyMap(full, "map", 0.7);
+  EXPECT_LT(strong->occupiedLeaves, both->occupiedLeaves);
+  EXPECT_EQ(strong->occupiedLeaves, 24);  // the aligned box alone
+  ASSERT_TRUE(occupancyDistance(*strong, SE3{}, ball, nearSecond, 10.0, query, d));
+  const ShapeDistance closed = computeShapeDistance(ball, nearSecond, kAlignedBox, kAlignedPose);
+  EXPECT_NEAR(d.distance, closed.distance, kDistanceTol);
+  EXPECT_FALSE(occupancyDistance(*strong, SE3{}, ball, nearSecond, 0.5, query, d));
+
+  EXPECT_EQ(messageOf([&] { loadOccupancyMap(full, "map", 0.95); }),
+            full + ": map: no voxel is occupied at occupancy threshold 0.95 (" +
+                std::to_string(both->occupiedLeaves) +
+                " leaves) (hint: lower the threshold or check that the map is not empty)");
+
+  // .bt: both boxes are stored occupied at OctoMap's clamping maximum (0.971).
+  const auto binaryStrong = loadOccupancyMap(binary, "map", 0.7);
+  EXPECT_EQ(binaryStrong->occupiedLeaves, both->occupiedLeaves);
+}
+
+// ---- The exact query ----------------------------------------------------------------------------
+
+// The box of kAlignedBox rasterizes exactly, so the map distance is the primitive's closed form.
+TEST(OccupancyDistance, MatchesTheClosedFormOfTheRasterizedBox) {
+  const std::string path = tempPath("cosmos_aligned_only.bt");
+  makeOccupancyMap({{kAlignedBox, kAlignedPose}}, kResolution, path);
+  const auto map = loadOccupancyMap(path);
+  struct Case {
+    const char* name;
+    Shape shape;
+    SE3 pose;
+    double distance;
+  };
+  const std::vector<Case> cases = {
+      {"sphere_above", Shape::sphere(0.1), at(0.3, 0.01, 0.5), 0.16},
+      {"sphere_corner", Shape::sphere(0.05), at(0.58, 0.18, 0.34), std::sqrt(3 * 0.01) - 0.05},
+      {"capsule_along_side", Shape::capsule(0.03, 0.2), at(0.3, 0.2, 0.12), 0.09},
+      {"capsule_tilted", Shape::capsule(0.03, 0.3), rotated(Vector3::UnitY(), 0.6, {0.3, 0, 0.45}),
+       -1.0},
+      {"cylinder_end_on", Shape::cylinder(0.05, 0.1), at(0.32, 0.0, 0.35), 0.06},
+      {"box_face_on", Shape::box(0.05, 0.05, 0.05), at(0.6, 0.0, 0.1), 0.07},
+      {"box_rotated", Shape::box(0.05, 0.03, 0.04),
+       rotated(Vector3(1, 1, 0), 0.8, {0.3, -0.2, 0.3}), -1.0},
+      {"cone_apex_down", Shape::cone(0.05, 0.1), rotated(Vector3::UnitX(), M_PI, {0.2, 0, 0.4}),
+       0.11},
+      {"sphere_penetrating", Shape::sphere(0.05), at(0.32, 0.0, 0.26), -0.03},
+  };
+  OccupancyQuery query;
+  for (const Case& c : cases) {
+    const ShapeDistance closed = computeShapeDistance(c.shape, c.pose, kAlignedBox, kAlignedPose);
+    if (c.distance != -1.0) {
+      EXPECT_NEAR(closed.distance, c.distance, kPenetrationTol) << c.name << " (hand value)";
+    }
+    ShapeDistance d;
+    ASSERT_TRUE(occupancyDistance(*map, SE3{}, c.shape, c.pose, 1.0, query, d)) << c.name;
+    const double tol = closed.distance < 0 ? kPenetrationTol : kDistanceTol;
+    EXPECT_NEAR(d.distance, closed.distance, tol) << c.name;
+    if (closed.distance > 0.0) {
+      EXPECT_NEAR((d.pointOnA - d.pointOnB).norm(), d.distance, kDistanceTol) << c.name;
+      EXPECT_LT((d.normal - (d.pointOnA - d.pointOnB) / d.distance).norm(), 1e-6) << c.name;
+      // Each point on its own solid: B on the box's surface, A at the distance from it.
+      const Vector3 pB = kAlignedPose.actInvPoint(d.pointOnB);
+      EXPECT_NEAR((pB.cwiseAbs() - kAlignedBox.size).maxCoeff(), 0.0, 1e-6) << c.name;
+      const SE3 atPointOnA{Matrix3::Identity(), d.pointOnA};
+      EXPECT_NEAR(
+          computeShapeDistance(Shape::sphere(1e-9), atPointOnA, kAlignedBox, kAlignedPose).distance,
+          d.distance, 1e-4)
+          << c.name;
+    }
+    EXPECT_NEAR(d.normal.norm(), 1.0, 1e-12) << c.name;
+    EXPECT_LE(query.exactQueries, 40) << c.name;  // the bound opens few of the 24 cubes
+  }
+}
+
+struct RandomCase {
+  Shape shape;
+  SE3 pose;
+};
+
+std::vector<RandomCase> randomCases(int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), size(0.02, 0.12);
+  std::vector<RandomCase> cases;
+  for (int k = 0; k < count; ++k) {
+    Shape shape;
+    switch (k % 5) {
+      case 0:
+        shape = Shape::sphere(size(rng));
+        break;
+      case 1:
+        shape = Shape::capsule(size(rng), 2.0 * size(rng));
+        break;
+      case 2:
+        shape = Shape::box(size(rng), size(rng), size(rng));
+        break;
+      case 3:
+        shape = Shape::cylinder(size(rng), 2.0 * size(rng));
+        break;
+      default:
+        shape = Shape::cone(size(rng), 2.0 * size(rng));
+        break;
+    }
+    const Vector3 axis(u(rng), u(rng), u(rng));
+    const Vector3 p(0.6 * u(rng), 0.1 + 0.6 * u(rng), 0.25 + 0.4 * u(rng));
+    cases.push_back({shape, rotated(axis, 3.0 * u(rng), p)});
+  }
+  return cases;
+}
+
+// Random spheres, capsules, boxes, cylinders and cones around the three shapes, the map placed
+// at the identity and at a rotated pose: the query equals the minimum over every occupied leaf.
+TEST(OccupancyDistance, EqualsBruteForceOverAllLeaves) {
+  const auto map = loadOccupancyMap(threeShapesMap());
+  const std::vector<Leaf> leaves = occupiedLeaves(threeShapesMap(), 0.5);
+  ASSERT_EQ(static_cast<int>(leaves.size()), map->occupiedLeaves);
+  const double rho0 = 0.25;
+  OccupancyQuery query;
+  int within = 0, penetrating = 0, exact = 0;
+  for (const SE3& X_WM : {SE3{}, rotated(Vector3(1, -2, 0.5), 0.9, {0.3, -0.2, 0.1})}) {
+    for (const RandomCase& c : randomCases(150, 11)) {
+      const SE3 X_WS = X_WM * c.pose;
+      const ShapeDistance brute = bruteForce(leaves, X_WM, c.shape, X_WS);
+      ShapeDistance d;
+      const bool found = occupancyDistance(*map, X_WM, c.shape, X_WS, rho0, query, d);
+      exact += query.exactQueries;
+      if (std::abs(brute.distance - rho0) < kDistanceTol) continue;  // at the cut
+      ASSERT_EQ(found, brute.distance < rho0)
+          << shapeTypeName(c.shape.type) << " brute " << brute.distance;
+      if (!found) continue;
+      ++within;
+      const double tol = brute.distance < 0 ? kPenetrationTol : kDistanceTol;
+      penetrating += brute.distance < 0;
+      EXPECT_NEAR(d.distance, brute.distance, tol) << shapeTypeName(c.shape.type);
+      EXPECT_NEAR(d.normal.norm(), 1.0, 1e-9);
+      if (d.distance > 0) {
+        EXPECT_NEAR((d.pointOnA - d.pointOnB).norm(), d.distance, kDistanceTol);
+      }
+    }
+  }
+  EXPECT_GT(within, 100);  // the cases do reach the map
+  EXPECT_GT(penetrating, 5);
+  RecordProperty("exact_queries_per_case", std::to_string(exact / 300.0));
+}
+
+TEST(OccupancyDistance, NothingWithinRho0AndUnsupportedShapes) {
+  const auto map = loadOccupancyMap(threeShapesMap());
+  OccupancyQuery query;
+  ShapeDistance d;
+  d.distance = 42.0;
+  EXPECT_FALSE(occupancyDistance(*map, SE3{}, Shape::sphere(0.1), at(3, 0, 0), 0.1, query, d));
+  EXPECT_EQ(d.distance, 42.0);        // untouched
+  EXPECT_LE(query.nodesVisited, 64);  // culled on the way down, far from the leaves
+  EXPECT_EQ(query.exactQueries, 0);
+  EXPECT_THROW(occupancyDistance(*map, SE3{}, Shape::halfSpace(), SE3{}, 0.1, query, d),
+               std::invalid_argument);
+  EXPECT_THROW(occupancyDistance(*map, SE3{}, Shape::occupancyMap(map), SE3{}, 0.1, query, d),
+               std::invalid_argument);
+}
+
+// Apart from the map the query touches no heap; in contact FCL's EPA allocates its polytope.
+TEST(OccupancyDistance, AllocatesNothingApart) {
+  const auto map = loadOccupancyMap(threeShapesMap());
+  OccupancyQuery query;
+  ShapeDistance d;
+  std::vector<RandomCase> apart;
+  for (const RandomCase& c : randomCases(100, 3))
+    if (!occupancyDistance(*map, SE3{}, c.shape, c.pose, 0.25, query, d) || d.distance > 0.0)
+      apart.push_back(c);
+  ASSERT_GT(apart.size(), 50u);
+  int found = 0;
+  const long allocations = test::allocationsDuring([&] {
+    for (const RandomCase& c : apart)
+      found += occupancyDistance(*map, SE3{}, c.shape, c.pose, 0.25, query, d);
+  });
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(found, 30);
+}
+
+// ---- computeProximity with a map obstacle -------------------------------------------------------
+
+TEST(OccupancyProximity, PumaInAMapMatchesTheQueryAndIsCulledWhenFar) {
+  const std::string urdf = std::string(COSMOS_ROBOTS_DIR) + "/puma560.urdf";
+  const Model model = loadUrdf(urdf);
+  Data data(model);
+  VectorX q(model.nq);
+  q << 0.3, 0.6, -0.4, 0.2, 0.5, 0.0;
+  forwardKinematics(model, data, q);
+  // A wall and a box in front of the arm.
+  const std::string path = tempPath("cosmos_puma_wall.bt");
+  makeOccupancyMap({{Shape::box(0.1, 1.0, 0.8), at(0.95, 0, 0.8)},
+                    {Shape::box(0.15, 0.15, 0.15), at(0.55, -0.35, 0.5)}},
+                   kResolution, path);
+  const auto map = loadOccupancyMap(path, "obstacle 'wall'");
+  const std::vector<Leaf> leaves = occupiedLeaves(path, 0.5);
+
+  CollisionModel world = loadCollisionModel(model, urdf);
+  const int wall = world.addObstacle("wall", Shape::occupancyMap(map), SE3{});
+  CollisionData cdata(world);
+  const double rho0 = 0.4;
+  computeProximity(world, cdata, data, rho0);
+  int fromMap = 0;
+  for (int k = 0; k < cdata.count; ++k) {
+    const Proximity& p = cdata.proximities[k];
+    if (p.obstacle < 0) continue;  // a self pair
+    ASSERT_EQ(p.obstacle, wall);
+    const LinkGeometry& g = world.geometries[p.geometry];
+    const ShapeDistance brute = bruteForce(leaves, SE3{}, g.shape, cdata.oMg[p.geometry]);
+    EXPECT_NEAR(p.distance, brute.distance, kDistanceTol) << g.name;
+    EXPECT_LT(p.distance, rho0);
+    ++fromMap;
+  }
+  EXPECT_GE(fromMap, 3);
+  // Every geometry the query left out is farther than ρ0.
+  for (std::size_t g = 0; g < world.geometries.size(); ++g) {
+    bool reported = false;
+    for (int k = 0; k < cdata.count; ++k)
+      reported |= cdata.proximities[k].obstacle == wall && cdata.proximities[k].geometry == int(g);
+    if (!reported) {
+      EXPECT_GE(bruteForce(leaves, SE3{}, world.geometries[g].shape, cdata.oMg[g]).distance,
+                rho0 - kDistanceTol)
+          << world.geometries[g].name;
+    }
+  }
+  // The map pairs add no allocation to those of the self pairs (FCL's GJK allocates its support
+  // objects per call there).
+  const CollisionModel selfOnly = loadCollisionModel(model, urdf);
+  CollisionData selfData(selfOnly);
+  computeProximity(selfOnly, selfData, data, rho0);
+  EXPECT_EQ(test::allocationsDuring([&] { computeProximity(world, cdata, data, rho0); }),
+            test::allocationsDuring([&] { computeProximity(selfOnly, selfData, data, rho0); }));
+
+  // The same map 10 m away: culled by its bounds before the narrow phase.
+  CollisionModel far = loadCollisionModel(model, urdf);
+  far.addObstacle("wall", Shape::occupancyMap(map), at(10, 0, 0));
+  CollisionData farData(far);
+  computeProximity(far, farData, data, rho0);
+  EXPECT_EQ(farData.narrowPhaseCount, selfData.narrowPhaseCount);
+  EXPECT_EQ(farData.count, selfData.count);
+}
+
+// ---- The distance field -------------------------------------------------------------------------
+
+// The field knows, per voxel, the occupied voxel nearest that voxel's centre: for a sphere, the
+// error against the exact query is within the voxel diagonal.
+TEST(OccupancyEdt, SphereDistancesWithinAVoxelDiagonal) {
+  const auto map = loadOccupancyMap(threeShapesMap());
+  const OccupancyEdt edt =
+      makeOccupancyEdt(*map, Vector3(-1, -1, -0.5), Vector3(1, 1, 1), /*maxDistance=*/0.5);
+  OccupancyQuery query;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int compared = 0;
+  double worst = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const Shape ball = Shape::sphere(0.03 + 0.03 * (1 + u(rng)));
+    const SE3 X_WS = at(0.6 * u(rng), 0.1 + 0.6 * u(rng), 0.25 + 0.4 * u(rng));
+    ShapeDistance exact, field;
+    if (!occupancyDistance(*map, SE3{}, ball, X_WS, 0.3, query, exact) || exact.distance <= 0)
+      continue;
+    ASSERT_TRUE(edtDistance(edt, SE3{}, ball, X_WS, 0.5, field));
+    worst = std::max(worst, std::abs(field.distance - exact.distance));
+    EXPECT_GE(field.distance, exact.distance - 1e-6);  // a real voxel: never nearer than exact
+    ++compared;
+  }
+  EXPECT_GT(compared, 50);
+  EXPECT_LE(worst, std::sqrt(3.0) * kResolution);
+  RecordProperty("edt_worst_error_m", std::to_string(worst));
+  ShapeDistance unused;
+  EXPECT_THROW(edtDistance(edt, SE3{}, Shape::box(0.1, 0.1, 0.1), SE3{}, 0.5, unused),
+               std::invalid_argument);
+}
+
+fcl::Transform3d placement(const SE3& X) {
+  fcl::Transform3d T = fcl::Transform3d::Identity();
+  T.linear() = X.R;
+  T.translation() = X.p;
+  return T;
+}
+
+// ---- FCL's own OcTree distance ------------------------------------------------------------------
+
+// FCL 0.7's shape–OcTree distance (the path with issues #466, #504, #639, #640) against the same
+// brute force, on the pairs tried here (100 random shapes apart from the three-shape map, libccd
+// solver, shape first). Found, and recorded in collision/README.md:
+//  - the nearest points come back in the wrong order for every pair (#504): nearest_points[0] is
+//    on the map, [1] on the shape;
+//  - sphere, box, capsule and cone distances agree to 2e-6 m;
+//  - cylinder distances are too large by up to 3.6e-4 m (one case of 17: 0.286603 for a true
+//    0.286245, the closed-form distance from the voxel corner to the cylinder, which FCL's own
+//    cylinder–box query on that voxel gets to 1e-6 m).
+// A test failing here means FCL changed: re-check before relying on its OcTree path.
+TEST(FclOcTreeDistance, AgainstBruteForce) {
+  auto tree = std::make_shared<octomap::OcTree>(0.1);
+  testing::internal::CaptureStderr();
+  ASSERT_TRUE(tree->readBinary(threeShapesMap()));
+  testing::internal::GetCapturedStderr();
+  const std::vector<Leaf> leaves = occupiedLeaves(threeShapesMap(), 0.5);
+  fcl::CollisionObjectd octree(std::make_shared<fcl::OcTreed>(tree), fcl::Transform3d::Identity());
+  fcl::DistanceRequestd request(true);
+  request.gjk_solver_type = fcl::GST_LIBCCD;
+  std::map<std::string, double> worst;
+  int cases = 0;
+  for (const RandomCase& c : randomCases(100, 17)) {
+    const ShapeDistance brute = bruteForce(leaves, SE3{}, c.shape, c.pose);
+    if (brute.distance <= 0.0) continue;
+    const Vector3& s = c.shape.size;
+    std::shared_ptr<fcl::CollisionGeometryd> geometry;
+    switch (c.shape.type) {
+      case ShapeType::Sphere:
+        geometry = std::make_shared<fcl::Sphered>(s.x());
+        break;
+      case ShapeType::Box:
+        geometry = std::make_shared<fcl::Boxd>(2 * s);
+        break;
+      case ShapeType::Capsule:
+        geometry = std::make_shared<fcl::Capsuled>(s.x(), s.z());
+        break;
+      case ShapeType::Cylinder:
+        geometry = std::make_shared<fcl::Cylinderd>(s.x(), s.z());
+        break;
+      default:
+        geometry = std::make_shared<fcl::Coned>(s.x(), s.z());
+        break;
+    }
+    const fcl::CollisionObjectd shape(geometry, placement(c.pose));
+    fcl::DistanceResultd result;
+    fcl::distance(&shape, &octree, request, result);
+    ++cases;
+    const std::string name = shapeTypeName(c.shape.type);
+    const double error = result.min_distance - brute.distance;
+    // Never clearly below: FCL's points are real points (the brute force's cylinder–box GJK is
+    // itself good to 1e-5 m).
+    EXPECT_GE(error, -kDistanceTol) << name;
+    worst[name] = std::max(worst[name], error);
+    // Reversed (#504): the first point is on the map, the second on the shape.
+    EXPECT_LT((result.nearest_points[0] - brute.pointOnB).norm(), 1e-3) << name;
+    if (name != "cylinder") {
+      EXPECT_LT((result.nearest_points[1] - brute.pointOnA).norm(), 1e-3) << name;
+    }
+  }
+  EXPECT_GT(cases, 80);
+  for (const char* name : {"sphere", "box", "capsule", "cone"}) EXPECT_LT(worst[name], 2e-6);
+  EXPECT_GT(worst["cylinder"], 3e-4);  // the wrong cylinder result is still there
+  EXPECT_LT(worst["cylinder"], 4e-4);
+}
+
+}  // namespace
+}  // namespace cosmos
