@@ -13,3 +13,7 @@ target_link_libraries(cosmos_app PUBLIC cosmos_core nlohmann_json::nlohmann_json
 add_executable(cosmos main.cpp)
 target_link_libraries(cosmos PRIVATE cosmos_app CLI11::CLI11)
 target_compile_definitions(cosmos PRIVATE COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
+
+# The occupancy-map generator (worlds/maps/README.md): collision only.
+add_executable(cosmos-make-map make_map_main.cpp)
+target_link_libraries(cosmos-make-map PRIVATE cosmos_collision)

@@ -9,9 +9,7 @@
 #include "collision/occupancy_map.hpp"
 
 #include <dynamicEDT3D/dynamicEDTOctomap.h>
-#include <fcl/narrowphase/detail/convexity_based_algorithm/gjk_libccd.h>
-#include <fcl/narrowphase/detail/gjk_solver_libccd.h>
-#include <fcl/narrowphase/detail/primitive_shape_algorithm/sphere_box.h>
+#include <fcl/narrowphase/detail/gjk_solver_indep.h>
 #include <octomap/OcTree.h>
 #include <unistd.h>
 
@@ -320,15 +318,8 @@ struct OccupancyQuery::Impl {
   detail::DistanceRequests requests;
   fcl::DistanceResultd result;
   ShapeDistance candidate;
-  /// libccd support objects of the shape (set by place) and of the voxel cube, for GJK without
-  /// FCL's per-call allocation; the solver only carries FCL's iteration limit and tolerance.
-  fcl::detail::ccd_box_t ccdBox{}, ccdVoxel{};
-  fcl::detail::ccd_cap_t ccdCapsule{};
-  fcl::detail::ccd_cyl_t ccdCylinder{};
-  fcl::detail::ccd_cone_t ccdCone{};
-  void* ccdShape = nullptr;
-  ccd_support_fn supportShape = nullptr;
-  fcl::detail::GJKSolver_libccd<double> solver;
+  /// FCL's own GJK for shapes apart from a voxel (see separated).
+  fcl::detail::GJKSolver_indep<double> solver;
   fcl::Transform3d tfShape = fcl::Transform3d::Identity();
   struct Entry {
     int node;
@@ -338,7 +329,6 @@ struct OccupancyQuery::Impl {
   std::array<Entry, 8 * kLevels> stack;
 
   Impl() {
-    solver.distance_tolerance = requests.separated.distance_tolerance;
     for (int level = 0; level < kLevels; ++level) {
       voxels[level] = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
       voxelObjects[level] = std::make_unique<fcl::CollisionObjectd>(voxels[level]);
@@ -386,31 +376,6 @@ struct OccupancyQuery::Impl {
     object->setTransform(X_WS.R, X_WS.p);
     object->computeAABB();
     tfShape = detail::toFcl(X_WS);
-    using fcl::detail::GJKInitializer;
-    switch (shape.type) {
-      case ShapeType::Box:
-        fcl::detail::boxToGJK(*box, tfShape, &ccdBox);
-        ccdShape = &ccdBox;
-        supportShape = GJKInitializer<double, fcl::Boxd>::getSupportFunction();
-        break;
-      case ShapeType::Cylinder:
-        fcl::detail::cylToGJK(*cylinder, tfShape, &ccdCylinder);
-        ccdShape = &ccdCylinder;
-        supportShape = GJKInitializer<double, fcl::Cylinderd>::getSupportFunction();
-        break;
-      case ShapeType::Capsule:
-        fcl::detail::capToGJK(*capsule, tfShape, &ccdCapsule);
-        ccdShape = &ccdCapsule;
-        supportShape = GJKInitializer<double, fcl::Capsuled>::getSupportFunction();
-        break;
-      case ShapeType::Cone:
-        fcl::detail::coneToGJK(*cone, tfShape, &ccdCone);
-        ccdShape = &ccdCone;
-        supportShape = GJKInitializer<double, fcl::Coned>::getSupportFunction();
-        break;
-      default:  // a sphere has FCL's closed form
-        break;
-    }
     return *object;
   }
 
@@ -424,24 +389,38 @@ struct OccupancyQuery::Impl {
     return cube;
   }
 
-  /// The placed shape and the voxel cube (level, half edge h) at X_WB when they are apart: what
-  /// FCL's unsigned distance computes (its sphere–box closed form, else libccd GJK with its
-  /// iteration limit and tolerance) on objects placed once instead of allocated per call.
-  /// Returns false on contact, leaving `out` partly written.
+  /// The placed shape and the voxel cube (level, half edge h) at X_WB when they are apart: FCL's
+  /// sphere–box closed form, else FCL's own GJK (GST_INDEP), on stack objects. Not libccd's GJK,
+  /// which FCL's distance() uses: against the exact segment–box distance it is off by up to
+  /// 5.9 mm for capsule–box (16 % of random cases beyond 1e-6 m) and by up to 0.05 m for
+  /// cylinder–box, where GST_INDEP is exact to 1e-11 m and 1e-5 m (dense surface sampling); see
+  /// collision/README.md. Returns false on contact, leaving `out` partly written.
   bool separated(const Shape& shape, int level, double h, const SE3& X_WB, ShapeDistance& out) {
     const fcl::Boxd& cube = voxel(level, h);
     const fcl::Transform3d tfVoxel = detail::toFcl(X_WB);
+    Vector3& pA = out.pointOnA;
+    Vector3& pB = out.pointOnB;
+    double& d = out.distance;
     bool apart = false;
-    if (shape.type == ShapeType::Sphere) {
-      apart = fcl::detail::sphereBoxDistance(*sphere, tfShape, cube, tfVoxel, &out.distance,
-                                             &out.pointOnA, &out.pointOnB);
-    } else {
-      fcl::detail::boxToGJK(cube, tfVoxel, &ccdVoxel);
-      apart = fcl::detail::GJKDistance<double>(
-          ccdShape, supportShape, &ccdVoxel,
-          fcl::detail::GJKInitializer<double, fcl::Boxd>::getSupportFunction(),
-          solver.max_distance_iterations, solver.distance_tolerance, &out.distance, &out.pointOnA,
-          &out.pointOnB);
+    switch (shape.type) {
+      case ShapeType::Sphere:
+        apart = solver.shapeDistance(*sphere, tfShape, cube, tfVoxel, &d, &pA, &pB);
+        break;
+      case ShapeType::Box:
+        apart = solver.shapeDistance(*box, tfShape, cube, tfVoxel, &d, &pA, &pB);
+        break;
+      case ShapeType::Cylinder:
+        apart = solver.shapeDistance(*cylinder, tfShape, cube, tfVoxel, &d, &pA, &pB);
+        break;
+      case ShapeType::Capsule:
+        apart = solver.shapeDistance(*capsule, tfShape, cube, tfVoxel, &d, &pA, &pB);
+        break;
+      case ShapeType::Cone:
+        apart = solver.shapeDistance(*cone, tfShape, cube, tfVoxel, &d, &pA, &pB);
+        break;
+      case ShapeType::HalfSpace:
+      case ShapeType::OccupancyMap:
+        break;  // rejected by place
     }
     const Vector3 gap = out.pointOnA - out.pointOnB;
     constexpr double kMinDistance = 1e-9;  // [m] below this the points give no direction
@@ -473,6 +452,11 @@ bool occupancyDistance(const OccupancyMap& map, const SE3& X_WM, const Shape& sh
   const SE3 X_MS = X_WM.inverse() * X_WS;
   query.nodesVisited = 1;
   query.exactQueries = 0;
+  // The shape's box in the map frame: a cube farther than the best distance from it along an
+  // axis is skipped before its bound is computed (most siblings on the way down).
+  const fcl::AABBd& local = objS.collisionGeometry()->aabb_local;
+  const Vector3 boxCenter = X_MS.actPoint(local.center());
+  const Vector3 boxHalf = X_MS.R.cwiseAbs() * (0.5 * (local.max_ - local.min_));
 
   double best = rho0;
   bool found = false;
@@ -485,7 +469,8 @@ bool occupancyDistance(const OccupancyMap& map, const SE3& X_WM, const Shape& sh
     if (node.childCount == 0) {
       const SE3 X_WB{X_WM.R, X_WM.actPoint(node.center)};
       if (!q.separated(shape, node.level, node.half, X_WB, q.candidate)) {
-        // Contact: FCL's signed distance (libccd EPA, which allocates its polytope).
+        // Contact: FCL's signed distance (libccd EPA, which allocates its polytope), as for
+        // primitives (collision/distance.hpp).
         const fcl::CollisionObjectd& objB = q.placeVoxel(node.level, node.half, X_WB);
         detail::shapeDistance(shape, X_WS, objS, Shape::box(node.half, node.half, node.half), X_WB,
                               objB, q.requests, q.result, q.candidate);
@@ -502,7 +487,11 @@ bool occupancyDistance(const OccupancyMap& map, const SE3& X_WM, const Shape& sh
     std::array<OccupancyQuery::Impl::Entry, 8> children;
     int count = 0;
     for (int c = node.firstChild; c < node.firstChild + node.childCount; ++c) {
-      const double bound = lowerBound(shape, X_MS, nodes[c].center, nodes[c].half);
+      const MapNode& child = nodes[c];
+      if (((child.center - boxCenter).cwiseAbs().array() > boxHalf.array() + child.half + best)
+              .any())
+        continue;
+      const double bound = lowerBound(shape, X_MS, child.center, child.half);
       ++query.nodesVisited;
       if (bound < best - kTieTolerance) children[count++] = {c, bound};
     }
@@ -546,50 +535,118 @@ OccupancyEdt makeOccupancyEdt(const OccupancyMap& map, const Vector3& boxMin, co
   return edt;
 }
 
-bool edtDistance(const OccupancyEdt& edt, const SE3& X_WM, const Shape& shape, const SE3& X_WS,
-                 double rho0, ShapeDistance& out) {
-  double halfLength = 0.0;
+EdtSamples makeEdtSamples(const Shape& shape, double spacing) {
+  if (!(spacing > 0.0)) throw std::invalid_argument("makeEdtSamples: spacing must be positive");
+  EdtSamples samples;
+  std::vector<Vector3>& points = samples.points;
+  const Vector3& s = shape.size;
+  const auto count = [&](double length) {
+    return 1 + static_cast<int>(std::ceil(length / spacing));
+  };
+  // A ring of radius ρ at height z, points `spacing` apart (one point when ρ = 0).
+  const auto ring = [&](double rho, double z) {
+    const int n = rho > 0.0 ? std::max(3, count(2.0 * M_PI * rho) - 1) : 1;
+    for (int k = 0; k < n; ++k) {
+      const double angle = 2.0 * M_PI * k / n;
+      points.emplace_back(rho * std::cos(angle), rho * std::sin(angle), z);
+    }
+  };
+  // A disc of radius r at height z: concentric rings.
+  const auto disc = [&](double r, double z) {
+    const int n = count(r) - 1;
+    for (int j = 0; j < n; ++j) ring(r * j / n, z);
+  };
+  const auto along = [&](double a, double b, int n, int k) {
+    return n == 1 ? 0.5 * (a + b) : a + (b - a) * k / (n - 1);
+  };
   switch (shape.type) {
     case ShapeType::Sphere:
+      points.emplace_back(Vector3::Zero());
+      samples.radius = s.x();
       break;
-    case ShapeType::Capsule:
-    case ShapeType::Cylinder:
-      halfLength = 0.5 * shape.size.z();
+    case ShapeType::Capsule: {
+      const int n = count(s.z());
+      for (int k = 0; k < n; ++k) points.emplace_back(0.0, 0.0, along(-s.z() / 2, s.z() / 2, n, k));
+      samples.radius = s.x();
       break;
-    default:
-      throw std::invalid_argument(std::string("edtDistance: unsupported shape ") +
+    }
+    case ShapeType::Cylinder: {
+      const int n = count(s.z());
+      for (int k = 0; k < n; ++k) ring(s.x(), along(-s.z() / 2, s.z() / 2, n, k));
+      disc(s.x(), -s.z() / 2);
+      disc(s.x(), s.z() / 2);
+      break;
+    }
+    case ShapeType::Cone: {
+      const int n = count(std::hypot(s.x(), s.z()));
+      for (int k = 0; k < n; ++k) {
+        const double t = along(0.0, 1.0, n, k);  // 0 at the base, 1 at the apex
+        ring(s.x() * (1.0 - t), -s.z() / 2 + t * s.z());
+      }
+      disc(s.x(), -s.z() / 2);
+      break;
+    }
+    case ShapeType::Box:
+      for (int axis = 0; axis < 3; ++axis) {
+        const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+        const int na = count(2 * s[a]), nb = count(2 * s[b]);
+        for (const double side : {-s[axis], s[axis]})
+          for (int i = 0; i < na; ++i)
+            for (int j = 0; j < nb; ++j) {
+              Vector3 p;
+              p[axis] = side;
+              p[a] = along(-s[a], s[a], na, i);
+              p[b] = along(-s[b], s[b], nb, j);
+              points.push_back(p);
+            }
+      }
+      break;
+    case ShapeType::HalfSpace:
+    case ShapeType::OccupancyMap:
+      throw std::invalid_argument(std::string("makeEdtSamples: unsupported shape ") +
                                   shapeTypeName(shape.type));
   }
-  const double radius = shape.size.x();
+  for (const Vector3& p : points) samples.reach = std::max(samples.reach, p.norm());
+  samples.reach += samples.radius;
+  return samples;
+}
+
+bool edtDistance(const OccupancyEdt& edt, const SE3& X_WM, const EdtSamples& samples,
+                 const SE3& X_WS, double rho0, ShapeDistance& out) {
   const SE3 X_MS = X_WM.inverse() * X_WS;
-  const Vector3 axis = X_MS.R.col(2);
-  const int samples = 1 + static_cast<int>(std::ceil(2.0 * halfLength / edt.resolution));
   const double h = 0.5 * edt.resolution;
   const float maxDistance = static_cast<float>(edt.maxDistance);
+  const DynamicEDTOctomap& field = *edt.impl->field;
+  const auto inBox = [&](const Vector3& p) {
+    return (p.array() >= edt.impl->boxMin.array()).all() &&
+           (p.array() <= edt.impl->boxMax.array()).all();
+  };
+  // Cull: the field at the shape's origin, less its reach and the field's own error (a voxel
+  // diagonal), already beyond ρ0.
+  if (inBox(X_MS.p)) {
+    const float centre = field.getDistance(octomap::point3d(X_MS.p.x(), X_MS.p.y(), X_MS.p.z()));
+    if (centre - samples.reach - 4.0 * h >= rho0) return false;  // clamped: still a bound
+  }
   double best = rho0;
   bool found = false;
-  for (int k = 0; k < samples; ++k) {
-    const double t = samples == 1 ? 0.0 : -halfLength + 2.0 * halfLength * k / (samples - 1);
-    const Vector3 p = X_MS.p + t * axis;
-    if ((p.array() < edt.impl->boxMin.array()).any() ||
-        (p.array() > edt.impl->boxMax.array()).any())
-      continue;
+  for (const Vector3& sample : samples.points) {
+    const Vector3 p = X_MS.actPoint(sample);
+    if (!inBox(p)) continue;
     float distance = 0.0f;
     octomap::point3d obstacle;
-    edt.impl->field->getDistanceAndClosestObstacle(octomap::point3d(p.x(), p.y(), p.z()), distance,
-                                                   obstacle);
+    field.getDistanceAndClosestObstacle(octomap::point3d(p.x(), p.y(), p.z()), distance, obstacle);
     if (!(distance < maxDistance)) continue;  // nothing within the field's reach
     const Vector3 c(obstacle.x(), obstacle.y(), obstacle.z());
     const Vector3 onCube = p.cwiseMax(c - Vector3::Constant(h)).cwiseMin(c + Vector3::Constant(h));
     const Vector3 v = p - onCube;
     const double norm = v.norm();
-    if (norm - radius >= best) continue;
-    best = norm - radius;
+    if (norm - samples.radius >= best) continue;
+    best = norm - samples.radius;
     const Vector3 n_M = norm > 0.0 ? Vector3(v / norm) : Vector3((p - c).normalized());
     out.distance = best;
     out.normal = X_WM.R * n_M;
     out.pointOnB = X_WM.actPoint(onCube);
-    out.pointOnA = X_WM.actPoint(p) - radius * out.normal;
+    out.pointOnA = X_WM.actPoint(p) - samples.radius * out.normal;
     found = true;
   }
   return found;

@@ -13,7 +13,8 @@
 //
 // (S lies behind the plane through s with normal n, and the cube reaches at most h ‖n‖₁ towards
 // it) is not below the best distance found so far, which starts at ρ0. On a wall face-on the
-// bound is the exact distance, so only the voxels that can be nearest reach the narrow phase.
+// bound is the exact distance, so only the voxels that can be nearest reach the narrow phase,
+// FCL's own GJK (not libccd's, which is off by millimetres for curved shapes: collision/README.md).
 //
 // No OctoMap, dynamicEDT3D or FCL type appears here.
 #pragma once
@@ -74,14 +75,16 @@ struct OccupancyQuery {
 /// voxels of `map` placed at X_WM, when it is below ρ0 [m]: writes `out` (A = the shape, B = the
 /// nearest voxel cube, world frame, as computeShapeDistance) and returns true; returns false
 /// (`out` untouched) when no occupied voxel is closer than ρ0. A shape overlapping voxels gets
-/// the most negative signed distance among them (EPA, one call per overlapping voxel). Exact to
-/// FCL's tolerance (1e-6 m). Allocates nothing while the shape is apart from the map; in contact,
-/// FCL's EPA allocates. A half-space or map `shape` is rejected with std::invalid_argument.
+/// the most negative signed distance among them (EPA, one call per overlapping voxel). Apart from
+/// the map, exact to 1e-5 m (FCL's own GJK; tests/collision/occupancy_map_test.cpp); in contact,
+/// EPA's 1e-4 m. Allocates nothing while the shape is apart from the map; in contact, FCL's EPA
+/// allocates. A half-space or map `shape` is rejected with std::invalid_argument.
 bool occupancyDistance(const OccupancyMap& map, const SE3& X_WM, const Shape& shape,
                        const SE3& X_WS, double rho0, OccupancyQuery& query, ShapeDistance& out);
 
 /// A Euclidean distance field of a map over a box (dynamicEDT3D): for every finest voxel of the
-/// box, the nearest occupied voxel within `maxDistance`. Memory ≈ 25 bytes per voxel of the box.
+/// box, the nearest occupied voxel within `maxDistance` (make it exceed ρ0 plus the largest sample
+/// radius). Memory ≈ 25 bytes per voxel of the box.
 struct OccupancyEdt {
   OccupancyEdt();
   ~OccupancyEdt();
@@ -99,16 +102,27 @@ struct OccupancyEdt {
 OccupancyEdt makeOccupancyEdt(const OccupancyMap& map, const Vector3& boxMin, const Vector3& boxMax,
                               double maxDistance);
 
-/// Distance from a sphere, capsule or cylinder at X_WS to the map (placed at X_WM) read from the
-/// field: the shape is taken as spheres of its radius along its axis, one per map resolution;
-/// for each, the distance from its centre to the voxel cube the field names nearest to the
-/// centre's voxel, less the radius; the smallest wins, the normal from that cube's closest
-/// point. Approximate: the field's nearest voxel is the one nearest the voxel centre, and a
-/// cylinder is taken as the capsule around it. Samples outside the field's box are skipped.
-/// Returns false when the result is not below ρ0. Allocates nothing. Other shape types are
-/// rejected with std::invalid_argument.
-bool edtDistance(const OccupancyEdt& edt, const SE3& X_WM, const Shape& shape, const SE3& X_WS,
-                 double rho0, ShapeDistance& out);
+/// Points of a shape for edtDistance, in its shape frame, and the radius the field's distance is
+/// reduced by: a sphere is its centre (radius r), a capsule its segment (radius r, points
+/// `spacing` apart), a cylinder, cone or box its surface (radius 0, points about `spacing` apart).
+struct EdtSamples {
+  std::vector<Vector3> points;  ///< shape frame [m]
+  double radius = 0.0;          ///< [m]
+  double reach = 0.0;           ///< max |point| + radius [m]
+};
+
+/// Samples of a sphere, capsule, cylinder, cone or box (others: std::invalid_argument).
+EdtSamples makeEdtSamples(const Shape& shape, double spacing);
+
+/// Distance from the shape sampled by `samples`, at X_WS, to the map (placed at X_WM) read from the
+/// field: for each sample point, the distance to the voxel cube the field names nearest to the
+/// point's voxel, less the radius; the smallest wins, the normal from that cube's closest point.
+/// Approximate: the field's nearest voxel is the one nearest the voxel centre, and a surface is
+/// only as fine as its samples. Samples outside the field's box are skipped; a shape whose origin
+/// is farther from everything than its reach plus ρ0 is culled by one lookup. Returns false when
+/// nothing is below ρ0. Allocates nothing.
+bool edtDistance(const OccupancyEdt& edt, const SE3& X_WM, const EdtSamples& samples,
+                 const SE3& X_WS, double rho0, ShapeDistance& out);
 
 /// One primitive of a described scene, with the occupancy probability its voxels get.
 struct MapPrimitive {

@@ -54,4 +54,8 @@ if(COSMOS_BUILD_BENCHMARKS)
   add_executable(bench_control bench/bench_control.cpp)
   target_link_libraries(bench_control PRIVATE cosmos_core benchmark::benchmark)
   target_compile_definitions(bench_control PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
+  add_executable(bench_occupancy bench/bench_occupancy.cpp)
+  target_link_libraries(bench_occupancy PRIVATE cosmos_collision benchmark::benchmark)
+  target_compile_definitions(bench_occupancy PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
+                                                     COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 endif()

@@ -4,6 +4,7 @@
 // query, computeProximity with a map obstacle, the dynamicEDT3D field's error bound, and FCL's own
 // OcTree distance checked against the same brute force.
 #include <fcl/geometry/octree/octree.h>
+#include <fcl/narrowphase/detail/gjk_solver_indep.h>
 #include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
 #include <octomap/ColorOcTree.h>
@@ -29,8 +30,9 @@
 namespace cosmos {
 namespace {
 
-// FCL's narrow phase is exact for sphere–box and good to its GJK tolerance (1e-6 m) otherwise;
-// the query adds at most 1e-6 m by not opening tied cubes (occupancy_map.cpp).
+// FCL's own GJK (GST_INDEP) is exact to 1e-11 m for capsule–box and 1e-5 m (the sampling
+// here) for cylinder–box, see NarrowPhaseIsExact; the query adds at most 1e-6 m by not opening
+// tied cubes (occupancy_map.cpp).
 constexpr double kDistanceTol = 1e-5;  // [m]
 // EPA depths (penetrating pairs), as in collision_test.cpp.
 constexpr double kPenetrationTol = 1e-4;  // [m]
@@ -102,17 +104,107 @@ std::vector<Leaf> occupiedLeaves(const std::string& path, double threshold) {
   return leaves;
 }
 
+fcl::Transform3d placement(const SE3& X) {
+  fcl::Transform3d T = fcl::Transform3d::Identity();
+  T.linear() = X.R;
+  T.translation() = X.p;
+  return T;
+}
+
+/// Exact signed distance from a shape to a box (half extents `half`) at X_WB: apart, FCL's own
+/// GJK (GST_INDEP) on the typed shapes; in contact, computeShapeDistance (EPA).
+ShapeDistance exactToBox(const Shape& shape, const SE3& X_WS, const Vector3& half,
+                         const SE3& X_WB) {
+  const fcl::detail::GJKSolver_indep<double> solver;
+  const fcl::Boxd box(2.0 * half);
+  const fcl::Transform3d tfS = placement(X_WS), tfB = placement(X_WB);
+  const Vector3& s = shape.size;
+  ShapeDistance d;
+  bool apart = false;
+  switch (shape.type) {
+    case ShapeType::Sphere:
+      apart = solver.shapeDistance(fcl::Sphered(s.x()), tfS, box, tfB, &d.distance, &d.pointOnA,
+                                   &d.pointOnB);
+      break;
+    case ShapeType::Box:
+      apart = solver.shapeDistance(fcl::Boxd(2.0 * s), tfS, box, tfB, &d.distance, &d.pointOnA,
+                                   &d.pointOnB);
+      break;
+    case ShapeType::Capsule:
+      apart = solver.shapeDistance(fcl::Capsuled(s.x(), s.z()), tfS, box, tfB, &d.distance,
+                                   &d.pointOnA, &d.pointOnB);
+      break;
+    case ShapeType::Cylinder:
+      apart = solver.shapeDistance(fcl::Cylinderd(s.x(), s.z()), tfS, box, tfB, &d.distance,
+                                   &d.pointOnA, &d.pointOnB);
+      break;
+    default:
+      apart = solver.shapeDistance(fcl::Coned(s.x(), s.z()), tfS, box, tfB, &d.distance,
+                                   &d.pointOnA, &d.pointOnB);
+      break;
+  }
+  if (apart && d.distance > 1e-9) return d;
+  return computeShapeDistance(shape, X_WS, Shape::box(half.x(), half.y(), half.z()), X_WB);
+}
+
 /// Minimum over all occupied leaves (solid cubes) of the exact signed shape–cube distance.
 ShapeDistance bruteForce(const std::vector<Leaf>& leaves, const SE3& X_WM, const Shape& shape,
                          const SE3& X_WS) {
   ShapeDistance best;
   best.distance = std::numeric_limits<double>::infinity();
   for (const Leaf& leaf : leaves) {
-    const ShapeDistance d =
-        computeShapeDistance(shape, X_WS, Shape::box(leaf.half, leaf.half, leaf.half),
-                             SE3{X_WM.R, X_WM.actPoint(leaf.center)});
+    const ShapeDistance d = exactToBox(shape, X_WS, Vector3::Constant(leaf.half),
+                                       SE3{X_WM.R, X_WM.actPoint(leaf.center)});
     if (d.distance < best.distance) best = d;
   }
+  return best;
+}
+
+/// Distance from a point to the box [−half, half] of its frame.
+double pointToBox(const Vector3& p, const Vector3& half) {
+  return (p - p.cwiseMax(-half).cwiseMin(half)).norm();
+}
+
+/// Distance from a point to the nearest occupied leaf.
+double distanceToLeaves(const std::vector<Leaf>& leaves, const Vector3& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Leaf& leaf : leaves)
+    best = std::min(best, pointToBox(p - leaf.center, Vector3::Constant(leaf.half)));
+  return best;
+}
+
+/// Exact capsule–box distance: the distance from the box to the capsule's segment is convex along
+/// the segment; ternary search to 1e-15 of its length, less the radius.
+double capsuleToBox(const Shape& capsule, const SE3& X_BS, const Vector3& half) {
+  const Vector3 a = X_BS.actPoint(Vector3(0, 0, -capsule.size.z() / 2));
+  const Vector3 b = X_BS.actPoint(Vector3(0, 0, capsule.size.z() / 2));
+  double lo = 0.0, hi = 1.0;
+  for (int k = 0; k < 100; ++k) {
+    const double t1 = lo + (hi - lo) / 3, t2 = hi - (hi - lo) / 3;
+    if (pointToBox(a + t1 * (b - a), half) < pointToBox(a + t2 * (b - a), half))
+      hi = t2;
+    else
+      lo = t1;
+  }
+  return pointToBox(a + 0.5 * (lo + hi) * (b - a), half) - capsule.size.x();
+}
+
+/// Upper bound on the cylinder–box distance from its surface sampled `n` steps around and along
+/// (and n rings on each cap); `spacing` receives the largest step: the bound is within it of exact.
+double cylinderToBoxSampled(const Shape& cylinder, const SE3& X_BS, const Vector3& half, int n,
+                            double& spacing) {
+  const double r = cylinder.size.x(), L = cylinder.size.z();
+  spacing = std::max({2.0 * M_PI * r / n, L / n, r / n});
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double angle = 2.0 * M_PI * j / n;
+      const Vector3 rim(std::cos(angle), std::sin(angle), 0.0);
+      best = std::min(best,
+                      pointToBox(X_BS.actPoint(r * rim + Vector3(0, 0, -L / 2 + L * i / n)), half));
+      for (const double z : {-L / 2, L / 2})  // the caps
+        best = std::min(best, pointToBox(X_BS.actPoint(r * i / n * rim + Vector3(0, 0, z)), half));
+    }
   return best;
 }
 
@@ -396,7 +488,7 @@ TEST(OccupancyDistance, MatchesTheClosedFormOfTheRasterizedBox) {
   };
   OccupancyQuery query;
   for (const Case& c : cases) {
-    const ShapeDistance closed = computeShapeDistance(c.shape, c.pose, kAlignedBox, kAlignedPose);
+    const ShapeDistance closed = exactToBox(c.shape, c.pose, kAlignedBox.size, kAlignedPose);
     if (c.distance != -1.0) {
       EXPECT_NEAR(closed.distance, c.distance, kPenetrationTol) << c.name << " (hand value)";
     }
@@ -489,6 +581,72 @@ TEST(OccupancyDistance, EqualsBruteForceOverAllLeaves) {
   EXPECT_GT(within, 100);  // the cases do reach the map
   EXPECT_GT(penetrating, 5);
   RecordProperty("exact_queries_per_case", std::to_string(exact / 300.0));
+}
+
+// The narrow phase itself, on a map whose voxels fill a box exactly: capsules against the exact
+// segment–box distance, cylinders against a dense sampling of their surface (an upper bound
+// within one sample spacing of exact). libccd's GJK, which FCL's distance() uses, fails these
+// (LibccdGjk below).
+TEST(OccupancyDistance, NarrowPhaseIsExact) {
+  const std::string path = tempPath("cosmos_aligned_only.bt");
+  makeOccupancyMap({{kAlignedBox, kAlignedPose}}, kResolution, path);
+  const auto map = loadOccupancyMap(path);
+  OccupancyQuery query;
+  ShapeDistance d;
+  int capsules = 0, cylinders = 0;
+  for (const RandomCase& c : randomCases(400, 29)) {
+    if (c.shape.type != ShapeType::Capsule && c.shape.type != ShapeType::Cylinder) continue;
+    const SE3 X_BS = kAlignedPose.inverse() * c.pose;
+    if (c.shape.type == ShapeType::Capsule) {
+      const double exact = capsuleToBox(c.shape, X_BS, kAlignedBox.size);
+      if (exact <= 1e-3) continue;
+      ASSERT_TRUE(occupancyDistance(*map, SE3{}, c.shape, c.pose, 10.0, query, d));
+      EXPECT_NEAR(d.distance, exact, 1e-9);
+      ++capsules;
+    } else {
+      double spacing = 0.0;
+      const double sampled = cylinderToBoxSampled(c.shape, X_BS, kAlignedBox.size, 300, spacing);
+      if (sampled <= spacing) continue;
+      ASSERT_TRUE(occupancyDistance(*map, SE3{}, c.shape, c.pose, 10.0, query, d));
+      EXPECT_LE(d.distance, sampled + 1e-9);
+      EXPECT_GE(d.distance, sampled - spacing);
+      ++cylinders;
+    }
+  }
+  EXPECT_GT(capsules, 40);
+  EXPECT_GT(cylinders, 40);
+}
+
+// What the collision module's computeShapeDistance (libccd GJK) gives for capsule–box, against
+// the exact distance: off by millimetres in some cases, where FCL's own GJK is exact. Recorded
+// in collision/README.md; a failure here means FCL changed.
+TEST(LibccdGjk, CapsuleBoxDistanceIsOffWhereIndepIsExact) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worstLibccd = 0.0, worstIndep = 0.0;
+  int off = 0, cases = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Shape capsule = Shape::capsule(0.02 + 0.05 * (1 + u(rng)), 0.05 + 0.2 * (1 + u(rng)));
+    const Vector3 half = Vector3::Constant(0.01 * (1 << (k % 4)));
+    const Vector3 axis(u(rng), u(rng), u(rng));
+    const SE3 X = rotated(axis, 3.0 * u(rng), {0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng)});
+    const double exact = capsuleToBox(capsule, X, half);
+    if (exact <= 1e-3) continue;
+    ++cases;
+    const double libccd =
+        computeShapeDistance(capsule, X, Shape::box(half.x(), half.y(), half.z()), SE3{}).distance;
+    const double indep = exactToBox(capsule, X, half, SE3{}).distance;
+    worstLibccd = std::max(worstLibccd, std::abs(libccd - exact));
+    worstIndep = std::max(worstIndep, std::abs(indep - exact));
+    off += std::abs(libccd - exact) > 1e-5;
+  }
+  EXPECT_GT(cases, 1500);
+  EXPECT_GT(worstLibccd, 1e-4);  // 3.4e-4 m here; 5.9e-3 m over 20 000 such cases
+  EXPECT_GT(off, 10);
+  EXPECT_LT(worstIndep, 1e-9);
+  RecordProperty("libccd_capsule_box_worst_m", std::to_string(worstLibccd));
+  RecordProperty("libccd_capsule_box_off_1e-5",
+                 std::to_string(off) + " of " + std::to_string(cases));
 }
 
 TEST(OccupancyDistance, NothingWithinRho0AndUnsupportedShapes) {
@@ -589,54 +747,52 @@ TEST(OccupancyProximity, PumaInAMapMatchesTheQueryAndIsCulledWhenFar) {
 
 // ---- The distance field -------------------------------------------------------------------------
 
-// The field knows, per voxel, the occupied voxel nearest that voxel's centre: for a sphere, the
-// error against the exact query is within the voxel diagonal.
-TEST(OccupancyEdt, SphereDistancesWithinAVoxelDiagonal) {
+// The field knows, per voxel, the occupied voxel nearest that voxel's centre, so a point's field
+// distance is off by at most the two half diagonals (√3 · resolution); a sampled surface adds at
+// most the gap between samples. Never nearer than exact beyond GJK's tolerance: every field
+// distance is to a real occupied voxel from a real point of the shape.
+TEST(OccupancyEdt, DistancesWithinTheVoxelAndSamplingBound) {
   const auto map = loadOccupancyMap(threeShapesMap());
   const OccupancyEdt edt =
       makeOccupancyEdt(*map, Vector3(-1, -1, -0.5), Vector3(1, 1, 1), /*maxDistance=*/0.5);
   OccupancyQuery query;
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double spacing = kResolution;
+  std::map<std::string, double> worst;
   int compared = 0;
-  double worst = 0.0;
-  for (int k = 0; k < 200; ++k) {
-    const Shape ball = Shape::sphere(0.03 + 0.03 * (1 + u(rng)));
-    const SE3 X_WS = at(0.6 * u(rng), 0.1 + 0.6 * u(rng), 0.25 + 0.4 * u(rng));
+  for (const RandomCase& c : randomCases(300, 23)) {
+    if (c.shape.type == ShapeType::Cone) continue;
+    const EdtSamples samples = makeEdtSamples(c.shape, spacing);
     ShapeDistance exact, field;
-    if (!occupancyDistance(*map, SE3{}, ball, X_WS, 0.3, query, exact) || exact.distance <= 0)
+    if (!occupancyDistance(*map, SE3{}, c.shape, c.pose, 0.3, query, exact) || exact.distance <= 0)
       continue;
-    ASSERT_TRUE(edtDistance(edt, SE3{}, ball, X_WS, 0.5, field));
-    worst = std::max(worst, std::abs(field.distance - exact.distance));
-    EXPECT_GE(field.distance, exact.distance - 1e-6);  // a real voxel: never nearer than exact
+    ASSERT_TRUE(edtDistance(edt, SE3{}, samples, c.pose, 0.5, field));
+    const std::string name = shapeTypeName(c.shape.type);
+    EXPECT_GE(field.distance, exact.distance - kDistanceTol) << name;
+    worst[name] = std::max(worst[name], field.distance - exact.distance);
+    EXPECT_NEAR(field.normal.norm(), 1.0, 1e-9);
     ++compared;
   }
-  EXPECT_GT(compared, 50);
-  EXPECT_LE(worst, std::sqrt(3.0) * kResolution);
-  RecordProperty("edt_worst_error_m", std::to_string(worst));
-  ShapeDistance unused;
-  EXPECT_THROW(edtDistance(edt, SE3{}, Shape::box(0.1, 0.1, 0.1), SE3{}, 0.5, unused),
-               std::invalid_argument);
-}
-
-fcl::Transform3d placement(const SE3& X) {
-  fcl::Transform3d T = fcl::Transform3d::Identity();
-  T.linear() = X.R;
-  T.translation() = X.p;
-  return T;
+  EXPECT_GT(compared, 100);
+  const double voxel = std::sqrt(3.0) * kResolution;
+  EXPECT_LE(worst["sphere"], voxel);
+  EXPECT_LE(worst["capsule"], voxel + spacing / 2);
+  EXPECT_LE(worst["cylinder"], voxel + spacing);
+  EXPECT_LE(worst["box"], voxel + spacing);
+  for (const auto& [name, w] : worst) RecordProperty("edt_worst_error_" + name, std::to_string(w));
+  EXPECT_THROW(makeEdtSamples(Shape::halfSpace(), spacing), std::invalid_argument);
 }
 
 // ---- FCL's own OcTree distance ------------------------------------------------------------------
 
 // FCL 0.7's shape–OcTree distance (the path with issues #466, #504, #639, #640) against the same
-// brute force, on the pairs tried here (100 random shapes apart from the three-shape map, libccd
-// solver, shape first). Found, and recorded in collision/README.md:
-//  - the nearest points come back in the wrong order for every pair (#504): nearest_points[0] is
-//    on the map, [1] on the shape;
-//  - sphere, box, capsule and cone distances agree to 2e-6 m;
-//  - cylinder distances are too large by up to 3.6e-4 m (one case of 17: 0.286603 for a true
-//    0.286245, the closed-form distance from the voxel corner to the cylinder, which FCL's own
-//    cylinder–box query on that voxel gets to 1e-6 m).
+// brute force, on the pairs tried here: 100 random shapes (17–19 of each type) apart from the
+// three-shape map, shape first, with each GJK solver. Found, and recorded in collision/README.md:
+//  - the nearest points come back in the wrong order for every pair and both solvers (#504):
+//    nearest_points[0] is on the map, [1] on the shape;
+//  - with GST_INDEP every distance agrees to 1e-5 m: the octree traversal itself is right here;
+//  - with GST_LIBCCD (FCL's default) sphere, box, capsule and cone agree to 2e-6 m, but a cylinder
+//    distance is 3.6e-4 m too large (0.286603 for 0.286245, the closed-form distance from the
+//    nearest voxel's corner): libccd's GJK, the same error as for a plain cylinder–box pair.
 // A test failing here means FCL changed: re-check before relying on its OcTree path.
 TEST(FclOcTreeDistance, AgainstBruteForce) {
   auto tree = std::make_shared<octomap::OcTree>(0.1);
@@ -645,9 +801,7 @@ TEST(FclOcTreeDistance, AgainstBruteForce) {
   testing::internal::GetCapturedStderr();
   const std::vector<Leaf> leaves = occupiedLeaves(threeShapesMap(), 0.5);
   fcl::CollisionObjectd octree(std::make_shared<fcl::OcTreed>(tree), fcl::Transform3d::Identity());
-  fcl::DistanceRequestd request(true);
-  request.gjk_solver_type = fcl::GST_LIBCCD;
-  std::map<std::string, double> worst;
+  std::map<std::string, double> worstLibccd, worstIndep;
   int cases = 0;
   for (const RandomCase& c : randomCases(100, 17)) {
     const ShapeDistance brute = bruteForce(leaves, SE3{}, c.shape, c.pose);
@@ -672,25 +826,31 @@ TEST(FclOcTreeDistance, AgainstBruteForce) {
         break;
     }
     const fcl::CollisionObjectd shape(geometry, placement(c.pose));
-    fcl::DistanceResultd result;
-    fcl::distance(&shape, &octree, request, result);
     ++cases;
     const std::string name = shapeTypeName(c.shape.type);
-    const double error = result.min_distance - brute.distance;
-    // Never clearly below: FCL's points are real points (the brute force's cylinder–box GJK is
-    // itself good to 1e-5 m).
-    EXPECT_GE(error, -kDistanceTol) << name;
-    worst[name] = std::max(worst[name], error);
-    // Reversed (#504): the first point is on the map, the second on the shape.
-    EXPECT_LT((result.nearest_points[0] - brute.pointOnB).norm(), 1e-3) << name;
-    if (name != "cylinder") {
-      EXPECT_LT((result.nearest_points[1] - brute.pointOnA).norm(), 1e-3) << name;
+    for (const fcl::GJKSolverType solver : {fcl::GST_LIBCCD, fcl::GST_INDEP}) {
+      fcl::DistanceRequestd request(true);
+      request.gjk_solver_type = solver;
+      fcl::DistanceResultd result;
+      fcl::distance(&shape, &octree, request, result);
+      const double error = result.min_distance - brute.distance;
+      EXPECT_GE(error, -kDistanceTol) << name;  // FCL's points are real points
+      double& worst = (solver == fcl::GST_LIBCCD ? worstLibccd : worstIndep)[name];
+      worst = std::max(worst, error);
+      // Reversed (#504): the first point is on the map, the second at the distance from it.
+      EXPECT_LT(distanceToLeaves(leaves, result.nearest_points[0]), 1e-9) << name;
+      EXPECT_NEAR(distanceToLeaves(leaves, result.nearest_points[1]), result.min_distance,
+                  kDistanceTol)
+          << name;
     }
   }
   EXPECT_GT(cases, 80);
-  for (const char* name : {"sphere", "box", "capsule", "cone"}) EXPECT_LT(worst[name], 2e-6);
-  EXPECT_GT(worst["cylinder"], 3e-4);  // the wrong cylinder result is still there
-  EXPECT_LT(worst["cylinder"], 4e-4);
+  for (const char* name : {"sphere", "box", "capsule", "cone", "cylinder"})
+    EXPECT_LT(worstIndep[name], kDistanceTol) << name;
+  for (const char* name : {"sphere", "box", "capsule", "cone"})
+    EXPECT_LT(worstLibccd[name], 2e-6) << name;
+  EXPECT_GT(worstLibccd["cylinder"], 3e-4);  // the wrong cylinder distance is still there
+  EXPECT_LT(worstLibccd["cylinder"], 4e-4);
 }
 
 }  // namespace
