@@ -82,14 +82,14 @@ bool closestPoint(const Shape& shape, const Vector3& p, Vector3& s) {
       return true;
     }
     case ShapeType::Cylinder: {
-      const double rho = std::hypot(p.x(), p.y());
+      const double rho = std::sqrt(p.x() * p.x() + p.y() * p.y());
       if (rho <= r && std::abs(p.z()) <= halfLength) return false;
       const double scale = rho > r ? r / rho : 1.0;
       s = {scale * p.x(), scale * p.y(), std::clamp(p.z(), -halfLength, halfLength)};
       return true;
     }
     case ShapeType::Cone: {
-      const double rho = std::hypot(p.x(), p.y());
+      const double rho = std::sqrt(p.x() * p.x() + p.y() * p.y());
       const double z = p.z();
       if (std::abs(z) <= halfLength && rho <= r * (halfLength - z) / size.z()) return false;
       // In the half-plane (ρ, z): slant edge apex (0, L/2) – rim (r, −L/2), base edge
@@ -119,11 +119,26 @@ double lowerBound(const Shape& shape, const SE3& X_MS, const Vector3& c, double 
   const Vector3 p = X_MS.actInvPoint(c);
   Vector3 s;
   if (!closestPoint(shape, p, s)) return -kInfinity;
+  // With v = p − s, d = |v| and n = R v / d: n·(c − s) = d and h ‖n‖₁ = h ‖R v‖₁ / d.
   const Vector3 v = p - s;
   const double d = v.norm();
-  const Vector3 n = X_MS.R * (v / d);
-  const double bound = d - h * n.lpNorm<1>();
+  const double bound = d - h * (X_MS.R * v).lpNorm<1>() / d;
   return bound > 0.0 ? bound : -kInfinity;
+}
+
+/// The bound one alternating projection further, for a cube about to reach the narrow phase:
+/// q = the cube's point nearest s (s nearest c as above), s' = the shape's point nearest q,
+/// n' = (q − s') / |q − s'|, bound n'·(c − s') − h ‖n'‖₁; the larger of the two bounds. It is
+/// exact for a cube under a flat face even when the cube's centre is beyond the face's edge.
+double refinedBound(const Shape& shape, const SE3& X_MS, const Vector3& c, double h, double bound) {
+  Vector3 s, s2;
+  if (!closestPoint(shape, X_MS.actInvPoint(c), s)) return bound;
+  const Vector3 q =
+      X_MS.actPoint(s).cwiseMax(c - Vector3::Constant(h)).cwiseMin(c + Vector3::Constant(h));
+  const Vector3 pq = X_MS.actInvPoint(q);
+  if (!closestPoint(shape, pq, s2)) return bound;
+  const Vector3 w = X_MS.R * (pq - s2);  // n' |q − s'|
+  return std::max(bound, (w.dot(c - X_MS.actPoint(s2)) - h * w.lpNorm<1>()) / w.norm());
 }
 
 }  // namespace
@@ -329,6 +344,7 @@ struct OccupancyQuery::Impl {
   std::array<Entry, 8 * kLevels> stack;
 
   Impl() {
+    solver.enableCachedGuess(true);  // neighbouring voxels: the last direction is a good start
     for (int level = 0; level < kLevels; ++level) {
       voxels[level] = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
       voxelObjects[level] = std::make_unique<fcl::CollisionObjectd>(voxels[level]);
@@ -467,6 +483,8 @@ bool occupancyDistance(const OccupancyMap& map, const SE3& X_WM, const Shape& sh
     if (entry.bound >= best - kTieTolerance) continue;  // best improved since it was pushed
     const MapNode& node = nodes[entry.node];
     if (node.childCount == 0) {
+      if (refinedBound(shape, X_MS, node.center, node.half, entry.bound) >= best - kTieTolerance)
+        continue;
       const SE3 X_WB{X_WM.R, X_WM.actPoint(node.center)};
       if (!q.separated(shape, node.level, node.half, X_WB, q.candidate)) {
         // Contact: FCL's signed distance (libccd EPA, which allocates its polytope), as for
