@@ -22,13 +22,14 @@ struct Scene {
 
 /// Reads `count` numbers, then optionally three more (roll pitch yaw); anything else is an error.
 std::vector<double> numbers(std::istringstream& in, int count, bool rotation,
-                            const std::string& file, int line, const std::string& usage) {
+                            const std::string& file, int line, const std::string& keyword,
+                            const std::string& usage) {
   std::vector<double> values;
   for (double v; in >> v;) values.push_back(v);
   const bool complete = static_cast<int>(values.size()) == count ||
                         (rotation && static_cast<int>(values.size()) == count + 3);
   if (!in.eof() || !complete)
-    throw LoadError(file, line, "statement", "expected '" + usage + "'",
+    throw LoadError(file, line, keyword, "expected '" + usage + "'",
                     "lengths in metres and angles in radians, separated by spaces");
   if (rotation && static_cast<int>(values.size()) == count) values.insert(values.end(), 3, 0.0);
   return values;
@@ -55,7 +56,7 @@ Scene readScene(const std::string& file) {
     std::string keyword;
     if (!(words >> keyword)) continue;
     if (keyword == "resolution") {
-      scene.resolution = numbers(words, 1, false, file, line, "resolution EDGE")[0];
+      scene.resolution = numbers(words, 1, false, file, line, keyword, "resolution EDGE")[0];
       continue;
     }
     if (scene.resolution <= 0.0)
@@ -63,14 +64,15 @@ Scene readScene(const std::string& file) {
                       "start the scene with 'resolution EDGE'");
     MapPrimitive primitive;
     if (keyword == "box") {
-      const auto v = numbers(words, 6, true, file, line, "box HX HY HZ X Y Z [ROLL PITCH YAW]");
+      const auto v =
+          numbers(words, 6, true, file, line, keyword, "box HX HY HZ X Y Z [ROLL PITCH YAW]");
       primitive = {Shape::box(v[0], v[1], v[2]), pose(v, 3)};
     } else if (keyword == "sphere") {
-      const auto v = numbers(words, 4, false, file, line, "sphere R X Y Z");
+      const auto v = numbers(words, 4, false, file, line, keyword, "sphere R X Y Z");
       primitive = {Shape::sphere(v[0]), {Matrix3::Identity(), Vector3(v[1], v[2], v[3])}};
     } else if (keyword == "cylinder" || keyword == "capsule" || keyword == "cone") {
       const auto v = numbers(
-          words, 5, true, file, line,
+          words, 5, true, file, line, keyword,
           keyword + " R " + (keyword == "cone" ? "HEIGHT" : "LENGTH") + " X Y Z [ROLL PITCH YAW]");
       const Shape shape = keyword == "cylinder"  ? Shape::cylinder(v[0], v[1])
                           : keyword == "capsule" ? Shape::capsule(v[0], v[1])

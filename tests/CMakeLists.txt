@@ -35,7 +35,10 @@ if(COSMOS_BUILD_TESTS)
   target_link_libraries(test_collision PRIVATE cosmos_collision fcl octomap octomath
                                                GTest::gtest_main)
   target_include_directories(test_collision PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(test_collision PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
+  target_compile_definitions(test_collision PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
+                             COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
+                             COSMOS_MAKE_MAP="$<TARGET_FILE:cosmos-make-map>")
+  add_dependencies(test_collision cosmos-make-map)
   gtest_discover_tests(test_collision DISCOVERY_TIMEOUT 60)
 
   add_executable(test_app app/dynamics_command_test.cpp app/compare_command_test.cpp)

@@ -10,7 +10,10 @@
 #include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
 
+#include <sys/wait.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -316,6 +319,66 @@ TEST(MakeOccupancyMap, Errors) {
                 ": occupancy map: cannot write the file (hint: check that the directory "
                 "exists and is writable)");
   EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+// ---- cosmos-make-map ----------------------------------------------------------------------------
+
+/// Runs cosmos-make-map; returns its exit code and its standard error in `error`.
+int runMakeMap(const std::string& scene, const std::string& output, std::string& error) {
+  const std::string errorFile = tempPath("cosmos_make_map.err");
+  const std::string command = std::string(COSMOS_MAKE_MAP) + " '" + scene + "' '" + output +
+                              "' > /dev/null 2> '" + errorFile + "'";
+  const int status = std::system(command.c_str());
+  std::ifstream in(errorFile);
+  error.assign(std::istreambuf_iterator<char>(in), {});
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string fileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// The committed room map is what the committed scene makes, byte for byte.
+TEST(MakeMapTool, RoomSceneReproducesTheCommittedMap) {
+  const std::string maps = std::string(COSMOS_WORLDS_DIR) + "/maps/";
+  const std::string output = tempPath("cosmos_room.bt");
+  std::string error;
+  ASSERT_EQ(runMakeMap(maps + "room.scene", output, error), 0) << error;
+  EXPECT_EQ(fileBytes(output), fileBytes(maps + "room.bt"));
+  const auto room = loadOccupancyMap(output);
+  EXPECT_DOUBLE_EQ(room->resolution, 0.02);
+  EXPECT_LT((room->boundsMin - Vector3(-1.6, -2.1, -0.14)).norm(), 1e-9);
+  EXPECT_LT((room->boundsMax - Vector3(2.6, 2.1, 2.46)).norm(), 1e-9);
+}
+
+TEST(MakeMapTool, SceneErrorsNameTheLine) {
+  struct Case {
+    const char* text;
+    std::string error;  // after "error: SCENE"
+  };
+  const std::vector<Case> cases = {
+      {"resolution 0.02\nbox 0.1 0.1\n",
+       ":2: box: expected 'box HX HY HZ X Y Z [ROLL PITCH YAW]' (hint: lengths in metres and "
+       "angles in radians, separated by spaces)"},
+      {"box 0.1 0.1 0.1 0 0 0\n",
+       ":1: box: comes before the resolution (hint: start the scene with 'resolution EDGE')"},
+      {"resolution 0.02\n# a comment\nsphere -1 0 0 0\n",
+       ":3: sphere: sphere radius is -1 (must be positive and finite) (hint: the sizes come "
+       "first, then the centre)"},
+      {"resolution 0.02\npyramid 1 2 3\n",
+       ":2: pyramid: unknown statement (hint: one of resolution, box, sphere, cylinder, capsule, "
+       "cone)"},
+      {"resolution 0.02\n",
+       ": scene: no primitive (hint: add a box, sphere, cylinder, capsule or cone)"},
+  };
+  const std::string scene = tempPath("cosmos_bad.scene");
+  for (const Case& c : cases) {
+    std::ofstream(scene) << c.text;
+    std::string error;
+    EXPECT_EQ(runMakeMap(scene, tempPath("cosmos_bad_scene.bt"), error), 2) << c.text;
+    EXPECT_EQ(error, "error: " + scene + c.error + "\n") << c.text;
+  }
 }
 
 // ---- Loading ------------------------------------------------------------------------------------
