@@ -408,9 +408,10 @@ struct OccupancyQuery::Impl {
   /// The placed shape and the voxel cube (level, half edge h) at X_WB when they are apart: FCL's
   /// sphere–box closed form, else FCL's own GJK (GST_INDEP), on stack objects. Not libccd's GJK,
   /// which FCL's distance() uses: against the exact segment–box distance it is off by up to
-  /// 5.9 mm for capsule–box (16 % of random cases beyond 1e-6 m) and by up to 0.05 m for
-  /// cylinder–box, where GST_INDEP is exact to 1e-11 m and 1e-5 m (dense surface sampling); see
-  /// collision/README.md. Returns false on contact, leaving `out` partly written.
+  /// 5.9 mm for capsule–box (16 % of random cases beyond 1e-6 m, 2 % beyond 1e-5 m), and for
+  /// cylinder–box by up to 0.05 m against GST_INDEP, which is exact to 1e-11 m for capsules and
+  /// within 1e-5 m of a dense surface sampling for cylinders (collision/README.md). Returns false
+  /// on contact, leaving `out` partly written.
   bool separated(const Shape& shape, int level, double h, const SE3& X_WB, ShapeDistance& out) {
     const fcl::Boxd& cube = voxel(level, h);
     const fcl::Transform3d tfVoxel = detail::toFcl(X_WB);

@@ -1,7 +1,8 @@
 // The PUMA 560's 17 link primitives against the room map (worlds/maps/room.bt, 2 cm voxels) at
 // ρ0 = 0.1 m, at a few postures: the exact branch-and-bound query (occupancyDistance, what
-// computeProximity uses) against the dynamicEDT3D field (edtDistance), and computeProximity with
-// the room as its only obstacle. Counters: pairs within ρ0, narrow-phase calls, and for the field
+// computeProximity uses) against the dynamicEDT3D field (edtDistance, surface samples 2 cm and
+// 4 cm apart), and computeProximity with the room as its only obstacle, without and with the
+// PUMA's self pairs. Counters: pairs within ρ0, narrow-phase calls, and for the field
 // its largest distance error against the exact query and the pairs it gets wrong side of ρ0.
 //
 //   ./build/tests/bench_occupancy --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -123,10 +124,10 @@ void fieldQuery(benchmark::State& state, int p, bool fine) {
   state.counters["wrong_side_of_rho0"] = wrongSide;
 }
 
-void computeProximityRoom(benchmark::State& state, int p) {
+void computeProximityRoom(benchmark::State& state, int p, bool selfPairs) {
   const Setup& s = setup();
   CollisionModel world = s.links;
-  world.selfPairs.clear();  // the room only
+  if (!selfPairs) world.selfPairs.clear();
   world.addObstacle("room", Shape::occupancyMap(s.room), SE3{});
   CollisionData cdata(world);
   for (auto _ : state) {
@@ -157,7 +158,11 @@ int registerAll() {
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("Edt4cm/" + name).c_str(), fieldQuery, p, false)
         ->Unit(benchmark::kMicrosecond);
-    benchmark::RegisterBenchmark(("ComputeProximity/" + name).c_str(), computeProximityRoom, p)
+    benchmark::RegisterBenchmark(("ComputeProximity/" + name).c_str(), computeProximityRoom, p,
+                                 false)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("ComputeProximityWithSelf/" + name).c_str(), computeProximityRoom,
+                                 p, true)
         ->Unit(benchmark::kMicrosecond);
   }
   benchmark::RegisterBenchmark("LoadRoom", loadRoom)->Unit(benchmark::kMillisecond)->Iterations(3);
