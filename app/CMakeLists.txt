@@ -18,3 +18,6 @@ target_compile_definitions(cosmos PRIVATE COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DI
 
 # The replay page (replay.cpp, and the embedded page when Node.js and npm are found).
 include(replay_page/replay_page.cmake)
+# The occupancy-map generator (worlds/maps/README.md): collision only.
+add_executable(cosmos-make-map make_map_main.cpp)
+target_link_libraries(cosmos-make-map PRIVATE cosmos_collision)

@@ -218,6 +218,9 @@ ReplayShape toReplayShape(const Shape& s) {
     case ShapeType::ConvexMesh:
       r.type = ReplayShapeType::Mesh;
       break;
+    case ShapeType::OccupancyMap:
+      throw LoadError("", 0, "replay scene", "occupancy-map obstacles are not drawn yet",
+                      "replay a world without the map");
   }
   r.size = {s.size.x(), s.size.y(), s.size.z()};
   if (r.type == ReplayShapeType::Mesh && s.triangleMesh) {

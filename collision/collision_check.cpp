@@ -47,6 +47,7 @@ double shapeBoundingRadius(const Shape& shape) {
     case ShapeType::ConvexMesh:
       return meshHalfExtents(*shape.triangleMesh).norm();
     case ShapeType::HalfSpace:
+    case ShapeType::OccupancyMap:
       break;
   }
   return kInfinity;
@@ -71,6 +72,7 @@ Vector3 boundingHalfExtents(const Shape& shape) {
     case ShapeType::ConvexMesh:
       return meshHalfExtents(*shape.triangleMesh);
     case ShapeType::HalfSpace:
+    case ShapeType::OccupancyMap:
       break;
   }
   return Vector3::Constant(kInfinity);

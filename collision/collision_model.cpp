@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "collision/fcl_bridge.hpp"
+#include "collision/occupancy_map.hpp"
 #include "core/error.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"
@@ -188,6 +189,7 @@ struct CollisionData::Impl {
   fcl::DistanceResultd result;
   fcl::CollisionResultd contacts;  // general meshes in contact
   ShapeDistance distance;
+  OccupancyQuery occupancy;
 };
 
 CollisionData::CollisionData(const CollisionModel& model)
@@ -255,8 +257,14 @@ void queryPair(const CollisionModel& model, CollisionData& data, const Collision
   const Shape& shapeB =
       pair.self ? model.geometries[pair.other].shape : model.obstacles[pair.other].shape;
   const SE3& X_WB = pair.self ? data.oMg[pair.other] : data.oMo[pair.other];
-  detail::shapeDistance(geometry.shape, data.oMg[pair.geometry], objA, shapeB, X_WB, objB,
-                        impl.requests, impl.result, impl.contacts, impl.distance);
+  if (shapeB.type == ShapeType::OccupancyMap) {
+    if (!occupancyDistance(*shapeB.map, X_WB, geometry.shape, data.oMg[pair.geometry], rho0,
+                           impl.occupancy, impl.distance))
+      return;
+  } else {
+    detail::shapeDistance(geometry.shape, data.oMg[pair.geometry], objA, shapeB, X_WB, objB,
+                          impl.requests, impl.result, impl.contacts, impl.distance);
+  }
   if (impl.distance.distance >= rho0) return;
   Proximity& p = data.proximities[data.count++];
   p.geometry = pair.geometry;

@@ -52,6 +52,8 @@ std::shared_ptr<fcl::CollisionGeometryd> makeFclGeometry(const Shape& shape) {
           std::make_shared<const std::vector<Vector3>>(mesh.vertices),
           static_cast<int>(mesh.triangles.size()), faces);
     }
+    case ShapeType::OccupancyMap:
+      return makeMapBoundsGeometry(*shape.map);
   }
   throw std::invalid_argument("makeFclGeometry: unknown shape type");
 }
@@ -105,9 +107,10 @@ Vector3 supportPoint(const Shape& shape, const Vector3& u) {
       return *best;
     }
     case ShapeType::HalfSpace:
+    case ShapeType::OccupancyMap:
       break;
   }
-  throw std::invalid_argument("supportPoint: a half-space has no support point");
+  throw std::invalid_argument("supportPoint: a half-space or a map has no support point");
 }
 
 namespace {
@@ -149,6 +152,8 @@ void shapeDistance(const Shape& a, const SE3& X_WA, const fcl::CollisionObjectd&
                    const Shape& b, const SE3& X_WB, const fcl::CollisionObjectd& objB,
                    const DistanceRequests& requests, fcl::DistanceResultd& result,
                    fcl::CollisionResultd& contacts, ShapeDistance& out) {
+  if (a.type == ShapeType::OccupancyMap || b.type == ShapeType::OccupancyMap)
+    throw std::invalid_argument("shapeDistance: occupancy maps are queried by occupancyDistance");
   if (a.type == ShapeType::HalfSpace || b.type == ShapeType::HalfSpace) {
     if (a.type == b.type)
       throw std::invalid_argument("shapeDistance: two half-spaces have no closest points");

@@ -12,6 +12,8 @@
 
 namespace cosmos {
 
+struct OccupancyMap;  // collision/occupancy_map.hpp
+
 enum class ShapeType {
   Sphere,      ///< size = (radius, 0, 0) [m], centred on the shape frame origin
   Box,         ///< size = (half-extent x, y, z) [m], centred on the origin, edges along the axes
@@ -21,6 +23,8 @@ enum class ShapeType {
   HalfSpace,   ///< the solid z ≤ 0 of the shape frame; size unused (zero)
   Mesh,        ///< a triangle mesh (a surface: need not be closed); size unused (zero)
   ConvexMesh,  ///< a closed convex triangle mesh (checkConvexMesh); size unused (zero)
+  /// the occupied voxels of `map` (collision/occupancy_map.hpp) in its map frame; size unused
+  OccupancyMap,
 };
 
 /// One primitive or mesh in its shape frame. Build with the factories, which do not validate;
@@ -31,6 +35,8 @@ struct Shape {
   /// Vertices in the shape frame [m], for Mesh and ConvexMesh only (null otherwise); shared,
   /// never modified, by every copy of the shape.
   std::shared_ptr<const TriangleMesh> triangleMesh;
+  /// ShapeType::OccupancyMap only: the map (loadOccupancyMap), shared between obstacles
+  std::shared_ptr<const OccupancyMap> map = nullptr;
 
   static Shape sphere(double radius) { return {ShapeType::Sphere, {radius, 0.0, 0.0}, {}}; }
   static Shape box(double halfX, double halfY, double halfZ) {
@@ -56,9 +62,13 @@ struct Shape {
   static Shape convexMesh(std::shared_ptr<const TriangleMesh> hull) {
     return {ShapeType::ConvexMesh, Vector3::Zero(), std::move(hull)};
   }
+  static Shape occupancyMap(std::shared_ptr<const OccupancyMap> map) {
+    return {ShapeType::OccupancyMap, Vector3::Zero(), {}, std::move(map)};
+  }
 };
 
-/// "sphere", "box", "cylinder", "capsule", "cone", "half-space", "mesh" or "convex mesh".
+/// "sphere", "box", "cylinder", "capsule", "cone", "half-space", "mesh", "convex mesh" or
+/// "occupancy map".
 const char* shapeTypeName(ShapeType type);
 
 /// Throws LoadError naming `element` (and `file`, when given) when a size the type uses is zero,

@@ -31,9 +31,17 @@ if(COSMOS_BUILD_TESTS)
   endif()
 
   file(GLOB COSMOS_COLLISION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/collision/*_test.cpp)
+  # FCL and OctoMap directly too: the occupancy-map tests read maps back and try FCL's OcTree.
+  find_package(fcl REQUIRED)
+  find_package(octomap REQUIRED)
   add_executable(test_collision allocation_counter.cpp ${COSMOS_COLLISION_TESTS})
-  target_link_libraries(test_collision PRIVATE cosmos_collision GTest::gtest_main)
-  target_compile_definitions(test_collision PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
+  target_link_libraries(test_collision PRIVATE cosmos_collision fcl octomap octomath
+                                               GTest::gtest_main)
+  target_include_directories(test_collision PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_collision PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
+                             COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
+                             COSMOS_MAKE_MAP="$<TARGET_FILE:cosmos-make-map>")
+  add_dependencies(test_collision cosmos-make-map)
   gtest_discover_tests(test_collision DISCOVERY_TIMEOUT 60)
 
   file(GLOB COSMOS_FIELDS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fields/*_test.cpp)
@@ -98,4 +106,8 @@ if(COSMOS_BUILD_BENCHMARKS)
   target_link_libraries(bench_planner PRIVATE cosmos_app benchmark::benchmark)
   target_compile_definitions(bench_planner PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
                                                    COSMOS_MBM_DIR="${COSMOS_MBM_DIR}")
+  add_executable(bench_occupancy bench/bench_occupancy.cpp)
+  target_link_libraries(bench_occupancy PRIVATE cosmos_collision benchmark::benchmark)
+  target_compile_definitions(bench_occupancy PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
+                                                     COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 endif()
