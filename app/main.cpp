@@ -2,14 +2,18 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "app/atomic_file.hpp"
 #include "app/benchmark_command.hpp"
 #include "app/compare_command.hpp"
 #include "app/dynamics_command.hpp"
+#include "app/run_command.hpp"
+#include "app/world.hpp"
 #include "core/error.hpp"
 #include "core/urdf.hpp"
 
@@ -85,6 +89,32 @@ int runBenchmarkMbm(const cosmos::MbmBenchmarkOptions& options, const std::strin
   return 0;
 }
 
+// Every problem of every file, one `file:line:column: message` per line on stderr; exit 2 if any.
+int runValidate(const std::vector<std::string>& files) {
+  int bad = 0;
+  for (const std::string& file : files) {
+    try {
+      const cosmos::WorldSpec world = cosmos::loadWorld(file);
+      std::cout << file << ": ok (" << world.robot.urdf << ", " << world.obstacles.size()
+                << " obstacles, "
+                << (world.trajectory ? std::string("a trajectory")
+                                     : std::to_string(world.goals.size()) + " goals")
+                << ")\n";
+    } catch (const cosmos::WorldError& e) {
+      ++bad;
+      for (const cosmos::Problem& p : e.problems()) std::cerr << p.format() << "\n";
+    } catch (const cosmos::LoadError& e) {
+      ++bad;
+      std::cerr << e.what() << "\n";
+    }
+  }
+  if (bad > 0) {
+    std::cerr << bad << " of " << files.size() << " world files have problems\n";
+    return 2;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -150,6 +180,39 @@ int main(int argc, char** argv) {
   mbm->add_option("--recheck", mbmOptions.recheckResolution,
                   "Re-check every path at this resolution [rad] (0: no re-check)");
 
+  std::vector<std::string> validateFiles;
+  CLI::App* validate = app.add_subcommand(
+      "validate",
+      "Check world files without running them: every problem as file:line:column: message "
+      "(exit 2 if any)");
+  validate->add_option("worlds", validateFiles, "WORLD.yaml files")->required();
+
+  cosmos::RunArguments runArgs;
+  std::uint64_t runSeed = 0;
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "Run one world: print a summary; exit 0 if its success criteria hold, 1 if not, 2 for bad "
+      "input");
+  run->add_option("world", runArgs.world, "WORLD.yaml")->required();
+  CLI::Option* seedOption =
+      run->add_option("--seed", runSeed, "Seed (default: simulation.seed of the world)");
+  run->add_option("--controller", runArgs.controller,
+                  "Control law instead of the world's: khatib or a nakanishi law");
+  run->add_option("--out", runArgs.out,
+                  "Record every sample: FILE.json (run file) or FILE.csv (+ FILE.pairs.csv, "
+                  "FILE.events.csv)");
+  run->add_option("--summary", runArgs.summary, "Write the summary as JSON");
+  run->add_flag("--quiet", runArgs.quiet, "Print nothing (exit code and files only)");
+
+  std::string exportRun, exportFormat = "csv", exportOut;
+  CLI::App* exportCommand = app.add_subcommand(
+      "export", "Convert a run file (cosmos run --out RUN.json) to CSV or JSON, losslessly");
+  exportCommand->add_option("run", exportRun, "RUN.json")->required();
+  exportCommand->add_option("--format", exportFormat, "csv or json")
+      ->check(CLI::IsMember({"csv", "json"}));
+  exportCommand->add_option("--out", exportOut,
+                            "Output file (default: RUN.csv, or RUN.export.json)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -158,11 +221,20 @@ int main(int argc, char** argv) {
   }
   try {
     if (*dynamics) return runDynamics(urdf, states, frame, out, floating);
+    if (*validate) return runValidate(validateFiles);
+    if (*run) {
+      if (*seedOption) runArgs.seed = runSeed;
+      return cosmos::runWorld(runArgs);
+    }
+    if (*exportCommand) return cosmos::runExport(exportRun, exportFormat, exportOut);
     if (*compare) {
       if (cosmos1987) compareOptions.rates = cosmos::RateOptions::cosmos1987();
       return runCompare(compareOptions, compareJson);
     }
     if (*mbm) return runBenchmarkMbm(mbmOptions, mbmReport);
+  } catch (const cosmos::WorldError& e) {
+    for (const cosmos::Problem& p : e.problems()) std::cerr << p.format() << "\n";
+    return 2;
   } catch (const cosmos::LoadError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
