@@ -21,6 +21,7 @@ find_package(urdfdom REQUIRED)
 add_subdirectory(core)
 add_subdirectory(collision)
 add_subdirectory(fields)
+add_subdirectory(planner)
 add_subdirectory(app)
 
 if(COSMOS_BUILD_TESTS OR COSMOS_BUILD_BENCHMARKS)

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/atomic_file.hpp"
+#include "collision/occupancy_map.hpp"
 #include "core/error.hpp"
 
 namespace cosmos {
@@ -64,6 +65,12 @@ json shapeJson(const Shape& shape) {
            {"triangles", triangles}};
       break;
     }
+    case ShapeType::OccupancyMap:  // the map file, not its voxels
+      j = {{"type", "occupancy_map"},
+           {"file", shape.map->file},
+           {"resolution", shape.map->resolution},
+           {"threshold", shape.map->occupancyThreshold}};
+      break;
   }
   return j;
 }

@@ -27,6 +27,8 @@ const char* shapeTypeName(ShapeType type) {
       return "mesh";
     case ShapeType::ConvexMesh:
       return "convex mesh";
+    case ShapeType::OccupancyMap:
+      return "occupancy map";
   }
   return "unknown";
 }
@@ -75,6 +77,11 @@ void checkShape(const Shape& shape, const std::string& element, const std::strin
         checkMesh(*shape.triangleMesh, element, file);
       else
         checkConvexMesh(*shape.triangleMesh, element, file);
+      return;
+    case ShapeType::OccupancyMap:
+      if (!shape.map)
+        throw LoadError(file, 0, element, "occupancy map shape without a map",
+                        "make it with Shape::occupancyMap(loadOccupancyMap(path))");
       return;
   }
   throw LoadError(file, 0, element, "unknown shape type", {});

@@ -1,6 +1,9 @@
 # Tests: one GoogleTest executable per module, run by CTest. Benchmarks are built here too but never
 # run by CTest: timing never decides a test.
 set(COSMOS_ROBOTS_DIR "${PROJECT_SOURCE_DIR}/worlds/robots")
+# The MotionBenchMaker problems (not in the repository): the planner's MBM test and benchmark.
+set(COSMOS_MBM_DIR "${PROJECT_SOURCE_DIR}/../shared/benchmarks/mbm" CACHE PATH
+    "MotionBenchMaker problems folder (index.json, FAMILY.json, validity.json)")
 
 if(COSMOS_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -28,9 +31,17 @@ if(COSMOS_BUILD_TESTS)
   endif()
 
   file(GLOB COSMOS_COLLISION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/collision/*_test.cpp)
+  # FCL and OctoMap directly too: the occupancy-map tests read maps back and try FCL's OcTree.
+  find_package(fcl REQUIRED)
+  find_package(octomap REQUIRED)
   add_executable(test_collision allocation_counter.cpp ${COSMOS_COLLISION_TESTS})
-  target_link_libraries(test_collision PRIVATE cosmos_collision GTest::gtest_main)
-  target_compile_definitions(test_collision PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
+  target_link_libraries(test_collision PRIVATE cosmos_collision fcl octomap octomath
+                                               GTest::gtest_main)
+  target_include_directories(test_collision PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_collision PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
+                             COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
+                             COSMOS_MAKE_MAP="$<TARGET_FILE:cosmos-make-map>")
+  add_dependencies(test_collision cosmos-make-map)
   gtest_discover_tests(test_collision DISCOVERY_TIMEOUT 60)
 
   file(GLOB COSMOS_FIELDS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fields/*_test.cpp)
@@ -39,10 +50,19 @@ if(COSMOS_BUILD_TESTS)
   target_include_directories(test_fields PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_fields PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
   gtest_discover_tests(test_fields DISCOVERY_TIMEOUT 60)
+  # The planner suite; its MotionBenchMaker test reads COSMOS_MBM_DIR (skipped when absent).
+  file(GLOB COSMOS_PLANNER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/planner/*.cpp)
+  add_executable(test_planner allocation_counter.cpp ${COSMOS_PLANNER_TESTS})
+  target_link_libraries(test_planner PRIVATE cosmos_planner cosmos_app GTest::gtest_main)
+  target_include_directories(test_planner PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_planner PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
+                                                  COSMOS_MBM_DIR="${COSMOS_MBM_DIR}")
+  gtest_discover_tests(test_planner DISCOVERY_TIMEOUT 60)
 
   add_executable(test_app allocation_counter.cpp app/dynamics_command_test.cpp
                           app/compare_command_test.cpp app/world_test.cpp app/episode_test.cpp
-                          app/run_command_test.cpp app/batch_test.cpp)
+                          app/run_command_test.cpp app/batch_test.cpp
+                          app/bundled_worlds_test.cpp)
   target_link_libraries(test_app PRIVATE cosmos_app GTest::gtest_main)
   target_include_directories(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_app PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
@@ -50,6 +70,24 @@ if(COSMOS_BUILD_TESTS)
                                                COSMOS_EXE="$<TARGET_FILE:cosmos>")
   add_dependencies(test_app cosmos)
   gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60)
+
+  # The replay page: scene JSON and recording always; the written page only when it is embedded
+  # (Node.js and npm at configure time); the browser test only when Chromium is found.
+  find_package(PNG REQUIRED)
+  find_program(COSMOS_CHROMIUM NAMES chromium chromium-browser)
+  add_executable(test_replay app/replay_page_test.cpp)
+  target_link_libraries(test_replay PRIVATE cosmos_app cosmos_fields PNG::PNG GTest::gtest_main)
+  target_compile_definitions(test_replay PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
+                                                  COSMOS_CHROMIUM="${COSMOS_CHROMIUM}")
+  set(COSMOS_REPLAY_TESTS "*")
+  if(NOT COSMOS_HAVE_REPLAY_PAGE)
+    set(COSMOS_REPLAY_TESTS "-ReplayPage.*:ReplayBrowser.*")
+  elseif(NOT COSMOS_CHROMIUM)
+    set(COSMOS_REPLAY_TESTS "-ReplayBrowser.*")
+    message(STATUS "Chromium not found: the replay page's browser test is not registered")
+  endif()
+  gtest_discover_tests(test_replay TEST_FILTER "${COSMOS_REPLAY_TESTS}" DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600)
 endif()
 
 if(COSMOS_BUILD_BENCHMARKS)
@@ -63,4 +101,18 @@ if(COSMOS_BUILD_BENCHMARKS)
   add_executable(bench_collision bench/bench_collision.cpp)
   target_link_libraries(bench_collision PRIVATE cosmos_collision benchmark::benchmark)
   target_compile_definitions(bench_collision PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
+  add_executable(bench_fields bench/bench_fields.cpp)
+  target_link_libraries(bench_fields PRIVATE cosmos_fields benchmark::benchmark)
+  target_compile_definitions(bench_fields PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
+  add_executable(bench_collision_mesh bench/bench_collision_mesh.cpp)
+  target_link_libraries(bench_collision_mesh PRIVATE cosmos_collision benchmark::benchmark)
+  target_compile_definitions(bench_collision_mesh PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
+  add_executable(bench_planner bench/bench_planner.cpp)
+  target_link_libraries(bench_planner PRIVATE cosmos_app benchmark::benchmark)
+  target_compile_definitions(bench_planner PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
+                                                   COSMOS_MBM_DIR="${COSMOS_MBM_DIR}")
+  add_executable(bench_occupancy bench/bench_occupancy.cpp)
+  target_link_libraries(bench_occupancy PRIVATE cosmos_collision benchmark::benchmark)
+  target_compile_definitions(bench_occupancy PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
+                                                     COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 endif()

@@ -315,6 +315,7 @@ std::vector<PrimitiveCase> aroundTheCube(const SE3& X_WC) {
       {"sphere_penetrating_face", Shape::sphere(0.05), place(at(0.03, 0.02, 0.13))},
       {"capsule_tilted", Shape::capsule(0.03, 0.2), place(rotated({1, 0, 0}, 0.3, {0.02, 0, 0.3}))},
       {"capsule_penetrating_face", Shape::capsule(0.05, 0.1), place(at(0.03, 0.02, 0.18))},
+      {"capsule_axis_through_face", Shape::capsule(0.03, 0.1), place(at(0.03, 0.02, 0.1))},
       {"box_tilted", Shape::box(0.05, 0.06, 0.07), place(at(0.05, 0.3, 0.1) * tilt)},
       {"box_penetrating_face", Shape::box(0.05, 0.05, 0.05), place(at(0.02, 0.01, 0.13))},
       {"cylinder_tilted", Shape::cylinder(0.04, 0.2), place(at(-0.3, 0.05, 0.1) * tilt)},
@@ -470,6 +471,57 @@ TEST(MeshDistance, FacePenetrationOfTwoMeshes) {
       computeShapeDistance(Shape::convexMesh(share(boxMesh(0.05, 0.05, 0.05))), X_WS, big, X_WB);
   EXPECT_NEAR(c.distance, -0.05, kExact);
   EXPECT_LT((c.normal - z).norm(), kExact);
+}
+
+// Resting on the top face within GJK's tolerance (1e-6 m), where FCL's distance reports contact
+// and its collision test finds no triangle: distance 0 to within that tolerance, the face's
+// normal, the points on the face.
+TEST(MeshDistance, TouchingWithinTheGjkTolerance) {
+  const Shape mesh = Shape::mesh(share(boxMesh(0.1, 0.1, 0.1)));
+  const SE3 X_WM = rotated(Vector3(1, 2, 3), 0.7, {1, 2, 3});
+  const Vector3 z = X_WM.R.col(2);
+  for (const double gap : {-1e-8, 0.0, 1e-8, 1e-7, 5e-7}) {
+    const std::vector<PrimitiveCase> resting = {
+        {"capsule", Shape::capsule(0.05, 0.1), X_WM * at(0.03, 0.02, 0.2 + gap)},
+        {"cylinder", Shape::cylinder(0.03, 0.1), X_WM * at(0.03, 0.02, 0.15 + gap)},
+        {"box", Shape::box(0.02, 0.03, 0.04), X_WM * at(0.03, 0.02, 0.14 + gap)},
+        {"mesh", Shape::mesh(share(boxMesh(0.02, 0.03, 0.04))), X_WM * at(0.03, 0.02, 0.14 + gap)},
+    };
+    for (const PrimitiveCase& c : resting) {
+      const std::string what = std::string(c.name) + " gap " + std::to_string(gap);
+      const ShapeDistance r = computeShapeDistance(mesh, X_WM, c.other, c.X_WO);
+      EXPECT_NEAR(r.distance, gap, 1e-6) << what;
+      EXPECT_LT((r.normal + z).norm(), 1e-6) << what;
+      for (const Vector3& p : {r.pointOnA, r.pointOnB}) {
+        const Vector3 local = X_WM.actInvPoint(p);
+        EXPECT_NEAR(local.z(), 0.1, 1e-6) << what;
+        EXPECT_LE((local.head<2>() - Vector3(0.03, 0.02, 0).head<2>()).norm(), 0.05) << what;
+      }
+      if (c.other.type == ShapeType::Capsule) {
+        EXPECT_LT((X_WM.actInvPoint(r.pointOnA) - Vector3(0.03, 0.02, 0.1)).norm(), 1e-5) << what;
+      }
+      const ShapeDistance s = computeShapeDistance(c.other, c.X_WO, mesh, X_WM);
+      EXPECT_NEAR(s.distance, r.distance, 1e-6) << what;
+      EXPECT_LT((s.normal - z).norm(), 1e-6) << what;
+    }
+  }
+}
+
+// Zero-area triangles (allowed in a general mesh) are left out of the hierarchy, and a sliver
+// on a face (sin of its angles below 1e-12: its edges stand in for it) changes nothing: the
+// same distances in and out of contact.
+TEST(MeshDistance, ZeroAreaTrianglesAndSliversChangeNothing) {
+  TriangleMesh slivers = boxMesh(0.1, 0.1, 0.1);
+  slivers.vertices.emplace_back(0.0, 0.0, 0.1);       // on the top face, between corners 4 and 7
+  slivers.vertices.emplace_back(-7e-14, 7e-14, 0.1);  // 1e-13 off that diagonal, on the face
+  slivers.triangles.insert(slivers.triangles.end(), {{4, 7, 8}, {4, 4, 5}, {8, 8, 8}, {4, 7, 9}});
+  const Shape clean = Shape::mesh(share(boxMesh(0.1, 0.1, 0.1)));
+  const Shape withSlivers = Shape::mesh(share(slivers));
+  for (const PrimitiveCase& c : aroundTheCube(SE3{})) {
+    const ShapeDistance a = computeShapeDistance(clean, SE3{}, c.other, c.X_WO);
+    const ShapeDistance b = computeShapeDistance(withSlivers, SE3{}, c.other, c.X_WO);
+    expectSame(b, a, 1e-12, 1e-12, 1e-12, c.name);
+  }
 }
 
 // ---- Brute force on sampled surfaces ---------------------------------------------------------
