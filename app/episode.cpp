@@ -1,4 +1,5 @@
 #include "app/episode.hpp"
+#include "app/format.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -634,18 +635,6 @@ EpisodeResult Episode::run() {
   s_->wallTime += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result();
 }
-
-namespace {
-
-std::string fixed(double x, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << x;
-  return s.str();
-}
-
-}  // namespace
 
 EpisodeResult Episode::result() const {
   const State& s = *s_;

@@ -1,4 +1,5 @@
 #include "app/run_file.hpp"
+#include "app/format.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -95,14 +96,6 @@ json motionJson(const ObstacleMotion& m) {
               {"phase", m.phase}};
   }
   return nullptr;
-}
-
-std::string fixed(double x, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << x;
-  return s.str();
 }
 
 }  // namespace
