@@ -1,5 +1,4 @@
 #include "app/episode.hpp"
-#include "app/format.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,6 +7,7 @@
 #include <random>
 #include <sstream>
 
+#include "app/format.hpp"
 #include "app/posture_gains.hpp"
 #include "core/controller_factory.hpp"
 #include "core/controller_khatib.hpp"

@@ -1,5 +1,4 @@
 #include "app/run_file.hpp"
-#include "app/format.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -9,6 +8,7 @@
 #include <sstream>
 
 #include "app/atomic_file.hpp"
+#include "app/format.hpp"
 #include "collision/occupancy_map.hpp"
 #include "core/error.hpp"
 
