@@ -7,6 +7,7 @@
 #include <random>
 #include <sstream>
 
+#include "app/format.hpp"
 #include "app/posture_gains.hpp"
 #include "core/controller_factory.hpp"
 #include "core/controller_khatib.hpp"
@@ -635,18 +636,6 @@ EpisodeResult Episode::run() {
   s_->wallTime += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result();
 }
-
-namespace {
-
-std::string fixed(double x, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << x;
-  return s.str();
-}
-
-}  // namespace
 
 EpisodeResult Episode::result() const {
   const State& s = *s_;

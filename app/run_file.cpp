@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/atomic_file.hpp"
+#include "app/format.hpp"
 #include "collision/occupancy_map.hpp"
 #include "core/error.hpp"
 
@@ -95,14 +96,6 @@ json motionJson(const ObstacleMotion& m) {
               {"phase", m.phase}};
   }
   return nullptr;
-}
-
-std::string fixed(double x, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << x;
-  return s.str();
 }
 
 }  // namespace
