@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "app/episode.hpp"
+#include "app/format.hpp"
 #include "app/run_file.hpp"
 #include "app/world.hpp"
 #include "core/controller_factory.hpp"
@@ -27,14 +28,6 @@ using nlohmann::json;
 namespace {
 
 constexpr int kReportVersion = 1;
-
-std::string fixed(double x, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << x;
-  return s.str();
-}
 
 // Nearest-rank percentile of sorted values.
 double percentile(const std::vector<double>& sorted, double p) {

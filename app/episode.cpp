@@ -147,10 +147,6 @@ CollisionModel buildCollision(const WorldSpec& w, const Model& model) {
   options.disabledLinkPairs = w.fields.disabledPairs;
   CollisionModel cmodel = loadCollisionModel(model, w.robot.urdf, options);
   for (const ObstacleSpec& o : w.obstacles) {
-    if (o.kind == ObstacleKind::OccupancyMap) {
-      throw LoadError(w.file, o.where.line, "obstacles." + o.name,
-                      "octomap obstacles are not available in this build");
-    }
     cmodel.addObstacle(o.name, o.shape, o.pose, o.motion);
   }
   return cmodel;

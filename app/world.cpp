@@ -12,6 +12,7 @@
 
 #include "collision/collision_model.hpp"
 #include "collision/mesh.hpp"
+#include "collision/occupancy_map.hpp"
 #include "core/controller_factory.hpp"
 #include "core/error.hpp"
 #include "core/trajectory.hpp"
@@ -641,14 +642,21 @@ void parseObstacle(Parser& P, const std::string& name, const WorldNode& node, Ob
       std::string file;
       if (readString(*n, r.path("file"), P.problems(), file)) o.file = P.resolvePath(*n, file);
     }
+    bool thresholdOk = true;
     if (P.number(r, "threshold", o.threshold, Bound::Positive) && o.threshold >= 1.0) {
       P.problems().add(node.find("threshold")->where,
                        r.path("threshold") + ": an occupancy probability must be in (0, 1)");
+      thresholdOk = false;
     }
-    P.problems().add(r.node().find("type")->where,
-                     r.path("type") +
-                         ": octomap obstacles are not available in this build yet "
-                         "(collision/ has no occupancy-map shape)");
+    if (!o.file.empty() && thresholdOk) {
+      // Read here, once: every episode (and every batch thread) shares the map.
+      try {
+        o.shape =
+            Shape::occupancyMap(loadOccupancyMap(o.file, "obstacle '" + name + "'", o.threshold));
+      } catch (const LoadError& e) {
+        P.problems().add(node.find("file")->where, r.path("file") + ": " + e.what());
+      }
+    }
   } else if (!type.empty()) {
     const std::string guess = closestMatch(type, obstacleTypes());
     const std::string list = joinList(obstacleTypes());
@@ -977,7 +985,7 @@ WorldSpec loadWorld(const std::string& path) {
       if (!obstacleRead[k]) continue;
       const ObstacleSpec& o = w.obstacles[k];
       try {
-        if (o.kind != ObstacleKind::OccupancyMap) checkShape(o.shape, "obstacles." + o.name);
+        checkShape(o.shape, "obstacles." + o.name);
         checkMotion(o.motion, "obstacles." + o.name + ".motion");
       } catch (const LoadError& e) {
         problems.add(o.where, e.what());
