@@ -1,0 +1,143 @@
+// Scenario tests: every bundled world (worlds/*.yaml) validates and meets its success criteria —
+// or, marked `expect: fail`, fails them as it says — on several seeds; the avoidance worlds fail
+// without their field (so the field is what passes them); the trap stalls; a run file replays the
+// same trajectory; the example of worlds/SCHEMA.md is a valid world.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "app/episode.hpp"
+#include "app/run_file.hpp"
+#include "temp_dir.hpp"
+
+namespace cosmos {
+namespace {
+
+const std::filesystem::path kWorlds = COSMOS_WORLDS_DIR;
+
+std::vector<std::string> bundledWorlds() {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(kWorlds)) {
+    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string pathOf(const std::string& name) { return (kWorlds / (name + ".yaml")).string(); }
+
+TEST(BundledWorlds, AllValidateFromTheCommandLine) {
+  const std::vector<std::string> names = bundledWorlds();
+  const std::vector<std::string> expected = {"panda_figure8", "panda_shelf", "puma_box",
+                                             "puma_room",     "puma_sphere", "puma_trap"};
+  for (const std::string& e : expected) {
+    EXPECT_NE(std::find(names.begin(), names.end(), e), names.end()) << e;
+  }
+  std::string command = "validate";
+  for (const std::string& n : names) {
+    command += ' ';
+    command += pathOf(n);
+  }
+  const test::CommandResult r = test::runCosmos(command);
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+}
+
+class EveryWorld : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryWorld, MeetsItsCriteriaOrFailsAsItSaysOnThreeSeeds) {
+  const WorldSpec world = loadWorld(pathOf(GetParam()));
+  const SuccessSpec& c = world.success;
+  // A world says what success means beyond reaching: a clearance or a tracking bound.
+  EXPECT_TRUE(c.minClearance || c.maxTrackingError || c.rmsTrackingError) << GetParam();
+  for (const std::uint64_t seed : {0, 1, 2}) {
+    const EpisodeResult r = runEpisode(world, seed);
+    EXPECT_FALSE(r.diverged) << GetParam() << " seed " << seed;
+    EXPECT_EQ(r.success, !r.expectFailure)
+        << GetParam() << " seed " << seed << ": "
+        << (r.failures.empty() ? std::string("passed") : r.failures.front());
+    if (!r.expectFailure) {
+      EXPECT_EQ(r.collisions, 0) << GetParam() << " seed " << seed;
+      EXPECT_EQ(r.reached, r.goals) << GetParam() << " seed " << seed;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Bundled, EveryWorld, ::testing::ValuesIn(bundledWorlds()),
+                         [](const auto& info) { return info.param; });
+
+class AvoidanceWorld : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(AvoidanceWorld, FailsWithoutItsField) {
+  WorldSpec world = loadWorld(pathOf(GetParam()));
+  const EpisodeResult with = runEpisode(world, 0);
+  ASSERT_TRUE(with.success) << GetParam();
+  EXPECT_LT(with.minClearance, with.clearanceRange) << "the field never acted";
+  world.fields.obstacle.eta = 0.0;
+  for (ObstacleSpec& o : world.obstacles) {
+    if (o.field) o.field->eta = 0.0;
+  }
+  const EpisodeResult without = runEpisode(world, 0);
+  EXPECT_FALSE(without.success) << GetParam() << ": passes without the field too";
+  EXPECT_LT(without.minClearance, with.minClearance) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Bundled, AvoidanceWorld,
+                         ::testing::Values("puma_box", "puma_sphere", "puma_room", "panda_figure8",
+                                           "panda_shelf"),
+                         [](const auto& info) { return info.param; });
+
+TEST(BundledWorlds, TrapStallsInFrontOfTheWallWithoutColliding) {
+  const EpisodeResult r = runEpisode(loadWorld(pathOf("puma_trap")), 0);
+  EXPECT_TRUE(r.expectFailure);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.reached, 0);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_GE(r.stalls, 1);
+  EXPECT_GE(r.minClearance, 0.02);  // held off the wall, not crashed into it
+  const auto stall = std::find_if(r.events.begin(), r.events.end(),
+                                  [](const Event& e) { return e.type == EventType::Stall; });
+  ASSERT_NE(stall, r.events.end());
+  EXPECT_EQ(stall->goal, 0);
+}
+
+TEST(BundledWorlds, RunFileReplaysTheSameTrajectory) {
+  test::TempDir tmp;
+  const test::CommandResult run = test::runCosmos(
+      "run " + pathOf("puma_sphere") + " --quiet --seed 5 --out " + tmp.file("run.json"));
+  ASSERT_EQ(run.exitCode, 0) << run.out;
+  const nlohmann::json doc = readRunFile(tmp.file("run.json"));
+  // The file names the world, the seed and the law: running them again gives every sample.
+  EpisodeOptions options;
+  options.controller = doc["controller"].get<std::string>();
+  options.record = true;
+  const EpisodeResult again = runEpisode(loadWorld(doc["world"]["file"].get<std::string>()),
+                                         doc["seed"].get<std::uint64_t>(), options);
+  const Recording& rec = again.recording;
+  ASSERT_EQ(doc["samples"]["count"].get<int>(), rec.samples());
+  for (int k = 0; k < rec.samples(); ++k) {
+    for (int j = 0; j < rec.nq; ++j) {
+      ASSERT_EQ(doc["samples"]["q"][k][j].get<double>(), rec.q[k * rec.nq + j]) << k;
+    }
+  }
+  EXPECT_EQ(doc["obstacles"][0]["motion"]["type"], "waypoints");
+}
+
+TEST(BundledWorlds, SchemaExampleIsAValidWorld) {
+  const std::string schema = test::readText((kWorlds / "SCHEMA.md").string());
+  const std::size_t begin = schema.find("```yaml\n");
+  ASSERT_NE(begin, std::string::npos);
+  const std::size_t end = schema.find("```", begin + 8);
+  std::string example = schema.substr(begin + 8, end - begin - 8);
+  // As if written in worlds/.
+  test::TempDir tmp;
+  const std::string robots = "urdf: " + (kWorlds / "robots").string() + "/";
+  example.replace(example.find("urdf: robots/"), 13, robots);
+  const WorldSpec w = loadWorld(tmp.write("example.yaml", example));
+  EXPECT_EQ(w.obstacles.size(), 1u);
+  EXPECT_EQ(w.goals.size(), 1u);
+}
+
+}  // namespace
+}  // namespace cosmos
