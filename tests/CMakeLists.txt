@@ -114,4 +114,7 @@ if(COSMOS_BUILD_BENCHMARKS)
   target_link_libraries(bench_occupancy PRIVATE cosmos_collision benchmark::benchmark)
   target_compile_definitions(bench_occupancy PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
                                                      COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
+  add_executable(bench_worlds bench/bench_worlds.cpp)
+  target_link_libraries(bench_worlds PRIVATE cosmos_app benchmark::benchmark)
+  target_compile_definitions(bench_worlds PRIVATE COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 endif()
