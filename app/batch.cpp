@@ -49,29 +49,6 @@ std::vector<std::string> csvStems(const std::vector<std::string>& names) {
   return stems;
 }
 
-std::string xmlEscape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
 std::vector<int> shardRuns(int totalRuns, int shardIndex, int shardCount) {
@@ -422,7 +399,7 @@ std::string junitXml(const BatchReport& report) {
       ++n;
       const double wall = r.summary.value("wall_time", 0.0);
       t += wall;
-      cases << "    <testcase classname=\"" << xmlEscape(report.names[w]) << "\" name=\"seed "
+      cases << "    <testcase classname=\"" << escapeMarkup(report.names[w]) << "\" name=\"seed "
             << r.seed << "\" time=\"" << wall << "\"";
       const bool expectFail = r.summary.value("expect", "pass") == "fail";
       if (asExpected(r.summary) && !expectFail) {
@@ -436,19 +413,19 @@ std::string junitXml(const BatchReport& report) {
       }
       if (asExpected(r.summary)) {
         ++k;
-        cases << "      <skipped message=\"expected to fail: " << xmlEscape(joinList(reasons, "; "))
-              << "\"/>\n";
+        cases << "      <skipped message=\"expected to fail: "
+              << escapeMarkup(joinList(reasons, "; ")) << "\"/>\n";
       } else {
         ++f;
         const std::string message = r.summary.value("success", false)
                                         ? std::string("passed, but the world expects failure")
                                         : joinList(reasons, "; ");
-        cases << "      <failure message=\"" << xmlEscape(message) << "\">cosmos run "
-              << xmlEscape(report.options.worlds[w]) << " --seed " << r.seed << "</failure>\n";
+        cases << "      <failure message=\"" << escapeMarkup(message) << "\">cosmos run "
+              << escapeMarkup(report.options.worlds[w]) << " --seed " << r.seed << "</failure>\n";
       }
       cases << "    </testcase>\n";
     }
-    s << "  <testsuite name=\"" << xmlEscape(report.names[w]) << "\" tests=\"" << n
+    s << "  <testsuite name=\"" << escapeMarkup(report.names[w]) << "\" tests=\"" << n
       << "\" failures=\"" << f << "\" skipped=\"" << k << "\" time=\"" << t << "\">\n"
       << cases.str() << "  </testsuite>\n";
   }

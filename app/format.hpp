@@ -1,4 +1,4 @@
-// Number formatting shared by the command-line summaries.
+// Text formatting shared by the command-line summaries and the written reports.
 #pragma once
 
 #include <sstream>
@@ -13,6 +13,30 @@ inline std::string fixed(double x, int digits) {
   s.precision(digits);
   s << x;
   return s.str();
+}
+
+/// s with & < > " replaced by their entities, for XML (JUnit reports) and HTML text and attributes.
+inline std::string escapeMarkup(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
 }
 
 }  // namespace cosmos

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "app/atomic_file.hpp"
+#include "app/format.hpp"
 #include "collision/collision_model.hpp"
 #include "collision/mesh.hpp"
 #include "core/error.hpp"
@@ -424,30 +425,6 @@ std::string replaySceneJson(const ReplayScene& scene, const ReplayDecimation& de
 }
 
 #ifdef COSMOS_HAVE_REPLAY_PAGE
-namespace {
-std::string htmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-}  // namespace
 
 bool replayPageAvailable() { return true; }
 
@@ -465,7 +442,7 @@ void writeReplayHtml(const ReplayScene& scene, const std::string& path,
       throw std::logic_error("replay page shell lacks the marker " + marker);
     page.replace(at, marker.size(), text);
   };
-  substitute("@COSMOS_TITLE@", htmlEscape(scene.title));
+  substitute("@COSMOS_TITLE@", escapeMarkup(scene.title));
   substitute("@COSMOS_DATA@", data);
   writeFileAtomically(path, page);
 }
