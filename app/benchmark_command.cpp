@@ -5,11 +5,14 @@
 #include <chrono>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <thread>
 
+#include "app/episode.hpp"
 #include "core/error.hpp"
+#include "core/kinematics.hpp"
 #include "core/urdf.hpp"
 
 namespace cosmos {
@@ -95,7 +98,106 @@ std::string seconds(double s) {
   return out.str();
 }
 
+std::string millimetres(double m) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(1) << 1e3 * m;
+  return out.str();
+}
+
+constexpr const char* kPandaHandFrame = "panda_hand_tcp";
+
+MbmClosedLoopOutcome runClosedLoop(const WorldSpec& world) {
+  Episode episode(world);
+  const EpisodeResult r = episode.run();
+  MbmClosedLoopOutcome o;
+  o.run = true;
+  o.success = r.success;
+  o.collided = r.collisions > 0;
+  o.timeToGoal = r.timeToGoal;
+  o.minClearance = r.minClearance;
+  o.plans = static_cast<int>(r.plans.size());
+  o.replans = r.replans;
+  o.stalls = r.stalls;
+  o.planningTime = r.planningTime;
+  if (!r.failures.empty()) o.failure = r.failures.front();
+  return o;
+}
+
+std::vector<MbmClosedLoopSummary> summarizeClosedLoop(const MbmBenchmarkReport& report) {
+  std::vector<MbmClosedLoopSummary> rows;
+  for (const MbmFamilySummary& f : report.summaries) {
+    MbmClosedLoopSummary row;
+    row.family = f.family;
+    std::vector<double> times;
+    row.minClearanceMin = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < report.outcomes.size(); ++k) {
+      const MbmClosedLoopOutcome& c = report.closedLoop[k];
+      if (!c.run || (f.family != "all" && report.outcomes[k].family != f.family)) continue;
+      ++row.runs;
+      row.successes += c.success ? 1 : 0;
+      row.collisions += c.collided ? 1 : 0;
+      row.replans += c.replans;
+      if (c.success) times.push_back(c.timeToGoal);
+      row.minClearanceMin = std::min(row.minClearanceMin, c.minClearance);
+    }
+    row.successRate = row.runs > 0 ? double(row.successes) / row.runs : 0.0;
+    row.timeToGoalMedian = percentile(times, 50.0);
+    if (row.runs == 0) row.minClearanceMin = 0.0;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 }  // namespace
+
+WorldSpec mbmProblemWorld(const MbmProblem& problem, const std::string& urdf,
+                          const std::vector<std::pair<std::string, std::string>>& disabledPairs,
+                          const MbmBenchmarkOptions& options, const std::string& file) {
+  const Model model = loadUrdf(urdf);
+  const int frame = model.frameIndex(kPandaHandFrame);
+  if (frame < 0)
+    throw LoadError(urdf, 0, kPandaHandFrame,
+                    "the Panda with its hand has no frame 'panda_hand_tcp'",
+                    "use worlds/robots/panda_hand.urdf");
+  if (problem.goal.size() != model.nq)
+    throw LoadError(file, 0, "problem '" + problem.id + "'", "goal size differs from the robot's");
+  WorldSpec w;
+  w.file = file;
+  w.name = problem.id;
+  w.description = "MotionBenchMaker problem " + problem.id;
+  w.robot.urdf = urdf;
+  w.robot.frame = kPandaHandFrame;
+  w.robot.q0 = problem.start;
+  w.robot.v0 = VectorX::Zero(model.nv);
+  w.robot.q0Range = VectorX::Zero(model.nq);
+  w.robot.qLower = model.lowerPosition;
+  w.robot.qUpper = model.upperPosition;
+  w.simulation.duration = options.duration;
+  w.simulation.seed = 1;
+  w.controller.task = TaskType::Pose;
+  w.fields.disabledPairs = disabledPairs;
+  for (const MbmObstacle& o : problem.obstacles) {
+    ObstacleSpec spec;
+    spec.name = o.name;
+    spec.shape = o.shape;
+    spec.pose = o.pose;
+    w.obstacles.push_back(std::move(spec));
+  }
+  GoalSpec goal;
+  goal.joints = problem.goal;
+  goal.jointTolerance = 0.05;  // the benchmark's criterion: every joint within 0.05 rad …
+  goal.dwell = 0.2;            // … for 0.2 s
+  Data data(model);
+  forwardKinematics(model, data, problem.goal);
+  const SE3 pose = framePlacement(model, data, frame);
+  goal.position = pose.p;
+  goal.orientation = Eigen::Quaterniond(pose.R);
+  w.goals.push_back(goal);
+  w.planner.mode = options.closedLoopPlanner;
+  w.planner.options = options.planner;
+  w.planner.options.clearance = options.closedLoopClearance;
+  return w;
+}
 
 std::vector<std::string> loadMbmFamilyNames(const std::string& dir) {
   const std::string file = dir + "/index.json";
@@ -168,6 +270,8 @@ MbmBenchmarkReport runMbmBenchmark(const MbmBenchmarkOptions& options,
   CollisionOptions collisionOptions;
   collisionOptions.disabledLinkPairs = loadMbmDisabledPairs(options.dir + "/panda_spheres.json");
   const CollisionModel robot = loadCollisionModel(model, options.robot, collisionOptions);
+  if (options.closedLoop && !(options.duration > 0.0))
+    throw LoadError("", 0, "--duration", "the closed-loop duration must be > 0 s");
   const std::map<std::string, MbmReferenceValidity> reference =
       loadMbmValidity(options.dir + "/validity.json");
 
@@ -182,6 +286,7 @@ MbmBenchmarkReport runMbmBenchmark(const MbmBenchmarkOptions& options,
     families = {options.family};
   }
   std::vector<MbmProblem> problems;
+  std::vector<std::string> problemFiles;
   for (const std::string& f : families) {
     std::vector<MbmProblem> list = loadMbmFamily(options.dir + "/" + f + ".json");
     if (options.limit > 0 && static_cast<int>(list.size()) > options.limit)
@@ -192,6 +297,7 @@ MbmBenchmarkReport runMbmBenchmark(const MbmBenchmarkOptions& options,
                         "start has " + std::to_string(p.start.size()) + " joints, the robot " +
                             std::to_string(model.nq));
       problems.push_back(std::move(p));
+      problemFiles.push_back(options.dir + "/" + f + ".json");
     }
   }
 
@@ -199,6 +305,7 @@ MbmBenchmarkReport runMbmBenchmark(const MbmBenchmarkOptions& options,
   MbmBenchmarkReport report;
   const int total = static_cast<int>(problems.size());
   report.outcomes.resize(total);
+  report.closedLoop.resize(total);
   std::atomic<int> next{0};
   std::mutex progressMutex;
   int done = 0;
@@ -206,6 +313,11 @@ MbmBenchmarkReport runMbmBenchmark(const MbmBenchmarkOptions& options,
     for (int k = next++; k < total; k = next++) {
       report.outcomes[k] =
           planMbmProblem(model, robot, problems[k], options.planner, options.recheckResolution);
+      if (options.closedLoop && !report.outcomes[k].skipped) {
+        report.closedLoop[k] = runClosedLoop(mbmProblemWorld(problems[k], options.robot,
+                                                             collisionOptions.disabledLinkPairs,
+                                                             options, problemFiles[k]));
+      }
       const std::lock_guard<std::mutex> lock(progressMutex);
       ++done;
       if (progress) progress(done, total);
@@ -238,6 +350,7 @@ MbmBenchmarkReport runMbmBenchmark(const MbmBenchmarkOptions& options,
     }
   }
   report.summaries = summarizeMbm(report.outcomes);
+  report.closedLoopSummaries = summarizeClosedLoop(report);
   report.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
 }
@@ -255,8 +368,11 @@ std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmark
   s << std::left << std::setw(18) << "family" << std::right << std::setw(9) << "problems"
     << std::setw(9) << "skipped" << std::setw(14) << "plan success" << std::setw(13)
     << "median [ms]" << std::setw(10) << "p95 [ms]" << std::setw(10) << "CPU [ms]" << std::setw(9)
-    << "states"
-    << "\n";
+    << "states" << std::setw(9) << "recheck";
+  if (options.closedLoop)
+    s << std::setw(13) << "closed loop" << std::setw(11) << "collided" << std::setw(13)
+      << "t goal [s]" << std::setw(14) << "min clr [mm]" << std::setw(9) << "replans";
+  s << "\n";
   for (const MbmFamilySummary& f : report.summaries) {
     std::ostringstream rate;
     rate << std::fixed << std::setprecision(1) << 100.0 * f.planSuccessRate << " %";
@@ -264,7 +380,18 @@ std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmark
       << std::setw(9) << f.skipped << std::setw(14) << rate.str() << std::setw(13)
       << seconds(f.planTimeMedian) << std::setw(10) << seconds(f.planTimeP95) << std::setw(10)
       << seconds(f.planCpuTimeMedian) << std::setw(9) << f.statesCheckedMedian << std::setw(9)
-      << f.recheckFailures << "\n";
+      << f.recheckFailures;
+    if (options.closedLoop) {
+      const MbmClosedLoopSummary& c =
+          report.closedLoopSummaries[static_cast<std::size_t>(&f - report.summaries.data())];
+      std::ostringstream closed, time;
+      closed << std::fixed << std::setprecision(1) << 100.0 * c.successRate << " %";
+      time << std::fixed << std::setprecision(2) << c.timeToGoalMedian;
+      s << std::setw(13) << closed.str() << std::setw(11) << c.collisions << std::setw(13)
+        << time.str() << std::setw(14) << millimetres(c.minClearanceMin) << std::setw(9)
+        << c.replans;
+    }
+    s << "\n";
   }
   s << "\nvalidity.json (urdf_capsule): " << report.validityAgreements << " of "
     << report.validityStates << " start/goal verdicts agree\n";
@@ -276,14 +403,28 @@ std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmark
   }
   for (const MbmOutcome& o : report.outcomes)
     if (!o.skipped && !o.planSuccess) s << "  not planned " << o.id << ": " << o.status << "\n";
+  for (std::size_t k = 0; k < report.outcomes.size(); ++k) {
+    const MbmClosedLoopOutcome& c = report.closedLoop[k];
+    if (c.run && !c.success)
+      s << "  closed loop failed " << report.outcomes[k].id << ": " << c.failure << " (" << c.plans
+        << " plans, " << c.stalls << " stalls)\n";
+  }
   s << "planning failures: " << failures << "\nwall time " << std::fixed << std::setprecision(1)
     << report.wallTime << " s\n";
   return s.str();
 }
 
 nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmarkOptions& options) {
-  auto summaryJson = [](const MbmFamilySummary& f) {
+  auto nullable = [&](double x) { return options.closedLoop ? json(x) : json(nullptr); };
+  auto summaryJson = [&](const MbmFamilySummary& f) {
+    const MbmClosedLoopSummary& c =
+        report.closedLoopSummaries[static_cast<std::size_t>(&f - report.summaries.data())];
     return json{{"problems", f.problems},
+                {"closed_loop_success", nullable(c.successRate)},
+                {"collisions", options.closedLoop ? json(c.collisions) : json(nullptr)},
+                {"time_to_goal_median", nullable(c.timeToGoalMedian)},
+                {"min_clearance_min", nullable(c.minClearanceMin)},
+                {"replans", options.closedLoop ? json(c.replans) : json(nullptr)},
                 {"skipped", f.skipped},
                 {"plan_success", f.planSuccessRate},
                 {"plan_time_median", f.planTimeMedian},
@@ -300,17 +441,37 @@ nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmar
     else
       families[f.family] = summaryJson(f);
   }
-  for (const MbmOutcome& o : report.outcomes) {
-    if (o.skipped)
+  for (std::size_t k = 0; k < report.outcomes.size(); ++k) {
+    const MbmOutcome& o = report.outcomes[k];
+    const MbmClosedLoopOutcome& c = report.closedLoop[k];
+    if (o.skipped) {
       skipped.push_back({{"id", o.id}, {"reason", o.skipReason}});
-    else
-      problems.push_back({{"id", o.id},
-                          {"plan_success", o.planSuccess},
-                          {"plan_time", o.planTime},
-                          {"plan_cpu_time", o.planCpuTime},
-                          {"states_checked", o.statesChecked},
-                          {"recheck_valid", o.recheckValid},
-                          {"attempts", o.attempts}});
+      continue;
+    }
+    json problem = {{"id", o.id},
+                    {"plan_success", o.planSuccess},
+                    {"plan_time", o.planTime},
+                    {"plan_cpu_time", o.planCpuTime},
+                    {"states_checked", o.statesChecked},
+                    {"recheck_valid", o.recheckValid},
+                    {"attempts", o.attempts},
+                    {"closed_loop_success", nullptr},
+                    {"collided", nullptr},
+                    {"time_to_goal", nullptr},
+                    {"min_clearance", nullptr},
+                    {"replans", nullptr},
+                    {"stalls", nullptr},
+                    {"failure", nullptr}};
+    if (c.run) {
+      problem["closed_loop_success"] = c.success;
+      problem["collided"] = c.collided;
+      problem["time_to_goal"] = c.timeToGoal >= 0.0 ? json(c.timeToGoal) : json(nullptr);
+      problem["min_clearance"] = c.minClearance;
+      problem["replans"] = c.replans;
+      problem["stalls"] = c.stalls;
+      problem["failure"] = c.failure.empty() ? json(nullptr) : json(c.failure);
+    }
+    problems.push_back(problem);
   }
   const PlannerOptions& p = options.planner;
   return {{"families", families},
@@ -331,7 +492,12 @@ nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmar
             {"seed", p.seed},
             {"range", p.range},
             {"verify_resolution", p.verifyResolution},
-            {"recheck_resolution", options.recheckResolution}}}};
+            {"recheck_resolution", options.recheckResolution}}},
+          {"closed_loop",
+           {{"enabled", options.closedLoop},
+            {"duration", options.duration},
+            {"planner", options.closedLoopPlanner == PlannerMode::Always ? "always" : "auto"},
+            {"clearance", options.closedLoopClearance}}}};
 }
 
 }  // namespace cosmos

@@ -1,6 +1,9 @@
 // `cosmos benchmark mbm DIR`: the MotionBenchMaker problems (shared/benchmarks/mbm/README.md) read
-// from their JSON files, judged with our collision model against validity.json, and planned with
-// OMPL alone: per-family plan success rate, median and 95th-percentile planning time.
+// from their JSON files, judged with our collision model against validity.json, then (a) planned
+// with OMPL alone: per-family plan success rate, median and 95th-percentile planning time; and (b)
+// executed in closed loop: the problem as a world (mbmProblemWorld) run as an episode — planner
+// intermediate goals, FIRAS on every link, the khatib controller on the simulated Panda — reached
+// when every joint is within 0.05 rad of the goal for 0.2 s without any contact.
 #pragma once
 
 #include <functional>
@@ -10,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/world.hpp"
 #include "planner/mbm.hpp"
 
 namespace cosmos {
@@ -23,6 +27,43 @@ struct MbmBenchmarkOptions {
   int jobs = 1;        ///< worker threads (plans stay the same only with 1, see planner.hpp)
   PlannerOptions planner;
   double recheckResolution = 1.0 / 320.0;  ///< [rad] dense re-check of every path; 0: none
+  bool closedLoop = true;                  ///< also run every valid problem in closed loop
+  double duration = 20.0;                  ///< [s] simulated time allowed per closed-loop run
+  /// Planner of the closed loop (`planner.clearance` is its planning clearance); its mode:
+  /// always (default) follows a route of waypoints at most waypoint_step apart even when the
+  /// straight route is clear; auto goes straight to the goal then.
+  PlannerMode closedLoopPlanner = PlannerMode::Always;
+  double closedLoopClearance = 0.01;  ///< [m] planning clearance in closed loop
+};
+
+/// A problem as a world: the Panda with its hand at the origin, the obstacles, start = q0, one
+/// joint-space goal (0.05 rad, 0.2 s dwell), the khatib pose task toward the hand's pose on the
+/// way, default fields (ρ0 = 0.1 m, goal-consistent ranges), the planner section from `options`,
+/// success = goal reached without contact. `urdf` is the robot file, `disabledPairs` the SRDF's.
+WorldSpec mbmProblemWorld(const MbmProblem& problem, const std::string& urdf,
+                          const std::vector<std::pair<std::string, std::string>>& disabledPairs,
+                          const MbmBenchmarkOptions& options, const std::string& file);
+
+/// One problem in closed loop.
+struct MbmClosedLoopOutcome {
+  bool run = false;      ///< false: skipped (invalid start or goal) or closed loop off
+  bool success = false;  ///< goal reached, no contact
+  bool collided = false;
+  double timeToGoal = -1.0;   ///< [s] simulated, −1 when not reached
+  double minClearance = 0.0;  ///< [m] smallest link–obstacle distance (capped at the query range)
+  int plans = 0, replans = 0, stalls = 0;
+  double planningTime = 0.0;  ///< [s] planner calls in the episode
+  std::string failure;        ///< the first failed criterion
+};
+
+/// Per-family closed-loop figures (the "all" row pools every problem).
+struct MbmClosedLoopSummary {
+  std::string family;
+  int runs = 0, successes = 0, collisions = 0;
+  double successRate = 0.0;
+  double timeToGoalMedian = 0.0;  ///< [s] over the successful runs
+  double minClearanceMin = 0.0;   ///< [m] over every run
+  int replans = 0;
 };
 
 /// validity.json's verdict under the `urdf_capsule` model.
@@ -32,9 +73,11 @@ struct MbmReferenceValidity {
 };
 
 struct MbmBenchmarkReport {
-  std::vector<MbmOutcome> outcomes;         ///< in file order, family by family
-  std::vector<MbmFamilySummary> summaries;  ///< summarizeMbm(outcomes): families, then "all"
-  int validityStates = 0;                   ///< start and goal states compared with validity.json
+  std::vector<MbmOutcome> outcomes;              ///< in file order, family by family
+  std::vector<MbmClosedLoopOutcome> closedLoop;  ///< aligned with outcomes
+  std::vector<MbmFamilySummary> summaries;       ///< summarizeMbm(outcomes): families, then "all"
+  std::vector<MbmClosedLoopSummary> closedLoopSummaries;  ///< same rows
+  int validityStates = 0;  ///< start and goal states compared with validity.json
   int validityAgreements = 0;
   std::vector<std::string>
       validityDisagreements;  ///< "ID start: ours valid, validity.json invalid"
@@ -59,11 +102,13 @@ MbmBenchmarkReport runMbmBenchmark(const MbmBenchmarkOptions& options,
 std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmarkOptions& options);
 
 /// {"families": {name: {"problems", "skipped", "plan_success", "plan_time_median",
-/// "plan_time_p95", "plan_cpu_time_median", "states_checked_median", "recheck_failures"}},
+/// "plan_time_p95", "plan_cpu_time_median", "states_checked_median", "recheck_failures",
+/// "closed_loop_success", "collisions", "time_to_goal_median", "min_clearance_min", "replans"}},
 /// "all": {…the same pooled…}, "problems": [{"id", "plan_success", "plan_time", "plan_cpu_time",
-/// "states_checked", "recheck_valid", "attempts"}], "skipped": [{"id", "reason"}], "validity":
-/// {"states", "agree", "disagreements"}, "planner": {…options…}}. Times in seconds. The issue's
-/// closed-loop fields come with the closed loop.
+/// "states_checked", "recheck_valid", "attempts", "closed_loop_success", "collided",
+/// "time_to_goal", "min_clearance", "replans", "stalls", "failure"}], "skipped": [{"id",
+/// "reason"}], "validity": {"states", "agree", "disagreements"}, "planner": {…options…}}. Times
+/// in seconds, distances in metres; closed-loop keys are null when the closed loop was off.
 nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmarkOptions& options);
 
 }  // namespace cosmos

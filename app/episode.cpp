@@ -17,6 +17,8 @@
 #include "core/kinematics.hpp"
 #include "core/model_error.hpp"
 #include "core/urdf.hpp"
+#include "planner/goal_sequencer.hpp"
+#include "planner/ik.hpp"
 
 namespace cosmos {
 
@@ -32,6 +34,12 @@ const char* eventTypeName(EventType type) {
       return "stall";
     case EventType::NonFinite:
       return "non_finite";
+    case EventType::Plan:
+      return "plan";
+    case EventType::Replan:
+      return "replan";
+    case EventType::PlanFailed:
+      return "plan_failed";
   }
   return "?";
 }
@@ -231,7 +239,9 @@ struct Episode::State {
         fieldData(controlModel, cmodel),
         data(controlModel),
         truthData(model),
-        trajectory(buildTrajectory(w)) {
+        trajectory(buildTrajectory(w)),
+        targetData(controlModel),
+        targetCdata(cmodel) {
     const double servoPeriod =
         w.simulation.rates.servoRate > 0.0 ? 1.0 / w.simulation.rates.servoRate : w.simulation.dt;
     const ControllerConfig config = controllerConfig(w, controlModel, law, frame, servoPeriod);
@@ -241,6 +251,10 @@ struct Episode::State {
       k.vMax = w.fields.vMax;
       if (w.fields.wMax) k.wMax = *w.fields.wMax;
       k.xi = w.controller.xi;
+      const bool jointGoals = std::any_of(w.goals.begin(), w.goals.end(),
+                                          [](const GoalSpec& g) { return g.joints.size() > 0; });
+      k.nullSpaceGravity = w.controller.nullSpaceGravity.value_or(
+          w.planner.mode != PlannerMode::Never || jointGoals);
       controller = std::make_unique<KhatibController>(controlModel, config, k);
     } else {
       controller = makeController(law, controlModel, config);
@@ -253,8 +267,18 @@ struct Episode::State {
     duration = w.simulation.duration;
     totalSteps = std::lround(duration / w.simulation.dt);
     vMax = w.fields.vMax;
-    stallSpeed = w.simulation.stallSpeed;
-    stallTime = w.simulation.stallTime;
+    stall = {w.simulation.stallTime, w.simulation.stallSpeed, w.simulation.stallProgress};
+    plannerSpec = w.planner;
+    if (plannerSpec.mode != PlannerMode::Never) {
+      checkPlannerOptions(plannerSpec.options);
+      planCollision = buildCollision(w, model);  // every self pair, unlike cmodel
+      // A seed of the episode's own unless the world fixes one; never 0 (OMPL's time seed).
+      plannerSeed =
+          plannerSpec.options.seed > 0
+              ? plannerSpec.options.seed
+              : static_cast<std::uint32_t>(streamSeed(w.simulation.seed, "plan") % 0xffffffffu) +
+                    1u;
+    }
     stopAtGoal = w.simulation.stopAtGoal;
     limitEffort = w.simulation.limitEffort;
     goals = w.goals;
@@ -270,6 +294,7 @@ struct Episode::State {
     plant.reset(w.robot.q0, w.robot.v0, 0.0);
     plant.measure(q, v);
     controller->reset(q, v);
+    restPosture = controller->config().qRest;
     forwardKinematics(model, truthData, plant.q());
     segmentStart = framePlacement(model, truthData, frame).p;
     clearance.distance = range;
@@ -294,6 +319,7 @@ struct Episode::State {
       r.reference.reserve(n * 3);
       r.goal.reserve(n);
       r.bodyDistance.reserve(n * model.nbodies);
+      r.waypoint.reserve(n);
       r.pairBegin.reserve(n + 1);
       r.pairBegin.push_back(0);
       r.pairs.reserve(n * kPairsPerSample);
@@ -308,25 +334,34 @@ struct Episode::State {
     }
   }
 
-  // The active goal's reference at time t (goal mode), given the hand position.
+  // The reference at time t (goal mode): the current intermediate goal's pose, or the goal's.
   void goalReference(double t) {
-    const GoalSpec& g = goals[static_cast<std::size_t>(activeGoal)];
+    const GoalSpec& g = currentGoal();
+    const bool waypoint = following && !sequencer.finalGoalActive();
+    const SE3* pose =
+        waypoint ? &waypointPoses[static_cast<std::size_t>(sequencer.currentIndex())] : nullptr;
+    const Vector3& target = pose != nullptr ? pose->p : g.position;
     if (law == "khatib") {
       reference = TaskReference{};
-      reference.p = g.position;
+      reference.p = target;
     } else {
-      const double d = (g.position - segmentStart).norm();
-      reference = minimumJerk(segmentStart, g.position, 1.875 * d / vMax, t - segmentTime);
+      const double d = (target - segmentStart).norm();
+      reference = minimumJerk(segmentStart, target, 1.875 * d / vMax, t - segmentTime);
     }
-    reference.orientation = g.orientation.value_or(Eigen::Quaterniond::Identity());
+    reference.orientation = pose != nullptr && g.orientation
+                                ? Eigen::Quaterniond(pose->R)
+                                : g.orientation.value_or(Eigen::Quaterniond::Identity());
   }
 
   // The goal test at a servo tick (worlds/SCHEMA.md "goals"); advances the active goal.
   void updateGoals(double t, const SE3& hand) {
     if (activeGoal >= static_cast<int>(goals.size())) return;
     const GoalSpec& g = goals[static_cast<std::size_t>(activeGoal)];
-    bool inside = (hand.p - g.position).norm() <= g.tolerance;
-    if (inside && g.orientation && controller->config().task == TaskType::Pose) {
+    bool inside = g.joints.size() > 0
+                      ? (plant.q() - g.joints).cwiseAbs().maxCoeff() <= g.jointTolerance
+                      : (hand.p - g.position).norm() <= g.tolerance;
+    if (inside && g.joints.size() == 0 && g.orientation &&
+        controller->config().task == TaskType::Pose) {
       inside = Eigen::Quaterniond(hand.R).angularDistance(*g.orientation) <= g.orientationTolerance;
     }
     if (!inside) {
@@ -343,28 +378,178 @@ struct Episode::State {
     addEvent(e);
     ++activeGoal;
     insideSince = -1.0;
-    segmentStart = hand.p;
-    segmentTime = t;
-    slowSince = -1.0;
-    stalled = false;
+    goalStarted = false;
   }
 
-  void updateStall(double t, double speed, bool goalActive) {
-    if (!goalActive || speed >= stallSpeed) {
-      slowSince = -1.0;
-      stalled = false;
+  void addGoalEvent(double t, EventType type, double value) {
+    Event e;
+    e.time = t;
+    e.type = type;
+    e.goal = activeGoal;
+    e.value = value;
+    addEvent(e);
+  }
+
+  const GoalSpec& currentGoal() const { return goals[static_cast<std::size_t>(activeGoal)]; }
+
+  // The joint configuration the attractor is heading for: the current intermediate goal, or a
+  // joint-space goal; null for a task-space goal approached directly.
+  const VectorX* targetConfiguration() const {
+    if (following) return &sequencer.currentGoal();
+    const GoalSpec& g = currentGoal();
+    return g.joints.size() > 0 ? &g.joints : nullptr;
+  }
+
+  // Goal-consistent ranges (fields addGoalRanges) from the proximities at configuration c.
+  void addRangesAt(const VectorX& c, double t) {
+    forwardKinematics(controlModel, targetData, c);
+    computeProximity(cmodel, targetCdata, targetData, range, t);
+    addGoalRanges(cmodel, targetCdata, fieldOptions, plannerSpec.goalRangeFraction, fieldData);
+  }
+
+  // A new target (goal or intermediate goal) from time t: the null-space posture is its
+  // configuration (the world's rest posture for a task-space goal); the min-jerk segment starts
+  // at the hand; the field's ranges are made consistent with both ends of the way to it, the
+  // configuration now and the target's, so that neither is held off by the field.
+  void targetChanged(double t, const Vector3& handPosition) {
+    segmentStart = handPosition;
+    segmentTime = t;
+    const VectorX* target = targetConfiguration();
+    controller->setRestPosture(target != nullptr ? *target : restPosture);
+    clearGoalRanges(fieldData);
+    if (target != nullptr && plannerSpec.goalRangeFraction > 0.0) {
+      addRangesAt(q, t);
+      addRangesAt(*target, t);
+    }
+  }
+
+  // The joint-space goals of the current goal: itself, or the IK solutions of its pose nearest
+  // first (planner/ik.hpp; position only for a position task or a goal without orientation).
+  std::vector<VectorX> jointGoals() const {
+    const GoalSpec& g = currentGoal();
+    if (g.joints.size() > 0) return {g.joints};
+    IkOptions ik;
+    ik.orientation = controller->config().task == TaskType::Pose && g.orientation.has_value();
+    ik.seed = plannerSeed;
+    const SE3 pose(g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
+                   g.position);
+    return ikSolutions(model, frame, pose, q, ik);
+  }
+
+  // auto mode: is the straight joint-space segment to the (nearest) joint goal blocked?
+  bool straightRouteBlocked(double t) {
+    const std::vector<VectorX> targets = jointGoals();
+    if (targets.empty()) return false;  // no IK solution: nothing to check, the field goes
+    PlannerOptions o = plannerSpec.options;
+    o.clearance = 0.0;
+    JointSpacePlanner planner(model, *planCollision, o);
+    return !planner.checkMotion(q, targets.front(), t);
+  }
+
+  // Plans from the measured state at time t (obstacles where they are at t) and, on success,
+  // follows the plan's intermediate goals. A start or goal within the planning clearance of
+  // something (the field holds the arm a few centimetres off) is planned again at clearance 0.
+  void plan(double t, bool afterStall, const Vector3& handPosition) {
+    PlanRecord record;
+    record.time = t;
+    record.goal = activeGoal;
+    record.afterStall = afterStall;
+    const std::vector<VectorX> targets = jointGoals();
+    PlanResult result;
+    if (targets.empty()) {
+      result.status = "no IK solution for the goal pose";
+    } else {
+      PlannerOptions o = plannerSpec.options;
+      o.seed = plannerSeed + static_cast<std::uint32_t>(plans.size());
+      for (;;) {
+        JointSpacePlanner planner(model, *planCollision, o);
+        result = planner.plan(q, targets, t);
+        record.planningTime += result.totalTime;
+        record.clearance = o.clearance;
+        if (result.success || result.attempts > 0 || o.clearance == 0.0) break;
+        o.clearance = 0.0;
+      }
+    }
+    record.success = result.success;
+    record.status = result.status;
+    planningTime += record.planningTime;
+    if (afterStall) ++goalReplans;
+    if (!result.success) {
+      plans.push_back(std::move(record));
+      addGoalEvent(t, EventType::PlanFailed, plans.back().planningTime);
+      if (following) sequencer.reportReplanFailure(t);
       return;
     }
-    if (slowSince < 0.0) slowSince = t;
-    if (!stalled && insideSince < 0.0 && t - slowSince >= stallTime) {
-      stalled = true;
+    record.waypoints = intermediateGoals(result.path, plannerSpec.waypointStep);
+    waypointPoses = goalPoses(model, frame, record.waypoints);
+    for (const SE3& pose : waypointPoses) record.positions.push_back(pose.p);
+    record.firstWaypoint = waypointCount;
+    waypointCount += static_cast<int>(record.waypoints.size());
+    sequencer.setGoals(record.waypoints, t);
+    following = true;
+    if (afterStall) ++replans;
+    plans.push_back(std::move(record));
+    addGoalEvent(t, afterStall ? EventType::Replan : EventType::Plan, plans.back().planningTime);
+    targetChanged(t, handPosition);
+  }
+
+  // The start of goal `activeGoal` at time t: straight to it, or along a plan (planner.enabled
+  // always; auto when the straight joint-space route is blocked).
+  void startGoal(double t, const Vector3& handPosition) {
+    goalStarted = true;
+    following = false;
+    gaveUp = false;
+    goalReplans = 0;
+    directStall.restart(t);
+    directStalled = false;
+    SequencerOptions o;
+    o.waypointTolerance = plannerSpec.waypointTolerance;
+    const GoalSpec& g = currentGoal();
+    o.goalTolerance = g.joints.size() > 0 ? g.jointTolerance : o.goalTolerance;
+    o.holdTime = g.dwell;
+    o.stallTime = stall.time;
+    o.minProgress = plannerSpec.stallProgress;       // stallCommand: on the joint speed [rad/s]
+    o.maxReplans = std::numeric_limits<int>::max();  // counted here, per goal
+    sequencer = GoalSequencer(o);
+    targetChanged(t, handPosition);
+    if (plannerSpec.mode == PlannerMode::Always ||
+        (plannerSpec.mode == PlannerMode::Auto && straightRouteBlocked(t))) {
+      plan(t, false, handPosition);
+    }
+  }
+
+  // One servo tick of the goal sequence after the goal test: intermediate goals switched by
+  // tolerance, stalls detected (planner/ StallWatch: on the joint-space way to an intermediate
+  // goal, or on the hand's distance to a goal approached directly) and answered by a replan
+  // while the world allows one.
+  void sequenceGoals(double t, const SE3& hand) {
+    if (!goalStarted) startGoal(t, hand.p);
+    const double speed = controller->taskState().pd.norm();
+    const bool replanAllowed =
+        plannerSpec.mode != PlannerMode::Never && goalReplans < plannerSpec.maxReplans;
+    if (following) {
+      const int before = sequencer.currentIndex();
+      // In joint space: the wrist may still be turning (null space) with the hand at rest.
+      const SequencerStatus status = sequencer.update(t, q, v.norm());
+      if (sequencer.currentIndex() != before) targetChanged(t, hand.p);
+      if (status == SequencerStatus::ReplanNeeded && !gaveUp) {
+        ++stalls;
+        addGoalEvent(t, EventType::Stall, sequencer.events().back().distance);
+        if (replanAllowed) {
+          plan(t, true, hand.p);
+        } else {
+          gaveUp = true;
+        }
+      }
+      return;
+    }
+    if (insideSince >= 0.0 || directStalled) return;  // holding at the goal, or stalled
+    const double distance = (hand.p - currentGoal().position).norm();
+    if (directStall.update(t, distance, speed, stall)) {
+      directStalled = true;
       ++stalls;
-      Event e;
-      e.time = t;
-      e.type = EventType::Stall;
-      e.goal = activeGoal;
-      e.value = speed;
-      addEvent(e);
+      addGoalEvent(t, EventType::Stall, distance);
+      if (replanAllowed) plan(t, true, hand.p);
     }
   }
 
@@ -425,7 +610,10 @@ struct Episode::State {
       r.hand.push_back(x);
     }
     for (int k = 0; k < 3; ++k) r.reference.push_back(reference.p[k]);
-    r.goal.push_back(trajectory || activeGoal >= static_cast<int>(goals.size()) ? -1 : activeGoal);
+    const bool goalActive = !trajectory && activeGoal < static_cast<int>(goals.size());
+    r.goal.push_back(goalActive ? activeGoal : -1);
+    r.waypoint.push_back(
+        goalActive && following ? plans.back().firstWaypoint + sequencer.currentIndex() : -1);
     for (const double d : bodyDistance) r.bodyDistance.push_back(d);
     for (int k = 0; k < fieldData.status.activePairs; ++k) {
       const PairField& f = fieldData.forces[static_cast<std::size_t>(k)];
@@ -475,7 +663,10 @@ struct Episode::State {
     const bool goalMode = !trajectory.has_value();
     if (goalMode) {
       updateGoals(t, hand);
-      if (activeGoal < static_cast<int>(goals.size())) goalReference(t);
+      if (activeGoal < static_cast<int>(goals.size())) {
+        sequenceGoals(t, hand);
+        goalReference(t);
+      }
     } else {
       reference = trajectory->at(t);
     }
@@ -493,8 +684,6 @@ struct Episode::State {
       sumSquaredError += error * error;
       ++trackingSamples;
     }
-    updateStall(t, controller->taskState().pd.norm(),
-                goalMode && activeGoal < static_cast<int>(goals.size()));
     if (record && (recording.period <= 0.0 || t >= nextRecord - 1e-9)) {
       recordSample(t, hand);
       nextRecord += recording.period;
@@ -565,24 +754,41 @@ struct Episode::State {
   bool proximityWithCoefficients = false;
   bool separateSelf = false;  ///< self pairs in selfModel, checked for contact only
   double selfRange = 0.0;     ///< [m]
-  double range = 0.0, duration = 0.0, vMax = 0.3, stallSpeed = 0.0, stallTime = 0.0;
+  double range = 0.0, duration = 0.0, vMax = 0.3;
+  StallOptions stall;
   bool stopAtGoal = true, limitEffort = true, record = false;
   long totalSteps = 0, steps = 0;
 
   VectorX q, v, tau, applied;
   TaskReference reference;
 
-  // Goal sequencer.
+  // Goals.
   int activeGoal = 0;
   double insideSince = -1.0;
   Vector3 segmentStart = Vector3::Zero();
   double segmentTime = 0.0;
   std::vector<double> goalTimes;
-
-  // Stall detector.
-  double slowSince = -1.0;
-  bool stalled = false;
+  VectorX restPosture;  ///< the world's null-space posture (task-space goals approached directly)
+  bool goalStarted = false;  ///< startGoal ran for activeGoal
+  StallWatch directStall;    ///< a goal approached directly
+  bool directStalled = false;
   int stalls = 0;
+
+  // Planner (khatib §6) and the intermediate goals of the current plan.
+  PlannerSpec plannerSpec;
+  std::optional<CollisionModel> planCollision;
+  std::uint32_t plannerSeed = 1;
+  GoalSequencer sequencer;
+  bool following = false;  ///< the attractor follows the sequencer's intermediate goals
+  bool gaveUp = false;     ///< stalled on the plan with no replans left
+  int goalReplans = 0;     ///< plans after a stall for activeGoal
+  std::vector<SE3> waypointPoses;
+  int waypointCount = 0;  ///< waypoints of every plan so far
+  std::vector<PlanRecord> plans;
+  int replans = 0;
+  double planningTime = 0.0;
+  Data targetData;            ///< kinematics at a target configuration (goal ranges)
+  CollisionData targetCdata;  ///< its proximities
 
   // Evaluation.
   struct Clearance {
@@ -660,6 +866,9 @@ EpisodeResult Episode::result() const {
   if (s.peakJoint >= 0) r.peakTorqueJoint = s.model.jointName[s.model.bodyOfDof[s.peakJoint]];
   r.saturations = s.plant.saturations();
   r.stalls = s.stalls;
+  r.plans = s.plans;
+  r.replans = s.replans;
+  r.planningTime = s.planningTime;
   r.maxTrackingError = s.maxTrackingError;
   r.rmsTrackingError =
       s.trackingSamples > 0 ? std::sqrt(s.sumSquaredError / s.trackingSamples) : 0.0;

@@ -13,7 +13,18 @@
 // became active to the goal, of duration T = 1.875 d / V_max so that its peak speed (15/8 d/T) is
 // V_max. A goal is reached when the hand has been within its tolerance for its dwell time; the
 // next goal then becomes active. A world with a trajectory tracks it instead (khatib 19 for the
-// khatib law).
+// khatib law). A joint-space goal is reached when every joint is within its tolerance for its
+// dwell; the attractor pulls the hand toward its pose there and the null-space posture is it.
+//
+// The planner (khatib §6, world `planner:`): at a goal's start (planner.enabled always, or auto
+// when the straight joint-space route is blocked) and after a stall, OMPL plans from the measured
+// state with the obstacles where they are; the route's intermediate goals go to a planner/
+// GoalSequencer, which passes each by tolerance; the attractor targets the hand's pose at the
+// current one and the null-space posture is its configuration. While the target is a
+// configuration, the field's ranges are goal-consistent (fields addGoalRanges) so that neither
+// end of the way to it is held off by the field. Stalls are detected by planner/ StallWatch: on
+// the joint-space way to an intermediate goal (the sequencer's), or on the hand's distance to a
+// goal approached directly (simulation.stall).
 //
 // Evaluation is done on the true state of the plant at servo ticks: the goal test, the contacts
 // (any link geometry at distance ≤ 0 from an obstacle or from another link), the link–obstacle
@@ -23,7 +34,9 @@
 // query of their own: at the fields' range the neighbouring links of an arm would all reach the
 // narrow phase (half the PUMA's step time).
 //
-// After construction, step() allocates nothing (tests/app/episode_test.cpp counts): the recorder
+// After construction, step() allocates nothing (tests/app/episode_test.cpp counts) except on the
+// ticks where the planner runs (planning is the high level, outside the servo's budget; simulated
+// time stands still while it plans and its wall time is reported): the recorder
 // writes into buffers reserved for the whole episode (one sample per servo tick, or per
 // `simulation.record_every`), with room for 8 active pairs per sample on average; only an episode
 // with more active pairs than that grows the pair buffer (amortised doubling).
@@ -53,11 +66,15 @@ enum class EventType {
   GoalReached,  ///< goal `goal` reached (time: when the hand entered its tolerance)
   Collision,    ///< contact began: `body` with obstacle `obstacle` or with `otherBody`
   Saturation,   ///< joint `joint` began saturating at its effort limit
-  Stall,        ///< the hand stalled short of goal `goal` (planner issue: replan here)
+  Stall,        ///< the arm stalled short of goal `goal` (value: distance to its target)
   NonFinite,    ///< the plant or the controller produced a non-finite value: episode ended
+  Plan,         ///< intermediate goals for goal `goal` from the planner (value: planning time)
+  Replan,       ///< the same after a stall, from the current state
+  PlanFailed,   ///< the planner found no route to goal `goal` (the field goes on alone)
 };
 
-/// "goal_reached", "collision", "saturation", "stall", "non_finite".
+/// "goal_reached", "collision", "saturation", "stall", "non_finite", "plan", "replan",
+/// "plan_failed".
 const char* eventTypeName(EventType type);
 
 struct Event {
@@ -87,15 +104,32 @@ struct RecordedPair {
 struct Recording {
   double period = 0.0;  ///< requested recording period [s]; 0 = every servo tick
   int nq = 0, nv = 0, nbodies = 0;
-  std::vector<double> t;             ///< [s]
-  std::vector<double> q, v, tau;     ///< true state (nq, nv) and applied torque (nv)
-  std::vector<double> hand;          ///< operational frame [x y z qw qx qy qz], 7 per sample
-  std::vector<double> reference;     ///< reference position [x y z], 3 per sample
-  std::vector<int> goal;             ///< active goal index (−1: trajectory or all reached)
+  std::vector<double> t;          ///< [s]
+  std::vector<double> q, v, tau;  ///< true state (nq, nv) and applied torque (nv)
+  std::vector<double> hand;       ///< operational frame [x y z qw qx qy qz], 7 per sample
+  std::vector<double> reference;  ///< reference position [x y z], 3 per sample
+  std::vector<int> goal;          ///< active goal index (−1: trajectory or all reached)
+  /// Active intermediate goal: index into the waypoints of EpisodeResult::plans, numbered across
+  /// the plans in order (−1: the attractor goes straight to the goal).
+  std::vector<int> waypoint;
   std::vector<double> bodyDistance;  ///< per body: smallest distance to anything, +∞ = none
   std::vector<int> pairBegin;        ///< pairs of sample k: [pairBegin[k], pairBegin[k + 1])
   std::vector<RecordedPair> pairs;
   int samples() const { return static_cast<int>(t.size()); }
+};
+
+/// One call of the planner (khatib §6): the route it gave the field, or why there was none.
+struct PlanRecord {
+  double time = 0.0;        ///< [s]
+  int goal = 0;             ///< the world goal planned for
+  bool afterStall = false;  ///< a replan from the state where the arm stalled
+  bool success = false;
+  std::string status;         ///< OMPL's status or why the query was invalid
+  double planningTime = 0.0;  ///< [s] the whole query (wall clock; simulated time stands still)
+  double clearance = 0.0;     ///< [m] the clearance planned with
+  int firstWaypoint = 0;      ///< index of waypoints[0] in Recording::waypoint's numbering
+  std::vector<VectorX> waypoints;  ///< intermediate goals, joint space (the last: the goal's)
+  std::vector<Vector3> positions;  ///< the operational frame at each waypoint, world [m]
 };
 
 /// What a run reports (cosmos run's summary and its JSON; batch reports aggregate these).
@@ -125,6 +159,9 @@ struct EpisodeResult {
   std::string peakTorqueJoint;
   long saturations = 0;  ///< joint-ticks clamped at the effort limit
   int stalls = 0;
+  std::vector<PlanRecord> plans;  ///< every planner call, in order
+  int replans = 0;                ///< successful plans after a stall
+  double planningTime = 0.0;      ///< [s] over every planner call
   double maxTrackingError = 0.0;  ///< max ‖p_d − p‖ at servo ticks [m]
   double rmsTrackingError = 0.0;  ///< [m]
   bool diverged = false;

@@ -160,7 +160,9 @@ int main(int argc, char** argv) {
   CLI::App* benchmark = app.add_subcommand("benchmark", "Benchmarks on public problem sets");
   benchmark->require_subcommand(1);
   CLI::App* mbm = benchmark->add_subcommand(
-      "mbm", "MotionBenchMaker problems: OMPL plan success and planning time per family");
+      "mbm",
+      "MotionBenchMaker problems: OMPL plan success and planning time per family, and closed-loop "
+      "execution (planner intermediate goals + FIRAS + khatib on the simulated Panda)");
   mbm->add_option("dir", mbmOptions.dir, "Folder with index.json, FAMILY.json, validity.json")
       ->required();
   mbm->add_option("--family", mbmOptions.family, "Only this family");
@@ -180,6 +182,19 @@ int main(int argc, char** argv) {
                   "Verify every path at this resolution near obstacles [rad] (0: no verification)");
   mbm->add_option("--recheck", mbmOptions.recheckResolution,
                   "Re-check every path at this resolution [rad] (0: no re-check)");
+  bool planOnly = false;
+  mbm->add_flag("--plan-only", planOnly, "Plan only: no closed-loop execution");
+  mbm->add_option("--duration", mbmOptions.duration,
+                  "Closed loop: simulated time allowed per problem [s]")
+      ->check(CLI::PositiveNumber);
+  std::string closedLoopPlanner = "always";
+  mbm->add_option("--closed-loop-planner", closedLoopPlanner,
+                  "Closed loop: plan 'auto' (when the straight route is blocked, or after a "
+                  "stall) or 'always'")
+      ->check(CLI::IsMember({"auto", "always"}));
+  mbm->add_option("--closed-loop-clearance", mbmOptions.closedLoopClearance,
+                  "Closed loop: planning clearance [m] (0 when start or goal is closer)")
+      ->check(CLI::NonNegativeNumber);
 
   std::vector<std::string> validateFiles;
   CLI::App* validate = app.add_subcommand(
@@ -267,7 +282,12 @@ int main(int argc, char** argv) {
       if (cosmos1987) compareOptions.rates = cosmos::RateOptions::cosmos1987();
       return runCompare(compareOptions, compareJson);
     }
-    if (*mbm) return runBenchmarkMbm(mbmOptions, mbmReport);
+    if (*mbm) {
+      mbmOptions.closedLoop = !planOnly;
+      mbmOptions.closedLoopPlanner =
+          closedLoopPlanner == "always" ? cosmos::PlannerMode::Always : cosmos::PlannerMode::Auto;
+      return runBenchmarkMbm(mbmOptions, mbmReport);
+    }
   } catch (const cosmos::WorldError& e) {
     for (const cosmos::Problem& p : e.problems()) std::cerr << p.format() << "\n";
     return 2;

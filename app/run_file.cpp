@@ -131,6 +131,9 @@ json summaryJson(const EpisodeResult& r) {
       {"peak_torque_joint", r.peakTorqueJoint},
       {"saturations", r.saturations},
       {"stalls", r.stalls},
+      {"plans", static_cast<int>(r.plans.size())},
+      {"replans", r.replans},
+      {"planning_time", r.planningTime},
       {"max_tracking_error", r.goals == 0 ? json(r.maxTrackingError) : json(nullptr)},
       {"rms_tracking_error", r.goals == 0 ? json(r.rmsTrackingError) : json(nullptr)},
       {"diverged", r.diverged},
@@ -172,6 +175,13 @@ std::string formatSummary(const EpisodeResult& r) {
     << (r.peakTorqueJoint.empty() ? "" : " (" + r.peakTorqueJoint + ")") << ", " << r.saturations
     << " saturated joint-ticks\n";
   if (r.stalls > 0) s << "stalls      " << r.stalls << "\n";
+  if (!r.plans.empty()) {
+    int failed = 0;
+    for (const PlanRecord& p : r.plans) failed += p.success ? 0 : 1;
+    s << "planner     " << r.plans.size() << " plan" << (r.plans.size() > 1 ? "s" : "") << " ("
+      << r.replans << " after a stall, " << failed << " without a route), "
+      << fixed(r.planningTime * 1e3, 1) << " ms planning\n";
+  }
   s << "time        sim " << fixed(r.simTime, 3) << " s, wall " << fixed(r.wallTime, 3) << " s, "
     << fixed(r.realTimeFactor, 1) << "× real time\n";
   return s.str();
@@ -211,7 +221,10 @@ json runDocument(const Episode& episode, const EpisodeResult& r) {
     goals.push_back(
         {{"position", vec3(g.position)},
          {"orientation", g.orientation ? quaternion(*g.orientation) : json(nullptr)},
-         {"tolerance", g.tolerance},
+         {"joints", g.joints.size() > 0 ? json(std::vector<double>(
+                                              g.joints.data(), g.joints.data() + g.joints.size()))
+                                        : json(nullptr)},
+         {"tolerance", g.joints.size() > 0 ? g.jointTolerance : g.tolerance},
          {"dwell", g.dwell},
          {"reached_at", k < r.goalTimes.size() ? json(r.goalTimes[k]) : json(nullptr)}});
   }
@@ -239,11 +252,26 @@ json runDocument(const Episode& episode, const EpisodeResult& r) {
     if (e.obstacle >= 0) j["obstacle"] = cmodel.obstacles[e.obstacle].name;
     if (e.otherBody >= 0) j["other_link"] = model.bodyName[e.otherBody];
     if (e.joint >= 0) j["joint"] = model.jointName[model.bodyOfDof[e.joint]];
-    if (e.type == EventType::Collision || e.type == EventType::Saturation ||
-        e.type == EventType::Stall) {
-      j["value"] = e.value;
-    }
+    if (e.type != EventType::GoalReached && e.type != EventType::NonFinite) j["value"] = e.value;
     events.push_back(j);
+  }
+
+  json plans = json::array();
+  for (const PlanRecord& p : r.plans) {
+    json waypoints = json::array(), positions = json::array();
+    for (const VectorX& q : p.waypoints)
+      waypoints.push_back(std::vector<double>(q.data(), q.data() + q.size()));
+    for (const Vector3& x : p.positions) positions.push_back(vec3(x));
+    plans.push_back({{"t", p.time},
+                     {"goal", p.goal},
+                     {"after_stall", p.afterStall},
+                     {"success", p.success},
+                     {"status", p.status},
+                     {"planning_time", p.planningTime},
+                     {"clearance", p.clearance},
+                     {"first_waypoint", p.firstWaypoint},
+                     {"waypoints", waypoints},
+                     {"positions", positions}});
   }
 
   const Recording& rec = r.recording;
@@ -277,6 +305,7 @@ json runDocument(const Episode& episode, const EpisodeResult& r) {
       {"hand", rows(rec.hand, 7)},
       {"reference", rows(rec.reference, 3)},
       {"goal", rec.goal},
+      {"waypoint", rec.waypoint},
       {"link_distance", rows(rec.bodyDistance, rec.nbodies)},
       {"pair_columns",
        {"link", "obstacle", "other_link", "distance", "link_x", "link_y", "link_z", "other_x",
@@ -311,6 +340,7 @@ json runDocument(const Episode& episode, const EpisodeResult& r) {
       {"trajectory", trajectory},
       {"summary", summaryJson(r)},
       {"events", events},
+      {"plans", plans},
       {"samples", samples},
   };
 }
@@ -392,7 +422,7 @@ std::vector<std::string> writeRunCsv(const json& doc, const std::string& path) {
     }
   }
   for (const char* c : {"hand_x", "hand_y", "hand_z", "hand_qw", "hand_qx", "hand_qy", "hand_qz",
-                        "ref_x", "ref_y", "ref_z", "goal"}) {
+                        "ref_x", "ref_y", "ref_z", "goal", "waypoint"}) {
     text += ',';
     text += c;
   }
@@ -411,6 +441,8 @@ std::vector<std::string> writeRunCsv(const json& doc, const std::string& path) {
     }
     text += ',';
     appendNumber(text, s["goal"][k]);
+    text += ',';
+    appendNumber(text, s.contains("waypoint") ? s["waypoint"][k] : json(-1));
     for (const json& x : s["link_distance"][k]) {
       text += ',';
       appendNumber(text, x);

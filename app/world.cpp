@@ -15,6 +15,7 @@
 #include "collision/occupancy_map.hpp"
 #include "core/controller_factory.hpp"
 #include "core/error.hpp"
+#include "core/kinematics.hpp"
 #include "core/trajectory.hpp"
 #include "core/urdf.hpp"
 
@@ -241,6 +242,7 @@ struct Pending {
   SourceLocation urdf, frame, law, task;
   std::vector<SourceLocation> pushLinks;
   std::vector<SourceLocation> disabledPairs;
+  std::vector<JointVector> goalJoints;  ///< per goal (not given: a task-space goal)
   bool haveUrdf = false;
 };
 
@@ -383,6 +385,7 @@ void parseSimulation(Parser& P, const WorldNode& node, SimulationSpec& sim, Pend
     MapReader st(*n, "simulation.stall", P.problems());
     P.number(st, "speed", sim.stallSpeed, Bound::NonNegative, "[m/s]");
     P.number(st, "time", sim.stallTime, Bound::Positive, "[s]");
+    P.number(st, "progress", sim.stallProgress, Bound::Positive, "[m]");
   }
   P.boolean(r, "stop_at_goal", sim.stopAtGoal);
   P.number(r, "record_every", sim.recordEvery, Bound::NonNegative, "[s]");
@@ -434,6 +437,8 @@ void parseController(Parser& P, const WorldNode& node, ControllerSpec& c, Pendin
     c.ka = gain(P, g, "ka");
   }
   P.number(r, "xi", c.xi, Bound::NonNegative, "[1/s]");
+  bool nullSpaceGravity = false;
+  if (P.boolean(r, "null_space_gravity", nullSpaceGravity)) c.nullSpaceGravity = nullSpaceGravity;
   if (const WorldNode* n = r.get("posture")) {
     MapReader pr(*n, "controller.posture", P.problems());
     pending.posture = P.jointVector(pr, "q");
@@ -679,9 +684,24 @@ void parseObstacle(Parser& P, const std::string& name, const WorldNode& node, Ob
   }
 }
 
-void parseGoal(Parser& P, const WorldNode& node, const std::string& context, GoalSpec& g) {
+void parseGoal(Parser& P, const WorldNode& node, const std::string& context, GoalSpec& g,
+               Pending& pending) {
   MapReader r(node, context, P.problems());
   g.where = node.where;
+  pending.goalJoints.push_back(P.jointVector(r, "joints"));
+  if (pending.goalJoints.back().given) {
+    for (const char* key : {"position", "orientation", "rpy", "random"}) {
+      if (const WorldNode* n = r.get(key)) {
+        P.problems().add(n->where, r.path(key) +
+                                       ": a joint-space goal ('joints') takes its pose "
+                                       "from the configuration; remove '" +
+                                       key + "'");
+      }
+    }
+    P.number(r, "joint_tolerance", g.jointTolerance, Bound::Positive, "[rad]");
+    P.number(r, "dwell", g.dwell, Bound::NonNegative, "[s]");
+    return;
+  }
   if (r.require("position") != nullptr) P.vector3(r, "position", g.position);
   g.orientation = P.orientation(r);
   P.number(r, "tolerance", g.tolerance, Bound::Positive, "[m]");
@@ -691,6 +711,70 @@ void parseGoal(Parser& P, const WorldNode& node, const std::string& context, Goa
     MapReader rr(*n, r.path("random"), P.problems());
     P.vector3(rr, "position", g.positionRange, Bound::NonNegative);
   }
+}
+
+void parsePlanner(Parser& P, const WorldNode& node, PlannerSpec& s) {
+  MapReader r(node, "planner", P.problems());
+  s.where = node.where;
+  s.mode = PlannerMode::Auto;
+  s.options.seed = 0;
+  s.options.clearance = 0.02;  // [m] worlds/SCHEMA.md "planner"
+  std::string mode;
+  if (const WorldNode* n = r.get("enabled");
+      n != nullptr && readString(*n, "planner.enabled", P.problems(), mode)) {
+    if (mode == "auto") {
+      s.mode = PlannerMode::Auto;
+    } else if (mode == "always") {
+      s.mode = PlannerMode::Always;
+    } else if (mode == "never") {
+      s.mode = PlannerMode::Never;
+    } else {
+      P.problems().add(n->where,
+                       "planner.enabled: expected auto, always or never, got '" + mode + "'");
+    }
+  }
+  if (const WorldNode* n = r.get("algorithm");
+      n != nullptr && readString(*n, "planner.algorithm", P.problems(), s.options.algorithm)) {
+    const std::vector<std::string>& names = plannerNames();
+    if (std::find(names.begin(), names.end(), s.options.algorithm) == names.end()) {
+      const std::string guess = closestMatch(s.options.algorithm, names);
+      P.problems().add(n->where, "planner.algorithm: unknown OMPL planner '" + s.options.algorithm +
+                                     "'" +
+                                     (guess.empty() ? " (known: " + joinList(names) + ")"
+                                                    : " (did you mean '" + guess + "'?)"));
+    }
+  }
+  P.number(r, "time_limit", s.options.timeLimit, Bound::Positive, "[s]");
+  P.number(r, "clearance", s.options.clearance, Bound::NonNegative, "[m]");
+  P.number(r, "resolution", s.options.resolution, Bound::Positive, "[rad]");
+  P.number(r, "range", s.options.range, Bound::NonNegative, "[rad]");
+  P.boolean(r, "simplify", s.options.simplify);
+  if (const WorldNode* n = r.get("seed")) {
+    long seed = 0;
+    if (readInteger(*n, "planner.seed", P.problems(), seed)) {
+      if (seed < 0 || seed > 0xffffffffL) {
+        P.problems().add(n->where,
+                         "planner.seed: must be in [0, 2^32 - 1] (0: from the episode "
+                         "seed)");
+      } else {
+        s.options.seed = static_cast<std::uint32_t>(seed);
+      }
+    }
+  }
+  if (const WorldNode* n = r.get("max_replans")) {
+    long replans = 0;
+    if (readInteger(*n, "planner.max_replans", P.problems(), replans)) {
+      if (replans < 0) {
+        P.problems().add(n->where, "planner.max_replans: must be ≥ 0");
+      } else {
+        s.maxReplans = static_cast<int>(std::min(replans, 1000L));
+      }
+    }
+  }
+  P.number(r, "waypoint_step", s.waypointStep, Bound::NonNegative, "[rad]");
+  P.number(r, "waypoint_tolerance", s.waypointTolerance, Bound::Positive, "[rad]");
+  P.number(r, "stall_progress", s.stallProgress, Bound::Positive, "[rad]");
+  P.number(r, "goal_range_fraction", s.goalRangeFraction, Bound::NonNegative);
 }
 
 void parseTrajectory(Parser& P, const WorldNode& node, TrajectorySpec& t) {
@@ -833,6 +917,28 @@ void checkWithModel(Parser& P, WorldSpec& w, const Pending& pending, const Model
       }
     }
   }
+  // Joint-space goals: sizes and limits, then the frame's pose there.
+  for (std::size_t k = 0; k < w.goals.size(); ++k) {
+    GoalSpec& g = w.goals[k];
+    const JointVector& joints = pending.goalJoints[k];
+    if (!joints.given) continue;
+    g.joints = P.resolve(joints, model.nq, "one per configuration coordinate");
+    if (g.joints.size() != model.nq) continue;
+    for (int i = 0; i < model.nq; ++i) {
+      const double lo = model.lowerPosition[i], hi = model.upperPosition[i], x = g.joints[i];
+      if (x < lo - 1e-9 || x > hi + 1e-9) {
+        problems.add(joints.where, "goals[" + std::to_string(k) + "].joints[" + std::to_string(i) +
+                                       "]: " + formatNumber(x) + " is outside the limits [" +
+                                       formatNumber(lo) + ", " + formatNumber(hi) + "]");
+      }
+    }
+    if (frame < 0) continue;
+    Data data(model);
+    forwardKinematics(model, data, g.joints);
+    const SE3 pose = framePlacement(model, data, frame);
+    g.position = pose.p;
+    g.orientation = Eigen::Quaterniond(pose.R);
+  }
   // Reach of every goal.
   if (frame >= 0) {
     const auto [origin, reach] = reachBound(model, frame);
@@ -922,7 +1028,7 @@ WorldSpec loadWorld(const std::string& path) {
       } else {
         for (std::size_t k = 0; k < n->items.size(); ++k) {
           GoalSpec g;
-          parseGoal(P, n->items[k], "goals[" + std::to_string(k) + "]", g);
+          parseGoal(P, n->items[k], "goals[" + std::to_string(k) + "]", g, pending);
           w.goals.push_back(g);
         }
       }
@@ -932,7 +1038,7 @@ WorldSpec loadWorld(const std::string& path) {
       parseTrajectory(P, *n, t);
       w.trajectory = t;
     }
-    if (const WorldNode* n = top.get("planner")) w.planner = *n;
+    if (const WorldNode* n = top.get("planner")) parsePlanner(P, *n, w.planner);
     if (const WorldNode* n = top.get("success")) parseSuccess(P, *n, w.success);
     top.finish();
 
@@ -957,7 +1063,7 @@ WorldSpec loadWorld(const std::string& path) {
     }
     if (w.controller.task == TaskType::Pose) {
       for (std::size_t k = 0; k < w.goals.size(); ++k) {
-        if (!w.goals[k].orientation) {
+        if (!w.goals[k].orientation && !pending.goalJoints[k].given) {
           problems.add(w.goals[k].where, "goals[" + std::to_string(k) +
                                              "]: the pose task needs an orientation "
                                              "(orientation: [w, x, y, z] or rpy: [r, p, y])");

@@ -25,6 +25,7 @@
 #include "core/model.hpp"
 #include "core/simulator.hpp"
 #include "core/task.hpp"
+#include "planner/planner.hpp"
 
 namespace cosmos {
 
@@ -62,10 +63,14 @@ struct SimulationSpec {
   double noiseQ = 0.0;                         ///< measured-configuration noise std-dev [rad], [m]
   double noiseV = 0.0;                         ///< measured-velocity noise std-dev [rad/s], [m/s]
   std::vector<PushSpec> pushes;
-  double stallSpeed = 0.005;  ///< hand speed below which the arm is stalling [m/s]
-  double stallTime = 0.5;     ///< time below stallSpeed, goal not reached, that is a stall [s]
-  bool stopAtGoal = true;     ///< end the episode once the last goal is reached (and dwelt)
-  double recordEvery = 0.0;   ///< recorder period [s]; 0 = every servo tick
+  /// Stall (a local minimum of the field), goal not reached: for stallTime, the hand slower than
+  /// stallSpeed or its distance to the goal never stallProgress below its best (planner/
+  /// StallWatch); a planned route watches its joint-space progress (planner.stall_progress).
+  double stallSpeed = 0.005;    ///< [m/s]
+  double stallTime = 0.5;       ///< [s]
+  double stallProgress = 0.01;  ///< [m]
+  bool stopAtGoal = true;       ///< end the episode once the last goal is reached (and dwelt)
+  double recordEvery = 0.0;     ///< recorder period [s]; 0 = every servo tick
 };
 
 struct ControllerSpec {
@@ -78,8 +83,11 @@ struct ControllerSpec {
   double postureOmega = 10.0;  ///< ω of the default posture gains [rad/s] (app/posture_gains.hpp)
   VectorX postureWeight;       ///< K_w, size nv (default: from postureOmega)
   double postureGain = 1.0;    ///< α
-  VectorX jointDamping;        ///< K_q,d, size nv (default: from postureOmega)
-  VectorX jointStiffness;      ///< K_q,p of the velocity-based law (14), size nv (default: idem)
+  /// khatib law: gravity compensated in the null space too (KhatibOptions::nullSpaceGravity);
+  /// unset: on when the world plans or has joint-space goals (the posture is then a target).
+  std::optional<bool> nullSpaceGravity;
+  VectorX jointDamping;    ///< K_q,d, size nv (default: from postureOmega)
+  VectorX jointStiffness;  ///< K_q,p of the velocity-based law (14), size nv (default: idem)
 };
 
 /// Overrides of one FIRAS barrier of fields/ (η, ρ0, F_max); unset entries keep FieldOptions'
@@ -128,8 +136,13 @@ struct ObstacleSpec {
 struct GoalSpec {
   Vector3 position = Vector3::Zero();             ///< world [m]
   std::optional<Eigen::Quaterniond> orientation;  ///< pose tasks
-  double tolerance = 0.01;                        ///< [m]
-  double orientationTolerance = 0.05;             ///< [rad]
+  /// A joint-space goal (size nq; empty for a task-space goal): reached when ‖q − joints‖∞ ≤
+  /// jointTolerance for `dwell`. position and orientation are then the operational frame's pose
+  /// at `joints` (filled by loadWorld) and give the attractor its target.
+  VectorX joints;
+  double jointTolerance = 0.05;        ///< [rad]
+  double tolerance = 0.01;             ///< [m]
+  double orientationTolerance = 0.05;  ///< [rad]
   double dwell = 0.0;  ///< time to stay within tolerance before the goal counts as reached [s]
   Vector3 positionRange = Vector3::Zero();  ///< half-widths of a uniform draw [m]
   SourceLocation where;
@@ -149,6 +162,29 @@ struct TrajectorySpec {
   Vector3 offset = Vector3(0.0, 0.05, 0.0);  ///< step offset [m]
   double duration = 3.0;                     ///< step duration [s]
   std::optional<Eigen::Quaterniond> orientation;
+  SourceLocation where;
+};
+
+/// When the episode asks the planner for intermediate goals (khatib §6).
+enum class PlannerMode {
+  Never,   ///< the field alone
+  Auto,    ///< when the straight joint-space route to a goal is blocked, or after a stall
+  Always,  ///< for every goal
+};
+
+/// The `planner:` section (planner/ does the planning; worlds/SCHEMA.md lists the keys).
+struct PlannerSpec {
+  PlannerMode mode = PlannerMode::Never;  ///< `enabled`; auto when the section is given
+  /// algorithm, time_limit, clearance, resolution, range, simplify, seed (0 in the file: derived
+  /// from the episode seed, so that a seed reproduces its plans).
+  PlannerOptions options;
+  int maxReplans = 3;              ///< plans after stalls, per goal
+  double waypointStep = 0.15;      ///< [rad] longest joint step between intermediate goals
+  double waypointTolerance = 0.2;  ///< [rad] ‖q − g‖∞ at which an intermediate goal is passed
+  double stallProgress = 0.02;     ///< [rad] progress toward an intermediate goal (stall watch)
+  /// Goal-consistent ranges (fields addGoalRanges): each pair's range is this fraction of its
+  /// distance at the targeted configuration; 0 keeps every ρ0.
+  double goalRangeFraction = 0.5;
   SourceLocation where;
 };
 
@@ -175,8 +211,7 @@ struct WorldSpec {
   std::vector<ObstacleSpec> obstacles;
   std::vector<GoalSpec> goals;
   std::optional<TrajectorySpec> trajectory;
-  /// The `planner:` section, unparsed (owned by planner/; null when absent).
-  WorldNode planner;
+  PlannerSpec planner;
   SuccessSpec success;
 };
 

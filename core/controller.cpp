@@ -41,6 +41,11 @@ void Controller::reset(const VectorX& q, const VectorX& v) {
   updateCoefficients(q, v);
 }
 
+void Controller::setRestPosture(const VectorX& qRest) {
+  config_.qRest = qRest;
+  restGiven_ = true;
+}
+
 void Controller::updateCoefficients(const VectorX& q, const VectorX& v) {
   computeDynamicCoefficients(model_, data_, q, v);
   computeOperationalSpace(model_, data_, os_);

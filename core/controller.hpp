@@ -50,6 +50,9 @@ class Controller {
   /// Restarts at state (q, v): internal integrators and differentiators, the rest posture if
   /// none was configured, and the coefficients.
   virtual void reset(const VectorX& q, const VectorX& v);
+  /// A new rest posture q_rest of the null-space cost (nakanishi eq. 9), size nq, e.g. the
+  /// configuration of a planner's intermediate goal (khatib §6). Allocates nothing; kept by reset.
+  void setRestPosture(const VectorX& qRest);
   /// The low-rate level: dynamic coefficients at (q, v), including M(q) in data_.M.
   void updateCoefficients(const VectorX& q, const VectorX& v);
   /// The servo: joint torques τ (size nv) for the measured (q, v) toward `reference`, plus

@@ -53,11 +53,12 @@ void KhatibController::control(const VectorX& q, const VectorX& v, const TaskRef
   xr_.noalias() = os_.Lambda * force_;
   force_ =
       xr_ + (TaskVector::Ones(os_.m) - omega).cwiseProduct(options_.forceTarget) + os_.mu + os_.p;
-  // Γ₀ = −ξ_q M q̇ − α ∇g, applied through Nᵀ (khatib 34-38).
+  // Γ₀ = −ξ_q M q̇ − α ∇g (+ g), applied through Nᵀ (khatib 34-38).
   computeNullGradient(q);
   work_.noalias() = data_.M * v;
   work_ *= -options_.xi;
   work_ -= config_.alpha * nullGradient_;
+  if (options_.nullSpaceGravity) work_ += data_.g;
   tau.noalias() = os_.J.transpose() * force_;
   tau.noalias() += os_.N.transpose() * work_;
 }

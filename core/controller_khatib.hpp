@@ -29,6 +29,11 @@ struct KhatibOptions {
   TaskVector forceTarget;      ///< F_d on the force rows [N, N·m]; empty = zero
   double forceDamping = 20.0;  ///< k_vf on the force rows [1/s]
   double xi = 10.0;            ///< ξ_q, null-space velocity damping [1/s]
+  /// Add g(q) to Γ₀: since Jᵀ J̄ᵀ + Nᵀ = I, Jᵀ p + Nᵀ g = g, so gravity is compensated in the
+  /// null space too. Off, as in khatib 34-38, only its task part p = J̄ᵀ g is, and the
+  /// self-motion sags under gravity against the posture stiffness alone: on when the posture is a
+  /// configuration to reach (a planner's intermediate goal), not a mere preference.
+  bool nullSpaceGravity = false;
 };
 
 class KhatibController : public Controller {

@@ -48,6 +48,30 @@ FieldData::FieldData(const Model& model, const CollisionModel& cmodel,
       lambdaInverse(3, singular),
       dynamics(model) {
   status.bodyDistance.assign(model.nbodies, kInfinity);
+  pairRange.assign(cmodel.geometries.size() * cmodel.obstacles.size(), kInfinity);
+}
+
+void addGoalRanges(const CollisionModel& cmodel, const CollisionData& atGoal,
+                   const FieldOptions& options, double fraction, FieldData& fieldData) {
+  constexpr double kMinRange = 1e-3;  // [m]
+  const std::size_t nobstacles = cmodel.obstacles.size();
+  for (int k = 0; k < atGoal.count; ++k) {
+    const Proximity& p = atGoal.proximities[k];
+    // A moving obstacle keeps its barrier: where it is at the goal says nothing of later.
+    if (p.obstacle < 0 || !std::isfinite(p.distance) ||
+        cmodel.obstacles[p.obstacle].motion.moving())
+      continue;
+    const double rho0 = obstacleBarrier(options, p.obstacle).rho0();
+    const double range = std::max(fraction * p.distance, kMinRange);
+    if (range >= rho0) continue;
+    double& r = fieldData.pairRange[static_cast<std::size_t>(p.geometry) * nobstacles +
+                                    static_cast<std::size_t>(p.obstacle)];
+    r = std::min(r, range);
+  }
+}
+
+void clearGoalRanges(FieldData& fieldData) {
+  std::fill(fieldData.pairRange.begin(), fieldData.pairRange.end(), kInfinity);
 }
 
 void checkFieldOptions(const FieldOptions& options, const CollisionModel& cmodel) {
@@ -132,8 +156,17 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
     }
     if (p.distance <= 0.0) ++s.penetratingPairs;
     const Barrier& barrier = self ? options.self : obstacleBarrier(options, p.obstacle);
-    const BarrierValue b = barrier.evaluate(p.distance);
+    // The pair's range r ≤ ρ0 (addGoalRanges): f_r(ρ) = f(ρ ρ0 / r), U_r(ρ) = (r / ρ0) U(ρ ρ0 / r).
+    const double range =
+        self
+            ? barrier.rho0()
+            : std::min(barrier.rho0(),
+                       fd.pairRange[static_cast<std::size_t>(p.geometry) * cmodel.obstacles.size() +
+                                    static_cast<std::size_t>(p.obstacle)]);
+    const double compression = barrier.rho0() / range;
+    BarrierValue b = barrier.evaluate(p.distance * compression);
     if (!b.active) continue;
+    b.potential /= compression;
 
     // J_rel: the linear Jacobian of the link point, minus the other link point's for a self pair.
     bodyPointJacobian(model, robotData, p.body, p.pointOnLink, fd.Ja);
@@ -148,7 +181,7 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
     if (options.damping) {
       const Vector3 relativeVelocity = fd.Jrel * v - p.otherVelocity;
       const double rhoDot = p.normal.dot(relativeVelocity);
-      const double a = 1.0 - std::max(p.distance, 0.0) / barrier.rho0();
+      const double a = 1.0 - std::max(p.distance, 0.0) / range;
       damping = std::min(barrier.forceMax(), options.dampingGain * a * a * std::max(0.0, -rhoDot));
     }
 

@@ -145,6 +145,9 @@ struct FieldData {
   VectorX tau;                    ///< field joint torques Σ Γ, size nv [N·m], [N]
   std::vector<PairField> forces;  ///< capacity: every pair of the world; first status.activePairs
   FieldStatus status;
+  /// Range r of each obstacle pair's barrier, at geometry · nobstacles + obstacle: +∞ keeps the
+  /// barrier's ρ0; a smaller r compresses it (addGoalRanges).
+  std::vector<double> pairRange;
 
   // Scratch.
   Matrix6X Ja, Jb;               ///< point Jacobians of the two points of a pair
@@ -165,6 +168,24 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
                           const CollisionData& cdata, const FieldOptions& options,
                           FieldData& fieldData, const VectorX& q, const VectorX& v,
                           const MatrixX* Minv = nullptr);
+
+/// Goal-consistent ranges, for the goal-nonreachable-with-obstacles-nearby problem of potential
+/// fields (Ge & Cui, IEEE Trans. Robot. Autom. 16(5), 2000): a goal closer to an obstacle than ρ0
+/// is not an equilibrium of attractor + repulsion, so the field holds the arm away from it. Given
+/// the proximities `atGoal` of the goal configuration (computeProximity at a range ≥
+/// proximityRange(options)), each pair with a fixed obstacle at distance d_g < ρ0 / fraction
+/// there gets the range r = max(fraction · d_g, 1 mm), its barrier compressed to it:
+///
+///   f_r(ρ) = f(ρ ρ0 / r),   U_r(ρ) = (r / ρ0) U(ρ ρ0 / r)   (f_r = −dU_r/dρ, f_r ≤ F_max),
+///
+/// so no pair acts near the goal while every pair keeps a barrier to contact. The other pairs,
+/// and every pair with a moving obstacle, keep their ρ0; a pair that already has a smaller range
+/// keeps it (the ranges of several goals combine: call clearGoalRanges first for one goal alone).
+/// `fraction` > 0 (below 1 leaves every pair inactive at the goal). Allocates nothing.
+void addGoalRanges(const CollisionModel& cmodel, const CollisionData& atGoal,
+                   const FieldOptions& options, double fraction, FieldData& fieldData);
+/// Every pair back to its barrier's ρ0. Allocates nothing.
+void clearGoalRanges(FieldData& fieldData);
 
 /// The joint-limit field alone: adds Γ_i = f(q − q_lower) − f(q_upper − q) to tau (size nv) and
 /// returns Σ U; `active` counts barriers with ρ < ρ0. Allocates nothing.

@@ -54,6 +54,28 @@ const char* sequencerEventName(SequencerEventType type) {
   return "unknown";
 }
 
+void StallWatch::restart(double t) {
+  lastProgress_ = t;
+  quietSince_ = -1.0;
+  fresh_ = true;
+}
+
+bool StallWatch::update(double t, double distance, double activity, const StallOptions& options) {
+  if (fresh_ || distance < best_ - options.minProgress) {
+    best_ = distance;
+    lastProgress_ = t;
+    fresh_ = false;
+  }
+  if (activity < options.quiet) {
+    if (quietSince_ < 0.0) quietSince_ = t;
+  } else {
+    quietSince_ = -1.0;
+  }
+  const bool noProgress = t - lastProgress_ >= options.time;
+  const bool quiet = quietSince_ >= 0.0 && t - quietSince_ >= options.time;
+  return noProgress || quiet;
+}
+
 GoalSequencer::GoalSequencer(SequencerOptions options) : options_(options) {}
 
 void GoalSequencer::record(SequencerEventType type, double t, double distance) {
@@ -61,10 +83,8 @@ void GoalSequencer::record(SequencerEventType type, double t, double distance) {
 }
 
 void GoalSequencer::restartStallWatch(double t) {
-  lastProgress_ = t;
-  quietSince_ = -1.0;
+  stall_.restart(t);
   holdSince_ = -1.0;
-  fresh_ = true;
 }
 
 void GoalSequencer::setGoals(std::vector<VectorX> goals, double t) {
@@ -110,20 +130,8 @@ SequencerStatus GoalSequencer::update(double t, const VectorX& q, double command
   }
   holdSince_ = -1.0;
 
-  const double progressDistance = (q - goals_[current_]).norm();
-  if (fresh_ || progressDistance < bestDistance_ - options_.minProgress) {
-    bestDistance_ = progressDistance;
-    lastProgress_ = t;
-    fresh_ = false;
-  }
-  if (commandNorm < options_.stallCommand) {
-    if (quietSince_ < 0.0) quietSince_ = t;
-  } else {
-    quietSince_ = -1.0;
-  }
-  const bool noProgress = t - lastProgress_ >= options_.stallTime;
-  const bool noCommand = quietSince_ >= 0.0 && t - quietSince_ >= options_.stallTime;
-  if (noProgress || noCommand) {
+  const StallOptions stall{options_.stallTime, options_.stallCommand, options_.minProgress};
+  if (stall_.update(t, (q - goals_[current_]).norm(), commandNorm, stall)) {
     if (replans_ < options_.maxReplans) {
       status_ = SequencerStatus::ReplanNeeded;
       record(SequencerEventType::Stalled, t, distance);

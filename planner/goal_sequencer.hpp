@@ -41,6 +41,30 @@ std::vector<VectorX> intermediateGoals(const std::vector<VectorX>& path, double 
 /// X_WF of `frame` at each goal configuration: the same goals for a task-space attractor.
 std::vector<SE3> goalPoses(const Model& model, int frame, const std::vector<VectorX>& goals);
 
+/// Stall detection, shared by the sequencer and by an episode driving its attractor straight to
+/// a goal: at time t the goal is stalled when, for `time`, either the activity (the attractor
+/// command or the hand speed) stayed below `quiet`, or the distance to the goal (any norm, in
+/// the caller's units) never dropped `minProgress` below its best value since the watch started.
+struct StallOptions {
+  double time = 1.0;          ///< [s]
+  double quiet = 1e-3;        ///< activity threshold (the caller's units)
+  double minProgress = 0.01;  ///< decrease of the distance that counts as progress
+};
+
+class StallWatch {
+ public:
+  /// A new goal (or a new plan) from time t [s].
+  void restart(double t);
+  /// One tick; true when stalled (and on every later tick until restart). Allocates nothing.
+  bool update(double t, double distance, double activity, const StallOptions& options);
+
+ private:
+  double best_ = 0.0;          ///< smallest distance since the last progress
+  double lastProgress_ = 0.0;  ///< [s]
+  double quietSince_ = -1.0;   ///< [s] start of the current quiet interval, −1 if none
+  bool fresh_ = true;          ///< no tick since restart
+};
+
 struct SequencerOptions {
   double waypointTolerance = 0.1;  ///< [rad] ‖q − g‖∞ at which an intermediate goal is passed
   double goalTolerance = 0.05;     ///< [rad] ‖q − g‖∞ of the final goal
@@ -116,11 +140,8 @@ class GoalSequencer {
   int current_ = 0;
   int replans_ = 0;
   bool started_ = false;
-  double bestDistance_ = 0.0;  ///< smallest ‖q − g‖₂ to the current goal since the last progress
-  double lastProgress_ = 0.0;  ///< [s]
-  double quietSince_ = -1.0;   ///< [s] start of the current low-command interval, −1 if none
-  double holdSince_ = -1.0;    ///< [s] start of the current stay within goalTolerance, −1 if none
-  bool fresh_ = true;          ///< no tick since the goal (list) changed
+  StallWatch stall_;         ///< on ‖q − g‖₂ to the current goal and the attractor command
+  double holdSince_ = -1.0;  ///< [s] start of the current stay within goalTolerance, −1 if none
 };
 
 }  // namespace cosmos

@@ -3,19 +3,20 @@ description: >-
   A local minimum of the pure potential field: a wide wall stands square across the straight line
   from the hand to the goal. The attractor pulls the hand into the wall, the FIRAS field pushes it
   back, and the two balance in front of the wall: the arm stalls. The planner (planner/) frees it
-  with intermediate goals around the wall; without it the criteria are expected to fail.
+  with intermediate goals over the wall (puma_trap_planner.yaml); without it the criteria are
+  expected to fail.
 include: common/puma560.yaml
 simulation:
-  duration: 8
+  duration: 10
 obstacles:
   wall:
     type: box
-    size: [0.6, 0.04, 1.0]
-    position: [0.62, -0.05, 0.6]
+    size: [0.6, 0.04, 0.8]
+    position: [0.72, -0.05, 0.5]
 goals:
-  - position: [0.55, 0.35, 0.6]
+  - position: [0.5, 0.45, 0.6]
 success:
-  within: 8
+  within: 10
   min_clearance: 0.02
   expect: fail
   reason: a pure potential field stalls in front of the wall (local minimum); needs the planner

@@ -81,7 +81,7 @@ TEST_F(WorldFiles, MinimalWorldTakesTheDocumentedDefaults) {
   EXPECT_DOUBLE_EQ(w.goals[0].tolerance, 0.01);
   EXPECT_TRUE(w.success.reachGoals);
   EXPECT_TRUE(w.success.noCollision);
-  EXPECT_TRUE(w.planner.isNull());
+  EXPECT_EQ(w.planner.mode, PlannerMode::Never);
 }
 
 TEST_F(WorldFiles, EveryPrimitiveMotionAndOrientationForm) {
@@ -113,7 +113,7 @@ TEST_F(WorldFiles, EveryPrimitiveMotionAndOrientationForm) {
       "  pushes: [{link: link3, force: [0, 10, 0], start: 0.5, end: 0.6}]\n";
   const std::string extra =
       "controller: {law: gauss, task: pose, gains: {kp: 50, kd: [1, 2, 3]}}\n"
-      "planner: {algorithm: RRTConnect, anything: [1, 2]}\n";
+      "planner: {algorithm: KPIECE1, waypoint_step: 0.1}\n";
   const std::string text = pumaWorld(extra, obstacles, goals, simulation);
   const WorldSpec w = loadWorld(write("all.yaml", text));
   ASSERT_EQ(w.obstacles.size(), 5u);
@@ -139,10 +139,12 @@ TEST_F(WorldFiles, EveryPrimitiveMotionAndOrientationForm) {
   // rpy (π, 0, 0) is the same rotation.
   EXPECT_NEAR(w.goals[0].orientation->angularDistance(*w.goals[1].orientation), 0.0, 1e-9);
   EXPECT_DOUBLE_EQ(w.goals[1].dwell, 0.2);
-  // The planner section is passed through untouched, with its locations.
-  ASSERT_TRUE(w.planner.isMap());
-  EXPECT_EQ(w.planner.find("algorithm")->scalar, "RRTConnect");
-  EXPECT_GT(w.planner.find("anything")->where.line, 0);
+  // A planner section: auto unless it says otherwise; unset keys keep their defaults.
+  EXPECT_EQ(w.planner.mode, PlannerMode::Auto);
+  EXPECT_EQ(w.planner.options.algorithm, "KPIECE1");
+  EXPECT_EQ(w.planner.waypointStep, 0.1);
+  EXPECT_EQ(w.planner.options.clearance, 0.02);
+  EXPECT_EQ(w.planner.options.seed, 0u);  // from the run's seed
 }
 
 TEST_F(WorldFiles, IncludeMergesMapsAndLaterKeysOverride) {
@@ -244,6 +246,64 @@ TEST_F(WorldFiles, EveryProblemIsListedWithItsPlace) {
       f + "16:19: success.expect: expected pass or fail, got 'maybe'",
   };
   EXPECT_EQ(problemsOf(path), expected);
+}
+
+TEST_F(WorldFiles, PlannerSectionAndJointGoals) {
+  const std::string good =
+      write("planner.yaml", pumaWorld("planner:\n"
+                                      "  enabled: always\n"
+                                      "  algorithm: PRM\n"
+                                      "  time_limit: 0.5\n"
+                                      "  clearance: 0.01\n"
+                                      "  max_replans: 2\n"
+                                      "  seed: 7\n",
+                                      kBox,
+                                      "goals:\n"
+                                      "  - joints: [0.3, 0.5, -2.0, 0.1, 0.6, 0]\n"
+                                      "    joint_tolerance: 0.02\n"
+                                      "    dwell: 0.1\n"));
+  const WorldSpec w = loadWorld(good);
+  EXPECT_EQ(w.planner.mode, PlannerMode::Always);
+  EXPECT_EQ(w.planner.options.algorithm, "PRM");
+  EXPECT_EQ(w.planner.options.timeLimit, 0.5);
+  EXPECT_EQ(w.planner.options.clearance, 0.01);
+  EXPECT_EQ(w.planner.maxReplans, 2);
+  EXPECT_EQ(w.planner.options.seed, 7u);
+  ASSERT_EQ(w.goals.size(), 1u);
+  const GoalSpec& g = w.goals[0];
+  ASSERT_EQ(g.joints.size(), 6);
+  EXPECT_EQ(g.jointTolerance, 0.02);
+  // The goal's pose is the operational frame's at the configuration.
+  Model model = loadUrdf(kRobots + "/puma560.urdf");
+  Data data(model);
+  forwardKinematics(model, data, g.joints);
+  const SE3 pose = framePlacement(model, data, model.frameIndex(w.robot.frame));
+  EXPECT_LT((g.position - pose.p).norm(), 1e-12);
+  ASSERT_TRUE(g.orientation.has_value());
+  EXPECT_LT(g.orientation->angularDistance(Eigen::Quaterniond(pose.R)), 1e-12);
+  // No planner section: never plan.
+  EXPECT_EQ(loadWorld(write("none.yaml", pumaWorld())).planner.mode, PlannerMode::Never);
+
+  const std::string bad =
+      write("bad_planner.yaml", pumaWorld("planner:\n"
+                                          "  enabled: yes please\n"
+                                          "  algorithm: RRTconect\n"
+                                          "  max_replans: -1\n",
+                                          kBox,
+                                          "goals:\n"
+                                          "  - joints: [0.3, 0.5, -2.0, 0.1, 0.6, 9]\n"
+                                          "    position: [0.5, 0.3, 0.6]\n"));
+  const std::string f = bad + ":";
+  const std::vector<std::string> expected = {
+      f + "11:13: goals[0].joints[5]: 9 is outside the limits [-4.64258, 4.64258]",
+      f + "12:15: goals[0].position: a joint-space goal ('joints') takes its pose from the "
+          "configuration; remove 'position'",
+      f + "14:12: planner.enabled: expected auto, always or never, got 'yes please'",
+      f + "15:14: planner.algorithm: unknown OMPL planner 'RRTconect' (did you mean "
+          "'RRTConnect'?)",
+      f + "16:16: planner.max_replans: must be ≥ 0",
+  };
+  EXPECT_EQ(problemsOf(bad), expected);
 }
 
 TEST_F(WorldFiles, MissingAndWronglyTypedSections) {

@@ -154,6 +154,32 @@ TEST(Khatib, AttractorMovesInAStraightLineAtVmaxAndStopsWithoutOvershoot) {
   EXPECT_LT((c.taskState().p - goal.p).norm(), 1e-4);
 }
 
+TEST(Khatib, NullSpaceGravityHoldsThePostureOfARedundantArm) {
+  // The Panda holds its hand position (a position task, 4 redundant joints) at a posture away
+  // from the rest of its joints' gravity: with g in Γ₀ the self-motion stays at the posture; with
+  // the task part p = J̄ᵀ g alone it sags under gravity against the posture stiffness.
+  const Model model = test::loadRobot("panda.urdf");
+  const VectorX q0 = (VectorX(7) << 0.3, -0.2, 0.4, -2.0, 0.6, 1.8, 0.5).finished();
+  ControllerConfig cfg = pandaConfig(model, TaskType::Position);
+  cfg.qRest = q0;
+  cfg.Kw = VectorX::Constant(7, 5.0);  // a soft posture [N·m/rad]
+  Data d(model);
+  forwardKinematics(model, d, q0);
+  TaskReference hold;
+  hold.p = framePlacement(model, d, cfg.frame).p;
+  double drift[2];
+  for (const bool withGravity : {true, false}) {
+    KhatibOptions o;
+    o.nullSpaceGravity = withGravity;  // default off: khatib 34-38
+    KhatibController c(model, cfg, o);
+    Loop loop(model, q0);
+    for (int k = 0; k < 2000; ++k) loop.step(c, hold, 1e-3);
+    drift[withGravity ? 0 : 1] = (loop.q - q0).cwiseAbs().maxCoeff();
+  }
+  EXPECT_LT(drift[0], 1e-3);
+  EXPECT_GT(drift[1], 0.05);
+}
+
 TEST(Khatib, SingularPoseGivesFiniteTorques) {
   const Model model = test::loadRobot("puma560.urdf");
   ControllerConfig cfg;

@@ -625,6 +625,67 @@ TEST(FieldRobustness, NonFiniteProximitiesAndStatesGiveFiniteTorques) {
   EXPECT_EQ(step.fields.tau.norm(), 0.0);
 }
 
+TEST(GoalRanges, NoPairActsAtTheGoalConfiguration) {
+  // pumaReady() as the goal: every sphere and the wall are within ρ0 there, the elbow ball inside
+  // ρ_min. With each pair's range at half its distance at the goal, nothing acts at the goal.
+  const FieldWorld w = obstacleWorld();
+  FieldStep step(w);
+  const FieldOptions options = obstaclesOnly();
+  const VectorX goal = test::pumaReady();
+  step.run(options, goal, VectorX::Zero(6));
+  ASSERT_GE(step.fields.status.activePairs, 4);
+  addGoalRanges(w.world, step.cdata, options, 0.5, step.fields);
+  step.run(options, goal, VectorX::Zero(6));
+  EXPECT_EQ(step.fields.status.activePairs, 0);
+  EXPECT_EQ(step.fields.tau.norm(), 0.0);
+  // Each pair within ρ0 at the goal has half its goal distance (at least 1 mm) as its range.
+  for (int k = 0; k < step.cdata.count; ++k) {
+    const Proximity& p = step.cdata.proximities[k];
+    if (p.obstacle < 0) continue;
+    EXPECT_NEAR(step.fields.pairRange[p.geometry * w.world.obstacles.size() + p.obstacle],
+                std::max(0.5 * p.distance, 1e-3), 1e-15);
+  }
+  clearGoalRanges(step.fields);
+  step.run(options, goal, VectorX::Zero(6));
+  EXPECT_GE(step.fields.status.activePairs, 4);
+}
+
+TEST(GoalRanges, CompressedBarriersAreForcesOfTheirPotential) {
+  // Ranges at 1.5 × each pair's distance (pairs closer than ρ0 / 1.5): those pairs act with
+  // their barrier compressed, f_r(ρ) = f(ρ ρ0 / r) ≤ F_max, the others as before, and the torques
+  // are still −∂U/∂q of the potentials.
+  const FieldWorld w = obstacleWorld();
+  FieldStep step(w);
+  const FieldOptions options = obstaclesOnly();
+  const VectorX q = test::pumaReady();
+  step.run(options, q, VectorX::Zero(6));
+  const VectorX uncompressed = step.fields.tau;
+  addGoalRanges(w.world, step.cdata, options, 1.5, step.fields);
+  step.run(options, q, VectorX::Zero(6));
+  ASSERT_GE(step.fields.status.activePairs, 3);
+  int compressed = 0;
+  for (int k = 0; k < step.fields.status.activePairs; ++k) {
+    const PairField& pair = step.fields.forces[k];
+    const double r =
+        step.fields.pairRange[pair.geometry * w.world.obstacles.size() + pair.obstacle];
+    const double rho0 = options.obstacle.rho0();
+    // Pairs with 1.5 ρ ≥ ρ0 keep ρ0 (r = +∞).
+    const double compression = std::isfinite(r) ? rho0 / r : 1.0;
+    ASSERT_GE(compression, 1.0);
+    compressed += compression > 1.0 ? 1 : 0;
+    const BarrierValue b = options.obstacle.evaluate(pair.distance * compression);
+    EXPECT_NEAR(pair.barrierForce, b.force, 1e-12 * b.force);
+    EXPECT_NEAR(pair.potential, b.potential / compression, 1e-12 * b.potential);
+    EXPECT_LE(pair.barrierForce, options.obstacle.forceMax());
+  }
+  EXPECT_GE(compressed, 3);
+  const VectorX tau = step.fields.tau;
+  EXPECT_GT((tau - uncompressed).norm(), 1.0);
+  const VectorX fd = test::minusEnergyGradient(step, options, q, 1e-6);
+  EXPECT_LT((tau - fd).norm(), 1e-5 * tau.norm())
+      << "tau " << tau.transpose() << "\n−∂U/∂q " << fd.transpose();
+}
+
 TEST(FieldAllocation, ComputeFieldsAllocatesNothing) {
   // Every option on, the decoupled mapping computing its own M⁻¹. computeProximity is not
   // counted: FCL allocates inside its distance queries.
