@@ -400,11 +400,12 @@ struct Episode::State {
     return g.joints.size() > 0 ? &g.joints : nullptr;
   }
 
-  // Goal-consistent ranges (fields addGoalRanges) from the proximities at configuration c.
+  // Goal-consistent ranges (fields addGoalRanges, addGoalJointRanges) at configuration c.
   void addRangesAt(const VectorX& c, double t) {
     forwardKinematics(controlModel, targetData, c);
     computeProximity(cmodel, targetCdata, targetData, range, t);
     addGoalRanges(cmodel, targetCdata, fieldOptions, plannerSpec.goalRangeFraction, fieldData);
+    addGoalJointRanges(controlModel, c, fieldOptions, plannerSpec.goalRangeFraction, fieldData);
   }
 
   // A new target (goal or intermediate goal) from time t: the null-space posture is its

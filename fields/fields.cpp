@@ -24,6 +24,17 @@ const Barrier& obstacleBarrier(const FieldOptions& options, int obstacle) {
   return options.obstacle;
 }
 
+/// The barrier compressed to range r ≤ ρ0 (addGoalRanges): f_r(ρ) = f(ρ ρ0 / r),
+/// U_r(ρ) = (r / ρ0) U(ρ ρ0 / r); r ≥ ρ0 is the barrier itself, r = 0 no barrier.
+BarrierValue compressedBarrier(const Barrier& barrier, double rho, double range) {
+  if (range >= barrier.rho0()) return barrier.evaluate(rho);
+  if (!(range > 0.0)) return {};
+  const double compression = barrier.rho0() / range;
+  BarrierValue b = barrier.evaluate(rho * compression);
+  b.potential /= compression;
+  return b;
+}
+
 /// A proximity computeFields can use: finite distance and points, a unit normal.
 bool usable(const Proximity& p) {
   if (!std::isfinite(p.distance) || !p.pointOnLink.allFinite() || !p.pointOnOther.allFinite() ||
@@ -49,6 +60,8 @@ FieldData::FieldData(const Model& model, const CollisionModel& cmodel,
       dynamics(model) {
   status.bodyDistance.assign(model.nbodies, kInfinity);
   pairRange.assign(cmodel.geometries.size() * cmodel.obstacles.size(), kInfinity);
+  lowerRange.assign(model.nq, kInfinity);
+  upperRange.assign(model.nq, kInfinity);
 }
 
 void addGoalRanges(const CollisionModel& cmodel, const CollisionData& atGoal,
@@ -70,8 +83,26 @@ void addGoalRanges(const CollisionModel& cmodel, const CollisionData& atGoal,
   }
 }
 
+void addGoalJointRanges(const Model& model, const VectorX& goal, const FieldOptions& options,
+                        double fraction, FieldData& fieldData) {
+  for (int i = 1; i < model.nbodies; ++i) {
+    if (model.jointType[i] == JointType::Floating) continue;
+    const Barrier& barrier =
+        model.jointType[i] == JointType::Revolute ? options.jointRevolute : options.jointPrismatic;
+    const int iq = model.idxQ[i];
+    const double lower = fraction * std::max(0.0, goal[iq] - model.lowerPosition[iq]);
+    const double upper = fraction * std::max(0.0, model.upperPosition[iq] - goal[iq]);
+    if (lower < barrier.rho0())
+      fieldData.lowerRange[iq] = std::min(fieldData.lowerRange[iq], lower);
+    if (upper < barrier.rho0())
+      fieldData.upperRange[iq] = std::min(fieldData.upperRange[iq], upper);
+  }
+}
+
 void clearGoalRanges(FieldData& fieldData) {
   std::fill(fieldData.pairRange.begin(), fieldData.pairRange.end(), kInfinity);
+  std::fill(fieldData.lowerRange.begin(), fieldData.lowerRange.end(), kInfinity);
+  std::fill(fieldData.upperRange.begin(), fieldData.upperRange.end(), kInfinity);
 }
 
 void checkFieldOptions(const FieldOptions& options, const CollisionModel& cmodel) {
@@ -104,7 +135,8 @@ double proximityRange(const FieldOptions& options) {
 }
 
 double addJointLimitField(const Model& model, const FieldOptions& options, const VectorX& q,
-                          VectorX& tau, int& active) {
+                          VectorX& tau, int& active, std::span<const double> lowerRange,
+                          std::span<const double> upperRange) {
   double energy = 0.0;
   active = 0;
   for (int i = 1; i < model.nbodies; ++i) {
@@ -113,8 +145,10 @@ double addJointLimitField(const Model& model, const FieldOptions& options, const
         model.jointType[i] == JointType::Revolute ? options.jointRevolute : options.jointPrismatic;
     const int iq = model.idxQ[i];
     // ρ = q − q_lower pushes q up, ρ = q_upper − q pushes it down; an infinite limit gives ρ = ∞.
-    const BarrierValue lower = barrier.evaluate(q[iq] - model.lowerPosition[iq]);
-    const BarrierValue upper = barrier.evaluate(model.upperPosition[iq] - q[iq]);
+    const double rLower = lowerRange.empty() ? kInfinity : lowerRange[iq];
+    const double rUpper = upperRange.empty() ? kInfinity : upperRange[iq];
+    const BarrierValue lower = compressedBarrier(barrier, q[iq] - model.lowerPosition[iq], rLower);
+    const BarrierValue upper = compressedBarrier(barrier, model.upperPosition[iq] - q[iq], rUpper);
     tau[model.idxV[i]] += lower.force - upper.force;
     energy += lower.potential + upper.potential;
     active += (lower.active ? 1 : 0) + (upper.active ? 1 : 0);
@@ -156,17 +190,12 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
     }
     if (p.distance <= 0.0) ++s.penetratingPairs;
     const Barrier& barrier = self ? options.self : obstacleBarrier(options, p.obstacle);
-    // The pair's range r ≤ ρ0 (addGoalRanges): f_r(ρ) = f(ρ ρ0 / r), U_r(ρ) = (r / ρ0) U(ρ ρ0 / r).
     const double range =
-        self
-            ? barrier.rho0()
-            : std::min(barrier.rho0(),
-                       fd.pairRange[static_cast<std::size_t>(p.geometry) * cmodel.obstacles.size() +
-                                    static_cast<std::size_t>(p.obstacle)]);
-    const double compression = barrier.rho0() / range;
-    BarrierValue b = barrier.evaluate(p.distance * compression);
+        self ? barrier.rho0()
+             : fd.pairRange[static_cast<std::size_t>(p.geometry) * cmodel.obstacles.size() +
+                            static_cast<std::size_t>(p.obstacle)];
+    const BarrierValue b = compressedBarrier(barrier, p.distance, range);
     if (!b.active) continue;
-    b.potential /= compression;
 
     // J_rel: the linear Jacobian of the link point, minus the other link point's for a self pair.
     bodyPointJacobian(model, robotData, p.body, p.pointOnLink, fd.Ja);
@@ -181,7 +210,7 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
     if (options.damping) {
       const Vector3 relativeVelocity = fd.Jrel * v - p.otherVelocity;
       const double rhoDot = p.normal.dot(relativeVelocity);
-      const double a = 1.0 - std::max(p.distance, 0.0) / range;
+      const double a = 1.0 - std::max(p.distance, 0.0) / std::min(range, barrier.rho0());
       damping = std::min(barrier.forceMax(), options.dampingGain * a * a * std::max(0.0, -rhoDot));
     }
 
@@ -218,7 +247,8 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
   }
 
   if (options.jointLimits)
-    s.jointLimitEnergy = addJointLimitField(model, options, q, fd.tau, s.activeJointLimits);
+    s.jointLimitEnergy = addJointLimitField(model, options, q, fd.tau, s.activeJointLimits,
+                                            fd.lowerRange, fd.upperRange);
   s.energy = s.obstacleEnergy + s.selfEnergy + s.jointLimitEnergy;
 
   if (!fd.tau.allFinite()) {

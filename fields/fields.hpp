@@ -37,6 +37,7 @@
 #pragma once
 
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "collision/collision_model.hpp"
@@ -148,6 +149,9 @@ struct FieldData {
   /// Range r of each obstacle pair's barrier, at geometry · nobstacles + obstacle: +∞ keeps the
   /// barrier's ρ0; a smaller r compresses it (addGoalRanges).
   std::vector<double> pairRange;
+  /// Ranges of the joint-limit barriers at the lower and upper limits, size nq (idem,
+  /// addGoalJointRanges; 0: no barrier on that side).
+  std::vector<double> lowerRange, upperRange;
 
   // Scratch.
   Matrix6X Ja, Jb;               ///< point Jacobians of the two points of a pair
@@ -184,12 +188,20 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
 /// `fraction` > 0 (below 1 leaves every pair inactive at the goal). Allocates nothing.
 void addGoalRanges(const CollisionModel& cmodel, const CollisionData& atGoal,
                    const FieldOptions& options, double fraction, FieldData& fieldData);
-/// Every pair back to its barrier's ρ0. Allocates nothing.
+/// The same for the joint limits at goal configuration `goal`: each joint-limit barrier whose
+/// limit is within ρ0 / fraction of the goal gets the range fraction · (distance of the goal to
+/// the limit), none when the goal is on the limit (MotionBenchMaker goals are). Allocates
+/// nothing.
+void addGoalJointRanges(const Model& model, const VectorX& goal, const FieldOptions& options,
+                        double fraction, FieldData& fieldData);
+/// Every pair and joint limit back to its barrier's ρ0. Allocates nothing.
 void clearGoalRanges(FieldData& fieldData);
 
 /// The joint-limit field alone: adds Γ_i = f(q − q_lower) − f(q_upper − q) to tau (size nv) and
-/// returns Σ U; `active` counts barriers with ρ < ρ0. Allocates nothing.
+/// returns Σ U; `active` counts barriers with ρ < ρ0. Ranges per configuration coordinate
+/// (FieldData::lowerRange, upperRange) compress the barriers; empty: none. Allocates nothing.
 double addJointLimitField(const Model& model, const FieldOptions& options, const VectorX& q,
-                          VectorX& tau, int& active);
+                          VectorX& tau, int& active, std::span<const double> lowerRange = {},
+                          std::span<const double> upperRange = {});
 
 }  // namespace cosmos
