@@ -316,6 +316,14 @@ std::shared_ptr<const OccupancyMap> loadOccupancyMap(const std::string& path,
   return map;
 }
 
+std::vector<OccupiedLeaf> occupiedLeafCubes(const OccupancyMap& map) {
+  std::vector<OccupiedLeaf> leaves;
+  leaves.reserve(static_cast<std::size_t>(map.occupiedLeaves));
+  for (const MapNode& node : map.impl->nodes)
+    if (node.childCount == 0) leaves.push_back({node.center, 2.0 * node.half});
+  return leaves;
+}
+
 // ---- The exact query ---------------------------------------------------------------------------
 
 struct OccupancyQuery::Impl {

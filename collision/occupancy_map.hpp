@@ -56,6 +56,16 @@ std::shared_ptr<const OccupancyMap> loadOccupancyMap(const std::string& path,
                                                      const std::string& element = "occupancy map",
                                                      double occupancyThreshold = 0.5);
 
+/// One occupied leaf of a map: a solid axis-aligned cube of the map frame.
+struct OccupiedLeaf {
+  Vector3 center = Vector3::Zero();  ///< map frame [m]
+  double edge = 0.0;                 ///< resolution · 2^k for a leaf pruned k levels up [m]
+};
+
+/// The occupied leaves of `map` (map.occupiedLeaves of them), in breadth-first octree order: what
+/// the distance query sees, e.g. to draw the map (app/replay.hpp).
+std::vector<OccupiedLeaf> occupiedLeafCubes(const OccupancyMap& map);
+
 /// Workspace of occupancyDistance (FCL objects for the shape and the voxel cubes): one per
 /// thread, reused across maps and shapes.
 struct OccupancyQuery {
