@@ -38,18 +38,61 @@ double percentile(const std::vector<double>& sorted, double p) {
 
 bool asExpected(const json& summary) { return summary.value("as_expected", false); }
 
-// File names of the per-run CSV files: the world name, prefixed by its index when two worlds of
-// the batch share a name.
-std::vector<std::string> csvStems(const std::vector<std::string>& names) {
-  const std::set<std::string> unique(names.begin(), names.end());
-  std::vector<std::string> stems;
-  for (std::size_t w = 0; w < names.size(); ++w) {
-    stems.push_back(unique.size() == names.size() ? names[w] : std::to_string(w) + "_" + names[w]);
+// The per-world figures of the table.
+struct WorldStats {
+  int runs = 0, passed = 0, collisions = 0, collided = 0;
+  bool expectFail = false;
+  std::vector<double> clearance, timeToGoal;  // sorted
+};
+
+WorldStats worldStats(const BatchReport& report, std::size_t w) {
+  WorldStats st;
+  for (const BatchRun& r : report.runs) {
+    if (r.world != static_cast<int>(w)) continue;
+    ++st.runs;
+    if (asExpected(r.summary)) ++st.passed;
+    const int c = r.summary.value("collisions", 0);
+    st.collisions += c;
+    if (c > 0) ++st.collided;
+    st.expectFail = st.expectFail || r.summary.value("expect", "pass") == "fail";
+    st.clearance.push_back(r.summary.value("min_clearance", 0.0));
+    if (r.summary.contains("time_to_goal") && r.summary["time_to_goal"].is_number()) {
+      st.timeToGoal.push_back(r.summary["time_to_goal"].get<double>());
+    }
   }
-  return stems;
+  std::sort(st.clearance.begin(), st.clearance.end());
+  std::sort(st.timeToGoal.begin(), st.timeToGoal.end());
+  return st;
+}
+
+std::string percentileText(const std::vector<double>& sorted, double p, int digits) {
+  return sorted.empty() ? std::string("-") : fixed(percentile(sorted, p), digits);
+}
+
+// Why a run is not as its world expects, in words.
+std::string failureReason(const json& summary) {
+  if (summary.value("success", false)) return "passed, but the world expects failure";
+  std::vector<std::string> reasons;
+  for (const json& f : summary.value("failures", json::array())) {
+    reasons.push_back(f.get<std::string>());
+  }
+  return joinList(reasons, "; ");
+}
+
+// The command that reproduces a run.
+std::string reproduceCommand(const BatchReport& report, const BatchRun& r) {
+  return "cosmos run " + report.options.worlds[r.world] + " --seed " + std::to_string(r.seed) +
+         (report.options.controller.empty() ? "" : " --controller " + report.options.controller);
 }
 
 }  // namespace
+
+std::string runFileStem(const BatchReport& report, const BatchRun& run) {
+  const std::set<std::string> unique(report.names.begin(), report.names.end());
+  const std::string& name = report.names[run.world];
+  return (unique.size() == report.names.size() ? name : std::to_string(run.world) + "_" + name) +
+         "_seed" + std::to_string(run.seed);
+}
 
 std::vector<int> shardRuns(int totalRuns, int shardIndex, int shardCount) {
   std::vector<int> runs;
@@ -106,7 +149,6 @@ BatchReport runBatch(const BatchOptions& options, const BatchReport* resume,
   for (const int i : mine) {
     if (done.count(i) == 0) todo.push_back(i);
   }
-  const std::vector<std::string> stems = csvStems(report.names);
   if (!options.csvDir.empty()) std::filesystem::create_directories(options.csvDir);
 
   const auto start = std::chrono::steady_clock::now();
@@ -136,8 +178,7 @@ BatchReport runBatch(const BatchOptions& options, const BatchReport* resume,
         run.summary = summaryJson(result);
         if (!options.csvDir.empty()) {
           const std::filesystem::path csv =
-              std::filesystem::path(options.csvDir) /
-              (stems[run.world] + "_seed" + std::to_string(run.seed) + ".csv");
+              std::filesystem::path(options.csvDir) / (runFileStem(report, run) + ".csv");
           writeRunCsv(runDocument(episode, result), csv.string());
         }
       } catch (...) {
@@ -292,57 +333,26 @@ std::string formatBatchTable(const BatchReport& report) {
     << "   clearance p5 / p50 [m]"
     << "   time to goal p50 / p95 [s]\n";
   for (std::size_t w = 0; w < report.names.size(); ++w) {
-    int runs = 0, passed = 0, collisions = 0, collided = 0;
-    bool expectFail = false;
-    std::vector<double> clearance, timeToGoal;
-    for (const BatchRun& r : report.runs) {
-      if (r.world != static_cast<int>(w)) continue;
-      ++runs;
-      if (asExpected(r.summary)) ++passed;
-      const int c = r.summary.value("collisions", 0);
-      collisions += c;
-      if (c > 0) ++collided;
-      expectFail = expectFail || r.summary.value("expect", "pass") == "fail";
-      clearance.push_back(r.summary.value("min_clearance", 0.0));
-      if (r.summary.contains("time_to_goal") && r.summary["time_to_goal"].is_number()) {
-        timeToGoal.push_back(r.summary["time_to_goal"].get<double>());
-      }
-    }
-    std::sort(clearance.begin(), clearance.end());
-    std::sort(timeToGoal.begin(), timeToGoal.end());
+    const WorldStats st = worldStats(report, w);
     s << std::left << std::setw(static_cast<int>(nameWidth)) << report.names[w] << std::right
-      << std::setw(6) << runs << std::setw(7) << passed << std::setw(7)
-      << (runs > 0 ? fixed(100.0 * passed / runs, 1) : std::string("-")) << "%" << std::setw(12)
-      << (std::to_string(collisions) + (collided > 0 ? " (" + std::to_string(collided) + ")" : ""));
-    s << "   " << std::setw(9)
-      << (clearance.empty() ? std::string("-") : fixed(percentile(clearance, 5), 4)) << " / "
-      << std::setw(7)
-      << (clearance.empty() ? std::string("-") : fixed(percentile(clearance, 50), 4));
-    s << "   " << std::setw(10)
-      << (timeToGoal.empty() ? std::string("-") : fixed(percentile(timeToGoal, 50), 3)) << " / "
-      << std::setw(7)
-      << (timeToGoal.empty() ? std::string("-") : fixed(percentile(timeToGoal, 95), 3));
-    if (expectFail) s << "   (expected to fail)";
+      << std::setw(6) << st.runs << std::setw(7) << st.passed << std::setw(7)
+      << (st.runs > 0 ? fixed(100.0 * st.passed / st.runs, 1) : std::string("-")) << "%"
+      << std::setw(12)
+      << (std::to_string(st.collisions) +
+          (st.collided > 0 ? " (" + std::to_string(st.collided) + ")" : ""));
+    s << "   " << std::setw(9) << percentileText(st.clearance, 5, 4) << " / " << std::setw(7)
+      << percentileText(st.clearance, 50, 4);
+    s << "   " << std::setw(10) << percentileText(st.timeToGoal, 50, 3) << " / " << std::setw(7)
+      << percentileText(st.timeToGoal, 95, 3);
+    if (st.expectFail) s << "   (expected to fail)";
     s << "\n";
   }
   int unexpected = 0;
   for (const BatchRun& r : report.runs) {
     if (asExpected(r.summary)) continue;
     if (unexpected++ == 0) s << "\nfailures:\n";
-    std::string why;
-    if (r.summary.value("success", false)) {
-      why = "passed, but the world expects failure";
-    } else {
-      std::vector<std::string> reasons;
-      for (const json& f : r.summary.value("failures", json::array())) {
-        reasons.push_back(f.get<std::string>());
-      }
-      why = joinList(reasons, "; ");
-    }
-    s << "  " << report.names[r.world] << " seed " << r.seed << ": " << why << "\n      cosmos run "
-      << report.options.worlds[r.world] << " --seed " << r.seed
-      << (report.options.controller.empty() ? "" : " --controller " + report.options.controller)
-      << "\n";
+    s << "  " << report.names[r.world] << " seed " << r.seed << ": " << failureReason(r.summary)
+      << "\n      " << reproduceCommand(report, r) << "\n";
   }
   const int expected = static_cast<int>(
       shardRuns(report.totalRuns, report.options.shardIndex, report.options.shardCount).size());
@@ -430,6 +440,88 @@ std::string junitXml(const BatchReport& report) {
       << cases.str() << "  </testsuite>\n";
   }
   s << "</testsuites>\n";
+  return s.str();
+}
+
+std::string batchReportHtml(const BatchReport& report, const std::map<int, std::string>& replays,
+                            int replayLimit) {
+  const auto e = [](const std::string& text) { return escapeMarkup(text); };
+  std::vector<const BatchRun*> failures;
+  for (const BatchRun& r : report.runs)
+    if (!asExpected(r.summary)) failures.push_back(&r);
+  const int expected = static_cast<int>(
+      shardRuns(report.totalRuns, report.options.shardIndex, report.options.shardCount).size());
+  std::ostringstream s;
+  s << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+    << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+    << "<title>COSMOS batch — " << report.runs.size() << " runs</title>\n<style>\n"
+    << "body{font:14px/1.45 system-ui,sans-serif;color:#1d2330;margin:24px auto;max-width:1100px;"
+       "padding:0 16px}\n"
+    << "table{border-collapse:collapse;margin:12px 0}th,td{padding:4px 10px;border-bottom:1px "
+       "solid #e3e6eb;text-align:right}\n"
+    << "th{background:#f4f5f7}td.name,th.name{text-align:left}code{font-size:12px}\n"
+    << ".pass{color:#2e8b57}.fail{color:#c0392b}.note{color:#5c6577}\n</style>\n</head>\n<body>\n";
+  s << "<h1>COSMOS batch</h1>\n<p id=\"batch-summary\">" << report.runs.size() << " runs";
+  if (static_cast<int>(report.runs.size()) < expected)
+    s << " of " << expected << " (" << expected - static_cast<int>(report.runs.size())
+      << " missing)";
+  s << ", " << report.runs.size() - failures.size() << " as expected, " << failures.size()
+    << " not — <b class=\"" << (failures.empty() ? "pass\">passed" : "fail\">failed") << "</b>. "
+    << report.options.seeds << " seeds per world from " << report.options.firstSeed
+    << ", controller "
+    << (report.options.controller.empty() ? std::string("each world's")
+                                          : e(report.options.controller))
+    << ", shard " << report.options.shardIndex << "/" << report.options.shardCount << ", wall "
+    << fixed(report.wallTime, 2) << " s.</p>\n";
+
+  s << "<table id=\"worlds\">\n<tr><th class=\"name\">world</th><th>runs</th><th>as "
+       "expected</th><th>rate</th><th>collisions (runs)</th><th>clearance p5 [m]</th><th>"
+       "clearance p50 [m]</th><th>time to goal p50 [s]</th><th>time to goal p95 [s]</th>"
+       "<th class=\"name\">file</th></tr>\n";
+  for (std::size_t w = 0; w < report.names.size(); ++w) {
+    const WorldStats st = worldStats(report, w);
+    s << "<tr><td class=\"name\">" << e(report.names[w])
+      << (st.expectFail ? " <span class=\"note\">(expected to fail)</span>" : "") << "</td><td>"
+      << st.runs << "</td><td>" << st.passed << "</td><td class=\""
+      << (st.passed == st.runs ? "pass" : "fail") << "\">"
+      << (st.runs > 0 ? fixed(100.0 * st.passed / st.runs, 1) + " %" : std::string("-"))
+      << "</td><td>" << st.collisions << " (" << st.collided << ")</td><td>"
+      << percentileText(st.clearance, 5, 4) << "</td><td>" << percentileText(st.clearance, 50, 4)
+      << "</td><td>" << percentileText(st.timeToGoal, 50, 3) << "</td><td>"
+      << percentileText(st.timeToGoal, 95, 3) << "</td><td class=\"name\"><code>"
+      << e(report.options.worlds[w]) << "</code></td></tr>\n";
+  }
+  s << "</table>\n<p class=\"note\">Percentiles are nearest-rank over the world's runs; clearance "
+       "is the smallest link–obstacle distance of a run, capped at its query range.</p>\n";
+
+  s << "<h2>Failures</h2>\n";
+  if (failures.empty()) {
+    s << "<p id=\"failures\">Every run finished as its world expects.</p>\n";
+  } else {
+    if (static_cast<int>(failures.size()) > replayLimit)
+      s << "<p class=\"note\" id=\"replay-limit\">Replay pages were written for the first "
+        << replayLimit << " of the " << failures.size()
+        << " failures; the others can be replayed with the command shown and <code>--html "
+           "OUT.html</code>.</p>\n";
+    s << "<table id=\"failures\">\n<tr><th class=\"name\">world</th><th>seed</th><th "
+         "class=\"name\">why</th><th>min clearance [m]</th><th>collisions</th><th "
+         "class=\"name\">replay</th><th class=\"name\">reproduce</th></tr>\n";
+    for (const BatchRun* r : failures) {
+      const auto link = replays.find(r->index);
+      s << "<tr><td class=\"name\">" << e(report.names[r->world]) << "</td><td>" << r->seed
+        << "</td><td class=\"name\">" << e(failureReason(r->summary)) << "</td><td>"
+        << fixed(r->summary.value("min_clearance", 0.0), 4) << "</td><td>"
+        << r->summary.value("collisions", 0) << "</td><td class=\"name\">";
+      if (link != replays.end())
+        s << "<a class=\"replay\" href=\"" << e(link->second) << "\">replay</a>";
+      else
+        s << "<span class=\"note\">—</span>";
+      s << "</td><td class=\"name\"><code>" << e(reproduceCommand(report, *r))
+        << "</code></td></tr>\n";
+    }
+    s << "</table>\n";
+  }
+  s << "</body>\n</html>\n";
   return s.str();
 }
 

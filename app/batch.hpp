@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -85,6 +86,19 @@ std::string formatBatchTable(const BatchReport& report);
 /// reached, goals, time_to_goal, collisions, min_clearance, peak_torque, saturations, sim_time,
 /// wall_time, real_time_factor).
 std::string batchRunsCsv(const BatchReport& report);
+
+/// The file name stem of a run's own files (CSV, replay page): WORLD_seedN, the world's name
+/// prefixed by its index when two worlds of the batch share a name.
+std::string runFileStem(const BatchReport& report, const BatchRun& run);
+
+/// The report as one self-contained HTML page (inline style, no script): the per-world table
+/// (runs, as expected, rate, collisions, clearance p5 / p50, time to goal p50 / p95) and every
+/// run not as expected with its reason, the command that reproduces it and, when `replays` has
+/// its index, a link to its replay page (the href, relative to the report). When there are more
+/// failures than `replayLimit`, the page says that only the first ones have a replay. Text is
+/// escaped (escapeMarkup).
+std::string batchReportHtml(const BatchReport& report, const std::map<int, std::string>& replays,
+                            int replayLimit);
 
 /// JUnit XML: one testsuite per world, one testcase per run ("seed N"); failures with their
 /// reasons, expected failures as skipped.

@@ -2,14 +2,21 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <sstream>
 
 #include "app/atomic_file.hpp"
+#include "app/episode.hpp"
+#include "app/replay.hpp"
+#include "app/run_file.hpp"
+#include "app/world.hpp"
 #include "core/error.hpp"
 
 namespace cosmos {
@@ -40,6 +47,55 @@ void writeOutputs(const BatchReport& report, const std::string& out, const std::
   if (!junit.empty()) writeFileAtomically(junit, junitXml(report));
 }
 
+// A relative file path as a URL path: every byte but unreserved characters and '/' as %XX.
+std::string urlPath(const std::string& path) {
+  static const char* hex = "0123456789ABCDEF";
+  std::string url;
+  for (const char c : path) {
+    const auto u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) || c == '-' || c == '.' || c == '_' || c == '~' || c == '/') {
+      url += c;
+    } else {
+      url += '%';
+      url += hex[u >> 4];
+      url += hex[u & 15];
+    }
+  }
+  return url;
+}
+
+// The HTML report: the first kReplayedFailures runs not as expected re-run with recording, each
+// replay page written to REPORT.replays/, then the page linking them.
+void writeHtmlReport(const BatchReport& report, const std::string& html, bool quiet) {
+  const std::filesystem::path page(html);
+  const std::string folder = page.stem().string() + ".replays";
+  std::map<int, std::string> replays;
+  std::map<int, WorldSpec> worlds;
+  std::vector<const BatchRun*> failures;
+  for (const BatchRun& r : report.runs) {
+    if (!r.summary.value("as_expected", false)) failures.push_back(&r);
+  }
+  const std::size_t count = std::min<std::size_t>(failures.size(), kReplayedFailures);
+  for (std::size_t k = 0; k < count; ++k) {
+    const BatchRun& r = *failures[k];
+    if (worlds.count(r.world) == 0)
+      worlds.emplace(r.world, loadWorld(report.options.worlds[r.world]));
+    EpisodeOptions options;
+    options.controller = report.options.controller;
+    options.record = true;
+    Episode episode(instantiateWorld(worlds.at(r.world), r.seed), options);
+    const EpisodeResult result = episode.run();
+    const std::string name = folder + "/" + runFileStem(report, r) + ".html";
+    const std::filesystem::path target = page.parent_path() / name;
+    std::filesystem::create_directories(target.parent_path());
+    writeReplayHtml(replaySceneOfRun(runDocument(episode, result), report.options.worlds[r.world]),
+                    target.string());
+    replays.emplace(r.index, urlPath(name));
+    if (!quiet) std::cerr << "replay " << k + 1 << "/" << count << ": " << target.string() << "\n";
+  }
+  writeFileAtomically(html, batchReportHtml(report, replays, kReplayedFailures));
+}
+
 int exitCode(const BatchReport& report) {
   const std::size_t expected =
       shardRuns(report.totalRuns, report.options.shardIndex, report.options.shardCount).size();
@@ -50,6 +106,7 @@ int exitCode(const BatchReport& report) {
 
 int runBatchCommand(BatchArguments a) {
   if (!a.shard.empty()) parseShard(a.shard, a.options);
+  if (!a.html.empty()) checkReplayPagePath(a.html);
   std::optional<BatchReport> resume;
   if (!a.report.empty() && std::filesystem::exists(a.report)) {
     resume = readBatchReport(a.report);
@@ -91,6 +148,7 @@ int runBatchCommand(BatchArguments a) {
     writeFileAtomically((std::filesystem::path(a.options.csvDir) / "runs.csv").string(),
                         batchRunsCsv(report));
   }
+  if (!a.html.empty()) writeHtmlReport(report, a.html, a.quiet);
   if (!a.quiet) std::cout << formatBatchTable(report);
   return exitCode(report);
 }

@@ -203,6 +203,9 @@ int main(int argc, char** argv) {
                   "Record every sample: FILE.json (run file) or FILE.csv (+ FILE.pairs.csv, "
                   "FILE.events.csv)");
   run->add_option("--summary", runArgs.summary, "Write the summary as JSON");
+  run->add_option("--html", runArgs.html,
+                  "Write the replay page OUT.html: one self-contained file (3-D view, plots, "
+                  "events) that opens in a browser from disk");
   run->add_flag("--quiet", runArgs.quiet, "Print nothing (exit code and files only)");
 
   std::string exportRun, exportFormat = "csv", exportOut;
@@ -213,6 +216,15 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"csv", "json"}));
   exportCommand->add_option("--out", exportOut,
                             "Output file (default: RUN.csv, or RUN.export.json)");
+
+  std::string replayRun, replayHtml;
+  CLI::App* replay = app.add_subcommand(
+      "replay",
+      "Write the replay page of a run file (cosmos run --out RUN.json): the 3-D view of the arm, "
+      "its obstacles, goals, hand trace and proximity pairs, with the plots and events, in one "
+      "self-contained HTML file; exit 2 for a file that is not a run or whose robot is missing");
+  replay->add_option("run", replayRun, "RUN.json")->required();
+  replay->add_option("--html", replayHtml, "OUT.html")->required();
 
   cosmos::BatchArguments batchArgs;
   batchArgs.options.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -237,6 +249,9 @@ int main(int argc, char** argv) {
   batch->add_option("--junit", batchArgs.junit, "Write JUnit XML (one test case per run)");
   batch->add_option("--csv-dir", batchArgs.options.csvDir,
                     "Write every run's trajectory as CSV here, and runs.csv");
+  batch->add_option("--html", batchArgs.html,
+                    "Write an HTML report (the per-world table and the failures), each failure "
+                    "linked to its replay page in REPORT.replays/ (the first 20 failures)");
   batch->add_flag("--quiet", batchArgs.quiet, "No progress and no table");
 
   std::vector<std::string> mergeFiles;
@@ -263,6 +278,7 @@ int main(int argc, char** argv) {
     if (*batch) return cosmos::runBatchCommand(batchArgs);
     if (*merge) return cosmos::runMergeCommand(mergeFiles, mergeOut, mergeJunit);
     if (*exportCommand) return cosmos::runExport(exportRun, exportFormat, exportOut);
+    if (*replay) return cosmos::runReplay(replayRun, replayHtml);
     if (*compare) {
       if (cosmos1987) compareOptions.rates = cosmos::RateOptions::cosmos1987();
       return runCompare(compareOptions, compareJson);

@@ -3,16 +3,21 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
 #include "app/atomic_file.hpp"
 #include "app/format.hpp"
+#include "app/world.hpp"
 #include "collision/collision_model.hpp"
 #include "collision/mesh.hpp"
+#include "collision/obstacle_motion.hpp"
+#include "collision/occupancy_map.hpp"
 #include "core/error.hpp"
 #include "core/kinematics.hpp"
+#include "core/urdf.hpp"
 #ifdef COSMOS_HAVE_REPLAY_PAGE
 #include "app/replay_page/assets.hpp"
 #endif
@@ -219,9 +224,8 @@ ReplayShape toReplayShape(const Shape& s) {
     case ShapeType::ConvexMesh:
       r.type = ReplayShapeType::Mesh;
       break;
-    case ShapeType::OccupancyMap:
-      throw LoadError("", 0, "replay scene", "occupancy-map obstacles are not drawn yet",
-                      "replay a world without the map");
+    case ShapeType::OccupancyMap:  // drawn as voxels (replayVoxels), never as one shape
+      throw std::logic_error("toReplayShape: an occupancy map is drawn as voxels");
   }
   r.size = {s.size.x(), s.size.y(), s.size.z()};
   if (r.type == ReplayShapeType::Mesh && s.triangleMesh) {
@@ -234,6 +238,17 @@ ReplayShape toReplayShape(const Shape& s) {
   return r;
 }
 
+// A map's occupied leaves, without poses yet.
+ReplayVoxels replayVoxels(const std::string& name, const OccupancyMap& map) {
+  ReplayVoxels v;
+  v.name = name;
+  for (const OccupiedLeaf& leaf : occupiedLeafCubes(map)) {
+    v.centres.push_back({leaf.center.x(), leaf.center.y(), leaf.center.z()});
+    v.edges.push_back(leaf.edge);
+  }
+  return v;
+}
+
 // Degrees of freedom with a plotted joint: all but a floating base's six.
 int firstJointDof(const Model& model) { return model.hasFloatingBase() ? 6 : 0; }
 int firstJointQ(const Model& model) { return model.hasFloatingBase() ? 7 : 0; }
@@ -243,6 +258,27 @@ std::string formatMillimetres(double metres) {
   s.precision(1);
   s << std::fixed << metres * 1e3 << " mm";
   return s.str();
+}
+
+// The first four plots of ReplayPlotIndex, series empty.
+void addJointPlots(ReplayScene& scene, const Model& model) {
+  const double rho0 = scene.rho0;
+  scene.plots.resize(4);
+  ReplayPlot& error = scene.plots[kTaskErrorPlot];
+  error = {"task_error", "Task-space error", "m", {{"error", {}, -kInf, kInf}}, {}, {}};
+  ReplayPlot& clearance = scene.plots[kClearancePlot];
+  clearance = {"clearance", "Minimum clearance per link", "m", {}, rho0, "ρ0"};
+  for (const ReplayBody& b : scene.bodies)
+    if (!b.parts.empty()) clearance.series.push_back({b.name, {}, -kInf, kInf});
+  ReplayPlot& torque = scene.plots[kTorquePlot];
+  torque = {"torque", "Joint torques", "N·m", {}, {}, {}};
+  ReplayPlot& position = scene.plots[kJointPositionPlot];
+  position = {"joint_position", "Joint positions", "rad", {}, {}, {}};
+  for (int k = firstJointDof(model), iq = firstJointQ(model); k < model.nv; ++k, ++iq) {
+    const std::string& joint = model.jointName[model.bodyOfDof[k]];
+    torque.series.push_back({joint, {}, -model.effortLimit[k], model.effortLimit[k]});
+    position.series.push_back({joint, {}, model.lowerPosition[iq], model.upperPosition[iq]});
+  }
 }
 
 }  // namespace
@@ -259,8 +295,18 @@ const char* replayEventKindName(ReplayEventKind kind) {
       return "collision";
     case ReplayEventKind::Stall:
       return "stall";
+    case ReplayEventKind::Other:
+      return "other";
   }
   return "goal_reached";
+}
+
+ReplayEventKind replayEventKindOf(const std::string& name) {
+  for (ReplayEventKind kind :
+       {ReplayEventKind::GoalReached, ReplayEventKind::Replan, ReplayEventKind::Saturation,
+        ReplayEventKind::Collision, ReplayEventKind::Stall})
+    if (name == replayEventKindName(kind)) return kind;
+  return ReplayEventKind::Other;
 }
 
 void checkReplayScene(const ReplayScene& scene) {
@@ -286,9 +332,19 @@ void checkReplayScene(const ReplayScene& scene) {
     checkShapeData(o.shape, e);
     for (const ReplayPose& X : o.poses) checkFinite(X, e);
   }
-  for (const ReplayVoxels& v : scene.voxels)
-    if (!(v.size > 0.0) || !std::isfinite(v.size))
-      fail("voxels '" + v.name + "'", "voxel size must be finite and > 0");
+  for (const ReplayVoxels& v : scene.voxels) {
+    const std::string e = "voxels '" + v.name + "'";
+    if (v.poses.size() != 1) checkCount(v.poses.size(), n, e + " poses (or exactly 1 if fixed)");
+    if (v.edges.size() != v.centres.size())
+      fail(e, std::to_string(v.edges.size()) + " edges for " + std::to_string(v.centres.size()) +
+                  " centres");
+    for (double edge : v.edges)
+      if (!(edge > 0.0) || !std::isfinite(edge)) fail(e, "voxel edge must be finite and > 0");
+    for (const ReplayPoint& c : v.centres)
+      for (double x : c)
+        if (!std::isfinite(x)) fail(e, "non-finite voxel centre");
+    for (const ReplayPose& X : v.poses) checkFinite(X, e);
+  }
   checkCount(scene.activeGoal.size(), n, "activeGoal");
   for (int g : scene.activeGoal)
     if (g < -1 || g >= static_cast<int>(scene.goals.size()))
@@ -351,9 +407,18 @@ std::string replaySceneJson(const ReplayScene& scene, const ReplayDecimation& de
 
   json voxels = json::array();
   for (const ReplayVoxels& v : scene.voxels) {
-    json centres = json::array();
+    json centres = json::array(), edges = json::array(), poses = json::array();
     for (const ReplayPoint& c : v.centres) appendPoint(centres, c);
-    voxels.push_back({{"name", v.name}, {"size", v.size}, {"centres", std::move(centres)}});
+    for (double edge : v.edges) edges.push_back(roundTo(edge, 1e-6));
+    if (v.poses.size() == 1)
+      appendPose(poses, v.poses.front());
+    else
+      for (std::size_t i : view) appendPose(poses, v.poses[i]);
+    voxels.push_back({{"name", v.name},
+                      {"moving", v.poses.size() != 1},
+                      {"poses", std::move(poses)},
+                      {"centres", std::move(centres)},
+                      {"edges", std::move(edges)}});
   }
   j["voxels"] = std::move(voxels);
 
@@ -411,7 +476,10 @@ std::string replaySceneJson(const ReplayScene& scene, const ReplayDecimation& de
 
   json events = json::array();
   for (const ReplayEvent& e : scene.events)
-    events.push_back({{"time", e.time}, {"kind", replayEventKindName(e.kind)}, {"text", e.text}});
+    events.push_back(
+        {{"time", e.time},
+         {"kind", e.kind == ReplayEventKind::Other ? e.name : replayEventKindName(e.kind)},
+         {"text", e.text}});
   j["events"] = std::move(events);
 
   if (scene.minClearance)
@@ -422,6 +490,17 @@ std::string replaySceneJson(const ReplayScene& scene, const ReplayDecimation& de
   else
     j["minClearance"] = nullptr;
   return j.dump();
+}
+
+void checkReplayPagePath(const std::string& path, const std::string& element) {
+  const std::string extension = std::filesystem::path(path).extension().string();
+  if (extension != ".html" && extension != ".htm")
+    throw LoadError(path, 0, element, "the replay page is an HTML file", "name it OUT.html");
+  if (!replayPageAvailable())
+    throw LoadError(path, 0, element,
+                    "this cosmos was built without the replay page (Node.js and npm were not "
+                    "found when CMake ran)",
+                    "install the Debian packages nodejs and npm and configure again");
 }
 
 #ifdef COSMOS_HAVE_REPLAY_PAGE
@@ -466,27 +545,14 @@ ReplayScene makeReplayScene(const Model& model, const CollisionModel& collision,
   for (int i = 0; i < model.nbodies; ++i) scene.bodies[i].name = model.bodyName[i];
   for (const LinkGeometry& g : collision.geometries)
     scene.bodies[g.body].parts.push_back({g.name, toReplayShape(g.shape), toPose(g.placement)});
-  for (const Obstacle& o : collision.obstacles)
-    scene.obstacles.push_back({o.name, toReplayShape(o.shape), {}});
-
-  scene.plots.resize(5);
-  ReplayPlot& error = scene.plots[kTaskErrorPlot];
-  error = {"task_error", "Task-space error", "m", {{"error", {}, -kInf, kInf}}, {}, {}};
-  ReplayPlot& clearance = scene.plots[kClearancePlot];
-  clearance = {"clearance", "Minimum clearance per link", "m", {}, rho0, "ρ0"};
-  for (const ReplayBody& b : scene.bodies)
-    if (!b.parts.empty()) clearance.series.push_back({b.name, {}, -kInf, kInf});
-  ReplayPlot& torque = scene.plots[kTorquePlot];
-  torque = {"torque", "Joint torques", "N·m", {}, {}, {}};
-  ReplayPlot& position = scene.plots[kJointPositionPlot];
-  position = {"joint_position", "Joint positions", "rad", {}, {}, {}};
-  for (int k = firstJointDof(model), iq = firstJointQ(model); k < model.nv; ++k, ++iq) {
-    const std::string& joint = model.jointName[model.bodyOfDof[k]];
-    torque.series.push_back({joint, {}, -model.effortLimit[k], model.effortLimit[k]});
-    position.series.push_back({joint, {}, model.lowerPosition[iq], model.upperPosition[iq]});
+  for (const Obstacle& o : collision.obstacles) {
+    if (o.shape.type == ShapeType::OccupancyMap)
+      scene.voxels.push_back(replayVoxels(o.name, *o.shape.map));
+    else
+      scene.obstacles.push_back({o.name, toReplayShape(o.shape), {}});
   }
-  scene.plots[kFieldEnergyPlot] = {"energy", "Field energy", "J", {{"energy", {}, -kInf, kInf}}, {},
-                                   {}};
+  addJointPlots(scene, model);
+  scene.plots.push_back({"energy", "Field energy", "J", {{"energy", {}, -kInf, kInf}}, {}, {}});
   return scene;
 }
 
@@ -501,7 +567,8 @@ void recordReplayTick(ReplayScene& scene, const Model& model, const Data& robotD
                         std::to_string(values.tau.size()) + " entries, the model nq = " +
                         std::to_string(model.nq) + " and nv = " + std::to_string(model.nv));
   if (scene.bodies.size() != static_cast<std::size_t>(model.nbodies) ||
-      scene.obstacles.size() != collision.obstacles.size() || scene.plots.size() != 5)
+      scene.obstacles.size() + scene.voxels.size() != collision.obstacles.size() ||
+      scene.plots.size() != 5)
     throw LoadError("", 0, element, "the scene was not made by makeReplayScene for this model");
   if (endEffectorFrame < 0 || endEffectorFrame >= static_cast<int>(model.frames.size()))
     throw LoadError(
@@ -511,9 +578,13 @@ void recordReplayTick(ReplayScene& scene, const Model& model, const Data& robotD
   const std::size_t previous = scene.times.size();  // index of the last tick, if any
   scene.times.push_back(values.time);
   for (int i = 0; i < model.nbodies; ++i) scene.bodies[i].poses.push_back(toPose(robotData.oMi[i]));
-  for (std::size_t k = 0; k < collision.obstacles.size(); ++k)
-    if (collision.obstacles[k].motion.moving() || scene.obstacles[k].poses.empty())
-      scene.obstacles[k].poses.push_back(toPose(collisionData.oMo[k]));
+  for (std::size_t k = 0, shape = 0, map = 0; k < collision.obstacles.size(); ++k) {
+    const bool isMap = collision.obstacles[k].shape.type == ShapeType::OccupancyMap;
+    std::vector<ReplayPose>& poses =
+        isMap ? scene.voxels[map++].poses : scene.obstacles[shape++].poses;
+    if (collision.obstacles[k].motion.moving() || poses.empty())
+      poses.push_back(toPose(collisionData.oMo[k]));
+  }
   const Vector3 hand = framePlacement(model, robotData, endEffectorFrame).p;
   scene.endEffector.push_back({hand.x(), hand.y(), hand.z()});
   scene.activeGoal.push_back(values.activeGoal);
@@ -541,8 +612,10 @@ void recordReplayTick(ReplayScene& scene, const Model& model, const Data& robotD
   }
   if (deepest < 0.0 && !wasColliding)
     scene.events.push_back(
-        {values.time, ReplayEventKind::Collision,
-         model.bodyName[deepestBody] + " penetrates by " + formatMillimetres(-deepest)});
+        {values.time,
+         ReplayEventKind::Collision,
+         model.bodyName[deepestBody] + " penetrates by " + formatMillimetres(-deepest),
+         {}});
   std::vector<ReplaySeries>& clearance = scene.plots[kClearancePlot].series;
   std::size_t s = 0;
   for (int i = 0; i < model.nbodies; ++i) {
@@ -561,13 +634,301 @@ void recordReplayTick(ReplayScene& scene, const Model& model, const Data& robotD
     if (saturated && (previous == 0 || std::abs(torque[j].values[previous - 1]) < limit)) {
       std::ostringstream text;
       text << torque[j].name << " at its effort limit " << limit << " N·m";
-      scene.events.push_back({values.time, ReplayEventKind::Saturation, text.str()});
+      scene.events.push_back({values.time, ReplayEventKind::Saturation, text.str(), {}});
     }
     torque[j].values.push_back(values.tau[k]);
     position[j].values.push_back(values.q[iq]);
   }
   scene.plots[kTaskErrorPlot].series[0].values.push_back(values.taskError);
   scene.plots[kFieldEnergyPlot].series[0].values.push_back(values.fieldEnergy);
+}
+
+// ---- a scene from a run document -----------------------------------------------------------
+
+namespace {
+
+// Reading app/run_file.hpp's layout (worlds/RUN_FORMAT.md); json::at throws json::exception for
+// a missing key or a wrong type, which replaySceneOfRun turns into a LoadError naming the element.
+
+double runNumber(const json& x) { return x.is_null() ? kNaN : x.get<double>(); }
+
+Vector3 runVector(const json& a) {
+  if (!a.is_array() || a.size() != 3) throw std::invalid_argument("expected [x, y, z]");
+  return {a[0].get<double>(), a[1].get<double>(), a[2].get<double>()};
+}
+
+SE3 runPose(const json& pose) {
+  const json& o = pose.at("orientation");
+  if (!o.is_array() || o.size() != 4) throw std::invalid_argument("expected [w, x, y, z]");
+  Eigen::Quaterniond q(o[0].get<double>(), o[1].get<double>(), o[2].get<double>(),
+                       o[3].get<double>());
+  if (!(q.norm() > 0.0)) throw std::invalid_argument("zero quaternion");
+  q.normalize();
+  return {q.toRotationMatrix(), runVector(pose.at("position"))};
+}
+
+ReplayShape runShape(const json& j) {
+  const std::string type = j.at("type").get<std::string>();
+  ReplayShape r;
+  if (type == "sphere") {
+    r = {ReplayShapeType::Sphere, {j.at("radius").get<double>(), 0.0, 0.0}, {}, {}};
+  } else if (type == "box") {
+    const Vector3 half = 0.5 * runVector(j.at("size"));  // the run file gives full edges
+    r = {ReplayShapeType::Box, {half.x(), half.y(), half.z()}, {}, {}};
+  } else if (type == "cylinder" || type == "capsule") {
+    r = {type == "cylinder" ? ReplayShapeType::Cylinder : ReplayShapeType::Capsule,
+         {j.at("radius").get<double>(), 0.0, j.at("length").get<double>()},
+         {},
+         {}};
+  } else if (type == "cone") {
+    r = {ReplayShapeType::Cone,
+         {j.at("radius").get<double>(), 0.0, j.at("height").get<double>()},
+         {},
+         {}};
+  } else if (type == "half_space") {
+    r.type = ReplayShapeType::HalfSpace;
+  } else if (type == "mesh" || type == "convex_mesh") {
+    r.type = ReplayShapeType::Mesh;
+    for (const json& v : j.at("vertices"))
+      for (double c : runVector(v)) r.vertices.push_back(static_cast<float>(c));
+    for (const json& t : j.at("triangles"))
+      for (const json& k : t) r.triangles.push_back(k.get<std::uint32_t>());
+  } else {
+    throw std::invalid_argument("unknown shape type '" + type + "'");
+  }
+  return r;
+}
+
+ObstacleMotion runMotion(const json& j) {
+  ObstacleMotion m;
+  const std::string type = j.at("type").get<std::string>();
+  if (type == "fixed") {
+    m.type = MotionType::Fixed;
+  } else if (type == "constant_velocity") {
+    m.type = MotionType::ConstantVelocity;
+    m.velocity = runVector(j.at("velocity"));
+  } else if (type == "waypoints") {
+    m.type = MotionType::Waypoints;
+    for (const json& w : j.at("waypoints"))
+      m.waypoints.push_back({w.at("t").get<double>(), runVector(w.at("position"))});
+  } else if (type == "sinusoid") {
+    m.type = MotionType::Sinusoid;
+    m.amplitude = runVector(j.at("amplitude"));
+    m.frequency = j.at("frequency").get<double>();
+    m.phase = j.at("phase").get<double>();
+  } else {
+    throw std::invalid_argument("unknown motion type '" + type + "'");
+  }
+  return m;
+}
+
+// An event of the run file in words; any type the page does not know keeps its name and lists
+// its fields.
+ReplayEvent runEvent(const json& e) {
+  const std::string type = e.at("type").get<std::string>();
+  ReplayEvent r{e.at("t").get<double>(), replayEventKindOf(type), {}, {}};
+  auto goal = [&] { return "goal #" + std::to_string(e.at("goal").get<int>() + 1); };
+  std::ostringstream text;
+  switch (r.kind) {
+    case ReplayEventKind::GoalReached:
+      text << goal() << " reached";
+      break;
+    case ReplayEventKind::Collision:
+      text << e.at("link").get<std::string>() << " touches "
+           << (e.contains("obstacle") ? e["obstacle"] : e.at("other_link")).get<std::string>()
+           << " (distance " << formatMillimetres(e.at("value").get<double>()) << ")";
+      break;
+    case ReplayEventKind::Saturation:
+      text << e.at("joint").get<std::string>() << " at its effort limit (command "
+           << e.at("value").get<double>() << " N·m)";
+      break;
+    case ReplayEventKind::Stall:
+      text << "the hand stalled short of " << goal() << " (speed " << e.at("value").get<double>()
+           << " m/s)";
+      break;
+    case ReplayEventKind::Replan:
+    case ReplayEventKind::Other: {
+      r.name = type;
+      const char* separator = "";
+      for (const auto& [key, value] : e.items()) {
+        if (key == "t" || key == "type") continue;
+        text << separator << key << " "
+             << (value.is_string() ? value.get<std::string>() : value.dump());
+        separator = ", ";
+      }
+      break;
+    }
+  }
+  r.text = text.str();
+  if (r.text.empty()) r.text = type;
+  return r;
+}
+
+}  // namespace
+
+ReplayScene replaySceneOfRun(const json& run, const std::string& file) {
+  std::string element = "format";
+  try {
+    if (!run.is_object() || run.value("format", "") != "cosmos-run")
+      throw LoadError(file, 0, element, "not a cosmos run file",
+                      "write one with cosmos run WORLD.yaml --out RUN.json");
+    element = "robot.urdf";
+    const json& robot = run.at("robot");
+    const std::string urdf = robot.at("urdf").get<std::string>();
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(urdf, error))
+      throw LoadError(file, 0, element, "the robot '" + urdf + "' is not found",
+                      "the paths in a run file are as the run saw them: replay from the folder "
+                      "the run was made in");
+    Model model = loadUrdf(urdf);
+    element = "robot.base";
+    placeRobotBase(model, runPose(robot.at("base")));
+    element = "robot.links";
+    const json& links = robot.at("links");
+    bool same = robot.at("nq").get<int>() == model.nq && robot.at("nv").get<int>() == model.nv &&
+                links.size() == static_cast<std::size_t>(model.nbodies);
+    for (int i = 0; same && i < model.nbodies; ++i)
+      same = links[i].get<std::string>() == model.bodyName[i];
+    if (!same)
+      throw LoadError(file, 0, element, "'" + urdf + "' is no longer the robot of the run",
+                      "its bodies or joints changed since the run was recorded");
+
+    ReplayScene scene;
+    const json& summary = run.at("summary");
+    element = "summary.clearance_range";
+    scene.rho0 = summary.at("clearance_range").get<double>();
+    element = "world.name";
+    std::ostringstream title;
+    title << run.at("world").at("name").get<std::string>() << " — seed "
+          << run.at("seed").get<std::uint64_t>() << ", " << run.at("controller").get<std::string>();
+    scene.title = title.str();
+    scene.bodies.resize(model.nbodies);
+    for (int i = 0; i < model.nbodies; ++i) scene.bodies[i].name = model.bodyName[i];
+    element = "robot.geometry";
+    for (const json& g : robot.at("geometry")) {
+      const int body = g.at("body").get<int>();
+      if (body < 0 || body >= model.nbodies)
+        throw LoadError(file, 0, element, "body " + std::to_string(body) + " is not a link");
+      scene.bodies[body].parts.push_back(
+          {g.at("link").get<std::string>(), runShape(g), toPose(runPose(g.at("placement")))});
+    }
+
+    // Obstacles and maps, with where each one is at t = 0 and how it moves.
+    struct Placed {
+      SE3 X0;
+      ObstacleMotion motion;
+      std::vector<ReplayPose>* poses;
+    };
+    std::vector<Placed> placed;
+    const json& obstacles = run.at("obstacles");
+    for (std::size_t k = 0; k < obstacles.size(); ++k) {
+      const json& o = obstacles[k];
+      element = "obstacles[" + std::to_string(k) + "]";
+      const std::string name = o.at("name").get<std::string>();
+      if (o.at("type") == "occupancy_map") {
+        const auto map =
+            loadOccupancyMap(o.at("file").get<std::string>(), "obstacle '" + name + "'",
+                             o.at("threshold").get<double>());
+        scene.voxels.push_back(replayVoxels(name, *map));
+      } else {
+        scene.obstacles.push_back({name, runShape(o), {}});
+      }
+      placed.push_back({runPose(o.at("pose")), runMotion(o.at("motion")), nullptr});
+    }
+    for (std::size_t k = 0, shape = 0, map = 0; k < obstacles.size(); ++k)
+      placed[k].poses = obstacles[k].at("type") == "occupancy_map"
+                            ? &scene.voxels[map++].poses
+                            : &scene.obstacles[shape++].poses;
+    element = "goals";
+    const json& goals = run.at("goals");
+    for (std::size_t k = 0; k < goals.size(); ++k) {
+      const Vector3 p = runVector(goals[k].at("position"));
+      ReplayGoal g{"goal #" + std::to_string(k + 1), {p.x(), p.y(), p.z()}, std::nullopt, false};
+      if (!goals[k].at("orientation").is_null()) {
+        const Eigen::Quaterniond q(runPose(goals[k]).R);
+        g.orientation = std::array{q.w(), q.x(), q.y(), q.z()};
+      }
+      scene.goals.push_back(g);
+    }
+    addJointPlots(scene, model);
+    scene.plots.push_back({"force",
+                           "Repulsive force (sum over the active pairs)",
+                           "N",
+                           {{"force", {}, -kInf, kInf}},
+                           {},
+                           {}});
+
+    const json& s = run.at("samples");
+    const std::size_t n = s.at("t").size();
+    for (const char* key : {"q", "tau", "hand", "reference", "goal", "link_distance", "pairs"}) {
+      element = std::string("samples.") + key;
+      if (s.at(key).size() != n)
+        throw LoadError(
+            file, 0, element,
+            std::to_string(s[key].size()) + " rows for " + std::to_string(n) + " samples");
+    }
+    Data data(model);
+    VectorX q(model.nq);
+    std::vector<ReplaySeries>& clearance = scene.plots[kClearancePlot].series;
+    std::vector<ReplaySeries>& torque = scene.plots[kTorquePlot].series;
+    std::vector<ReplaySeries>& position = scene.plots[kJointPositionPlot].series;
+    for (std::size_t k = 0; k < n; ++k) {
+      element = "samples (sample " + std::to_string(k) + ")";
+      const json &qk = s["q"][k], &tauk = s["tau"][k], &handk = s["hand"][k];
+      for (int i = 0; i < model.nq; ++i) q[i] = runNumber(qk.at(i));
+      Vector3 hand(runNumber(handk.at(0)), runNumber(handk.at(1)), runNumber(handk.at(2)));
+      if (!q.allFinite() || !hand.allFinite()) break;  // a diverged run: replayed up to here
+      const double t = s["t"][k].get<double>();
+      forwardKinematics(model, data, q);
+      scene.times.push_back(t);
+      for (int i = 0; i < model.nbodies; ++i) scene.bodies[i].poses.push_back(toPose(data.oMi[i]));
+      for (const Placed& p : placed)
+        if (p.motion.moving() || p.poses->empty())
+          p.poses->push_back(toPose(obstaclePoseAt(p.X0, p.motion, t)));
+      scene.endEffector.push_back({hand.x(), hand.y(), hand.z()});
+      const int goal = s["goal"][k].get<int>();
+      if (goal < -1 || goal >= static_cast<int>(scene.goals.size()))
+        throw LoadError(file, 0, element, "goal " + std::to_string(goal) + " is not a goal");
+      scene.activeGoal.push_back(goal);
+      std::vector<ReplayPair>& drawn = scene.pairs.emplace_back();
+      double force = 0.0;
+      for (const json& p : s["pairs"][k]) {
+        drawn.push_back({{p.at(4).get<double>(), p.at(5).get<double>(), p.at(6).get<double>()},
+                         {p.at(7).get<double>(), p.at(8).get<double>(), p.at(9).get<double>()},
+                         p.at(3).get<double>()});
+        force +=
+            Vector3(p.at(10).get<double>(), p.at(11).get<double>(), p.at(12).get<double>()).norm();
+      }
+      const json& distance = s["link_distance"][k];
+      std::size_t c = 0;
+      for (int i = 0; i < model.nbodies; ++i)
+        if (!scene.bodies[i].parts.empty())
+          clearance[c++].values.push_back(runNumber(distance.at(i)));
+      for (int d = firstJointDof(model), iq = firstJointQ(model), j = 0; d < model.nv;
+           ++d, ++iq, ++j) {
+        torque[j].values.push_back(runNumber(tauk.at(d)));
+        position[j].values.push_back(q[iq]);
+      }
+      scene.plots[kTaskErrorPlot].series[0].values.push_back(
+          (runVector(s["reference"][k]) - hand).norm());
+      scene.plots[kFieldEnergyPlot].series[0].values.push_back(force);
+    }
+
+    element = "events";
+    for (const json& e : run.at("events")) scene.events.push_back(runEvent(e));
+    element = "summary.min_clearance";
+    if (!summary.at("clearance_link").is_null())
+      scene.minClearance = ReplayMinimum{summary.at("min_clearance").get<double>(),
+                                         summary.at("clearance_time").get<double>(),
+                                         summary.at("clearance_link").get<std::string>() + " to " +
+                                             summary.at("clearance_obstacle").get<std::string>()};
+    checkReplayScene(scene);
+    return scene;
+  } catch (const json::exception& e) {
+    throw LoadError(file, 0, element, std::string("malformed run file: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw LoadError(file, 0, element, e.what());
+  }
 }
 
 }  // namespace cosmos

@@ -14,6 +14,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <span>
 #include <string>
@@ -66,11 +67,13 @@ struct ReplayObstacle {
   std::vector<ReplayPose> poses;  ///< X_world,shape: one (fixed obstacle) or one per tick
 };
 
-/// An occupancy map drawn as instanced cubes.
+/// An occupancy map drawn as instanced cubes: its occupied leaves (collision/occupancy_map.hpp
+/// occupiedLeafCubes), axis-aligned cubes of the map frame.
 struct ReplayVoxels {
   std::string name;
-  double size = 0.0;                 ///< voxel edge [m]
-  std::vector<ReplayPoint> centres;  ///< occupied voxel centres, world [m]
+  std::vector<ReplayPoint> centres;  ///< leaf centres, map frame [m]
+  std::vector<double> edges;         ///< per leaf: its edge [m]
+  std::vector<ReplayPose> poses;     ///< X_world,map: one (fixed map) or one per tick
 };
 
 struct ReplayGoal {
@@ -87,15 +90,20 @@ struct ReplayPair {
   double distance = 0.0;  ///< signed [m]
 };
 
-enum class ReplayEventKind { GoalReached, Replan, Saturation, Collision, Stall };
+/// The event kinds the page colours; any other kind (a run file's "non_finite", a planner's
+/// "plan_failed", …) is Other and keeps its name.
+enum class ReplayEventKind { GoalReached, Replan, Saturation, Collision, Stall, Other };
 
-/// "goal_reached", "replan", "saturation", "collision" or "stall".
+/// "goal_reached", "replan", "saturation", "collision", "stall" or "other".
 const char* replayEventKindName(ReplayEventKind kind);
+/// The kind named `name` (as replayEventKindName), Other for any other name.
+ReplayEventKind replayEventKindOf(const std::string& name);
 
 struct ReplayEvent {
   double time = 0.0;  ///< [s]
   ReplayEventKind kind = ReplayEventKind::GoalReached;
   std::string text;
+  std::string name;  ///< Other: the kind as the page shows it (e.g. "plan_failed")
 };
 
 /// One curve of a plot, one value per tick (NaN: no value, drawn as a gap), with the limits it is
@@ -157,6 +165,11 @@ std::string replaySceneJson(const ReplayScene& scene, const ReplayDecimation& de
 /// True when this build embeds the page (Node.js and npm were found at configure time).
 bool replayPageAvailable();
 
+/// Throws LoadError naming `path` and `element` (the option) unless `path` ends in .html or .htm
+/// and this build embeds the page: checked before a run, so that no run is wasted on a page that
+/// cannot be written.
+void checkReplayPagePath(const std::string& path, const std::string& element = "--html");
+
 /// Writes the self-contained replay page for `scene` to `path` atomically. Throws LoadError for a
 /// bad scene or an unwritable path, and std::runtime_error when replayPageAvailable() is false.
 void writeReplayHtml(const ReplayScene& scene, const std::string& path,
@@ -170,12 +183,13 @@ enum ReplayPlotIndex : int {
   kClearancePlot,      ///< one series per body with geometry, reference ρ0 [m]
   kTorquePlot,         ///< one series per joint, limits ±effort [N·m]
   kJointPositionPlot,  ///< one series per joint, position limits [rad or m]
-  kFieldEnergyPlot,    ///< one series "energy" [J]
+  kFieldEnergyPlot,    ///< one series "energy" [J] (replaySceneOfRun: "force" [N], below)
 };
 
 /// An empty scene (no ticks) for `model`: one ReplayBody per Model body (body i ↔ bodies[i])
-/// carrying the link geometry of `collision`, its obstacles (shapes, no poses yet), and the five
-/// plots of ReplayPlotIndex. A floating base (7 configuration entries) gets no joint series.
+/// carrying the link geometry of `collision`, its obstacles (shapes, no poses yet; occupancy maps
+/// go to scene.voxels, in the order of the obstacles), and the five plots of ReplayPlotIndex. A
+/// floating base (7 configuration entries) gets no joint series.
 ReplayScene makeReplayScene(const Model& model, const CollisionModel& collision, double rho0,
                             std::string title);
 
@@ -200,5 +214,23 @@ struct ReplayTickValues {
 void recordReplayTick(ReplayScene& scene, const Model& model, const Data& robotData,
                       const CollisionModel& collision, const CollisionData& collisionData,
                       int endEffectorFrame, const ReplayTickValues& values);
+
+// Building a scene from a run document.
+
+/// The scene of a run document (app/run_file.hpp: runDocument, or readRunFile of `cosmos run
+/// --out RUN.json`). The robot is loaded from the URDF the document names and placed at its base;
+/// per sample: body poses by forwardKinematics of the recorded q, the hand and the active field
+/// pairs as recorded, obstacle poses from their recorded motion, occupancy maps (loaded from the
+/// files named) as voxels. Goals and the active goal as recorded; events from the document's
+/// (unknown types as ReplayEventKind::Other). ρ0 is the summary's clearance_range (the largest
+/// field ρ0, or the success criterion's clearance when larger). Plots: task error ‖reference −
+/// hand‖ [m], the recorded link_distance per body with geometry [m] (reference ρ0), torques
+/// against ±effort, joint positions against their limits, and — a run file records forces, not
+/// energies — the summed magnitude of the active pairs' repulsive forces [N] (id "force"). The
+/// recorded minimum clearance is the summary's. A diverged run is replayed up to its last finite
+/// sample. Throws LoadError naming `file` (the run file, "" for a document in memory) and the
+/// element for a document that is not a run, a URDF that is missing or no longer matches the
+/// recorded robot, a missing map or mesh data.
+ReplayScene replaySceneOfRun(const nlohmann::json& run, const std::string& file);
 
 }  // namespace cosmos

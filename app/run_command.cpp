@@ -5,6 +5,7 @@
 
 #include "app/atomic_file.hpp"
 #include "app/episode.hpp"
+#include "app/replay.hpp"
 #include "app/run_file.hpp"
 #include "app/world.hpp"
 #include "core/error.hpp"
@@ -24,26 +25,35 @@ int runWorld(const RunArguments& a) {
     throw LoadError(a.out, 0, "--out", "unknown output format",
                     "name the file FILE.json or FILE.csv");
   }
+  if (!a.html.empty()) checkReplayPagePath(a.html);
   const WorldSpec world = loadWorld(a.world);
   const std::uint64_t seed = a.seed.value_or(world.simulation.seed);
   EpisodeOptions options;
   options.controller = a.controller;
-  options.record = !a.out.empty();
+  options.record = !a.out.empty() || !a.html.empty();
   Episode episode(instantiateWorld(world, seed), options);
   const EpisodeResult result = episode.run();
   if (!a.quiet) std::cout << formatSummary(result);
-  if (!a.out.empty()) {
+  if (options.record) {
     const nlohmann::json doc = runDocument(episode, result);
     if (extensionOf(a.out) == ".json") {
       writeFileAtomically(a.out, doc.dump() + "\n");
-    } else {
+    } else if (!a.out.empty()) {
       writeRunCsv(doc, a.out);
     }
+    if (!a.html.empty()) writeReplayHtml(replaySceneOfRun(doc, a.world), a.html);
   }
   if (!a.summary.empty()) {
     writeFileAtomically(a.summary, summaryJson(result).dump(2) + "\n");
   }
   return result.success ? 0 : 1;
+}
+
+int runReplay(const std::string& run, const std::string& html) {
+  checkReplayPagePath(html);
+  writeReplayHtml(replaySceneOfRun(readRunFile(run), run), html);
+  std::cout << html << "\n";
+  return 0;
 }
 
 int runExport(const std::string& run, const std::string& format, std::string out) {

@@ -123,17 +123,25 @@ const obstacles = data.obstacles.map((o) => {
   return { mesh, poses: o.poses, moving: o.moving };
 });
 
-for (const v of data.voxels) {  // one draw call per map
-  const count = v.centres.length / 3;
-  const cubes = new THREE.InstancedMesh(new THREE.BoxGeometry(v.size, v.size, v.size),
+// Occupancy maps: one unit cube instanced per occupied leaf, scaled to its edge (one draw call per
+// map); the map's pose on the whole.
+const voxelMaps = data.voxels.map((v) => {
+  const count = v.edges.length;
+  const cubes = new THREE.InstancedMesh(new THREE.BoxGeometry(1, 1, 1),
     new THREE.MeshStandardMaterial({ color: 0x8e6c8a, roughness: 0.8 }), count);
-  const m = new THREE.Matrix4();
+  const m = new THREE.Matrix4(), at = new THREE.Vector3(), size = new THREE.Vector3();
+  const unrotated = new THREE.Quaternion();
   for (let k = 0; k < count; ++k) {
-    cubes.setMatrixAt(k, m.makeTranslation(v.centres[3 * k], v.centres[3 * k + 1], v.centres[3 * k + 2]));
+    at.set(v.centres[3 * k], v.centres[3 * k + 1], v.centres[3 * k + 2]);
+    size.setScalar(v.edges[k]);
+    cubes.setMatrixAt(k, m.compose(at, unrotated, size));
   }
   cubes.instanceMatrix.needsUpdate = true;
+  cubes.computeBoundingSphere();
+  setPose(cubes, v.poses, 0);
   scene.add(cubes);
-}
+  return { mesh: cubes, poses: v.poses, moving: v.moving };
+});
 
 const goals = data.goals.map((g) => {
   const group = new THREE.Group();
@@ -408,6 +416,7 @@ function showFrame(k) {
   const t = viewTimes[frame];
   for (const b of bodies) if (b.drawn) setPose(b.group, b.poses, 7 * frame);
   for (const o of obstacles) if (o.moving) setPose(o.mesh, o.poses, 7 * frame);
+  for (const v of voxelMaps) if (v.moving) setPose(v.mesh, v.poses, 7 * frame);
   const active = data.activeGoal[frame];
   goals.forEach((g, i) => {
     g.material.opacity = i === active ? 1 : 0.35;

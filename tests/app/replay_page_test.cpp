@@ -114,8 +114,10 @@ PumaRun makePumaRun(double duration, double dt) {
     const Vector3 target = goal == 0 ? halfWay : end;
     const double error = (framePlacement(model, data, flange).p - target).norm();
     if (goal < 2 && error < 1e-3) {
-      run.scene.events.push_back({t, ReplayEventKind::GoalReached,
-                                  goal == 0 ? "hand at the half-way goal" : "hand at the goal"});
+      run.scene.events.push_back({t,
+                                  ReplayEventKind::GoalReached,
+                                  goal == 0 ? "hand at the half-way goal" : "hand at the goal",
+                                  {}});
       ++goal;
     }
     recordReplayTick(run.scene, model, data, run.collision, collisionData, flange,
