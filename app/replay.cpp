@@ -31,25 +31,33 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---- numbers as the page gets them ----------------------------------------------------------
-// Rounded so that the JSON stays small (nlohmann prints the shortest text that reads back the
-// same double): positions 10 µm, quaternion components 1e-6, plot values 6 significant digits,
-// times 1 µs. NaN and ±inf print as null.
+// Rounded so that the JSON stays small: positions 10 µm, quaternion components 1e-6, plot values 6
+// significant digits, times 1 µs. nlohmann prints the shortest text that reads back the same
+// double, so a rounded value must be the double nearest to its short decimal: k / 10^d (one
+// correctly rounded division by an exact power of ten), not k · 10^−d (0.24000000000000002).
+// NaN and ±inf print as null.
 
-double roundTo(double x, double step) { return std::isfinite(x) ? std::round(x / step) * step : x; }
-
-double roundSignificant(double x, int digits) {
-  if (!std::isfinite(x) || x == 0.0) return x;
-  const double scale = std::pow(10.0, digits - 1 - std::floor(std::log10(std::abs(x))));
+double roundDecimals(double x, int decimals) {
+  if (!std::isfinite(x)) return x;
+  const double scale = std::pow(10.0, decimals);  // exact for 0 ≤ decimals ≤ 22
   return std::round(x * scale) / scale;
 }
 
+double roundSignificant(double x, int digits) {
+  if (!std::isfinite(x) || x == 0.0) return x;
+  const int decimals = digits - 1 - static_cast<int>(std::floor(std::log10(std::abs(x))));
+  if (decimals >= 0) return roundDecimals(x, decimals);
+  const double unit = std::pow(10.0, -decimals);  // a large x: to a multiple of 10^k
+  return std::round(x / unit) * unit;
+}
+
 void appendPoint(json& flat, const ReplayPoint& p) {
-  for (double c : p) flat.push_back(roundTo(c, 1e-5));
+  for (double c : p) flat.push_back(roundDecimals(c, 5));
 }
 
 void appendPose(json& flat, const ReplayPose& X) {
   appendPoint(flat, X.position);
-  for (double c : X.orientation) flat.push_back(roundTo(c, 1e-6));
+  for (double c : X.orientation) flat.push_back(roundDecimals(c, 6));
 }
 
 json limitJson(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
@@ -78,7 +86,7 @@ json shapeJson(const ReplayShape& shape) {
   json j = {{"type", shapeTypeKey(shape.type)}};
   if (shape.type == ReplayShapeType::Mesh) {
     json v = json::array();
-    for (float c : shape.vertices) v.push_back(roundTo(c, 1e-5));
+    for (float c : shape.vertices) v.push_back(roundDecimals(c, 5));
     j["vertices"] = std::move(v);
     j["triangles"] = shape.triangles;
   } else {
@@ -147,6 +155,12 @@ void appendEnvelope(json& out, const std::vector<double>& v, const Bucket& b) {
   const std::size_t a = std::min(lo, hi), c = std::max(lo, hi);
   out.push_back(roundSignificant(v[a], 6));
   out.push_back(roundSignificant(v[c], 6));
+}
+
+// The grid of a map's leaves: half the smallest edge (an octree's centres and edges are
+// multiples of it).
+double voxelUnit(const ReplayVoxels& v) {
+  return v.edges.empty() ? 1.0 : 0.5 * *std::min_element(v.edges.begin(), v.edges.end());
 }
 
 // ---- checks --------------------------------------------------------------------------------
@@ -340,9 +354,13 @@ void checkReplayScene(const ReplayScene& scene) {
                   " centres");
     for (double edge : v.edges)
       if (!(edge > 0.0) || !std::isfinite(edge)) fail(e, "voxel edge must be finite and > 0");
-    for (const ReplayPoint& c : v.centres)
-      for (double x : c)
-        if (!std::isfinite(x)) fail(e, "non-finite voxel centre");
+    const double unit = voxelUnit(v);
+    auto onGrid = [unit](double x) {
+      return std::isfinite(x) && std::abs(x / unit - std::round(x / unit)) < 1e-6;
+    };
+    for (std::size_t k = 0; k < v.centres.size(); ++k)
+      if (!onGrid(v.edges[k]) || !std::all_of(v.centres[k].begin(), v.centres[k].end(), onGrid))
+        fail(e, "leaf " + std::to_string(k) + " is not on the grid of half the smallest edge");
     for (const ReplayPose& X : v.poses) checkFinite(X, e);
   }
   checkCount(scene.activeGoal.size(), n, "activeGoal");
@@ -373,7 +391,7 @@ std::string replaySceneJson(const ReplayScene& scene, const ReplayDecimation& de
   j["duration"] = scene.times.empty() ? 0.0 : scene.times.back() - scene.times.front();
 
   json times = json::array();
-  for (std::size_t i : view) times.push_back(roundTo(scene.times[i], 1e-6));
+  for (std::size_t i : view) times.push_back(roundDecimals(scene.times[i], 6));
   j["view"] = {{"rate", decimation.viewRate}, {"times", std::move(times)}};
 
   json bodies = json::array();
@@ -407,9 +425,13 @@ std::string replaySceneJson(const ReplayScene& scene, const ReplayDecimation& de
 
   json voxels = json::array();
   for (const ReplayVoxels& v : scene.voxels) {
-    json centres = json::array(), edges = json::array(), poses = json::array();
-    for (const ReplayPoint& c : v.centres) appendPoint(centres, c);
-    for (double edge : v.edges) edges.push_back(roundTo(edge, 1e-6));
+    // Integers on the grid of half the smallest edge: 4 short numbers per leaf.
+    const double unit = voxelUnit(v);
+    json cells = json::array(), poses = json::array();
+    for (std::size_t k = 0; k < v.centres.size(); ++k) {
+      for (double c : v.centres[k]) cells.push_back(std::llround(c / unit));
+      cells.push_back(std::llround(v.edges[k] / unit));
+    }
     if (v.poses.size() == 1)
       appendPose(poses, v.poses.front());
     else
@@ -417,8 +439,8 @@ std::string replaySceneJson(const ReplayScene& scene, const ReplayDecimation& de
     voxels.push_back({{"name", v.name},
                       {"moving", v.poses.size() != 1},
                       {"poses", std::move(poses)},
-                      {"centres", std::move(centres)},
-                      {"edges", std::move(edges)}});
+                      {"unit", unit},
+                      {"cells", std::move(cells)}});
   }
   j["voxels"] = std::move(voxels);
 
@@ -441,7 +463,7 @@ std::string replaySceneJson(const ReplayScene& scene, const ReplayDecimation& de
     for (const ReplayPair& p : scene.pairs[i]) {
       appendPoint(tick, p.pointOnLink);
       appendPoint(tick, p.pointOnOther);
-      tick.push_back(roundTo(p.distance, 1e-6));
+      tick.push_back(roundDecimals(p.distance, 6));
     }
     pairs.push_back(std::move(tick));
   }
@@ -451,8 +473,8 @@ std::string replaySceneJson(const ReplayScene& scene, const ReplayDecimation& de
 
   json plotTimes = json::array();
   for (const Bucket& b : buckets) {
-    plotTimes.push_back(roundTo(scene.times[b.first], 1e-6));
-    if (b.end - b.first > 1) plotTimes.push_back(roundTo(scene.times[b.end - 1], 1e-6));
+    plotTimes.push_back(roundDecimals(scene.times[b.first], 6));
+    if (b.end - b.first > 1) plotTimes.push_back(roundDecimals(scene.times[b.end - 1], 6));
   }
   json plots = json::array();
   for (const ReplayPlot& plot : scene.plots) {

@@ -68,7 +68,8 @@ struct ReplayObstacle {
 };
 
 /// An occupancy map drawn as instanced cubes: its occupied leaves (collision/occupancy_map.hpp
-/// occupiedLeafCubes), axis-aligned cubes of the map frame.
+/// occupiedLeafCubes), axis-aligned cubes of the map frame. Centres and edges are multiples of
+/// half the smallest edge, as an octree's are (the JSON stores them as integers of that unit).
 struct ReplayVoxels {
   std::string name;
   std::vector<ReplayPoint> centres;  ///< leaf centres, map frame [m]

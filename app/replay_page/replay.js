@@ -124,16 +124,17 @@ const obstacles = data.obstacles.map((o) => {
 });
 
 // Occupancy maps: one unit cube instanced per occupied leaf, scaled to its edge (one draw call per
-// map); the map's pose on the whole.
+// map); the map's pose on the whole. cells = [i j k n …]: centre unit·(i, j, k), edge unit·n.
 const voxelMaps = data.voxels.map((v) => {
-  const count = v.edges.length;
+  const count = v.cells.length / 4;
+  const c = v.cells, u = v.unit;
   const cubes = new THREE.InstancedMesh(new THREE.BoxGeometry(1, 1, 1),
     new THREE.MeshStandardMaterial({ color: 0x8e6c8a, roughness: 0.8 }), count);
   const m = new THREE.Matrix4(), at = new THREE.Vector3(), size = new THREE.Vector3();
   const unrotated = new THREE.Quaternion();
   for (let k = 0; k < count; ++k) {
-    at.set(v.centres[3 * k], v.centres[3 * k + 1], v.centres[3 * k + 2]);
-    size.setScalar(v.edges[k]);
+    at.set(u * c[4 * k], u * c[4 * k + 1], u * c[4 * k + 2]);
+    size.setScalar(u * c[4 * k + 3]);
     cubes.setMatrixAt(k, m.compose(at, unrotated, size));
   }
   cubes.instanceMatrix.needsUpdate = true;
