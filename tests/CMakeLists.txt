@@ -74,15 +74,23 @@ if(COSMOS_BUILD_TESTS)
   # (Node.js and npm at configure time); the browser test only when Chromium is found.
   find_package(PNG REQUIRED)
   find_program(COSMOS_CHROMIUM NAMES chromium chromium-browser)
-  add_executable(test_replay app/replay_page_test.cpp)
+  add_executable(test_replay app/replay_page_test.cpp app/replay_run_test.cpp)
   target_link_libraries(test_replay PRIVATE cosmos_app cosmos_fields PNG::PNG GTest::gtest_main)
+  # An empty COSMOS_CHROMIUM (not found) makes the browser tests skip themselves.
+  set(COSMOS_CHROMIUM_PATH "${COSMOS_CHROMIUM}")
+  if(NOT COSMOS_CHROMIUM)
+    set(COSMOS_CHROMIUM_PATH "")
+  endif()
   target_compile_definitions(test_replay PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
-                                                  COSMOS_CHROMIUM="${COSMOS_CHROMIUM}")
+                                                  COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
+                                                  COSMOS_EXE="$<TARGET_FILE:cosmos>"
+                                                  COSMOS_CHROMIUM="${COSMOS_CHROMIUM_PATH}")
+  add_dependencies(test_replay cosmos)
   set(COSMOS_REPLAY_TESTS "*")
   if(NOT COSMOS_HAVE_REPLAY_PAGE)
-    set(COSMOS_REPLAY_TESTS "-ReplayPage.*:ReplayBrowser.*")
+    set(COSMOS_REPLAY_TESTS "-ReplayPage.*:ReplayBrowser.*:RunReplayPage.*:RunReplayBrowser.*")
   elseif(NOT COSMOS_CHROMIUM)
-    set(COSMOS_REPLAY_TESTS "-ReplayBrowser.*")
+    set(COSMOS_REPLAY_TESTS "-ReplayBrowser.*:RunReplayBrowser.*")
     message(STATUS "Chromium not found: the replay page's browser test is not registered")
   endif()
   gtest_discover_tests(test_replay TEST_FILTER "${COSMOS_REPLAY_TESTS}" DISCOVERY_TIMEOUT 60

@@ -4,22 +4,17 @@
 // headless Chromium at two slider positions, without console errors, with a 3-D view that is not
 // blank and changes with time, and plots that show the recorded minimum clearance.
 #include <gtest/gtest.h>
-#include <png.h>
 
-#include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <regex>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "app/replay.hpp"
+#include "chromium.hpp"
 #include "collision/collision_model.hpp"
 #include "collision/mesh.hpp"
 #include "core/error.hpp"
@@ -284,13 +279,6 @@ fs::path freshDir(const std::string& name) {
   return dir;
 }
 
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(ReplayPage, TwentySecondsAtOneKilohertzStaysSmall) {
   const PumaRun run = makePumaRun(20.0, 1e-3);
   ASSERT_EQ(run.scene.times.size(), 20001u);
@@ -300,7 +288,7 @@ TEST(ReplayPage, TwentySecondsAtOneKilohertzStaysSmall) {
   std::cout << "replay page of a 20 s run at 1 kHz: " << bytes << " bytes (" << page.string()
             << ")\n";
   EXPECT_LT(bytes, 10u * 1024u * 1024u);
-  const std::string html = readText(page);
+  const std::string html = test::readText(page);
   // One file: no external script, style or module, and the title escaped.
   EXPECT_EQ(html.find("<script src"), std::string::npos);
   EXPECT_EQ(html.find("<link"), std::string::npos);
@@ -311,171 +299,44 @@ TEST(ReplayPage, TwentySecondsAtOneKilohertzStaysSmall) {
 TEST(ReplayPage, ScriptTextInTheDataCannotCloseTheDataElement) {
   const fs::path page = freshDir("escape") / "spike.html";
   writeReplayHtml(spikeScene(), page.string());
-  const std::string html = readText(page);
+  const std::string html = test::readText(page);
   EXPECT_NE(html.find("<title>spike &lt;/script&gt; — COSMOS replay</title>"), std::string::npos);
   EXPECT_NE(html.find("\"spike <\\/script>\""), std::string::npos);  // "\/" in the JSON
   EXPECT_EQ(html.find("spike </script>"), std::string::npos);
 }
 
-// ---- in a browser --------------------------------------------------------------------------
-
-struct Image {
-  int width = 0, height = 0;
-  std::vector<unsigned char> rgb;
-};
-
-Image readPng(const fs::path& path) {
-  png_image png{};
-  png.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&png, path.c_str())) {
-    ADD_FAILURE() << path << ": " << png.message;
-    return {};
-  }
-  png.format = PNG_FORMAT_RGB;
-  Image image{static_cast<int>(png.width), static_cast<int>(png.height), {}};
-  image.rgb.resize(PNG_IMAGE_SIZE(png));
-  if (!png_image_finish_read(&png, nullptr, image.rgb.data(), 0, nullptr)) {
-    ADD_FAILURE() << path << ": " << png.message;
-    return {};
-  }
-  return image;
-}
-
-struct Rect {
-  int x = 0, y = 0, w = 0, h = 0;
-};
-
-// Variance of the grey level inside r: 0 for a blank (one-colour) canvas.
-double greyVariance(const Image& im, const Rect& r) {
-  double sum = 0, sum2 = 0;
-  long n = 0;
-  for (int y = r.y; y < r.y + r.h && y < im.height; ++y)
-    for (int x = r.x; x < r.x + r.w && x < im.width; ++x) {
-      const unsigned char* p = &im.rgb[3 * (static_cast<std::size_t>(y) * im.width + x)];
-      const double g = (p[0] + p[1] + p[2]) / 3.0;
-      sum += g;
-      sum2 += g * g;
-      ++n;
-    }
-  return n ? sum2 / n - (sum / n) * (sum / n) : 0.0;
-}
-
-// Fraction of the pixels inside r whose colour differs between a and b.
-double changedFraction(const Image& a, const Image& b, const Rect& r) {
-  long changed = 0, n = 0;
-  for (int y = r.y; y < r.y + r.h && y < a.height && y < b.height; ++y)
-    for (int x = r.x; x < r.x + r.w && x < a.width && x < b.width; ++x) {
-      const std::size_t at = 3 * (static_cast<std::size_t>(y) * a.width + x);
-      changed += a.rgb[at] != b.rgb[at] || a.rgb[at + 1] != b.rgb[at + 1] ||
-                 a.rgb[at + 2] != b.rgb[at + 2];
-      ++n;
-    }
-  return n ? static_cast<double>(changed) / n : 0.0;
-}
-
-struct BrowserRun {
-  std::string out, err;
-  double seconds = 0;
-};
-
-// One headless Chromium with a fresh profile, the flags of the issue plus: software WebGL opted
-// into explicitly (no GPU here), logging of the page's console to stderr, and a time limit.
-BrowserRun runChromium(const fs::path& dir, const std::string& name, const std::string& action,
-                       const std::string& url) {
-  const fs::path profile = dir / ("profile_" + name);
-  fs::create_directories(profile);
-  const fs::path out = dir / (name + ".out"), err = dir / (name + ".err");
-  const std::string command =
-      "timeout 120 '" + std::string(COSMOS_CHROMIUM) +
-      "' --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking"
-      " --disable-component-update --disable-sync --enable-unsafe-swiftshader"
-      " --hide-scrollbars --enable-logging=stderr --v=0 --window-size=1200,900"
-      " --user-data-dir='" +
-      profile.string() + "' " + action + " '" + url + "' > '" + out.string() + "' 2> '" +
-      err.string() + "'";
-  const auto start = std::chrono::steady_clock::now();
-  const int status = std::system(command.c_str());
-  BrowserRun run{readText(out), readText(err),
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
-  EXPECT_EQ(status, 0) << command << "\n" << run.err;
-  return run;
-}
-
-// The page's console messages as Chromium logs them: `…:CONSOLE…] "TEXT", source: …`.
-std::vector<std::string> consoleMessages(const std::string& err) {
-  std::vector<std::string> messages;
-  const std::regex line(R"re(:CONSOLE[^\]]*\] "(.*)", source: )re");
-  std::istringstream in(err);
-  for (std::string l; std::getline(in, l);) {
-    std::smatch m;
-    if (std::regex_search(l, m, line)) messages.push_back(m[1]);
-  }
-  return messages;
-}
-
-std::string attribute(const std::string& dom, const std::string& pattern) {
-  std::smatch m;
-  if (!std::regex_search(dom, m, std::regex(pattern))) return {};
-  return m[1];
-}
+// ---- in a browser ----------------------------------------------------------------------------
 
 TEST(ReplayBrowser, RendersWithoutErrorsMovesWithTimeAndShowsTheMinimumClearance) {
+  if (test::chromiumPath().empty()) GTEST_SKIP() << "Chromium was not found when CMake ran";
   const PumaRun run = makePumaRun(20.0, 1e-3);  // the issue's 20 s at 1 kHz
   const fs::path dir = freshDir("browser");
   const fs::path page = dir / "puma.html";
   writeReplayHtml(run.scene, page.string());
-  const std::string url = "file://" + page.string();
-
-  struct Shot {
-    double time;
-    std::string dom;
-    Image image;
-  };
-  std::vector<Shot> shots;
-  for (double t : {4.0, 15.0}) {
-    std::ostringstream hash;
-    hash << "#t=" << t;
-    const std::string name = "t" + std::to_string(static_cast<int>(t * 10));
-    const fs::path png = dir / (name + ".png");
-    const BrowserRun dom =
-        runChromium(dir, name, "--dump-dom --screenshot='" + png.string() + "'", url + hash.str());
-    std::cout << "page at " << hash.str() << ": ready "
-              << attribute(dom.out, R"re(<html[^>]*data-load-ms="([0-9]+)")re")
-              << " ms after navigation; Chromium start to exit " << dom.seconds << " s\n";
-    // No console errors: none caught by the page (uncaught errors, rejections, console.error)
-    // and none logged by Chromium as uncaught.
-    for (const std::string& m : consoleMessages(dom.err))
-      EXPECT_EQ(m.find("Uncaught"), std::string::npos) << m;
-    EXPECT_EQ(attribute(dom.out, R"re(<html[^>]*data-errors="([0-9]+)")re"), "0")
-        << dom.out.substr(0, 4000);
-    EXPECT_EQ(attribute(dom.out, R"re(<html[^>]*data-ready="([a-z]+)")re"), "true");
-    const double shown = std::stod(attribute(dom.out, R"re(<html[^>]*data-time="([-0-9.e]+)")re"));
-    EXPECT_NEAR(shown, t, 0.021);  // the view frame nearest below t at 50 Hz
-    shots.push_back({t, dom.out, readPng(png)});
-  }
+  std::vector<test::PageShot> shots;
+  for (double t : {4.0, 15.0}) shots.push_back(test::shootPage(dir, page, t));
 
   // The recorded minimum clearance, as the header shows it and as the clearance plot draws it
   // (the plot keeps values to 6 significant digits).
   const double recorded = run.scene.minClearance->value;
-  for (const Shot& s : shots) {
+  for (const test::PageShot& s : shots) {
     EXPECT_DOUBLE_EQ(
-        std::stod(attribute(s.dom, R"re(id="min-clearance"[^>]*data-value="([-0-9.e]+)")re")),
+        std::stod(test::attribute(s.dom, R"re(id="min-clearance"[^>]*data-value="([-0-9.e]+)")re")),
         recorded);
-    EXPECT_NEAR(std::stod(attribute(s.dom, R"re(class="plot-min"[^>]*data-value="([-0-9.e]+)")re")),
-                recorded, 1e-5 * recorded);
+    EXPECT_NEAR(
+        std::stod(test::attribute(s.dom, R"re(class="plot-min"[^>]*data-value="([-0-9.e]+)")re")),
+        recorded, 1e-5 * recorded);
     EXPECT_NE(s.dom.find("id=\"plot-clearance\""), std::string::npos);
   }
 
   // The 3-D view: where the page says its canvas is, not blank, and different at the two times.
-  const std::string rect =
-      attribute(shots[0].dom, R"re(id="view-canvas"[^>]*data-rect="([0-9,]+)")re");
-  Rect r;
-  ASSERT_EQ(std::sscanf(rect.c_str(), "%d,%d,%d,%d", &r.x, &r.y, &r.w, &r.h), 4) << rect;
+  const test::Rect r = test::canvasRect(shots[0].dom);
   ASSERT_GT(r.w, 400);
   ASSERT_GT(r.h, 300);
   ASSERT_EQ(shots[0].image.width, 1200);
-  for (const Shot& s : shots) EXPECT_GT(greyVariance(s.image, r), 50.0) << "t = " << s.time;
-  EXPECT_GT(changedFraction(shots[0].image, shots[1].image, r), 0.01);
+  for (const test::PageShot& s : shots)
+    EXPECT_GT(test::greyVariance(s.image, r), 50.0) << "t = " << s.time;
+  EXPECT_GT(test::changedFraction(shots[0].image, shots[1].image, r), 0.01);
 }
 
 }  // namespace
