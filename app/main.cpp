@@ -220,18 +220,22 @@ int main(int argc, char** argv) {
   std::string replayRun, replayHtml;
   CLI::App* replay = app.add_subcommand(
       "replay",
-      "Write the replay page of a run file (cosmos run --out RUN.json): the 3-D view of the arm, "
-      "its obstacles, goals, hand trace and proximity pairs, with the plots and events, in one "
-      "self-contained HTML file; exit 2 for a file that is not a run or whose robot is missing");
-  replay->add_option("run", replayRun, "RUN.json")->required();
-  replay->add_option("--html", replayHtml, "OUT.html")->required();
+      "Write the replay page of a run file as one self-contained HTML file (3-D view, plots, "
+      "events); exit 2 for a file that is not a run or whose robot is missing");
+  replay->add_option("run", replayRun, "RUN.json, written by cosmos run WORLD.yaml --out RUN.json")
+      ->required();
+  replay
+      ->add_option("--html", replayHtml,
+                   "The page to write, OUT.html; its URDF and map paths are read as the run saw "
+                   "them")
+      ->required();
 
   cosmos::BatchArguments batchArgs;
   batchArgs.options.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   CLI::App* batch = app.add_subcommand(
       "batch",
-      "Run every world × seed in parallel; table, JSON report (resumable), JUnit XML, CSV; exit 0 "
-      "only if every run finished as its world expects");
+      "Run every world × seed in parallel; table, JSON report (resumable), JUnit XML, CSV, HTML; "
+      "exit 0 only if every run finished as its world expects");
   batch->add_option("worlds", batchArgs.options.worlds, "WORLD.yaml files")->required();
   batch->add_option("--seeds", batchArgs.options.seeds, "Seeds per world (default 10)")
       ->check(CLI::PositiveNumber);
