@@ -765,10 +765,13 @@ ReplayEvent runEvent(const json& e) {
            << e.at("value").get<double>() << " N·m)";
       break;
     case ReplayEventKind::Stall:
-      text << "the hand stalled short of " << goal() << " (speed " << e.at("value").get<double>()
-           << " m/s)";
+      text << "the arm stalled short of " << goal() << " (distance to its target "
+           << e.at("value").get<double>() << ")";
       break;
     case ReplayEventKind::Replan:
+      text << "new route to " << goal() << " after a stall (planned in "
+           << fixed(1e3 * e.at("value").get<double>(), 1) << " ms)";
+      break;
     case ReplayEventKind::Other: {
       r.name = type;
       const char* separator = "";
@@ -872,6 +875,23 @@ ReplayScene replaySceneOfRun(const json& run, const std::string& file) {
       }
       scene.goals.push_back(g);
     }
+    // The planner's intermediate goals (the hand at each waypoint), numbered across the plans
+    // as the samples' `waypoint` is.
+    element = "plans";
+    const int worldGoals = static_cast<int>(scene.goals.size());
+    if (run.contains("plans")) {
+      for (const json& plan : run.at("plans")) {
+        const json& positions = plan.at("positions");
+        for (std::size_t j = 0; j < positions.size(); ++j) {
+          const Vector3 p = runVector(positions[j]);
+          scene.goals.push_back({"goal #" + std::to_string(plan.at("goal").get<int>() + 1) +
+                                     " waypoint " + std::to_string(j + 1),
+                                 {p.x(), p.y(), p.z()},
+                                 std::nullopt,
+                                 true});
+        }
+      }
+    }
     addJointPlots(scene, model);
     scene.plots.push_back({"force",
                            "Repulsive force (sum over the active pairs)",
@@ -908,7 +928,8 @@ ReplayScene replaySceneOfRun(const json& run, const std::string& file) {
         if (p.motion.moving() || p.poses->empty())
           p.poses->push_back(toPose(obstaclePoseAt(p.X0, p.motion, t)));
       scene.endEffector.push_back({hand.x(), hand.y(), hand.z()});
-      const int goal = s["goal"][k].get<int>();
+      const int waypoint = s.contains("waypoint") ? s["waypoint"][k].get<int>() : -1;
+      const int goal = waypoint >= 0 ? worldGoals + waypoint : s["goal"][k].get<int>();
       if (goal < -1 || goal >= static_cast<int>(scene.goals.size()))
         throw LoadError(file, 0, element, "goal " + std::to_string(goal) + " is not a goal");
       scene.activeGoal.push_back(goal);

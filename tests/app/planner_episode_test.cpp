@@ -8,6 +8,8 @@
 #include <filesystem>
 
 #include "app/episode.hpp"
+#include "app/replay.hpp"
+#include "app/run_file.hpp"
 #include "collision/collision_model.hpp"
 #include "core/urdf.hpp"
 #include "planner/planner.hpp"
@@ -107,6 +109,33 @@ TEST(PlannerEpisode, ObstacleMovingIntoTheRouteTriggersAReplan) {
   EXPECT_GE(countEvents(r, EventType::Replan), 1);
   EXPECT_TRUE(r.success) << (r.failures.empty() ? "" : r.failures.front());
   EXPECT_EQ(r.collisions, 0);
+}
+
+TEST(PlannerEpisode, RunFileAndReplayCarryTheIntermediateGoals) {
+  EpisodeOptions options;
+  options.record = true;
+  Episode episode(instantiateWorld(world("puma_trap_planner"), 0), options);
+  const EpisodeResult r = episode.run();
+  ASSERT_EQ(r.plans.size(), 1u);
+  const nlohmann::json doc = runDocument(episode, r);
+  ASSERT_EQ(doc["plans"].size(), 1u);
+  const std::size_t waypoints = r.plans[0].waypoints.size();
+  EXPECT_EQ(doc["plans"][0]["waypoints"].size(), waypoints);
+  EXPECT_EQ(doc["summary"]["plans"], 1);
+  const ReplayScene scene = replaySceneOfRun(doc, "run.json");
+  ASSERT_EQ(scene.goals.size(), 1 + waypoints);
+  EXPECT_FALSE(scene.goals[0].intermediate);
+  EXPECT_TRUE(scene.goals.back().intermediate);
+  // The samples follow the waypoints in order, then the goal is held.
+  int last = -1;
+  for (std::size_t k = 0; k < scene.activeGoal.size(); ++k) {
+    const int g = scene.activeGoal[k];
+    if (g >= 1) {
+      EXPECT_GE(g, last) << "tick " << k;
+      last = g;
+    }
+  }
+  EXPECT_EQ(last, static_cast<int>(waypoints));
 }
 
 }  // namespace

@@ -146,12 +146,14 @@ TEST(RunReplayScene, OccupancyMapIsDrawnAsItsOccupiedLeaves) {
 TEST(RunReplayScene, EventsOfUnknownTypesKeepTheirNames) {
   RecordedRun run = recordWorld("puma_sphere.yaml", 0.3);
   run.document["events"].push_back({{"t", 0.1}, {"type", "plan_failed"}, {"goal", 0}});
-  run.document["events"].push_back({{"t", 0.2}, {"type", "replan"}, {"goal", 0}});
+  run.document["events"].push_back(
+      {{"t", 0.2}, {"type", "replan"}, {"goal", 0}, {"value", 0.0025}});
   const ReplayScene scene = replaySceneOfRun(run.document, "");
   ASSERT_EQ(scene.events.size(), 2u);
   EXPECT_EQ(scene.events[0].kind, ReplayEventKind::Other);
   EXPECT_EQ(scene.events[0].text, "goal 0");
   EXPECT_EQ(scene.events[1].kind, ReplayEventKind::Replan);
+  EXPECT_EQ(scene.events[1].text, "new route to goal #1 after a stall (planned in 2.5 ms)");
   const json j = json::parse(replaySceneJson(scene));
   EXPECT_EQ(j["events"][0]["kind"], "plan_failed");
   EXPECT_EQ(j["events"][1]["kind"], "replan");
