@@ -10,6 +10,7 @@ add_library(cosmos_app
   compare_command.cpp
   dynamics_command.cpp
   episode.cpp
+  parallel.cpp
   posture_gains.cpp
   run_command.cpp
   run_file.cpp

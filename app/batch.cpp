@@ -1,7 +1,6 @@
 #include "app/batch.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -12,10 +11,10 @@
 #include <mutex>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "app/episode.hpp"
 #include "app/format.hpp"
+#include "app/parallel.hpp"
 #include "app/run_file.hpp"
 #include "app/world.hpp"
 #include "core/controller_factory.hpp"
@@ -153,39 +152,30 @@ BatchReport runBatch(const BatchOptions& options, const BatchReport* resume,
 
   const auto start = std::chrono::steady_clock::now();
   auto lastSave = start;
-  std::mutex mutex;
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
+  std::mutex mutex;  // the report and its snapshots
   auto sorted = [](BatchReport r) {
     std::sort(r.runs.begin(), r.runs.end(),
               [](const BatchRun& a, const BatchRun& b) { return a.index < b.index; });
     return r;
   };
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t k = next++;
-      if (k >= todo.size()) return;
+  // A run that throws stops the batch; the runs finished by then are saved first.
+  std::exception_ptr failure;
+  try {
+    parallelFor(static_cast<int>(todo.size()), std::max(1, options.jobs), [&](int k) {
       BatchRun run;
       run.index = todo[k];
       run.world = run.index / options.seeds;
       run.seed = options.firstSeed + static_cast<std::uint64_t>(run.index % options.seeds);
-      try {
-        EpisodeOptions eo;
-        eo.controller = options.controller;
-        eo.record = !options.csvDir.empty();
-        Episode episode(instantiateWorld(worlds[run.world], run.seed), eo);
-        const EpisodeResult result = episode.run();
-        run.summary = summaryJson(result);
-        if (!options.csvDir.empty()) {
-          const std::filesystem::path csv =
-              std::filesystem::path(options.csvDir) / (runFileStem(report, run) + ".csv");
-          writeRunCsv(runDocument(episode, result), csv.string());
-        }
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(mutex);
-        if (!failure) failure = std::current_exception();
-        next = todo.size();
-        return;
+      EpisodeOptions eo;
+      eo.controller = options.controller;
+      eo.record = !options.csvDir.empty();
+      Episode episode(instantiateWorld(worlds[run.world], run.seed), eo);
+      const EpisodeResult result = episode.run();
+      run.summary = summaryJson(result);
+      if (!options.csvDir.empty()) {
+        const std::filesystem::path csv =
+            std::filesystem::path(options.csvDir) / (runFileStem(report, run) + ".csv");
+        writeRunCsv(runDocument(episode, result), csv.string());
       }
       const std::lock_guard<std::mutex> lock(mutex);
       report.runs.push_back(run);
@@ -198,13 +188,10 @@ BatchReport runBatch(const BatchOptions& options, const BatchReport* resume,
         snapshot.wallTime += std::chrono::duration<double>(now - start).count();
         save(snapshot);
       }
-    }
-  };
-  const int threads = std::max(1, std::min<int>(options.jobs, static_cast<int>(todo.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+    });
+  } catch (...) {
+    failure = std::current_exception();
+  }
   report = sorted(std::move(report));
   report.wallTime +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -1,16 +1,14 @@
 #include "app/benchmark_command.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <fstream>
 #include <iomanip>
 #include <limits>
-#include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "app/episode.hpp"
+#include "app/parallel.hpp"
 #include "core/error.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"
@@ -175,6 +173,7 @@ WorldSpec mbmProblemWorld(const MbmProblem& problem, const std::string& urdf,
   w.simulation.duration = options.duration;
   w.simulation.seed = 1;
   w.controller.task = TaskType::Pose;
+  w.fields.wMax = 1.0;  // [rad/s] the hand turns toward a distant goal orientation at this rate
   w.fields.disabledPairs = disabledPairs;
   for (const MbmObstacle& o : problem.obstacles) {
     ObstacleSpec spec;
@@ -196,6 +195,11 @@ WorldSpec mbmProblemWorld(const MbmProblem& problem, const std::string& urdf,
   w.planner.mode = options.closedLoopPlanner;
   w.planner.options = options.planner;
   w.planner.options.clearance = options.closedLoopClearance;
+  // Dense waypoints, each passed just before the next is reached: the hand's straight line to the
+  // current one then stays close to the joint-space route among shelves and under tables
+  // (0.15 / 0.2 rad grazed the table in 1 of 40 table_under_pick problems, 0.1 / 0.12 in none).
+  w.planner.waypointStep = 0.1;
+  w.planner.waypointTolerance = 0.12;
   return w;
 }
 
@@ -301,33 +305,23 @@ MbmBenchmarkReport runMbmBenchmark(const MbmBenchmarkOptions& options,
     }
   }
 
-  // Problems are independent: workers take them in turn (one planner per problem and thread).
+  // Problems are independent: workers take them in turn (one planner and episode per problem).
   MbmBenchmarkReport report;
   const int total = static_cast<int>(problems.size());
   report.outcomes.resize(total);
   report.closedLoop.resize(total);
-  std::atomic<int> next{0};
-  std::mutex progressMutex;
-  int done = 0;
-  auto worker = [&] {
-    for (int k = next++; k < total; k = next++) {
-      report.outcomes[k] =
-          planMbmProblem(model, robot, problems[k], options.planner, options.recheckResolution);
-      if (options.closedLoop && !report.outcomes[k].skipped) {
-        report.closedLoop[k] = runClosedLoop(mbmProblemWorld(problems[k], options.robot,
-                                                             collisionOptions.disabledLinkPairs,
-                                                             options, problemFiles[k]));
-      }
-      const std::lock_guard<std::mutex> lock(progressMutex);
-      ++done;
-      if (progress) progress(done, total);
-    }
-  };
-  {
-    std::vector<std::jthread> pool;
-    for (int k = 1; k < std::max(1, options.jobs); ++k) pool.emplace_back(worker);
-    worker();
-  }
+  parallelFor(
+      total, options.jobs,
+      [&](int k) {
+        report.outcomes[k] =
+            planMbmProblem(model, robot, problems[k], options.planner, options.recheckResolution);
+        if (options.closedLoop && !report.outcomes[k].skipped) {
+          report.closedLoop[k] = runClosedLoop(mbmProblemWorld(problems[k], options.robot,
+                                                               collisionOptions.disabledLinkPairs,
+                                                               options, problemFiles[k]));
+        }
+      },
+      progress);
 
   for (const MbmOutcome& o : report.outcomes) {
     const auto it = reference.find(o.id);

@@ -28,7 +28,7 @@ struct MbmBenchmarkOptions {
   PlannerOptions planner;
   double recheckResolution = 1.0 / 320.0;  ///< [rad] dense re-check of every path; 0: none
   bool closedLoop = true;                  ///< also run every valid problem in closed loop
-  double duration = 20.0;                  ///< [s] simulated time allowed per closed-loop run
+  double duration = 30.0;                  ///< [s] simulated time allowed per closed-loop run
   /// Planner of the closed loop (`planner.clearance` is its planning clearance); its mode:
   /// always (default) follows a route of waypoints at most waypoint_step apart even when the
   /// straight route is clear; auto goes straight to the goal then.
@@ -38,8 +38,9 @@ struct MbmBenchmarkOptions {
 
 /// A problem as a world: the Panda with its hand at the origin, the obstacles, start = q0, one
 /// joint-space goal (0.05 rad, 0.2 s dwell), the khatib pose task toward the hand's pose on the
-/// way, default fields (ρ0 = 0.1 m, goal-consistent ranges), the planner section from `options`,
-/// success = goal reached without contact. `urdf` is the robot file, `disabledPairs` the SRDF's.
+/// way (W_max = 1 rad/s), default fields (ρ0 = 0.1 m, goal-consistent ranges), the planner
+/// section from `options` with waypoints 0.1 rad apart passed at 0.12 rad, success = goal
+/// reached without contact. `urdf` is the robot file, `disabledPairs` the SRDF's.
 WorldSpec mbmProblemWorld(const MbmProblem& problem, const std::string& urdf,
                           const std::vector<std::pair<std::string, std::string>>& disabledPairs,
                           const MbmBenchmarkOptions& options, const std::string& file);

@@ -2,15 +2,14 @@
 
 #include <Eigen/QR>
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
-#include <mutex>
 #include <random>
 #include <sstream>
 #include <thread>
 
+#include "app/parallel.hpp"
 #include "app/posture_gains.hpp"
 #include "app/tracking.hpp"
 #include "core/controller_factory.hpp"
@@ -126,30 +125,21 @@ CompareReport runComparison(const Model& plantModel, const CompareOptions& optio
   // order, so the report does not depend on the number of jobs.
   const int total = seeds * static_cast<int>(tasks.size() * nc);
   std::vector<TrackingResult> results(total);
-  std::atomic<int> next{0};
-  std::mutex progressMutex;
-  int done = 0;
-  auto worker = [&] {
-    Plant plant(plantModel, plantOptions);
-    for (int job = next++; job < total; job = next++) {
-      const int seed = job / static_cast<int>(tasks.size() * nc);
-      const std::size_t ti = (job / nc) % tasks.size();
-      const std::size_t ci = job % nc;
-      const std::string& law = report.controllers[ci];
-      const auto controller = makeController(
-          law, controllerModels[seed], configFor(law, tasks[ti], Mdiag, home, frame, servoPeriod));
-      plant.reset(home, v0[ti]);
-      results[job] = trackTrajectory(plant, *controller, tasks[ti].trajectory, options.rates);
-      const std::lock_guard<std::mutex> lock(progressMutex);
-      ++done;
-      if (progress) progress(done, total);
-    }
-  };
-  {
-    std::vector<std::jthread> pool;
-    for (int k = 1; k < std::max(1, options.jobs); ++k) pool.emplace_back(worker);
-    worker();
-  }
+  parallelFor(
+      total, options.jobs,
+      [&](int job) {
+        const int seed = job / static_cast<int>(tasks.size() * nc);
+        const std::size_t ti = (job / nc) % tasks.size();
+        const std::size_t ci = job % nc;
+        const std::string& law = report.controllers[ci];
+        const auto controller =
+            makeController(law, controllerModels[seed],
+                           configFor(law, tasks[ti], Mdiag, home, frame, servoPeriod));
+        Plant plant(plantModel, plantOptions);
+        plant.reset(home, v0[ti]);
+        results[job] = trackTrajectory(plant, *controller, tasks[ti].trajectory, options.rates);
+      },
+      progress);
   for (int job = 0; job < total; ++job) {
     const std::size_t ti = (job / nc) % tasks.size();
     const std::size_t ci = job % nc;

@@ -448,8 +448,9 @@ struct Episode::State {
   }
 
   // Plans from the measured state at time t (obstacles where they are at t) and, on success,
-  // follows the plan's intermediate goals. A start or goal within the planning clearance of
-  // something (the field holds the arm a few centimetres off) is planned again at clearance 0.
+  // follows the plan's intermediate goals. When no route keeps the planning clearance (a start or
+  // goal closer than it to something, as where the field held the arm, or a narrow passage), it
+  // plans again at clearance 0.
   void plan(double t, bool afterStall, const Vector3& handPosition) {
     PlanRecord record;
     record.time = t;
@@ -467,7 +468,7 @@ struct Episode::State {
         result = planner.plan(q, targets, t);
         record.planningTime += result.totalTime;
         record.clearance = o.clearance;
-        if (result.success || result.attempts > 0 || o.clearance == 0.0) break;
+        if (result.success || o.clearance == 0.0) break;
         o.clearance = 0.0;
       }
     }

@@ -185,7 +185,7 @@ int main(int argc, char** argv) {
   bool planOnly = false;
   mbm->add_flag("--plan-only", planOnly, "Plan only: no closed-loop execution");
   mbm->add_option("--duration", mbmOptions.duration,
-                  "Closed loop: simulated time allowed per problem [s]")
+                  "Closed loop: simulated time allowed per problem [s] (default 30)")
       ->check(CLI::PositiveNumber);
   std::string closedLoopPlanner = "always";
   mbm->add_option("--closed-loop-planner", closedLoopPlanner,
