@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "app/benchmark_command.hpp"
+#include "app/episode.hpp"
 #include "collision/collision_check.hpp"
 #include "core/error.hpp"
 #include "core/kinematics.hpp"
@@ -90,6 +91,45 @@ TEST(Mbm, CageSubsetLoadsJudgesAndPlans) {
   EXPECT_EQ(summary[0].skipped, 1);
   EXPECT_EQ(summary[0].planSuccesses, 4);
   EXPECT_DOUBLE_EQ(summary[0].planSuccessRate, 1.0);
+}
+
+TEST(Mbm, ClosedLoopReachesTheGoalConfigurationWithoutContact) {
+  // Two box problems executed in closed loop (planner intermediate goals + FIRAS + khatib on the
+  // simulated Panda): every joint within 0.05 rad of the goal for 0.2 s, no contact at any tick.
+  if (!haveMbm()) GTEST_SKIP() << "no MotionBenchMaker data at " << kMbm;
+  MbmBenchmarkOptions options;
+  options.dir = kMbm;
+  options.robot = kRobot;
+  options.family = "box";
+  options.limit = 2;
+  const MbmBenchmarkReport report = runMbmBenchmark(options);
+  ASSERT_EQ(report.closedLoop.size(), 2u);
+  for (std::size_t k = 0; k < report.closedLoop.size(); ++k) {
+    const MbmClosedLoopOutcome& c = report.closedLoop[k];
+    EXPECT_TRUE(c.run);
+    EXPECT_TRUE(c.success) << report.outcomes[k].id << ": " << c.failure;
+    EXPECT_FALSE(c.collided);
+    EXPECT_GT(c.timeToGoal, 0.2);
+    EXPECT_GT(c.minClearance, 0.0);
+    EXPECT_GE(c.plans, 1);
+  }
+  const nlohmann::json j = mbmReportJson(report, options);
+  EXPECT_EQ(j["families"]["box"]["closed_loop_success"], 1.0);
+  EXPECT_EQ(j["families"]["box"]["collisions"], 0);
+  for (const char* key :
+       {"closed_loop_success", "collided", "time_to_goal", "min_clearance", "replans"})
+    EXPECT_TRUE(j["problems"][0].contains(key)) << key;
+
+  // The same problems with the field's ranges kept at ρ0 near the goal: the field holds the hand
+  // off goals that sit about a centimetre from the obstacles (the goal-nonreachable problem).
+  const std::vector<MbmProblem> box = loadMbmFamily(kMbm + "/box.json");
+  WorldSpec world =
+      mbmProblemWorld(box[0], kRobot, loadMbmDisabledPairs(kMbm + "/panda_spheres.json"), options,
+                      kMbm + "/box.json");
+  world.planner.goalRangeFraction = 0.0;
+  const EpisodeResult without = runEpisode(world, 1);
+  EXPECT_FALSE(without.success);
+  EXPECT_EQ(without.reached, 0);
 }
 
 TEST(Mbm, LoaderErrorsNameTheFileAndField) {
