@@ -67,7 +67,7 @@ struct SimulationSpec {
   /// stallSpeed or its distance to the goal never stallProgress below its best (planner/
   /// StallWatch); a planned route watches its joint-space progress (planner.stall_progress).
   double stallSpeed = 0.005;    ///< [m/s]
-  double stallTime = 0.5;       ///< [s]
+  double stallTime = 1.0;       ///< [s]
   double stallProgress = 0.01;  ///< [m]
   bool stopAtGoal = true;       ///< end the episode once the last goal is reached (and dwelt)
   double recordEvery = 0.0;     ///< recorder period [s]; 0 = every servo tick

@@ -54,6 +54,8 @@ BENCHMARK_CAPTURE(worldEpisode, puma_box, std::string("puma_box"))->Unit(benchma
 BENCHMARK_CAPTURE(worldEpisode, puma_sphere, std::string("puma_sphere"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(worldEpisode, puma_trap, std::string("puma_trap"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(worldEpisode, puma_trap_planner, std::string("puma_trap_planner"))
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(worldEpisode, puma_room, std::string("puma_room"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(worldEpisode, panda_figure8, std::string("panda_figure8"))
     ->Unit(benchmark::kMillisecond);
