@@ -120,6 +120,7 @@ int runValidate(const std::vector<std::string>& files) {
 
 int main(int argc, char** argv) {
   CLI::App app{"COSMOS: operational-space control of robot arms among obstacles"};
+  app.option_defaults()->always_capture_default();  // every --help shows the defaults
   app.require_subcommand(1);
 
   std::string urdf, states, frame, out;
@@ -168,7 +169,7 @@ int main(int argc, char** argv) {
   mbm->add_option("--family", mbmOptions.family, "Only this family");
   mbm->add_option("--limit", mbmOptions.limit, "First N problems of each family (0: all)")
       ->check(CLI::NonNegativeNumber);
-  mbm->add_option("--jobs", mbmOptions.jobs, "Worker threads (default 1: reproducible plans)")
+  mbm->add_option("--jobs", mbmOptions.jobs, "Worker threads (1: reproducible plans)")
       ->check(CLI::PositiveNumber);
   mbm->add_option("--report", mbmReport, "Write the results as JSON");
   mbm->add_option("--robot", mbmOptions.robot, "Panda with hand URDF (default: bundled)");
@@ -185,7 +186,7 @@ int main(int argc, char** argv) {
   bool planOnly = false;
   mbm->add_flag("--plan-only", planOnly, "Plan only: no closed-loop execution");
   mbm->add_option("--duration", mbmOptions.duration,
-                  "Closed loop: simulated time allowed per problem [s] (default 30)")
+                  "Closed loop: simulated time allowed per problem [s]")
       ->check(CLI::PositiveNumber);
   std::string closedLoopPlanner = "always";
   mbm->add_option("--closed-loop-planner", closedLoopPlanner,
@@ -210,8 +211,8 @@ int main(int argc, char** argv) {
       "Run one world: print a summary; exit 0 if its success criteria hold, 1 if not, 2 for bad "
       "input");
   run->add_option("world", runArgs.world, "WORLD.yaml")->required();
-  CLI::Option* seedOption =
-      run->add_option("--seed", runSeed, "Seed (default: simulation.seed of the world)");
+  CLI::Option* seedOption = run->add_option("--seed", runSeed, "Seed of the run")
+                                ->default_str("the world's simulation.seed");
   run->add_option("--controller", runArgs.controller,
                   "Control law instead of the world's: khatib or a nakanishi law");
   run->add_option("--out", runArgs.out,
@@ -252,10 +253,10 @@ int main(int argc, char** argv) {
       "Run every world × seed in parallel; table, JSON report (resumable), JUnit XML, CSV, HTML; "
       "exit 0 only if every run finished as its world expects");
   batch->add_option("worlds", batchArgs.options.worlds, "WORLD.yaml files")->required();
-  batch->add_option("--seeds", batchArgs.options.seeds, "Seeds per world (default 10)")
+  batch->add_option("--seeds", batchArgs.options.seeds, "Seeds per world")
       ->check(CLI::PositiveNumber);
   batch->add_option("--first-seed", batchArgs.options.firstSeed,
-                    "First seed (default 0): seeds first … first + seeds − 1");
+                    "First seed: seeds first … first + seeds − 1");
   batch->add_option("--jobs", batchArgs.options.jobs, "Worker threads (default: all cores)")
       ->check(CLI::PositiveNumber);
   batch->add_option("--shard", batchArgs.shard,

@@ -1146,6 +1146,8 @@ WorldSpec instantiateWorld(const WorldSpec& spec, std::uint64_t seed) {
     for (int k = 0; k < 3; ++k) drpy[k] = draw(o.rpyRange[k]);
     o.pose.p += dp;
     o.pose.R = o.pose.R * rotationFromRpy(drpy);
+    // Waypoints are absolute positions: the drawn offset moves the whole path.
+    for (Waypoint& w : o.motion.waypoints) w.position += dp;
     o.positionRange.setZero();
     o.rpyRange.setZero();
   }

@@ -420,6 +420,26 @@ TEST_F(WorldFiles, RandomisationIsDeterministicAndWithinRange) {
   }
 }
 
+TEST_F(WorldFiles, RandomPositionMovesAWaypointPathWithTheObstacle) {
+  const std::string obstacles =
+      "obstacles:\n"
+      "  ball:\n"
+      "    type: sphere\n"
+      "    radius: 0.05\n"
+      "    position: [0.6, 0, 0.5]\n"
+      "    motion: {type: waypoints, waypoints: [{t: 0, position: [0.6, 0, 0.5]},\n"
+      "                                          {t: 1, position: [0.6, 0.3, 0.5]}]}\n"
+      "    random: {position: [0.05, 0.05, 0.05]}\n";
+  const WorldSpec spec = loadWorld(write("w.yaml", pumaWorld("", obstacles)));
+  const WorldSpec w = instantiateWorld(spec, 3);
+  const Vector3 dp = w.obstacles[0].pose.p - spec.obstacles[0].pose.p;
+  EXPECT_GT(dp.norm(), 0.0);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(w.obstacles[0].motion.waypoints[k].position,
+              spec.obstacles[0].motion.waypoints[k].position + dp);
+  }
+}
+
 TEST(ClosestMatch, SuggestsOnlyLikelyTypos) {
   EXPECT_EQ(closestMatch("duraton", {"dt", "duration", "seed"}), "duration");
   EXPECT_EQ(closestMatch("xyz", {"duration", "seed"}), "");
