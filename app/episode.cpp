@@ -486,6 +486,7 @@ struct Episode::State {
     waypointPoses = goalPoses(model, frame, record.waypoints);
     for (const SE3& pose : waypointPoses) record.positions.push_back(pose.p);
     record.firstWaypoint = waypointCount;
+    followedFirst = waypointCount;
     waypointCount += static_cast<int>(record.waypoints.size());
     sequencer.setGoals(record.waypoints, t);
     following = true;
@@ -614,8 +615,7 @@ struct Episode::State {
     for (int k = 0; k < 3; ++k) r.reference.push_back(reference.p[k]);
     const bool goalActive = !trajectory && activeGoal < static_cast<int>(goals.size());
     r.goal.push_back(goalActive ? activeGoal : -1);
-    r.waypoint.push_back(
-        goalActive && following ? plans.back().firstWaypoint + sequencer.currentIndex() : -1);
+    r.waypoint.push_back(goalActive && following ? followedFirst + sequencer.currentIndex() : -1);
     for (const double d : bodyDistance) r.bodyDistance.push_back(d);
     for (int k = 0; k < fieldData.status.activePairs; ++k) {
       const PairField& f = fieldData.forces[static_cast<std::size_t>(k)];
@@ -786,6 +786,7 @@ struct Episode::State {
   int goalReplans = 0;     ///< plans after a stall for activeGoal
   std::vector<SE3> waypointPoses;
   int waypointCount = 0;  ///< waypoints of every plan so far
+  int followedFirst = 0;  ///< numbering of the followed plan's first waypoint
   std::vector<PlanRecord> plans;
   int replans = 0;
   double planningTime = 0.0;

@@ -1109,7 +1109,22 @@ WorldSpec loadWorld(const std::string& path) {
       CollisionOptions options;
       options.disabledLinkPairs = w.fields.disabledPairs;
       try {
-        loadCollisionModel(model, w.robot.urdf, options);
+        const CollisionModel links = loadCollisionModel(model, w.robot.urdf, options);
+        // The occupancy-map query handles primitive link geometry only (collision/occupancy_map).
+        const auto mesh = std::find_if(
+            links.geometries.begin(), links.geometries.end(), [](const LinkGeometry& g) {
+              return g.shape.type == ShapeType::Mesh || g.shape.type == ShapeType::ConvexMesh;
+            });
+        for (const ObstacleSpec& o : w.obstacles) {
+          if (o.kind == ObstacleKind::OccupancyMap && mesh != links.geometries.end()) {
+            problems.add(o.where, "obstacles." + o.name +
+                                      ": an OctoMap obstacle is checked "
+                                      "against primitive link geometry only, and link '" +
+                                      mesh->link +
+                                      "' has a mesh (give it primitive <collision> "
+                                      "shapes)");
+          }
+        }
       } catch (const LoadError& e) {
         problems.add(pending.urdf, std::string("robot.urdf: collision geometry: ") + e.what());
       }

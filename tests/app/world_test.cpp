@@ -420,6 +420,35 @@ TEST_F(WorldFiles, RandomisationIsDeterministicAndWithinRange) {
   }
 }
 
+TEST_F(WorldFiles, OctomapObstacleWithMeshLinksIsAProblem) {
+  // One revolute link whose collision geometry is the bundled table mesh, and the room map.
+  const std::filesystem::path worlds = std::filesystem::path(kRobots).parent_path();
+  const std::string urdf =
+      write("mesh_arm.urdf",
+            "<robot name=\"mesh_arm\"><link name=\"base\"/>"
+            "<joint name=\"j\" type=\"revolute\"><parent link=\"base\"/><child link=\"arm\"/>"
+            "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>"
+            "</joint><link name=\"arm\"><inertial><mass value=\"1\"/><inertia ixx=\"0.1\" "
+            "iyy=\"0.1\" izz=\"0.1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial><collision>"
+            "<geometry><mesh filename=\"" +
+                (worlds / "meshes" / "table.stl").string() +
+                "\" scale=\"0.1 0.1 0.1\"/></geometry></collision></link></robot>");
+  const std::string path = write("mesh_room.yaml", "robot: {urdf: " + urdf +
+                                                       "}\n"
+                                                       "simulation: {duration: 1}\n"
+                                                       "obstacles:\n"
+                                                       "  room: {type: octomap, file: " +
+                                                       (worlds / "maps" / "room.bt").string() +
+                                                       "}\n"
+                                                       "goals: [{position: [0, 0, 0]}]\n");
+  const std::vector<std::string> p = problemsOf(path);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0], path +
+                      ":4:9: obstacles.room: an OctoMap obstacle is checked against primitive "
+                      "link geometry only, and link 'arm' has a mesh (give it primitive "
+                      "<collision> shapes)");
+}
+
 TEST_F(WorldFiles, RandomPositionMovesAWaypointPathWithTheObstacle) {
   const std::string obstacles =
       "obstacles:\n"
