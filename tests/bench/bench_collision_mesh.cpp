@@ -11,12 +11,12 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "collision/collision_model.hpp"
+#include "collision/mesh_fixtures.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"
 
@@ -26,37 +26,9 @@ using namespace cosmos;
 
 constexpr double kRho0 = 0.1;  // [m]
 
-/// Icosahedron subdivided `levels` times onto the sphere of radius r (20 · 4^levels triangles).
+/// The collision tests' icosphere (20 · 4^levels triangles on the sphere of radius r), shared.
 std::shared_ptr<const TriangleMesh> icosphere(double r, int levels) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  TriangleMesh m;
-  m.name = "icosphere";
-  for (const Vector3& v :
-       {Vector3(-1, t, 0), Vector3(1, t, 0), Vector3(-1, -t, 0), Vector3(1, -t, 0),
-        Vector3(0, -1, t), Vector3(0, 1, t), Vector3(0, -1, -t), Vector3(0, 1, -t),
-        Vector3(t, 0, -1), Vector3(t, 0, 1), Vector3(-t, 0, -1), Vector3(-t, 0, 1)})
-    m.vertices.push_back(r * v.normalized());
-  m.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                 {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                 {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                 {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (int level = 0; level < levels; ++level) {
-    std::map<std::pair<int, int>, int> midpoint;
-    const auto middle = [&](int a, int b) {
-      const std::pair<int, int> key(std::min(a, b), std::max(a, b));
-      const auto it = midpoint.find(key);
-      if (it != midpoint.end()) return it->second;
-      m.vertices.push_back(r * (m.vertices[a] + m.vertices[b]).normalized());
-      return midpoint[key] = static_cast<int>(m.vertices.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> finer;
-    for (const auto& [a, b, c] : m.triangles) {
-      const int ab = middle(a, b), bc = middle(b, c), ca = middle(c, a);
-      finer.insert(finer.end(), {{a, ab, ca}, {b, bc, ab}, {c, ca, bc}, {ab, bc, ca}});
-    }
-    m.triangles = finer;
-  }
-  return std::make_shared<const TriangleMesh>(std::move(m));
+  return std::make_shared<const TriangleMesh>(test::icosphere(r, levels));
 }
 
 struct Scene {
