@@ -90,8 +90,11 @@ void addGoalJointRanges(const Model& model, const VectorX& goal, const FieldOpti
     const Barrier& barrier =
         model.jointType[i] == JointType::Revolute ? options.jointRevolute : options.jointPrismatic;
     const int iq = model.idxQ[i];
-    const double lower = fraction * std::max(0.0, goal[iq] - model.lowerPosition[iq]);
-    const double upper = fraction * std::max(0.0, model.upperPosition[iq] - goal[iq]);
+    // A goal on its limit (closer than ρ0 / 100: 1 mrad for the default revolute barrier) leaves
+    // no barrier on that side, not even past the limit, where the arm may overshoot it.
+    auto range = [&](double d) { return d < 0.01 * barrier.rho0() ? 0.0 : fraction * d; };
+    const double lower = range(goal[iq] - model.lowerPosition[iq]);
+    const double upper = range(model.upperPosition[iq] - goal[iq]);
     if (lower < barrier.rho0())
       fieldData.lowerRange[iq] = std::min(fieldData.lowerRange[iq], lower);
     if (upper < barrier.rho0())

@@ -190,8 +190,8 @@ void addGoalRanges(const CollisionModel& cmodel, const CollisionData& atGoal,
                    const FieldOptions& options, double fraction, FieldData& fieldData);
 /// The same for the joint limits at goal configuration `goal`: each joint-limit barrier whose
 /// limit is within ρ0 / fraction of the goal gets the range fraction · (distance of the goal to
-/// the limit), none when the goal is on the limit (MotionBenchMaker goals are). Allocates
-/// nothing.
+/// the limit), none — not even past the limit — when the goal is on the limit, closer than
+/// ρ0 / 100 (MotionBenchMaker goals are). Allocates nothing.
 void addGoalJointRanges(const Model& model, const VectorX& goal, const FieldOptions& options,
                         double fraction, FieldData& fieldData);
 /// Every pair and joint limit back to its barrier's ρ0. Allocates nothing.

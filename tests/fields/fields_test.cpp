@@ -686,6 +686,36 @@ TEST(GoalRanges, CompressedBarriersAreForcesOfTheirPotential) {
       << "tau " << tau.transpose() << "\n−∂U/∂q " << fd.transpose();
 }
 
+TEST(GoalRanges, JointLimitsOfAGoalNearOrOnTheLimit) {
+  // Joint 2 of the goal 0.04 rad above its lower limit: its lower barrier gets the range 0.02 rad;
+  // joint 3 of the goal on its upper limit: no upper barrier at all, not even past the limit.
+  const FieldWorld w;
+  FieldData fd(w.model, w.world);
+  const FieldOptions options;
+  VectorX goal = test::pumaReady();
+  goal[1] = w.model.lowerPosition[1] + 0.04;
+  goal[2] = w.model.upperPosition[2];
+  addGoalJointRanges(w.model, goal, options, 0.5, fd);
+  EXPECT_NEAR(fd.lowerRange[1], 0.02, 1e-12);
+  EXPECT_EQ(fd.upperRange[2], 0.0);
+  EXPECT_TRUE(std::isinf(fd.lowerRange[0]));
+  auto torqueAt = [&](const VectorX& q) {
+    VectorX tau = VectorX::Zero(6);
+    int active = 0;
+    addJointLimitField(w.model, options, q, tau, active, fd.lowerRange, fd.upperRange);
+    return tau;
+  };
+  VectorX q = goal;
+  EXPECT_EQ(torqueAt(q).norm(), 0.0);      // nothing acts at the goal
+  q[1] = w.model.lowerPosition[1] + 0.01;  // inside the compressed range: f(0.01 · 0.1 / 0.02)
+  EXPECT_NEAR(torqueAt(q)[1], options.jointRevolute.evaluate(0.05).force, 1e-9);
+  q = goal;
+  q[2] = w.model.upperPosition[2] + 0.01;  // past the limit the goal sits on
+  EXPECT_EQ(torqueAt(q)[2], 0.0);
+  clearGoalRanges(fd);
+  EXPECT_LT(torqueAt(q)[2], -1.0);  // the barrier itself pushes back
+}
+
 TEST(FieldAllocation, ComputeFieldsAllocatesNothing) {
   // Every option on, the decoupled mapping computing its own M⁻¹. computeProximity is not
   // counted: FCL allocates inside its distance queries.
