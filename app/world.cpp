@@ -749,6 +749,7 @@ void parsePlanner(Parser& P, const WorldNode& node, PlannerSpec& s) {
   P.number(r, "resolution", s.options.resolution, Bound::Positive, "[rad]");
   P.number(r, "range", s.options.range, Bound::NonNegative, "[rad]");
   P.boolean(r, "simplify", s.options.simplify);
+  P.boolean(r, "smooth", s.options.smooth);
   if (const WorldNode* n = r.get("seed")) {
     long seed = 0;
     if (readInteger(*n, "planner.seed", P.problems(), seed)) {

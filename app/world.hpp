@@ -175,8 +175,8 @@ enum class PlannerMode {
 /// The `planner:` section (planner/ does the planning; worlds/SCHEMA.md lists the keys).
 struct PlannerSpec {
   PlannerMode mode = PlannerMode::Never;  ///< `enabled`; auto when the section is given
-  /// algorithm, time_limit, clearance, resolution, range, simplify, seed (0 in the file: derived
-  /// from the episode seed, so that a seed reproduces its plans).
+  /// algorithm, time_limit, clearance, resolution, range, simplify, smooth, seed (0 in the file:
+  /// derived from the episode seed, so that a seed reproduces its plans).
   PlannerOptions options;
   int maxReplans = 3;              ///< plans after stalls, per goal
   double waypointStep = 0.15;      ///< [rad] longest joint step between intermediate goals

@@ -256,6 +256,7 @@ TEST_F(WorldFiles, PlannerSectionAndJointGoals) {
                                       "  time_limit: 0.5\n"
                                       "  clearance: 0.01\n"
                                       "  max_replans: 2\n"
+                                      "  smooth: true\n"
                                       "  seed: 7\n",
                                       kBox,
                                       "goals:\n"
@@ -268,6 +269,7 @@ TEST_F(WorldFiles, PlannerSectionAndJointGoals) {
   EXPECT_EQ(w.planner.options.timeLimit, 0.5);
   EXPECT_EQ(w.planner.options.clearance, 0.01);
   EXPECT_EQ(w.planner.maxReplans, 2);
+  EXPECT_TRUE(w.planner.options.smooth);
   EXPECT_EQ(w.planner.options.seed, 7u);
   ASSERT_EQ(w.goals.size(), 1u);
   const GoalSpec& g = w.goals[0];
