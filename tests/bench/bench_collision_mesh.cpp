@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "collision/collision_model.hpp"
-#include "collision/mesh_fixtures.hpp"
+#include "collision/fixtures.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"
 

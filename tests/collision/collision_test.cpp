@@ -10,12 +10,17 @@
 #include <vector>
 
 #include "collision/collision_model.hpp"
+#include "collision/fixtures.hpp"
 #include "core/error.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"
 
 namespace cosmos {
 namespace {
+
+using test::at;
+using test::messageOf;
+using test::rotated;
 
 const std::string kPanda = std::string(COSMOS_ROBOTS_DIR) + "/panda.urdf";
 
@@ -27,11 +32,6 @@ constexpr double kPointTol = 2e-4;        // [m]
 constexpr double kNormalTol = 2e-3;       // unit vector, from points good to 2e-4 over ≥ 0.05 m
 // Penetrating: the normal is (pA − pB)/d from EPA points good to 1e-4 m over a 0.05 m depth.
 constexpr double kPenetrationNormalTol = 1e-2;
-
-SE3 at(double x, double y, double z) { return {Matrix3::Identity(), Vector3(x, y, z)}; }
-SE3 rotated(const Vector3& axis, double angle, const Vector3& p) {
-  return {Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(), p};
-}
 
 struct DistanceCase {
   const char* name;
@@ -464,15 +464,6 @@ TEST(PandaCollision, ProximitiesMatchOneOffQueries) {
 }
 
 // ---- Errors ---------------------------------------------------------------------------------
-
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const LoadError& e) {
-    return e.what();
-  }
-  return "no LoadError";
-}
 
 TEST(CollisionErrors, DegenerateShapesNameTheObstacle) {
   CollisionModel collision;

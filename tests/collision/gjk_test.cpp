@@ -7,6 +7,7 @@
 
 #include "../allocation_counter.hpp"
 #include "collision/collision_model.hpp"
+#include "collision/fixtures.hpp"
 #include "collision/mesh.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"
@@ -14,7 +15,7 @@
 namespace cosmos {
 namespace {
 
-SE3 at(double x, double y, double z) { return {Matrix3::Identity(), Vector3(x, y, z)}; }
+using test::at;
 
 double sign(double x) { return x < 0.0 ? -1.0 : 1.0; }
 

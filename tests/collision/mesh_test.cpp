@@ -14,13 +14,19 @@
 #include <vector>
 
 #include "collision/collision_model.hpp"
-#include "collision/mesh_fixtures.hpp"
+#include "collision/fixtures.hpp"
 #include "core/error.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"
 
 namespace cosmos {
 namespace {
+
+using test::at;
+using test::icosphere;
+using test::messageOf;
+using test::rotated;
+using test::tempPath;
 
 const std::string kMeshesDir = std::string(COSMOS_ROBOTS_DIR) + "/../meshes/";
 
@@ -34,11 +40,6 @@ constexpr double kExact = 1e-12;          // [m] closed forms computed here in d
 
 std::shared_ptr<const TriangleMesh> share(TriangleMesh mesh) {
   return std::make_shared<const TriangleMesh>(std::move(mesh));
-}
-
-SE3 at(double x, double y, double z) { return {Matrix3::Identity(), Vector3(x, y, z)}; }
-SE3 rotated(const Vector3& axis, double angle, const Vector3& p) {
-  return {Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(), p};
 }
 
 // Corner k of a box has signs (x: bit 0, y: bit 1, z: bit 2); the faces are quads
@@ -67,8 +68,6 @@ TriangleMesh tetrahedron(double s) {
   m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
   return m;
 }
-
-using test::icosphere;
 
 double volume(const TriangleMesh& m) {  // divergence theorem, positive for outward triangles
   double sixV = 0.0;
@@ -112,15 +111,6 @@ SE3 randomPose(std::mt19937& rng, double reach) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const Eigen::Quaterniond q(u(rng), u(rng), u(rng), u(rng));
   return {q.normalized().toRotationMatrix(), reach * Vector3(u(rng), u(rng), u(rng))};
-}
-
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const LoadError& e) {
-    return e.what();
-  }
-  return "no LoadError";
 }
 
 void expectSame(const ShapeDistance& r, const ShapeDistance& expected, double distanceTol,
@@ -575,8 +565,6 @@ TEST(MeshDistance, SphereQueryAgainstBruteForce) {
 }
 
 // ---- Loading --------------------------------------------------------------------------------
-
-std::string tempPath(const std::string& name) { return testing::TempDir() + name; }
 
 /// A cube of half-extent h written as ASCII STL, OBJ (quads, two objects when `twice`), COLLADA
 /// (in centimetres, z up, placed by a node translation).

@@ -25,6 +25,7 @@
 
 #include "allocation_counter.hpp"
 #include "collision/collision_model.hpp"
+#include "collision/fixtures.hpp"
 #include "collision/occupancy_map.hpp"
 #include "core/error.hpp"
 #include "core/kinematics.hpp"
@@ -33,6 +34,11 @@
 namespace cosmos {
 namespace {
 
+using test::at;
+using test::messageOf;
+using test::rotated;
+using test::tempPath;
+
 // FCL's own GJK (GST_INDEP) is exact to 1e-11 m for capsule–box and 1e-5 m (the sampling
 // here) for cylinder–box, see NarrowPhaseIsExact; the query adds at most 1e-6 m by not opening
 // tied cubes (occupancy_map.cpp).
@@ -40,22 +46,6 @@ constexpr double kDistanceTol = 1e-5;  // [m]
 // EPA depths (penetrating pairs), as in collision_test.cpp.
 constexpr double kPenetrationTol = 1e-4;  // [m]
 constexpr double kResolution = 0.04;      // [m] of the test maps
-
-SE3 at(double x, double y, double z) { return {Matrix3::Identity(), Vector3(x, y, z)}; }
-SE3 rotated(const Vector3& axis, double angle, const Vector3& p) {
-  return {Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(), p};
-}
-
-std::string tempPath(const std::string& name) { return testing::TempDir() + name; }
-
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const LoadError& e) {
-    return e.what();
-  }
-  return "no LoadError";
-}
 
 // An aligned box whose faces lie on voxel boundaries (multiples of 0.04 and of 0.08), so that its
 // voxels fill it exactly: [0.16, 0.48] × [−0.08, 0.08] × [0, 0.24].

@@ -1,16 +1,43 @@
-// Meshes the collision tests and benchmarks build: shared so that both measure the same shapes.
+// What the collision tests share: poses, temporary files, the message of a LoadError, and the
+// meshes the tests and benchmarks build (so that both measure the same shapes).
 #pragma once
+
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <map>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "collision/mesh.hpp"
+#include "core/error.hpp"
+#include "core/spatial.hpp"
 
 namespace cosmos::test {
+
+inline SE3 at(double x, double y, double z) { return {Matrix3::Identity(), Vector3(x, y, z)}; }
+
+/// A rotation by `angle` about `axis`, then a translation to p.
+inline SE3 rotated(const Vector3& axis, double angle, const Vector3& p) {
+  return {Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(), p};
+}
+
+/// A path in GoogleTest's temporary folder.
+inline std::string tempPath(const std::string& name) { return testing::TempDir() + name; }
+
+/// The message of the LoadError f throws, or "no LoadError".
+inline std::string messageOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "no LoadError";
+}
 
 /// Icosahedron subdivided `levels` times, vertices on the sphere of radius r, outward triangles.
 inline TriangleMesh icosphere(double r, int levels) {
