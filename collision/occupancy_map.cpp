@@ -9,7 +9,6 @@
 #include "collision/occupancy_map.hpp"
 
 #include <dynamicEDT3D/dynamicEDTOctomap.h>
-#include <fcl/narrowphase/detail/gjk_solver_indep.h>
 #include <octomap/OcTree.h>
 #include <unistd.h>
 
@@ -25,6 +24,7 @@
 #include <unordered_set>
 
 #include "collision/fcl_bridge.hpp"
+#include "collision/gjk.hpp"
 #include "core/error.hpp"
 
 namespace cosmos {
@@ -344,9 +344,6 @@ struct OccupancyQuery::Impl {
   fcl::DistanceResultd result;
   fcl::CollisionResultd contacts;
   ShapeDistance candidate;
-  /// FCL's own GJK for shapes apart from a voxel (see separated).
-  fcl::detail::GJKSolver_indep<double> solver;
-  fcl::Transform3d tfShape = fcl::Transform3d::Identity();
   struct Entry {
     int node;
     double bound;
@@ -355,7 +352,6 @@ struct OccupancyQuery::Impl {
   std::array<Entry, 8 * kLevels> stack;
 
   Impl() {
-    solver.enableCachedGuess(true);  // neighbouring voxels: the last direction is a good start
     for (int level = 0; level < kLevels; ++level) {
       voxels[level] = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
       voxelObjects[level] = std::make_unique<fcl::CollisionObjectd>(voxels[level]);
@@ -404,7 +400,6 @@ struct OccupancyQuery::Impl {
     }
     object->setTransform(X_WS.R, X_WS.p);
     object->computeAABB();
-    tfShape = detail::toFcl(X_WS);
     return *object;
   }
 
@@ -418,47 +413,13 @@ struct OccupancyQuery::Impl {
     return cube;
   }
 
-  /// The placed shape and the voxel cube (level, half edge h) at X_WB when they are apart: FCL's
-  /// sphere–box closed form, else FCL's own GJK (GST_INDEP), on stack objects. Not libccd's GJK,
-  /// which FCL's distance() uses: against the exact segment–box distance it is off by up to
-  /// 5.9 mm for capsule–box (16 % of random cases beyond 1e-6 m, 2 % beyond 1e-5 m), and for
-  /// cylinder–box by up to 0.05 m against GST_INDEP, which is exact to 1e-11 m for capsules and
-  /// within 1e-5 m of a dense surface sampling for cylinders (collision/README.md). Returns false
-  /// on contact, leaving `out` partly written.
-  bool separated(const Shape& shape, int level, double h, const SE3& X_WB, ShapeDistance& out) {
-    const fcl::Boxd& cube = voxel(level, h);
-    const fcl::Transform3d tfVoxel = detail::toFcl(X_WB);
-    Vector3& pA = out.pointOnA;
-    Vector3& pB = out.pointOnB;
-    double& d = out.distance;
-    bool apart = false;
-    switch (shape.type) {
-      case ShapeType::Sphere:
-        apart = solver.shapeDistance(*sphere, tfShape, cube, tfVoxel, &d, &pA, &pB);
-        break;
-      case ShapeType::Box:
-        apart = solver.shapeDistance(*box, tfShape, cube, tfVoxel, &d, &pA, &pB);
-        break;
-      case ShapeType::Cylinder:
-        apart = solver.shapeDistance(*cylinder, tfShape, cube, tfVoxel, &d, &pA, &pB);
-        break;
-      case ShapeType::Capsule:
-        apart = solver.shapeDistance(*capsule, tfShape, cube, tfVoxel, &d, &pA, &pB);
-        break;
-      case ShapeType::Cone:
-        apart = solver.shapeDistance(*cone, tfShape, cube, tfVoxel, &d, &pA, &pB);
-        break;
-      case ShapeType::HalfSpace:
-      case ShapeType::Mesh:
-      case ShapeType::ConvexMesh:
-      case ShapeType::OccupancyMap:
-        break;  // rejected by place
-    }
-    const Vector3 gap = out.pointOnA - out.pointOnB;
-    constexpr double kMinDistance = 1e-9;  // [m] below this the points give no direction
-    if (!apart || out.distance <= kMinDistance || gap.norm() <= kMinDistance) return false;
-    out.normal = gap / gap.norm();
-    return true;
+  /// The shape and the voxel cube (half edge h) at X_WB by the GJK on convex cores of
+  /// collision/gjk.hpp, as for primitive obstacles: exact to rounding for polytopes,
+  /// allocation-free, unlike libccd's GJK (FCL's distance(), off by up to 5.9 mm for capsule–box).
+  /// Returns false when it cannot say (cores in contact), leaving `out` unspecified.
+  static bool separated(const Shape& shape, const SE3& X_WS, double h, const SE3& X_WB,
+                        ShapeDistance& out) {
+    return detail::convexCoreDistance(shape, X_WS, Shape::box(h, h, h), X_WB, out);
   }
 
   /// The voxel cube of `level` (half edge h) placed at X_WB.
@@ -502,7 +463,7 @@ bool occupancyDistance(const OccupancyMap& map, const SE3& X_WM, const Shape& sh
       if (refinedBound(shape, X_MS, node.center, node.half, entry.bound) >= best - kTieTolerance)
         continue;
       const SE3 X_WB{X_WM.R, X_WM.actPoint(node.center)};
-      if (!q.separated(shape, node.level, node.half, X_WB, q.candidate)) {
+      if (!OccupancyQuery::Impl::separated(shape, X_WS, node.half, X_WB, q.candidate)) {
         // Contact: FCL's signed distance (libccd EPA, which allocates its polytope), as for
         // primitives (collision/distance.hpp).
         const fcl::CollisionObjectd& objB = q.placeVoxel(node.level, node.half, X_WB);
