@@ -158,31 +158,39 @@ BatchReport runBatch(const BatchOptions& options, const BatchReport* resume,
               [](const BatchRun& a, const BatchRun& b) { return a.index < b.index; });
     return r;
   };
-  // A run that throws stops the batch; the runs finished by then are saved first.
+  // A run that throws is a failed run of the report (errorSummary), never the end of the batch;
+  // a failure of the progress or save callbacks stops it, the runs finished by then saved first.
   std::exception_ptr failure;
+  bool saved = false;
   try {
     parallelFor(static_cast<int>(todo.size()), std::max(1, options.jobs), [&](int k) {
       BatchRun run;
       run.index = todo[k];
       run.world = run.index / options.seeds;
       run.seed = options.firstSeed + static_cast<std::uint64_t>(run.index % options.seeds);
-      EpisodeOptions eo;
-      eo.controller = options.controller;
-      eo.record = !options.csvDir.empty();
-      Episode episode(instantiateWorld(worlds[run.world], run.seed), eo);
-      const EpisodeResult result = episode.run();
-      run.summary = summaryJson(result);
-      if (!options.csvDir.empty()) {
-        const std::filesystem::path csv =
-            std::filesystem::path(options.csvDir) / (runFileStem(report, run) + ".csv");
-        writeRunCsv(runDocument(episode, result), csv.string());
+      try {
+        EpisodeOptions eo;
+        eo.controller = options.controller;
+        eo.record = !options.csvDir.empty();
+        Episode episode(instantiateWorld(worlds[run.world], run.seed), eo);
+        const EpisodeResult result = episode.run();
+        run.summary = summaryJson(result);
+        if (!options.csvDir.empty()) {
+          const std::filesystem::path csv =
+              std::filesystem::path(options.csvDir) / (runFileStem(report, run) + ".csv");
+          writeRunCsv(runDocument(episode, result), csv.string());
+        }
+      } catch (const std::exception& e) {
+        run.summary = errorSummary(worlds[run.world], run.seed, e.what());
       }
       const std::lock_guard<std::mutex> lock(mutex);
       report.runs.push_back(run);
       if (progress)
         progress(static_cast<int>(report.runs.size()), static_cast<int>(mine.size()), run);
       const auto now = std::chrono::steady_clock::now();
-      if (save && now - lastSave > std::chrono::seconds(1)) {
+      // The first finished run is saved at once, then at most once a second.
+      if (save && (!saved || now - lastSave > std::chrono::seconds(1))) {
+        saved = true;
         lastSave = now;
         BatchReport snapshot = sorted(report);
         snapshot.wallTime += std::chrono::duration<double>(now - start).count();
@@ -368,7 +376,7 @@ std::string batchRunsCsv(const BatchReport& report) {
     for (const std::string& key : keys) {
       text += ',';
       const json& v = r.summary.contains(key) ? r.summary[key] : json(nullptr);
-      if (!v.is_null()) text += v.dump();
+      if (!v.is_null()) text += jsonText(v);
     }
     text += '\n';
   }

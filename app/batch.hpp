@@ -55,7 +55,8 @@ std::vector<int> shardRuns(int totalRuns, int shardIndex, int shardCount);
 
 /// Loads every world (throws WorldError listing every problem of every file), then runs the
 /// shard's runs not already in `resume` (a report of the same batch, or null) on `options.jobs`
-/// threads. `save` is called with the report so far at most once a second and at the end.
+/// threads. A run that throws is kept as a failed run (errorSummary). `save` is called with the
+/// report so far when the first run finishes, then at most once a second, and at the end.
 BatchReport runBatch(const BatchOptions& options, const BatchReport* resume,
                      const BatchProgress& progress = {},
                      const std::function<void(const BatchReport&)>& save = {});

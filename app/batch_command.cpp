@@ -14,6 +14,7 @@
 
 #include "app/atomic_file.hpp"
 #include "app/episode.hpp"
+#include "app/format.hpp"
 #include "app/replay.hpp"
 #include "app/run_file.hpp"
 #include "app/world.hpp"
@@ -43,7 +44,7 @@ void parseShard(const std::string& text, BatchOptions& options) {
 }
 
 void writeOutputs(const BatchReport& report, const std::string& out, const std::string& junit) {
-  if (!out.empty()) writeFileAtomically(out, batchJson(report).dump(1) + "\n");
+  if (!out.empty()) writeFileAtomically(out, jsonText(batchJson(report), 1) + "\n");
   if (!junit.empty()) writeFileAtomically(junit, junitXml(report));
 }
 
@@ -64,8 +65,8 @@ std::string urlPath(const std::string& path) {
   return url;
 }
 
-// The HTML report: the first kReplayedFailures runs not as expected re-run with recording, each
-// replay page written to REPORT.replays/, then the page linking them.
+// The HTML report: the first kReplayedFailures runs not as expected (and not an error) re-run with
+// recording, each replay page written to REPORT.replays/, then the page linking them.
 void writeHtmlReport(const BatchReport& report, const std::string& html, bool quiet) {
   const std::filesystem::path page(html);
   const std::string folder = page.stem().string() + ".replays";
@@ -73,7 +74,9 @@ void writeHtmlReport(const BatchReport& report, const std::string& html, bool qu
   std::map<int, WorldSpec> worlds;
   std::vector<const BatchRun*> failures;
   for (const BatchRun& r : report.runs) {
-    if (!r.summary.value("as_expected", false)) failures.push_back(&r);
+    // A run that threw has no trajectory to replay; the report lists its error.
+    if (!r.summary.value("as_expected", false) && !r.summary.contains("error"))
+      failures.push_back(&r);
   }
   const std::size_t count = std::min<std::size_t>(failures.size(), kReplayedFailures);
   for (std::size_t k = 0; k < count; ++k) {
@@ -136,7 +139,7 @@ int runBatchCommand(BatchArguments a) {
     }
   };
   const std::function<void(const BatchReport&)> save = [&](const BatchReport& r) {
-    if (!a.report.empty()) writeFileAtomically(a.report, batchJson(r).dump(1) + "\n");
+    if (!a.report.empty()) writeFileAtomically(a.report, jsonText(batchJson(r), 1) + "\n");
   };
   if (resume && !a.quiet) {
     std::cerr << "resuming from " << a.report << ": " << resume->runs.size()

@@ -48,6 +48,9 @@ namespace {
 
 constexpr std::size_t kEventCapacity = 4096;
 constexpr std::size_t kPairsPerSample = 8;
+// A run file holds at most 10^7 samples (several GB in memory); the first 2^16 are reserved.
+constexpr double kMaxRecordedSamples = 1e7;
+constexpr std::size_t kReservedSamples = std::size_t{1} << 16;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kSelfContactRange = 1e-3;  // [m], self pairs without the self field
 
@@ -310,7 +313,18 @@ struct Episode::State {
       const double rate = r.period > 0.0                       ? 1.0 / r.period
                           : w.simulation.rates.servoRate > 0.0 ? w.simulation.rates.servoRate
                                                                : 1.0 / w.simulation.dt;
-      const std::size_t n = static_cast<std::size_t>(std::ceil(duration * rate)) + 2;
+      const double samples = std::ceil(duration * rate) + 2.0;
+      if (samples > kMaxRecordedSamples) {
+        throw LoadError(w.file, 0, "simulation.record_every",
+                        "recording " + formatNumber(duration) + " s would take " +
+                            formatNumber(samples) + " samples, more than the " +
+                            formatNumber(kMaxRecordedSamples) + " a run file holds",
+                        "set record_every to at least " +
+                            formatNumber(duration / (kMaxRecordedSamples - 2.0)) +
+                            " s, or shorten the duration");
+      }
+      // Reserved for the usual run; a longer one grows its recording as it goes.
+      const std::size_t n = std::min(static_cast<std::size_t>(samples), kReservedSamples);
       r.t.reserve(n);
       r.q.reserve(n * model.nq);
       r.v.reserve(n * model.nv);

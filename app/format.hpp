@@ -1,6 +1,7 @@
 // Text formatting shared by the command-line summaries and the written reports.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -11,6 +12,14 @@ inline std::string fixed(double x, int digits) {
   std::ostringstream s;
   s.setf(std::ios::fixed);
   s.precision(digits);
+  s << x;
+  return s.str();
+}
+
+/// x with six significant digits ("0.1", "1e+06"), for messages.
+inline std::string formatNumber(double x) {
+  std::ostringstream s;
+  s.precision(6);
   s << x;
   return s.str();
 }
@@ -37,6 +46,12 @@ inline std::string escapeMarkup(const std::string& s) {
     }
   }
   return out;
+}
+
+/// `j` as JSON text (`indent` < 0: one line). Invalid UTF-8 in a string — a file name given on the
+/// command line — is written as U+FFFD instead of throwing, so that no output is lost to a name.
+inline std::string jsonText(const nlohmann::json& j, int indent = -1) {
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace cosmos

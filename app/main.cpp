@@ -13,6 +13,7 @@
 #include "app/benchmark_command.hpp"
 #include "app/compare_command.hpp"
 #include "app/dynamics_command.hpp"
+#include "app/format.hpp"
 #include "app/run_command.hpp"
 #include "app/world.hpp"
 #include "core/error.hpp"
@@ -38,7 +39,7 @@ int runDynamics(const std::string& urdf, const std::string& statesFile, const st
   for (const std::string& w : model.warnings) std::cerr << "warning: " << w << "\n";
   const nlohmann::json report =
       cosmos::dynamicsReport(model, frame, readJsonFile(statesFile), statesFile);
-  const std::string text = report.dump(2) + "\n";
+  const std::string text = cosmos::jsonText(report, 2) + "\n";
   if (out.empty()) {
     std::cout << text;
   } else {
@@ -68,7 +69,8 @@ int runCompare(cosmos::CompareOptions options, const std::string& json) {
       });
   std::cout << cosmos::formatComparison(report, options);
   if (!json.empty()) {
-    cosmos::writeFileAtomically(json, cosmos::comparisonJson(report, options).dump(2) + "\n");
+    cosmos::writeFileAtomically(
+        json, cosmos::jsonText(cosmos::comparisonJson(report, options), 2) + "\n");
   }
   return 0;
 }
@@ -86,7 +88,8 @@ int runBenchmarkMbm(const cosmos::MbmBenchmarkOptions& options, const std::strin
       });
   std::cout << cosmos::formatMbmReport(result, options);
   if (!report.empty())
-    cosmos::writeFileAtomically(report, cosmos::mbmReportJson(result, options).dump(2) + "\n");
+    cosmos::writeFileAtomically(report,
+                                cosmos::jsonText(cosmos::mbmReportJson(result, options), 2) + "\n");
   return 0;
 }
 

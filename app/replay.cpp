@@ -511,7 +511,7 @@ std::string replaySceneJson(const ReplayScene& scene, const ReplayDecimation& de
                          {"text", formatMillimetres(scene.minClearance->value)}};
   else
     j["minClearance"] = nullptr;
-  return j.dump();
+  return jsonText(j);
 }
 
 void checkReplayPagePath(const std::string& path, const std::string& element) {
@@ -778,7 +778,7 @@ ReplayEvent runEvent(const json& e) {
       for (const auto& [key, value] : e.items()) {
         if (key == "t" || key == "type") continue;
         text << separator << key << " "
-             << (value.is_string() ? value.get<std::string>() : value.dump());
+             << (value.is_string() ? value.get<std::string>() : jsonText(value));
         separator = ", ";
       }
       break;

@@ -5,6 +5,7 @@
 
 #include "app/atomic_file.hpp"
 #include "app/episode.hpp"
+#include "app/format.hpp"
 #include "app/replay.hpp"
 #include "app/run_file.hpp"
 #include "app/world.hpp"
@@ -37,14 +38,14 @@ int runWorld(const RunArguments& a) {
   if (options.record) {
     const nlohmann::json doc = runDocument(episode, result);
     if (extensionOf(a.out) == ".json") {
-      writeFileAtomically(a.out, doc.dump() + "\n");
+      writeFileAtomically(a.out, jsonText(doc) + "\n");
     } else if (!a.out.empty()) {
       writeRunCsv(doc, a.out);
     }
     if (!a.html.empty()) writeReplayHtml(replaySceneOfRun(doc, a.world), a.html);
   }
   if (!a.summary.empty()) {
-    writeFileAtomically(a.summary, summaryJson(result).dump(2) + "\n");
+    writeFileAtomically(a.summary, jsonText(summaryJson(result), 2) + "\n");
   }
   return result.success ? 0 : 1;
 }
@@ -66,7 +67,7 @@ int runExport(const std::string& run, const std::string& format, std::string out
   if (format == "csv") {
     for (const std::string& f : writeRunCsv(doc, out)) std::cout << f << "\n";
   } else {
-    writeFileAtomically(out, doc.dump(1) + "\n");
+    writeFileAtomically(out, jsonText(doc, 1) + "\n");
     std::cout << out << "\n";
   }
   return 0;

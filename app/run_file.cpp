@@ -100,6 +100,17 @@ json motionJson(const ObstacleMotion& m) {
 
 }  // namespace
 
+json errorSummary(const WorldSpec& world, std::uint64_t seed, const std::string& message) {
+  return {{"world", world.name},
+          {"file", world.file},
+          {"seed", seed},
+          {"success", false},
+          {"expect", world.success.expectFailure ? "fail" : "pass"},
+          {"as_expected", false},
+          {"error", message},
+          {"failures", json::array({"error: " + message})}};
+}
+
 json summaryJson(const EpisodeResult& r) {
   json goalTimes = json::array();
   for (const double t : r.goalTimes) goalTimes.push_back(t);
@@ -360,7 +371,7 @@ json readRunFile(const std::string& path) {
   }
   if (doc.value("version", 0) != kFormatVersion) {
     throw LoadError(path, 0, "version",
-                    "unsupported run-file version " + doc.value("version", json(0)).dump(),
+                    "unsupported run-file version " + jsonText(doc.value("version", json(0))),
                     "this cosmos reads version " + std::to_string(kFormatVersion));
   }
   const json& s = doc["samples"];
@@ -504,9 +515,7 @@ std::vector<std::string> writeRunCsv(const json& doc, const std::string& path) {
   stem.replace_extension();
   const std::string pairsPath = stem.string() + ".pairs.csv";
   const std::string eventsPath = stem.string() + ".events.csv";
-  writeFileAtomically(path, text);
-  writeFileAtomically(pairsPath, pairs);
-  writeFileAtomically(eventsPath, events);
+  writeFileSetAtomically({{path, text}, {pairsPath, pairs}, {eventsPath, events}});
   return {path, pairsPath, eventsPath};
 }
 

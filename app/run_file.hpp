@@ -17,6 +17,10 @@ namespace cosmos {
 /// listed in worlds/RUN_FORMAT.md.
 nlohmann::json summaryJson(const EpisodeResult& result);
 
+/// The summary of a run that could not run or finish (its episode threw `message`): not a
+/// success, never as expected, the message as `error` and as its one failure.
+nlohmann::json errorSummary(const WorldSpec& world, std::uint64_t seed, const std::string& message);
+
 /// The summary for a terminal, about ten lines.
 std::string formatSummary(const EpisodeResult& result);
 
@@ -28,7 +32,8 @@ nlohmann::json readRunFile(const std::string& path);
 
 /// Writes a run document as CSV next to `path`: `path` (one row per sample), and, with `path`
 /// without its extension as STEM, `STEM.pairs.csv` (one row per active pair per sample) and
-/// `STEM.events.csv`. Atomic writes. Returns the three paths.
+/// `STEM.events.csv`. Written as one set (writeFileSetAtomically): a reader that finds `path`
+/// finds the two others of the same run. Returns the three paths.
 std::vector<std::string> writeRunCsv(const nlohmann::json& document, const std::string& path);
 
 }  // namespace cosmos

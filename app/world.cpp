@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "app/format.hpp"
 #include "collision/collision_model.hpp"
 #include "collision/mesh.hpp"
 #include "collision/occupancy_map.hpp"
@@ -22,13 +23,6 @@
 namespace cosmos {
 
 namespace {
-
-std::string formatNumber(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
 
 std::string formatVector(const Vector3& v) {
   std::string s(1, '[');
@@ -50,6 +44,10 @@ Matrix3 rotationFromRpy(const Vector3& rpy) {
 }
 
 enum class Bound { Any, Positive, NonNegative };
+
+// The most plant steps a run may take: hours of wall time at the measured real-time factors, and
+// far below the range of the episode's step counter.
+constexpr double kMaxSteps = 1e9;
 
 // A number or a list of numbers whose size is only known once the URDF is loaded.
 struct JointVector {
@@ -287,8 +285,15 @@ void parseSimulation(Parser& P, const WorldNode& node, SimulationSpec& sim, Pend
   MapReader r(node, "simulation", P.problems());
   pending.friction = P.jointVector(r, "friction", Bound::NonNegative, true);
   P.number(r, "dt", sim.dt, Bound::Positive, "[s]");
-  if (r.require("duration") != nullptr)
-    P.number(r, "duration", sim.duration, Bound::Positive, "[s]");
+  if (r.require("duration") != nullptr &&
+      P.number(r, "duration", sim.duration, Bound::Positive, "[s]") &&
+      sim.duration / sim.dt > kMaxSteps) {
+    P.problems().add(node.find("duration")->where,
+                     "simulation.duration: " + formatNumber(sim.duration) +
+                         " s at dt = " + formatNumber(sim.dt) + " s is " +
+                         formatNumber(sim.duration / sim.dt) + " steps, more than the " +
+                         formatNumber(kMaxSteps) + " a run may take (shorten it or raise dt)");
+  }
   std::string integrator;
   if (P.string(r, "integrator", integrator)) {
     if (integrator == "semi_implicit_euler" || integrator == "euler") {

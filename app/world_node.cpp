@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -36,6 +37,39 @@ std::string joinProblems(const std::vector<Problem>& problems) {
 }
 
 }  // namespace
+
+std::size_t invalidUtf8At(std::string_view text) {
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  for (std::size_t k = 0; k < n;) {
+    const unsigned char c = b[k];
+    // Length of the sequence and the range of its second byte (RFC 3629, table 3-7 of Unicode:
+    // no overlong forms, no surrogates, nothing above U+10FFFF).
+    std::size_t len = 1;
+    unsigned char lo = 0x80, hi = 0xBF;
+    if (c < 0x80) {
+      ++k;
+      continue;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      len = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      len = 3;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      len = 4;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return k;
+    }
+    if (k + len > n || b[k + 1] < lo || b[k + 1] > hi) return k;
+    for (std::size_t j = 2; j < len; ++j)
+      if (b[k + j] < 0x80 || b[k + j] > 0xBF) return k;
+    k += len;
+  }
+  return std::string_view::npos;
+}
 
 WorldError::WorldError(std::vector<Problem> problems)
     : LoadError(problems.empty() ? std::string() : problems.front().where.file,
@@ -100,6 +134,17 @@ void addMissingEntries(WorldNode& to, const WorldNode& from) {
   }
 }
 
+// A problem when `text` (a scalar or key at `at`) is not UTF-8: names and file names reach JSON
+// outputs, which must be UTF-8.
+void checkUtf8(const std::string& text, const SourceLocation& at, Problems& problems) {
+  const std::size_t bad = invalidUtf8At(text);
+  if (bad == std::string_view::npos) return;
+  char byte[8];
+  std::snprintf(byte, sizeof(byte), "0x%02X", static_cast<unsigned char>(text[bad]));
+  problems.add(at, std::string("text is not valid UTF-8 (byte ") + byte + " at offset " +
+                       std::to_string(bad) + "); save the file as UTF-8");
+}
+
 WorldNode convert(const YAML::Node& node, const std::string& file, Problems& problems) {
   WorldNode w;
   w.where = locationOf(node.Mark(), file);
@@ -112,6 +157,7 @@ WorldNode convert(const YAML::Node& node, const std::string& file, Problems& pro
       w.kind = WorldNode::Kind::Scalar;
       w.scalar = node.Scalar();
       w.quoted = node.Tag() == "!";
+      checkUtf8(w.scalar, w.where, problems);
       break;
     case YAML::NodeType::Sequence:
       w.kind = WorldNode::Kind::Sequence;
@@ -127,6 +173,7 @@ WorldNode convert(const YAML::Node& node, const std::string& file, Problems& pro
           continue;
         }
         const std::string key = entry.first.Scalar();
+        checkUtf8(key, at, problems);
         if (key == "<<" && entry.first.Tag() != "!") {
           WorldNode value = convert(entry.second, file, problems);
           if (value.isMap()) {
@@ -209,17 +256,30 @@ WorldNode loadTree(const std::string& path, Problems& problems, std::vector<std:
     problems.add(includedFrom, "include cycle: '" + path + "' is already being included");
     return {};
   }
+  const SourceLocation place =
+      includedFrom.file.empty() ? SourceLocation{path, 0, 0} : includedFrom;
+  if (fs::is_directory(path, ec)) {
+    problems.add(place, "'" + path + "' is a folder, not a world file");
+    return {};
+  }
+  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec)) {
+    problems.add(place, "'" + path + "' is not a regular file (a device or a pipe?)");
+    return {};
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    problems.add(includedFrom.file.empty() ? SourceLocation{path, 0, 0} : includedFrom,
-                 "cannot open world file '" + path + "'");
+    problems.add(place, "cannot open world file '" + path + "'");
     return {};
   }
   std::stringstream buffer;
   buffer << in.rdbuf();
   WorldNode root = parseText(buffer.str(), path, problems);
   if (!root.isMap()) {
-    if (!root.isNull()) problems.add(root.where, "a world file must be a map of sections");
+    if (!root.isNull()) {
+      problems.add(root.where, "a world file must be a map of sections");
+    } else if (!includedFrom.file.empty()) {
+      problems.add(place, "included file '" + path + "' is empty");
+    }
     return {};
   }
   const WorldNode* include = root.find("include");

@@ -17,6 +17,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/error.hpp"
@@ -98,6 +99,10 @@ std::string joinList(const std::vector<std::string>& items, const std::string& s
 /// The closest of `candidates` to `word` by edit distance, or "" when none is close enough to be a
 /// likely typo (distance ≤ max(2, |word| / 3)).
 std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates);
+
+/// The offset of the first byte of `text` that does not start a valid UTF-8 sequence (overlong
+/// forms, surrogates and code points above U+10FFFF are invalid), or std::string_view::npos.
+std::size_t invalidUtf8At(std::string_view text);
 
 /// Reads the entries of one map and reports, at finish(), every key that was never asked for as
 /// "unknown key 'k' in CONTEXT (did you mean 'x'?)". A non-map node is reported as a wrong type at

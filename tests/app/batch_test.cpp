@@ -119,6 +119,47 @@ TEST_F(BatchCommand, ResultsDoNotDependOnTheNumberOfThreads) {
   EXPECT_NE(one.runs[0].summary["min_clearance"], one.runs[1].summary["min_clearance"]);
 }
 
+TEST_F(BatchCommand, ARunThatThrowsIsAFailedRunAndTheFirstRunIsSavedAtOnce) {
+  // Recording 5·10^4 s at 225 Hz for --csv-dir exceeds what a run file holds: the episode throws.
+  const std::string huge =
+      tmp.write("huge.yaml", reachWorld("huge", "simulation: {duration: 50000}\n"));
+  BatchOptions options;
+  options.worlds = {huge, pass};
+  options.seeds = 2;
+  options.csvDir = tmp.file("csv");
+  std::vector<std::size_t> saved;
+  const BatchReport report =
+      runBatch(options, nullptr, {}, [&](const BatchReport& r) { saved.push_back(r.runs.size()); });
+  ASSERT_EQ(report.runs.size(), 4u);
+  for (int k = 0; k < 2; ++k) {
+    const nlohmann::json& s = report.runs[k].summary;
+    EXPECT_FALSE(s["as_expected"].get<bool>());
+    EXPECT_EQ(s["world"], "huge");
+    EXPECT_NE(s["error"].get<std::string>().find("more than the 1e+07 a run file holds"),
+              std::string::npos)
+        << s;
+    EXPECT_EQ(s["failures"][0], "error: " + s["error"].get<std::string>());
+  }
+  EXPECT_TRUE(report.runs[2].summary["as_expected"].get<bool>());
+  EXPECT_TRUE(std::filesystem::exists(tmp.file("csv/reach_seed1.csv")));
+  // Runs take milliseconds here: the first save comes with the first run, the last at the end.
+  ASSERT_GE(saved.size(), 2u);
+  EXPECT_EQ(saved.front(), 1u);
+  EXPECT_EQ(saved.back(), 4u);
+}
+
+TEST_F(BatchCommand, NamesThatAreNotUtf8NeverLoseTheReport) {
+  // A world file name from the shell is not checked (the OS allows any bytes); the reports write
+  // it with U+FFFD in place of the bad byte.
+  const std::string odd = tmp.write("odd\xff.yaml", reachWorld("odd", ""));
+  const test::CommandResult r =
+      test::runCosmos("batch '" + odd + "' --seeds 1 --report " + tmp.file("r.json") + " --junit " +
+                      tmp.file("r.xml"));
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  const nlohmann::json report = nlohmann::json::parse(test::readText(tmp.file("r.json")));
+  EXPECT_EQ(report["runs"][0]["summary"]["file"], tmp.file("odd\xef\xbf\xbd.yaml"));
+}
+
 TEST_F(BatchCommand, KilledBatchResumesWithoutRedoingFinishedRuns) {
   const std::string report = tmp.file("report.json");
   const std::string command = std::string(COSMOS_EXE) + " batch " + pass +

@@ -190,6 +190,63 @@ TEST_F(WorldFiles, IncludeCycleIsAProblem) {
             p.end());
 }
 
+TEST_F(WorldFiles, IncludingAFolderOrAnEmptyFileIsAProblem) {
+  std::filesystem::create_directories(dir / "folder");
+  write("empty.yaml", "");
+  const std::string folder = write("f.yaml", pumaWorld("include: folder\n"));
+  EXPECT_EQ(problemsOf(folder),
+            std::vector<std::string>{folder + ":12:10: '" + (dir / "folder").string() +
+                                     "' is a folder, not a world file"});
+  const std::string empty = write("e.yaml", pumaWorld("include: empty.yaml\n"));
+  EXPECT_EQ(problemsOf(empty),
+            std::vector<std::string>{empty + ":12:10: included file '" +
+                                     (dir / "empty.yaml").string() + "' is empty"});
+  const std::string device = write("d.yaml", pumaWorld("include: /dev/null\n"));
+  EXPECT_EQ(problemsOf(device),
+            std::vector<std::string>{
+                device + ":12:10: '/dev/null' is not a regular file (a device or a pipe?)"});
+  EXPECT_EQ(problemsOf(dir.string()), std::vector<std::string>{dir.string() + ": '" + dir.string() +
+                                                               "' is a folder, not a world file"});
+}
+
+TEST_F(WorldFiles, TextThatIsNotUtf8IsAProblem) {
+  // 0xFF never occurs in UTF-8; "caf\xC3\xA9" is valid ("café"); 0xC0 0xAF is an overlong '/'.
+  const std::string world =
+      write("u.yaml", pumaWorld("",
+                                "obstacles:\n  \"box\xff\":\n    type: sphere\n    radius: 0.1\n"
+                                "    position: [0.6, 0.1, 0.3]\n",
+                                kGoal, kSimulation,
+                                "  frame: \"fl\xc0\xaf"
+                                "ange\"\n"));
+  const std::vector<std::string> p = problemsOf(world);
+  for (const std::string& expected :
+       {world + ":3:10: text is not valid UTF-8 (byte 0xC0 at offset 2); save the file as UTF-8",
+        world + ":7:3: text is not valid UTF-8 (byte 0xFF at offset 3); save the file as UTF-8"})
+    EXPECT_NE(std::find(p.begin(), p.end(), expected), p.end()) << expected;
+  EXPECT_NO_THROW(loadWorld(write("ok.yaml", pumaWorld("name: \"caf\xc3\xa9\"\n"))));
+}
+
+TEST(Utf8, InvalidSequencesAreFoundAtTheirFirstByte) {
+  EXPECT_EQ(invalidUtf8At("plain ascii"), std::string_view::npos);
+  EXPECT_EQ(invalidUtf8At("\xce\xbb \xe2\x88\x87 \xf0\x9f\xa4\x96"), std::string_view::npos);
+  EXPECT_EQ(invalidUtf8At("ab\x80"), 2u);            // lone continuation byte
+  EXPECT_EQ(invalidUtf8At("a\xe2\x88"), 1u);         // truncated sequence
+  EXPECT_EQ(invalidUtf8At("\xed\xa0\x80"), 0u);      // UTF-16 surrogate U+D800
+  EXPECT_EQ(invalidUtf8At("\xf4\x90\x80\x80"), 0u);  // above U+10FFFF
+  EXPECT_EQ(invalidUtf8At("\xe0\x80\xaf"), 0u);      // overlong
+}
+
+TEST_F(WorldFiles, DurationsBeyondTheStepBoundAreAProblem) {
+  const std::string world =
+      write("long.yaml", pumaWorld("", kBox, kGoal, "simulation:\n  duration: 1e16\n"));
+  EXPECT_EQ(problemsOf(world),
+            std::vector<std::string>{world + ":4:13: simulation.duration: 1e+16 s at dt = 0.001 "
+                                             "s is 1e+19 steps, more than the 1e+09 a run may "
+                                             "take (shorten it or raise dt)"});
+  EXPECT_NO_THROW(
+      loadWorld(write("ok.yaml", pumaWorld("", kBox, kGoal, "simulation:\n  duration: 1e5\n"))));
+}
+
 TEST_F(WorldFiles, AnchorsAliasesAndMergeKeys) {
   const std::string obstacles =
       "obstacles:\n"
