@@ -14,13 +14,15 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <unordered_set>
 
 #include "collision/fcl_bridge.hpp"
@@ -37,26 +39,10 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kTieTolerance = 1e-6;  // [m]
 constexpr int kLevels = 17;  // OctoMap's 16-level tree: cube edge = resolution · 2^level
 
-/// OctoMap reports problems on std::cerr; while one of these lives its text is kept instead, to
-/// go into the LoadError.
-class CaptureCerr {
- public:
-  CaptureCerr() : old_(std::cerr.rdbuf(text_.rdbuf())) {}
-  ~CaptureCerr() { std::cerr.rdbuf(old_); }
-  CaptureCerr(const CaptureCerr&) = delete;
-  CaptureCerr& operator=(const CaptureCerr&) = delete;
-  /// The first "ERROR: …" line OctoMap wrote, without the prefix, or "".
-  std::string firstError() const {
-    std::istringstream lines(text_.str());
-    for (std::string line; std::getline(lines, line);)
-      if (line.rfind("ERROR: ", 0) == 0) return line.substr(7);
-    return {};
-  }
-
- private:
-  std::ostringstream text_;
-  std::streambuf* old_;
-};
+/// The first line of an OctoMap file: binary (.bt, occupied/free) or full (.ot).
+std::string firstHeaderLine(bool binary) {
+  return binary ? "# Octomap OcTree binary file" : "# Octomap OcTree file";
+}
 
 /// Closest point s of `shape` to p (both in the shape frame). Returns false, leaving s, when p is
 /// inside or on the shape.
@@ -232,6 +218,160 @@ std::string extensionOf(const std::string& path) {
   return std::filesystem::path(path).extension().string();
 }
 
+// Voxel edges a map may have [m]. Finer than 0.1 mm is below any depth sensor and leaves OctoMap's
+// 2^16 voxels per axis less than 6.6 m of room; coarser than 1 km makes one voxel larger than any
+// arm's workspace. Outside, the file is corrupt (1e-300, 1e300 …), not a map.
+constexpr double kMinResolution = 1e-4;  // [m]
+constexpr double kMaxResolution = 1e3;   // [m]
+
+void checkResolution(double resolution, const std::string& path, int line,
+                     const std::string& element, const std::string& hint) {
+  if (resolution >= kMinResolution && resolution <= kMaxResolution) return;  // false for NaN
+  std::ostringstream reason;
+  reason << "resolution " << resolution << " m is out of range (must be between " << kMinResolution
+         << " and " << kMaxResolution << " m)";
+  throw LoadError(path, line, element, reason.str(), hint);
+}
+
+/// The header of an OctoMap file as liboctomap writes it (AbstractOcTree::write,
+/// AbstractOccupancyOcTree::writeBinaryConst): the first line, then lines "# comment", "id TYPE",
+/// "size NODES", "res METRES" and "data", after which the node records start.
+struct MapHeader {
+  std::string id;
+  unsigned long long size = 0;  ///< nodes of the tree (leaves and inner nodes)
+  double resolution = 0.0;      ///< [m]
+  int sizeLine = 0;
+  std::size_t dataStart = 0;  ///< byte offset of the first node record
+};
+
+/// Parses the header of `bytes`, whose first line has been checked; LoadError naming the line.
+MapHeader parseHeader(const std::string& bytes, const std::string& path,
+                      const std::string& element) {
+  const std::string corrupt = "the file may be truncated or corrupt";
+  MapHeader header;
+  int idLine = 0, resLine = 0;
+  std::size_t at = bytes.find('\n');
+  for (int line = 2; at != std::string::npos; ++line) {
+    const std::size_t begin = at + 1;
+    at = bytes.find('\n', begin);
+    std::istringstream fields(bytes.substr(begin, at == std::string::npos ? at : at - begin));
+    std::string key, value, extra;
+    fields >> key >> value >> extra;
+    if (key.empty() || key[0] == '#') continue;
+    if (key == "data" && value.empty()) {
+      if (idLine == 0 || header.sizeLine == 0 || resLine == 0)
+        throw LoadError(path, line, element,
+                        std::string("the header has no '") +
+                            (idLine == 0            ? "id"
+                             : header.sizeLine == 0 ? "size"
+                                                    : "res") +
+                            "' line before 'data'",
+                        corrupt);
+      if (header.id != "OcTree")
+        throw LoadError(path, idLine, element,
+                        "tree type '" + header.id + "' is not supported (supported: OcTree)",
+                        "convert it to a plain occupancy OcTree");
+      header.dataStart = at == std::string::npos ? bytes.size() : at + 1;
+      return header;
+    }
+    const char* first = value.data();
+    const char* last = first + value.size();
+    if (key == "id" && !value.empty() && extra.empty()) {
+      header.id = value;
+      idLine = line;
+    } else if (key == "size" && !value.empty() && extra.empty() &&
+               std::from_chars(first, last, header.size).ptr == last) {
+      header.sizeLine = line;
+    } else if (key == "res" && !value.empty() && extra.empty() &&
+               std::from_chars(first, last, header.resolution).ptr == last) {
+      checkResolution(header.resolution, path, line, element, corrupt);
+      resLine = line;
+    } else {
+      throw LoadError(path, line, element,
+                      "not an OctoMap header line (expected '# comment', 'id TYPE', 'size NODES', "
+                      "'res METRES' or 'data')",
+                      corrupt);
+    }
+  }
+  throw LoadError(path, 0, element, "the header ends without a 'data' line", corrupt);
+}
+
+constexpr unsigned kTreeDepth = kLevels - 1;  // OctoMap's: leaves at depth ≤ 16
+
+/// Walks the node records of a data section the way liboctomap reads them, building nothing, so
+/// that liboctomap (which trusts them: it recurses without a depth limit and reads on past the end)
+/// only ever sees a well-formed tree. Binary (.bt, OccupancyOcTreeBase::readBinaryNode): a record
+/// of two bytes per inner node, two bits per child (0 none, 1 free leaf, 2 occupied leaf, 3 inner
+/// node, whose record follows in child order). Full (.ot, OcTreeBaseImpl::readNodesRecurs): a
+/// record per node, its float log-odds and a byte of child bits, the children's records following.
+struct RecordWalk {
+  std::string_view data;
+  bool binary = true;
+  std::size_t at = 0;            ///< bytes read
+  int records = 0;               ///< records read
+  unsigned long long nodes = 0;  ///< nodes read (a .bt's leaves have no record)
+  std::string problem;           ///< why the walk stopped, "" when it did not
+
+  /// Reads the record of a node at `depth` and its subtree's; false on a problem.
+  bool record(unsigned depth) {
+    const std::size_t length = binary ? 2 : sizeof(float) + 1;
+    ++records;
+    if (data.size() - at < length) {
+      problem = "the data ends after " + std::to_string(data.size()) +
+                " bytes, inside node record " + std::to_string(records);
+      return false;
+    }
+    if (!binary) {
+      float logOdds = 0.0f;
+      std::memcpy(&logOdds, data.data() + at, sizeof logOdds);
+      if (!std::isfinite(logOdds)) {
+        problem = "node record " + std::to_string(records) + " has a non-finite log-odds";
+        return false;
+      }
+    }
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(data[at + k]); };
+    const unsigned bits = binary ? byte(0) | byte(1) << 8 : byte(sizeof(float));
+    at += length;
+    nodes += binary ? 0 : 1;  // this node; a .bt's nodes are counted at their parent's record
+    for (unsigned child = 0; child < 8; ++child) {
+      const unsigned code = binary ? (bits >> (2 * child)) & 3u : (bits >> child) & 1u;
+      if (binary && code != 0) ++nodes;
+      if (code != (binary ? 3u : 1u)) continue;
+      // The child's depth is at most kTreeDepth; in a .bt its record describes nodes one deeper.
+      if (depth + (binary ? 2 : 1) > kTreeDepth) {
+        problem = "node record " + std::to_string(records) + " goes deeper than OctoMap's " +
+                  std::to_string(kTreeDepth) + " levels";
+        return false;
+      }
+      if (!record(depth + 1)) return false;
+    }
+    return true;
+  }
+};
+
+/// Checks the node records of `header`'s data section against its declared size (RecordWalk).
+void checkRecords(const std::string& bytes, const MapHeader& header, bool binary,
+                  const std::string& path, const std::string& element) {
+  RecordWalk walk;
+  walk.data = std::string_view(bytes).substr(header.dataStart);
+  walk.binary = binary;
+  if (header.size > 0) {
+    walk.nodes = binary ? 1 : 0;  // a .bt's root, which no parent record counts
+    walk.record(0);
+  }
+  std::ostringstream reason;
+  if (!walk.problem.empty())
+    reason << walk.problem << " (the header declares " << header.size << " nodes)";
+  else if (walk.nodes != header.size)
+    reason << "the data holds " << walk.nodes << " nodes, the header (line " << header.sizeLine
+           << ") declares " << header.size;
+  else if (walk.at != walk.data.size())
+    reason << walk.data.size() - walk.at << " bytes follow the last node record";
+  else
+    return;
+  throw LoadError(path, 0, element, reason.str(), "the file may be truncated or corrupt");
+}
+
 }  // namespace
 
 std::shared_ptr<const OccupancyMap> loadOccupancyMap(const std::string& path,
@@ -253,42 +393,28 @@ std::shared_ptr<const OccupancyMap> loadOccupancyMap(const std::string& path,
   if (std::filesystem::is_directory(path, error))
     throw LoadError(path, 0, element, "is a directory, not an occupancy map file");
   std::ifstream in(path, std::ios::binary);
-  std::string firstLine;
-  if (!in || !std::getline(in, firstLine))
-    throw LoadError(path, 0, element, "cannot read the file", "check its permissions");
+  if (!in) throw LoadError(path, 0, element, "cannot read the file", "check its permissions");
+  const std::string bytes(std::istreambuf_iterator<char>(in), {});
+  if (bytes.empty()) throw LoadError(path, 0, element, "the file is empty");
   const bool binary = extension == ".bt";
-  const std::string header = binary ? "# Octomap OcTree binary file" : "# Octomap OcTree file";
-  if (firstLine.rfind(header, 0) != 0)
+  const std::string firstLine = firstHeaderLine(binary);
+  if (bytes.rfind(firstLine, 0) != 0)
     throw LoadError(path, 0, element,
                     std::string("not an OctoMap ") + (binary ? "binary (.bt)" : "full (.ot)") +
-                        " file: its first line does not start with '" + header + "'",
+                        " file: its first line does not start with '" + firstLine + "'",
                     binary ? "a .ot file must be named .ot" : "a .bt file must be named .bt");
-  in.seekg(0);
-
+  // liboctomap never sees the header, only records checkRecords has walked: it reads them
+  // without printing anything.
+  const MapHeader header = parseHeader(bytes, path, element);
+  checkRecords(bytes, header, binary, path, element);
   auto impl = std::make_unique<OccupancyMap::Impl>();
-  {
-    CaptureCerr capture;
-    bool read = false;
-    if (binary) {
-      impl->tree = std::make_unique<octomap::OcTree>(0.1);  // the file sets the resolution
-      read = impl->tree->readBinary(in);
-    } else {
-      std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(in));
-      if (tree && tree->getTreeType() != "OcTree") {
-        throw LoadError(path, 0, element,
-                        "the map is a " + tree->getTreeType() + ", expected an OcTree",
-                        "convert it to a plain occupancy OcTree");
-      }
-      read = tree != nullptr;
-      impl->tree.reset(static_cast<octomap::OcTree*>(tree.release()));
-    }
-    // OctoMap reports some damage (a wrong tree type in a .bt) only on std::cerr.
-    const std::string problem = capture.firstError();
-    if (!read || !problem.empty())
-      throw LoadError(
-          path, 0, element,
-          problem.empty() ? "OctoMap cannot read its data" : "OctoMap cannot read it: " + problem,
-          "the file may be truncated or corrupt");
+  impl->tree = std::make_unique<octomap::OcTree>(header.resolution);
+  if (header.size > 0) {
+    std::istringstream data(bytes.substr(header.dataStart));
+    if (binary)
+      impl->tree->readBinaryData(data);
+    else
+      impl->tree->readData(data);
   }
   impl->tree->setOccupancyThres(occupancyThreshold);
   impl->nodes = flattenOccupied(*impl->tree);
@@ -654,9 +780,7 @@ bool edtDistance(const OccupancyEdt& edt, const SE3& X_WM, const EdtSamples& sam
 int makeOccupancyMap(const std::vector<MapPrimitive>& scene, double resolution,
                      const std::string& path) {
   const std::string element = "occupancy map";
-  if (!(std::isfinite(resolution) && resolution > 0.0))
-    throw LoadError(path, 0, element, "resolution must be positive and finite",
-                    "give the voxel edge in metres");
+  checkResolution(resolution, path, 0, element, "give the voxel edge in metres");
   const std::string extension = extensionOf(path);
   if (extension != ".bt" && extension != ".ot")
     throw LoadError(path, 0, element, "unknown occupancy map format '" + extension + "'",
@@ -708,11 +832,20 @@ int makeOccupancyMap(const std::vector<MapPrimitive>& scene, double resolution,
   const std::string temporary = path + ".tmp" + std::to_string(::getpid());
   bool written = false;
   {
-    CaptureCerr capture;  // OctoMap announces every write
+    // The header liboctomap writes (AbstractOcTree::write, writeBinaryConst), written here because
+    // its writeBinary also prints " done." on stderr; then the node records.
     std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
-    if (file) written = extension == ".bt" ? tree.writeBinary(file) : tree.write(file);
+    const bool binary = extension == ".bt";
+    file << firstHeaderLine(binary)
+         << "\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
+         << "id " << tree.getTreeType() << "\nsize " << tree.size() << "\nres "
+         << tree.getResolution() << "\ndata\n";
+    if (binary)
+      tree.writeBinaryData(file);
+    else
+      tree.writeData(file);
     file.close();
-    written = written && file.good();
+    written = file.good();
   }
   std::error_code error;
   if (written) std::filesystem::rename(temporary, path, error);

@@ -49,9 +49,12 @@ struct OccupancyMap {
 
 /// Loads an OctoMap OcTree from `path`: ".bt" (binary, occupied/free) or ".ot" (full, with
 /// probabilities). A leaf is occupied when its occupancy probability exceeds
-/// `occupancyThreshold` (in (0, 1)). Throws LoadError naming `path` and `element` (e.g.
-/// "obstacle 'room'") for a missing or unreadable file, a file that is not an OcTree of that
-/// format, a map of another tree type (ColorOcTree, …), or a map with no occupied leaf.
+/// `occupancyThreshold` (in (0, 1)). The header and every node record are checked before
+/// liboctomap reads them, so it never prints or overruns. Throws LoadError naming `path`,
+/// `element` (e.g. "obstacle 'room'") and, for the header, the line: for a missing, unreadable or
+/// empty file, a file that is not an OcTree of that format, a map of another tree type
+/// (ColorOcTree, …), a resolution outside [1e-4, 1e3] m, node records that are truncated, too
+/// deep, trailing or not as many as the header's size, or a map with no occupied leaf.
 std::shared_ptr<const OccupancyMap> loadOccupancyMap(const std::string& path,
                                                      const std::string& element = "occupancy map",
                                                      double occupancyThreshold = 0.5);
@@ -145,8 +148,8 @@ struct MapPrimitive {
 /// primitive's occupancy (the highest where primitives overlap); other voxels stay unknown. Writes
 /// the OcTree atomically (temporary file beside `path`, then rename) as ".bt" (occupied/free, the
 /// probabilities lost) or ".ot" (with the probabilities). Returns the number of occupied leaves
-/// after pruning. Throws LoadError naming `path` for a bad primitive, resolution or extension, or
-/// a failed write.
+/// after pruning. Throws LoadError naming `path` for a bad primitive, resolution (outside [1e-4,
+/// 1e3] m) or extension, or a failed write.
 int makeOccupancyMap(const std::vector<MapPrimitive>& scene, double resolution,
                      const std::string& path);
 

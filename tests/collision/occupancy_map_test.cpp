@@ -12,8 +12,11 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -278,8 +281,8 @@ TEST(MakeOccupancyMap, Errors) {
   const std::string path = tempPath("cosmos_bad.bt");
   EXPECT_EQ(messageOf([&] { makeOccupancyMap({}, 0.0, path); }),
             path +
-                ": occupancy map: resolution must be positive and finite (hint: give the voxel "
-                "edge in metres)");
+                ": occupancy map: resolution 0 m is out of range (must be between 0.0001 and "
+                "1000 m) (hint: give the voxel edge in metres)");
   EXPECT_EQ(messageOf([&] { makeOccupancyMap({}, 0.1, tempPath("cosmos_bad.txt")); }),
             tempPath("cosmos_bad.txt") +
                 ": occupancy map: unknown occupancy map format '.txt' (hint: name the file .bt "
@@ -335,6 +338,7 @@ TEST(MakeMapTool, RoomSceneReproducesTheCommittedMap) {
   const std::string output = tempPath("cosmos_room.bt");
   std::string error;
   ASSERT_EQ(runMakeMap(maps + "room.scene", output, error), 0) << error;
+  EXPECT_EQ(error, "");  // liboctomap's writeBinary printed " done."
   EXPECT_EQ(fileBytes(output), fileBytes(maps + "room.bt"));
   const auto room = loadOccupancyMap(output);
   EXPECT_DOUBLE_EQ(room->resolution, 0.02);
@@ -396,7 +400,7 @@ TEST(LoadOccupancyMap, ErrorsNameTheFileAndTheObstacle) {
   const std::string empty = tempPath("cosmos_empty_file.bt");
   std::ofstream(empty).close();
   EXPECT_EQ(messageOf([&] { loadOccupancyMap(empty, room); }),
-            empty + ": obstacle 'room': cannot read the file (hint: check its permissions)");
+            empty + ": obstacle 'room': the file is empty");
 
   const std::string junk = tempPath("cosmos_junk.bt");
   std::ofstream(junk) << "hello\n";
@@ -434,22 +438,8 @@ TEST(LoadOccupancyMap, ErrorsNameTheFileAndTheObstacle) {
   }
   EXPECT_EQ(messageOf([&] { loadOccupancyMap(color, room); }),
             color +
-                ": obstacle 'room': the map is a ColorOcTree, expected an OcTree (hint: "
-                "convert it to a plain occupancy OcTree)");
-
-  // Header intact, data cut short.
-  const std::string oneVoxel = tempPath("cosmos_one_voxel.bt");
-  makeOccupancyMap({{Shape::sphere(0.01), at(0.05, 0.05, 0.05)}}, 0.1, oneVoxel);
-  const std::string truncated = tempPath("cosmos_truncated.bt");
-  {
-    std::ifstream in(oneVoxel, std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), {});
-    std::ofstream(truncated, std::ios::binary) << bytes.substr(0, bytes.find("data\n") + 5);
-  }
-  EXPECT_EQ(messageOf([&] { loadOccupancyMap(truncated, room); }),
-            truncated +
-                ": obstacle 'room': OctoMap cannot read its data (hint: the file may be "
-                "truncated or corrupt)");
+                ":4: obstacle 'room': tree type 'ColorOcTree' is not supported (supported: "
+                "OcTree) (hint: convert it to a plain occupancy OcTree)");
 
   // Only free space.
   const std::string freeOnly = tempPath("cosmos_free.bt");
@@ -474,6 +464,137 @@ TEST(LoadOccupancyMap, ErrorsNameTheFileAndTheObstacle) {
   EXPECT_EQ(messageOf([&] { world.addObstacle("room", Shape::occupancyMap(nullptr), SE3{}); }),
             "obstacle 'room': occupancy map shape without a map (hint: make it with "
             "Shape::occupancyMap(loadOccupancyMap(path)))");
+}
+
+// ---- Corrupt files: rejected before liboctomap reads them, nothing on standard error ------------
+
+/// A map of one voxel (resolution 0.1 m) as makeOccupancyMap writes it: header lines 1–7 ("id" 4,
+/// "size" 5, "res" 6, "data" 7), then 17 nodes (the root, 15 inner nodes, the leaf at depth 16):
+/// 16 records of 2 bytes in a .bt, 17 of 5 bytes in a .ot.
+std::string oneVoxel(const std::string& extension) {
+  const std::string path = tempPath("cosmos_one_voxel" + extension);
+  makeOccupancyMap({{Shape::sphere(0.01), at(0.05, 0.05, 0.05)}}, 0.1, path);
+  return fileBytes(path);
+}
+
+std::size_t dataStart(const std::string& bytes) { return bytes.find("\ndata\n") + 6; }
+
+/// `bytes` with its header line starting "KEY " replaced by `line` (dropped when empty).
+std::string withHeaderLine(const std::string& bytes, const std::string& key,
+                           const std::string& line) {
+  const std::size_t begin = bytes.find("\n" + key + " ") + 1;
+  const std::size_t end = bytes.find('\n', begin) + 1;
+  return bytes.substr(0, begin) + (line.empty() ? "" : line + "\n") + bytes.substr(end);
+}
+
+/// `count` bytes of a fixed-seed generator (mt19937's output is specified, unlike distributions').
+std::string randomBytes(std::size_t count) {
+  std::mt19937 random(21);
+  std::string bytes(count, '\0');
+  for (char& c : bytes) c = static_cast<char>(random() & 0xffu);
+  return bytes;
+}
+
+struct CorruptMap {
+  const char* name;
+  const char* extension;
+  std::string bytes;
+  std::string error;  ///< the message after "PATH"
+};
+
+std::vector<CorruptMap> corruptMaps() {
+  const std::string bt = oneVoxel(".bt"), ot = oneVoxel(".ot");
+  const std::string btHeader = bt.substr(0, dataStart(bt)), otHeader = ot.substr(0, dataStart(ot));
+  const std::string corrupt = " (hint: the file may be truncated or corrupt)";
+  const std::string range = " m is out of range (must be between 0.0001 and 1000 m)" + corrupt;
+  std::string nanLogOdds = ot;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(nanLogOdds.data() + dataStart(ot), &nan, sizeof nan);
+  std::string tooDeep = withHeaderLine(btHeader, "size", "size 18");
+  for (int k = 0; k < 16; ++k) tooDeep += std::string("\x03\x00", 2);  // child 0 inner, 16 deep
+  return {
+      {"empty", ".bt", "", ": map: the file is empty"},
+      {"random", ".ot", randomBytes(300),
+       ": map: not an OctoMap full (.ot) file: its first line does not start with '# Octomap "
+       "OcTree file' (hint: a .bt file must be named .bt)"},
+      {"header_only", ".bt", bt.substr(0, bt.find("data\n")),
+       ": map: the header ends without a 'data' line" + corrupt},
+      {"no_size", ".bt", withHeaderLine(bt, "size", ""),
+       ":6: map: the header has no 'size' line before 'data'" + corrupt},
+      {"bad_line", ".bt", withHeaderLine(bt, "id", "id OcTree 2"),
+       ":4: map: not an OctoMap header line (expected '# comment', 'id TYPE', 'size NODES', "
+       "'res METRES' or 'data')" +
+           corrupt},
+      {"res_tiny", ".bt", withHeaderLine(bt, "res", "res 1e-300"),
+       ":6: map: resolution 1e-300" + range},
+      {"res_huge", ".bt", withHeaderLine(bt, "res", "res 1e300"),
+       ":6: map: resolution 1e+300" + range},
+      {"res_nan", ".bt", withHeaderLine(bt, "res", "res nan"), ":6: map: resolution nan" + range},
+      {"res_zero", ".bt", withHeaderLine(bt, "res", "res 0"), ":6: map: resolution 0" + range},
+      {"res_negative", ".bt", withHeaderLine(bt, "res", "res -0.1"),
+       ":6: map: resolution -0.1" + range},
+      {"res_huge", ".ot", withHeaderLine(ot, "res", "res 1e300"),
+       ":6: map: resolution 1e+300" + range},
+      {"no_data", ".bt", btHeader,
+       ": map: the data ends after 0 bytes, inside node record 1 (the header declares 17 nodes)" +
+           corrupt},
+      {"truncated", ".bt", bt.substr(0, dataStart(bt) + 3),
+       ": map: the data ends after 3 bytes, inside node record 2 (the header declares 17 nodes)" +
+           corrupt},
+      {"truncated", ".ot", ot.substr(0, dataStart(ot) + 7),
+       ": map: the data ends after 7 bytes, inside node record 2 (the header declares 17 nodes)" +
+           corrupt},
+      {"size_mismatch", ".bt", withHeaderLine(bt, "size", "size 16"),
+       ": map: the data holds 17 nodes, the header (line 5) declares 16" + corrupt},
+      {"trailing_bytes", ".bt", bt + "xy", ": map: 2 bytes follow the last node record" + corrupt},
+      {"too_deep", ".bt", tooDeep,
+       ": map: node record 16 goes deeper than OctoMap's 16 levels (the header declares 18 nodes)" +
+           corrupt},
+      {"nan_log_odds", ".ot", nanLogOdds,
+       ": map: node record 1 has a non-finite log-odds (the header declares 17 nodes)" + corrupt},
+      // liboctomap recursed on random node records until the stack ran out.
+      {"random_records", ".bt", btHeader + randomBytes(3000),
+       ": map: node record 16 goes deeper than OctoMap's 16 levels (the header declares 17 nodes)" +
+           corrupt},
+      {"random_records", ".ot", otHeader + randomBytes(3000),
+       ": map: node record 17 goes deeper than OctoMap's 16 levels (the header declares 17 nodes)" +
+           corrupt},
+  };
+}
+
+TEST(LoadOccupancyMap, CorruptFilesAreRejectedBeforeOctoMapReadsThem) {
+  for (const CorruptMap& c : corruptMaps()) {
+    const std::string path = tempPath(std::string("cosmos_corrupt_") + c.name + c.extension);
+    std::ofstream(path, std::ios::binary) << c.bytes;
+    testing::internal::CaptureStderr();
+    const std::string message = messageOf([&] { loadOccupancyMap(path, "map"); });
+    EXPECT_EQ(testing::internal::GetCapturedStderr(), "") << c.name << c.extension;
+    EXPECT_EQ(message, path + c.error) << c.name << c.extension;
+  }
+}
+
+// The committed room map, and a .ot, load to exactly the occupied leaves liboctomap's own reader
+// finds, without a word on standard error.
+TEST(LoadOccupancyMap, LeavesAreThoseOfOctoMapsOwnReader) {
+  const std::string full = tempPath("cosmos_three_shapes.ot");
+  makeOccupancyMap(threeShapes(), kResolution, full);
+  for (const std::string& path :
+       {std::string(COSMOS_WORLDS_DIR) + "/maps/room.bt", threeShapesMap(), full}) {
+    testing::internal::CaptureStderr();
+    const auto map = loadOccupancyMap(path);
+    EXPECT_EQ(testing::internal::GetCapturedStderr(), "") << path;
+    std::vector<std::array<double, 4>> ours, octomaps;
+    for (const OccupiedLeaf& leaf : occupiedLeafCubes(*map))
+      ours.push_back({leaf.center.x(), leaf.center.y(), leaf.center.z(), leaf.edge});
+    testing::internal::CaptureStderr();  // liboctomap's own reader reports what it reads
+    for (const Leaf& leaf : occupiedLeaves(path, 0.5))
+      octomaps.push_back({leaf.center.x(), leaf.center.y(), leaf.center.z(), 2.0 * leaf.half});
+    testing::internal::GetCapturedStderr();
+    std::sort(ours.begin(), ours.end());
+    std::sort(octomaps.begin(), octomaps.end());
+    EXPECT_EQ(ours, octomaps) << path;
+    EXPECT_EQ(map->occupiedLeaves, static_cast<int>(octomaps.size())) << path;
+  }
 }
 
 // The threshold decides what is occupied: in a .ot file, the probabilities survive; in a .bt they
