@@ -173,15 +173,15 @@ CollisionModel loadCollisionModel(const Model& model, const std::string& urdfPat
   return collision;
 }
 
-/// The broad phase keeps the fixed obstacles in FCL's dynamic AABB tree and tests the few moving
-/// ones box by box. A probe box, resized each query to a link geometry's AABB inflated by ρ0,
-/// collects the overlapping fixed obstacles into a preallocated list, which is sorted so that the
-/// proximities come out in pair order whatever the tree's shape.
+/// The broad phase keeps the fixed bounded obstacles in FCL's dynamic AABB tree and tests the few
+/// others (moving ones, half-spaces) one by one. A probe box, resized each query to a link
+/// geometry's AABB inflated by ρ0, collects the overlapping tree obstacles into a preallocated
+/// list, which is sorted so that the proximities come out in pair order whatever the tree's shape.
 struct CollisionData::Impl {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> geometryObjects;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacleObjects;
   fcl::DynamicAABBTreeCollisionManagerd fixedObstacles;
-  std::vector<int> movingObstacles;
+  std::vector<int> listedObstacles;  ///< tested every query: moving, or unbounded (treeCanHold)
   std::shared_ptr<fcl::Boxd> probeBox = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
   fcl::CollisionObjectd probe{probeBox};
   std::vector<int> candidates;  ///< capacity = obstacle count
@@ -191,6 +191,19 @@ struct CollisionData::Impl {
   ShapeDistance distance;
   OccupancyQuery occupancy;
 };
+
+namespace {
+
+/// Whether FCL's dynamic AABB tree can hold `box`. Its balancing merges the pair of boxes of least
+/// squared diagonal (HierarchyTree::bottomup) and dereferences a null node when no merged size is
+/// finite, as with a half-space's box (±DBL_MAX, ±∞ once rotated). Coordinates within ±1e150 m
+/// keep every merged squared diagonal finite: 3·(2·10¹⁵⁰)² ≈ 10³⁰¹ < DBL_MAX.
+bool treeCanHold(const fcl::AABBd& box) {
+  constexpr double kLimit = 1e150;  // [m]
+  return (box.min_.array().abs() <= kLimit).all() && (box.max_.array().abs() <= kLimit).all();
+}
+
+}  // namespace
 
 CollisionData::CollisionData(const CollisionModel& model)
     : pairs(model.allPairs()),
@@ -208,8 +221,8 @@ CollisionData::CollisionData(const CollisionModel& model)
                                                           detail::toFcl(obstacle.pose));
     object->computeAABB();
     object->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(o)));
-    if (obstacle.motion.moving())
-      impl->movingObstacles.push_back(static_cast<int>(o));
+    if (obstacle.motion.moving() || !treeCanHold(object->getAABB()))
+      impl->listedObstacles.push_back(static_cast<int>(o));
     else
       impl->fixedObstacles.registerObject(object.get());
     impl->obstacleObjects.push_back(std::move(object));
@@ -228,6 +241,20 @@ namespace {
 bool overlapInflated(const fcl::AABBd& a, const fcl::AABBd& b, double rho0) {
   return (a.min_.array() - rho0 <= b.max_.array()).all() &&
          (b.min_.array() - rho0 <= a.max_.array()).all();
+}
+
+/// Whether listed obstacle o may come closer than ρ0 to a link geometry whose world box is `box`.
+/// A half-space (z ≤ 0 of its frame X_WO: normal n = R e_z, plane n·x = n·p) when the box
+/// inflated by ρ0 reaches the plane: its lowest point along n, n·c − |n|ᵀ(h + ρ0), is at most n·p
+/// (c centre, h half-widths). Any other shape when the boxes overlap inflated.
+bool listedCandidate(const CollisionModel& model, const CollisionData& data, int o,
+                     const fcl::AABBd& box, double rho0) {
+  if (model.obstacles[o].shape.type != ShapeType::HalfSpace)
+    return overlapInflated(box, data.impl->obstacleObjects[o]->getAABB(), rho0);
+  const SE3& X_WO = data.oMo[o];
+  const Vector3 n = X_WO.R.col(2);
+  const Vector3 h = 0.5 * (box.max_ - box.min_) + Vector3::Constant(rho0);
+  return n.dot(box.center() - X_WO.p) - n.cwiseAbs().dot(h) <= 0.0;
 }
 
 /// Broad-phase callback: the tree object is a fixed obstacle whose box overlaps the probe.
@@ -284,8 +311,9 @@ void queryPair(const CollisionModel& model, CollisionData& data, const Collision
 void computeProximity(const CollisionModel& model, CollisionData& data, const Data& robotData,
                       double rho0, double time) {
   CollisionData::Impl& impl = *data.impl;
-  for (const int o : impl.movingObstacles) {
+  for (const int o : impl.listedObstacles) {
     const Obstacle& obstacle = model.obstacles[o];
+    if (!obstacle.motion.moving()) continue;
     data.oMo[o] = obstaclePoseAt(obstacle.pose, obstacle.motion, time);
     fcl::CollisionObjectd& object = *impl.obstacleObjects[o];
     object.setTransform(data.oMo[o].R, data.oMo[o].p);
@@ -307,9 +335,8 @@ void computeProximity(const CollisionModel& model, CollisionData& data, const Da
     impl.candidates.clear();
     placeProbe(impl, box, rho0);
     impl.fixedObstacles.collide(&impl.probe, &impl.candidates, collectCandidate);
-    for (const int o : impl.movingObstacles)
-      if (overlapInflated(box, impl.obstacleObjects[o]->getAABB(), rho0))
-        impl.candidates.push_back(o);
+    for (const int o : impl.listedObstacles)
+      if (listedCandidate(model, data, o, box, rho0)) impl.candidates.push_back(o);
     std::sort(impl.candidates.begin(), impl.candidates.end());
     for (const int o : impl.candidates) queryPair(model, data, {g, o, false}, rho0, time);
   }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -461,6 +462,100 @@ TEST(PandaCollision, ProximitiesMatchOneOffQueries) {
     EXPECT_EQ(p.body, g.body);
     EXPECT_NEAR(p.normal.norm(), 1.0, 1e-9);
   }
+}
+
+// ---- Unbounded obstacles (half-spaces) beside many others -----------------------------------
+
+/// Checks data.proximities against every pair of the model queried one by one
+/// (computeShapeDistance): the pairs closer than ρ0, in pair order, with the same distances.
+/// Returns how many of them are with obstacle `obstacle`.
+int expectProximitiesMatchBruteForce(const CollisionModel& model, const CollisionData& data,
+                                     const Data& robotData, double rho0, int obstacle) {
+  int k = 0, withObstacle = 0;
+  for (const CollisionPair& pair : model.allPairs()) {
+    const LinkGeometry& g = model.geometries[pair.geometry];
+    const Shape& other =
+        pair.self ? model.geometries[pair.other].shape : model.obstacles[pair.other].shape;
+    const SE3 X_WO = pair.self ? robotData.oMi[model.geometries[pair.other].body] *
+                                     model.geometries[pair.other].placement
+                               : model.obstacles[pair.other].pose;
+    const double d =
+        computeShapeDistance(g.shape, robotData.oMi[g.body] * g.placement, other, X_WO).distance;
+    if (d >= rho0) continue;
+    if (k >= data.count) {
+      ADD_FAILURE() << "missing " << g.name << " with " << (pair.self ? "geometry " : "obstacle ")
+                    << pair.other;
+      return withObstacle;
+    }
+    const Proximity& p = data.proximities[k++];
+    EXPECT_EQ(p.geometry, pair.geometry);
+    EXPECT_EQ(pair.self ? p.otherGeometry : p.obstacle, pair.other) << g.name;
+    EXPECT_DOUBLE_EQ(p.distance, d) << g.name << " with " << pair.other;
+    if (!pair.self && pair.other == obstacle) ++withObstacle;
+  }
+  EXPECT_EQ(k, data.count);
+  return withObstacle;
+}
+
+// A half-space's box is infinite: FCL's dynamic AABB tree, built from it and 15 or more boxes in
+// a row (insertion makes a chain, which setup() rebalances top-down and then bottom-up), found no
+// finite merged size in HierarchyTree::bottomup and dereferenced a null node. Half-spaces now
+// stay out of the tree and are tested every query: with a tilted wall among boxes and spheres in
+// a row beside the Panda and a floor after them, the pairs are those a one-by-one query gives.
+TEST(UnboundedObstacles, HalfSpacesBesideManyObstaclesMatchBruteForce) {
+  const Model model = loadUrdf(kPanda);
+  const double rho0 = 0.3;  // [m]
+  for (const int n : {15, 16, 40}) {
+    CollisionModel world = loadCollisionModel(model, kPanda);
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> size(0.02, 0.1);  // [m]
+    int wall = -1;
+    for (int k = 0; k < n; ++k) {
+      if (k == n / 2)
+        wall = world.addObstacle("wall", Shape::halfSpace(),
+                                 rotated({1, 1, 0}, 2.0, {0.0, -0.7, 0.0}));  // normal tilted
+      world.addObstacle(std::to_string(k),
+                        k % 2 == 0 ? Shape::box(size(random), size(random), size(random))
+                                   : Shape::sphere(size(random)),
+                        at(0.4, -0.8 + 0.1 * k, 0.5));
+    }
+    const int floor = world.addObstacle("floor", Shape::halfSpace(), at(0, 0, -0.05));
+    CollisionData cdata(world);
+    Data data(model);
+    for (int trial = 0; trial < 4; ++trial) {
+      VectorX q = pandaPose(model);
+      q[1] += 0.3 * trial;  // the arm leans towards the floor
+      forwardKinematics(model, data, q);
+      computeProximity(world, cdata, data, rho0);
+      EXPECT_GT(expectProximitiesMatchBruteForce(world, cdata, data, rho0, floor), 0) << n;
+      EXPECT_GT(expectProximitiesMatchBruteForce(world, cdata, data, rho0, wall), 0) << n;
+    }
+  }
+}
+
+// The floor alone: the tree holds nothing; far below the arm, its pairs never reach the narrow
+// phase (the link boxes inflated by ρ0 do not reach its plane).
+TEST(UnboundedObstacles, FloorAloneIsFoundNearAndCulledFar) {
+  const Model model = loadUrdf(kPanda);
+  Data data(model);
+  forwardKinematics(model, data, pandaPose(model));
+  const double rho0 = 0.3;  // [m]
+  const CollisionModel selfOnly = loadCollisionModel(model, kPanda);
+  CollisionData selfData(selfOnly);
+  computeProximity(selfOnly, selfData, data, rho0);
+
+  CollisionModel near = selfOnly;
+  const int floor = near.addObstacle("floor", Shape::halfSpace(), at(0, 0, -0.05));
+  CollisionData nearData(near);
+  computeProximity(near, nearData, data, rho0);
+  EXPECT_GT(expectProximitiesMatchBruteForce(near, nearData, data, rho0, floor), 0);
+
+  CollisionModel far = selfOnly;
+  far.addObstacle("floor", Shape::halfSpace(), at(0, 0, -5.0));
+  CollisionData farData(far);
+  computeProximity(far, farData, data, rho0);
+  EXPECT_EQ(farData.narrowPhaseCount, selfData.narrowPhaseCount);
+  EXPECT_EQ(farData.count, selfData.count);
 }
 
 // ---- Errors ---------------------------------------------------------------------------------
