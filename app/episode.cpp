@@ -285,6 +285,7 @@ struct Episode::State {
     stopAtGoal = w.simulation.stopAtGoal;
     limitEffort = w.simulation.limitEffort;
     goals = w.goals;
+    if (plannerSpec.goalRangeFraction > 0.0) findGoalConfigurations(w.robot.q0);
 
     q.resize(model.nq);
     v.resize(model.nv);
@@ -422,19 +423,58 @@ struct Episode::State {
     addGoalJointRanges(controlModel, c, fieldOptions, plannerSpec.goalRangeFraction, fieldData);
   }
 
+  // The configurations of the task-space goals for their goal-consistent ranges, each the IK
+  // solution (planner/ik.hpp) nearest the configuration of the goal before: the field's
+  // equilibrium near a surface is then the goal itself (a goal 9 cm above a table with ρ0 = 12 cm
+  // was held 4 cm off). Before the loop, since IK allocates.
+  void findGoalConfigurations(const VectorX& q0) {
+    VectorX previous = q0;
+    for (const GoalSpec& g : goals) {
+      goalConfigurations.emplace_back();
+      if (g.joints.size() > 0) {
+        previous = g.joints;
+        continue;
+      }
+      IkOptions ik;
+      ik.orientation = controller->config().task == TaskType::Pose && g.orientation.has_value();
+      const SE3 pose(g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
+                     g.position);
+      const std::vector<VectorX> solutions = ikSolutions(model, frame, pose, previous, ik);
+      if (solutions.empty()) continue;
+      goalConfigurations.back() = solutions.front();
+      previous = solutions.front();
+    }
+  }
+
   // A new target (goal or intermediate goal) from time t: the null-space posture is its
   // configuration (the world's rest posture for a task-space goal); the min-jerk segment starts
   // at the hand; the field's ranges are made consistent with both ends of the way to it, the
-  // configuration now and the target's, so that neither is held off by the field.
+  // configuration now and the target's (a task-space goal's IK configuration), so that neither
+  // is held off by the field. Both ends at once: a range that grew back to ρ0 while a link sits
+  // inside it would be a step in force that a light wrist at 225 Hz cannot take.
   void targetChanged(double t, const Vector3& handPosition) {
     segmentStart = handPosition;
     segmentTime = t;
     const VectorX* target = targetConfiguration();
     controller->setRestPosture(target != nullptr ? *target : restPosture);
     clearGoalRanges(fieldData);
+    const bool taskGoal = target == nullptr && !goalConfigurations.empty() &&
+                          goalConfigurations[static_cast<std::size_t>(activeGoal)].size() > 0;
+    if (taskGoal) target = &goalConfigurations[static_cast<std::size_t>(activeGoal)];
     if (target != nullptr && plannerSpec.goalRangeFraction > 0.0) {
       addRangesAt(q, t);
       addRangesAt(*target, t);
+    }
+    // An occupancy map is one obstacle for a whole room: its distance at a task-space goal (the
+    // table under the hand) says nothing of the parts passed on the way (a pillar), which must
+    // keep their full barrier. Waypoints, 0.15 rad apart, keep the compression local.
+    if (taskGoal) {
+      const std::size_t nobstacles = cmodel.obstacles.size();
+      for (std::size_t o = 0; o < nobstacles; ++o) {
+        if (cmodel.obstacles[o].shape.type != ShapeType::OccupancyMap) continue;
+        for (std::size_t g = 0; g < cmodel.geometries.size(); ++g)
+          fieldData.pairRange[g * nobstacles + o] = kInf;
+      }
     }
   }
 
@@ -785,6 +825,9 @@ struct Episode::State {
   double segmentTime = 0.0;
   std::vector<double> goalTimes;
   VectorX restPosture;  ///< the world's null-space posture (task-space goals approached directly)
+  /// Per goal: the IK configuration nearest the previous goal's (q0 for the first) of a task-space
+  /// goal, where its goal-consistent ranges are taken; empty for a joint goal or without IK.
+  std::vector<VectorX> goalConfigurations;
   bool goalStarted = false;  ///< startGoal ran for activeGoal
   StallWatch directStall;    ///< a goal approached directly
   bool directStalled = false;

@@ -19,6 +19,7 @@
 #include "core/kinematics.hpp"
 #include "core/trajectory.hpp"
 #include "core/urdf.hpp"
+#include "planner/ik.hpp"
 
 namespace cosmos {
 
@@ -855,6 +856,35 @@ void parseSuccess(Parser& P, const WorldNode& node, SuccessSpec& s) {
 
 // ---- checks that need the robot model -----------------------------------------------------
 
+// A task-space goal that no configuration within the joint limits reaches — closer than the sum of
+// the link lengths, yet out of reach of this arm's joints — is a problem that says by how much it
+// misses: damped-least-squares IK (planner/ik.hpp) from q0 and 31 random starts, the goal counted
+// reachable when the closest attempt ends within its tolerance and random range.
+void checkGoalByIk(const Model& model, int frame, const WorldSpec& w, std::size_t k,
+                   Problems& problems) {
+  const GoalSpec& g = w.goals[k];
+  IkOptions options;
+  options.orientation = w.controller.task == TaskType::Pose && g.orientation.has_value();
+  options.attempts = 32;
+  options.maxIterations = 300;
+  const SE3 target(g.orientation ? g.orientation->toRotationMatrix() : Matrix3::Identity(),
+                   g.position);
+  const IkReach r = ikReach(model, frame, target, w.robot.q0, options);
+  if (r.converged) return;
+  const std::string goal = "goals[" + std::to_string(k) + "]: ";
+  const double slack = g.tolerance + g.positionRange.norm();
+  if (r.positionError > slack) {
+    problems.add(g.where, goal + "no configuration within the joint limits puts " + w.robot.frame +
+                              " at " + formatVector(g.position) + ": the closest misses it by " +
+                              formatNumber(r.positionError) + " m (IK from 32 starts; tolerance " +
+                              formatNumber(slack) + " m)");
+  } else if (options.orientation && r.orientationError > g.orientationTolerance) {
+    problems.add(g.where, goal + w.robot.frame + " reaches " + formatVector(g.position) +
+                              " but not the orientation: the closest is " +
+                              formatNumber(r.orientationError) + " rad off (IK from 32 starts)");
+  }
+}
+
 void checkWithModel(Parser& P, WorldSpec& w, const Pending& pending, const Model& model) {
   Problems& problems = P.problems();
   // Operational frame.
@@ -956,6 +986,8 @@ void checkWithModel(Parser& P, WorldSpec& w, const Pending& pending, const Model
                                   " is " + formatNumber(d) + " m from the first joint at " +
                                   formatVector(origin) + ", beyond the reach of " + w.robot.frame +
                                   " (" + formatNumber(reach) + " m, the sum of the link lengths)");
+      } else if (g.joints.size() == 0 && std::isfinite(reach) && w.robot.q0.size() == model.nq) {
+        checkGoalByIk(model, frame, w, k, problems);
       }
     }
   }

@@ -39,18 +39,28 @@ bool solveIk(const Model& model, Data& data, int frame, const SE3& target, Vecto
   return false;
 }
 
+namespace {
+
+// Seed `attempt` of a multi-start search: qInit first, then uniform within the joint limits.
+void seedConfiguration(const Model& model, const VectorX& qInit, int attempt, std::mt19937& rng,
+                       VectorX& q) {
+  q = qInit;
+  if (attempt == 0) return;
+  for (int i = 0; i < model.nq; ++i)
+    q[i] =
+        std::uniform_real_distribution<double>(model.lowerPosition[i], model.upperPosition[i])(rng);
+}
+
+}  // namespace
+
 std::vector<VectorX> ikSolutions(const Model& model, int frame, const SE3& target,
                                  const VectorX& qInit, const IkOptions& options) {
   Data data(model);
   std::mt19937 rng(options.seed);
   std::vector<VectorX> solutions;
+  VectorX q;
   for (int attempt = 0; attempt < options.attempts; ++attempt) {
-    VectorX q = qInit;
-    if (attempt > 0) {
-      for (int i = 0; i < model.nq; ++i)
-        q[i] = std::uniform_real_distribution<double>(model.lowerPosition[i],
-                                                      model.upperPosition[i])(rng);
-    }
+    seedConfiguration(model, qInit, attempt, rng, q);
     if (!solveIk(model, data, frame, target, q, options)) continue;
     const bool known = std::any_of(solutions.begin(), solutions.end(), [&](const VectorX& s) {
       return (s - q).cwiseAbs().maxCoeff() < options.distinct;
@@ -61,6 +71,28 @@ std::vector<VectorX> ikSolutions(const Model& model, int frame, const SE3& targe
     return (a - qInit).norm() < (b - qInit).norm();
   });
   return solutions;
+}
+
+IkReach ikReach(const Model& model, int frame, const SE3& target, const VectorX& qInit,
+                const IkOptions& options) {
+  Data data(model);
+  std::mt19937 rng(options.seed);
+  IkReach best;
+  VectorX q;
+  for (int attempt = 0; attempt < options.attempts && !best.converged; ++attempt) {
+    seedConfiguration(model, qInit, attempt, rng, q);
+    best.converged = solveIk(model, data, frame, target, q, options);
+    forwardKinematics(model, data, q);
+    const SE3 X = framePlacement(model, data, frame);
+    const double position = (target.p - X.p).norm();
+    const double orientation = Eigen::AngleAxisd(target.R * X.R.transpose()).angle();
+    if (best.converged || position < best.positionError) {
+      best.positionError = position;
+      best.orientationError = orientation;
+      best.q = q;
+    }
+  }
+  return best;
 }
 
 PlanResult planToPose(JointSpacePlanner& planner, const Model& model, const VectorX& start,

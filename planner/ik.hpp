@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/data.hpp"
@@ -41,6 +42,21 @@ bool solveIk(const Model& model, Data& data, int frame, const SE3& target, Vecto
 /// by ‖q − qInit‖₂. Allocates.
 std::vector<VectorX> ikSolutions(const Model& model, int frame, const SE3& target,
                                  const VectorX& qInit, const IkOptions& options = {});
+
+/// How close DLS from the seeds of ikSolutions brings the frame to a pose: the first converged
+/// attempt, or else the attempt that ended nearest in position.
+struct IkReach {
+  bool converged = false;
+  double positionError = std::numeric_limits<double>::infinity();     ///< ‖p_d − p‖ [m]
+  double orientationError = std::numeric_limits<double>::infinity();  ///< angle of R_d Rᵀ [rad]
+  VectorX q;  ///< the configuration that attempt ended at
+};
+
+/// The reach of `frame` towards `target` (a goal check at load time: whether any configuration
+/// within the joint limits puts the frame there, and by how much the closest one misses).
+/// Allocates.
+IkReach ikReach(const Model& model, int frame, const SE3& target, const VectorX& qInit,
+                const IkOptions& options = {});
 
 /// Plans from start to any valid IK solution of the pose; status "no IK solution" when none
 /// converged.

@@ -421,6 +421,25 @@ TEST_F(WorldFiles, GoalBeyondTheSumOfTheLinkLengths) {
                       "beyond the reach of tip (3 m, the sum of the link lengths)");
 }
 
+TEST_F(WorldFiles, GoalWithinTheLinkLengthsButOutOfReachOfTheJoints) {
+  // The PUMA's wrist centre reaches at most sqrt((a2 + d4)² + d3²) ≈ 0.88 m from the shoulder
+  // (0, 0, 0.67): a goal 0.91 m away is within the sum of the link lengths but misses by ≈ 3 cm.
+  // Reachable goals of the same world, near the edge and the bundled ones, load.
+  const std::string common =
+      "include: " + std::string(COSMOS_WORLDS_DIR) + "/common/puma560.yaml\ngoals:\n  - position: ";
+  const std::string path = write("far.yaml", common + "[0, 0.91, 0.67]\n");
+  const std::vector<std::string> p = problemsOf(path);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0], path +
+                      ":3:5: goals[0]: no configuration within the joint limits puts link6 at "
+                      "[0, 0.91, 0.67]: the closest misses it by 0.0342213 m (IK from 32 "
+                      "starts; tolerance 0.01 m)");
+  EXPECT_NO_THROW(loadWorld(write("edge.yaml", common + "[0, 0.86, 0.67]\n")));
+  // Within the tolerance of the unreachable point: reachable in the sense of the criteria.
+  EXPECT_NO_THROW(
+      loadWorld(write("slack.yaml", common + "[0, 0.885, 0.67]\n    tolerance: 0.02\n")));
+}
+
 TEST_F(WorldFiles, ReachBoundIsTheChainLengthAndTheBaseMovesTheRobot) {
   Model planar = loadUrdf(kRobots + "/planar3.urdf");
   const int tip = planar.frameIndex("tip");

@@ -88,6 +88,17 @@ INSTANTIATE_TEST_SUITE_P(Bundled, AvoidanceWorld,
                                            "panda_shelf"),
                          [](const auto& info) { return info.param; });
 
+TEST(BundledWorlds, GoalsAboveATableAreHeldOffWithoutGoalConsistentRanges) {
+  WorldSpec world = loadWorld(pathOf("puma_table_goal"));
+  const EpisodeResult with = runEpisode(world, 0);
+  ASSERT_TRUE(with.success) << with.failures.front();
+  EXPECT_LT(with.minClearance, 0.05);  // the wrist links end well inside the table's range
+  world.planner.goalRangeFraction = 0.0;
+  const EpisodeResult without = runEpisode(world, 0);
+  EXPECT_EQ(without.reached, 0);
+  EXPECT_EQ(without.collisions, 0);
+}
+
 TEST(BundledWorlds, TrapStallsInFrontOfTheWallWithoutColliding) {
   const EpisodeResult r = runEpisode(loadWorld(pathOf("puma_trap")), 0);
   EXPECT_TRUE(r.expectFailure);
