@@ -2,21 +2,40 @@
 #include "planner/goal_sequencer.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
+#include "core/error.hpp"
 #include "core/kinematics.hpp"
 
 namespace cosmos {
 
+void checkWaypointStep(double maxJointStep) {
+  if (maxJointStep == 0.0 || (maxJointStep > 0.0 && std::isfinite(maxJointStep))) return;
+  std::ostringstream reason;
+  reason << "is " << maxJointStep << " rad (must be 0 (no split) or positive and finite)";
+  throw LoadError("", 0, "planner waypoint step", reason.str());
+}
+
 std::vector<VectorX> intermediateGoals(const std::vector<VectorX>& path, double maxJointStep) {
   if (path.empty()) throw std::invalid_argument("intermediateGoals: empty path");
+  checkWaypointStep(maxJointStep);
+  // With d_k = ‖Δq_k‖∞ over the K segments, Σ ceil(d_k / s) ≤ Σ d_k / s + K ≤ kMax when
+  // s ≥ Σ d_k / (kMax − K).
+  const auto segments = static_cast<double>(path.size() - 1);
+  double step = 0.0;
+  if (maxJointStep > 0.0 && segments < kMaxIntermediateGoals) {
+    double length = 0.0;
+    for (std::size_t k = 1; k < path.size(); ++k)
+      length += (path[k] - path[k - 1]).cwiseAbs().maxCoeff();
+    step = std::max(maxJointStep, length / (kMaxIntermediateGoals - segments));
+  }
   std::vector<VectorX> goals;
   for (std::size_t k = 1; k < path.size(); ++k) {
     const VectorX delta = path[k] - path[k - 1];
     const int pieces =
-        maxJointStep > 0.0
-            ? std::max(1, static_cast<int>(std::ceil(delta.cwiseAbs().maxCoeff() / maxJointStep)))
-            : 1;
+        step > 0.0 ? std::max(1, static_cast<int>(std::ceil(delta.cwiseAbs().maxCoeff() / step)))
+                   : 1;
     for (int j = 1; j < pieces; ++j) goals.push_back(path[k - 1] + delta * (double(j) / pieces));
     goals.push_back(path[k]);
   }

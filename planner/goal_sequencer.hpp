@@ -33,9 +33,19 @@
 
 namespace cosmos {
 
+/// Most goals intermediateGoals makes of a path with fewer vertices (a smaller step would only
+/// make more goals than a sequencer can pass: 1000 goals are 0.01 rad apart over 10 rad).
+inline constexpr int kMaxIntermediateGoals = 1000;
+
+/// Throws LoadError (element "planner waypoint step") unless maxJointStep [rad] is 0 (no split)
+/// or positive and finite.
+void checkWaypointStep(double maxJointStep);
+
 /// The goals of a path (start, …, goal): every vertex after the start, each segment split evenly
-/// so that no joint moves more than maxJointStep [rad] between consecutive goals (0: no split).
-/// The last goal is path.back() exactly. Throws std::invalid_argument for an empty path.
+/// so that no joint moves more than maxJointStep [rad] between consecutive goals (0: no split),
+/// the step raised where needed so that there are at most kMaxIntermediateGoals goals (or the
+/// path's vertices after the start, if more). The last goal is path.back() exactly. Throws
+/// std::invalid_argument for an empty path, LoadError for a bad step (checkWaypointStep).
 std::vector<VectorX> intermediateGoals(const std::vector<VectorX>& path, double maxJointStep = 0.0);
 
 /// X_WF of `frame` at each goal configuration: the same goals for a task-space attractor.

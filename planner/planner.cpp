@@ -1,6 +1,7 @@
 // OMPL joint-space planning: a real-vector state space bounded by the joint limits, a state
 // validity checker on the collision world (collision/collision_check.hpp), OMPL's discrete motion
-// validator at the stated resolution, any geometric planner by name, and OMPL's path simplifier.
+// validator at the stated resolution, any geometric planner by name, and OMPL's path simplifier;
+// every RNG seeded from the plan's seed (planner.hpp, "Determinism").
 #include "planner/planner.hpp"
 
 #include <ompl/base/ProblemDefinition.h>
@@ -49,11 +50,14 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <limits>
 #include <mutex>
+#include <optional>
+#include <random>
 #include <sstream>
 
 #include "collision/collision_check.hpp"
@@ -69,72 +73,140 @@ namespace {
 
 constexpr double kLimitTolerance = 1e-9;  // [rad] or [m], inclusive limits as validity.json
 
-using PlannerFactory = ob::PlannerPtr (*)(const ob::SpaceInformationPtr&);
+// Seeding. OMPL 1.5 makes an RNG (ompl::RNG) with a seed drawn from one process-wide generator in
+// these places on our planners' paths (found by listing the callers of ompl::RNG::RNG() in
+// libompl.so.1.5.2): state samplers, the planners' own rng_, PathSimplifier, the pivot selector of
+// every GNAT nearest-neighbour structure, the random projection of a RealVectorStateSpace (remade
+// at each space setup), the informed samplers, KPIECE's discretizations and STRIDE's tree. The
+// first three are seeded here (SeededSampler, SeededPlanner, SeededSimplifier) from the search's
+// own std::mt19937; GNAT's pivots do not change its (exact) answers; the planners that use the
+// others are Serialized.
+enum class Seeding {
+  Local,       ///< every RNG that matters seeded from the plan's seed: plans run in parallel
+  Serialized,  ///< RNGs out of reach: searches one at a time, after ompl::RNG::setSeed(seed)
+  Threaded,    ///< seeded like Local, but two threads of the planner race: not reproducible
+};
+
+/// Held while OMPL makes RNGs outside a Serialized search (each draws from OMPL's process-wide
+/// seed generator, whose sequence a Serialized search replays) and through a Serialized search's
+/// setup and solve. Recursive: the sampler allocator takes it inside a Serialized search too.
+std::recursive_mutex& omplSeedMutex() {
+  static std::recursive_mutex mutex;
+  return mutex;
+}
+
+using Clock = std::chrono::steady_clock;
+
+/// Locks omplSeedMutex() and returns the time spent waiting for it, which the caller adds to its
+/// deadline: a search's time limit does not count the time other searches hold the lock.
+Clock::duration lockOmpl(std::unique_lock<std::recursive_mutex>& lock) {
+  const Clock::time_point t0 = Clock::now();
+  lock = std::unique_lock<std::recursive_mutex>(omplSeedMutex());
+  return Clock::now() - t0;
+}
+
+using PlannerFactory = ob::PlannerPtr (*)(const ob::SpaceInformationPtr&, std::uint_fast32_t);
+
+/// Planner P with its own RNG, where it has one (rng_, protected in every OMPL 1.5 planner that has
+/// one), seeded; BiTRRT, LazyPRM, LazyPRMstar, FMT and BFMT have none.
+template <class P>
+class SeededPlanner final : public P {
+ public:
+  SeededPlanner(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed) : P(si) {
+    if constexpr (requires(SeededPlanner & p) { p.rng_; }) this->rng_.setLocalSeed(seed);
+  }
+};
 
 template <class P>
-ob::PlannerPtr makePlanner(const ob::SpaceInformationPtr& si) {
-  return std::make_shared<P>(si);
+ob::PlannerPtr makePlanner(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed) {
+  return std::make_shared<SeededPlanner<P>>(si, seed);
 }
+
+/// The uniform sampler of a RealVectorStateSpace with a given seed (StateSampler::rng_ is
+/// protected). Valid-state samplers draw from it too (UniformValidStateSampler).
+class SeededSampler final : public ob::RealVectorStateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, std::uint_fast32_t seed)
+      : ob::RealVectorStateSampler(space) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+/// OMPL's path simplifier (random shortcuts) with a given seed.
+class SeededSimplifier final : public og::PathSimplifier {
+ public:
+  SeededSimplifier(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed)
+      : og::PathSimplifier(si) {
+    rng_.setLocalSeed(seed);
+  }
+};
 
 struct NamedPlanner {
   const char* name;
   PlannerFactory make;
+  Seeding seeding;
 };
 
 // The OMPL 1.5 geometric planners that need nothing but the space information. Left out: the
 // multi-threaded pRRT/pSBL, planners that need extra input (TSRRT: a task space, VFRRT: a vector
-// field, XXL: a decomposition) and the meta-planners (CForest, AnytimePathShortening).
+// field, XXL: a decomposition) and the meta-planners (CForest, AnytimePathShortening). Serialized:
+// informed samplers (InformedRRTstar, SORRTstar, BITstar, ABITstar, AITstar), a random projection
+// (KPIECE1, BKPIECE1, LBKPIECE1, ProjEST, SBL, PDST) or a GNAT it samples from (STRIDE). Threaded:
+// a solution-checking thread beside the roadmap's (PRM, PRMstar, SPARS, SPARStwo).
 const std::vector<NamedPlanner>& plannerTable() {
+  using enum Seeding;
   static const std::vector<NamedPlanner> table = {
-      {"RRTConnect", &makePlanner<og::RRTConnect>},
-      {"RRT", &makePlanner<og::RRT>},
-      {"RRTstar", &makePlanner<og::RRTstar>},
-      {"RRTsharp", &makePlanner<og::RRTsharp>},
-      {"RRTXstatic", &makePlanner<og::RRTXstatic>},
-      {"InformedRRTstar", &makePlanner<og::InformedRRTstar>},
-      {"SORRTstar", &makePlanner<og::SORRTstar>},
-      {"LBTRRT", &makePlanner<og::LBTRRT>},
-      {"LazyLBTRRT", &makePlanner<og::LazyLBTRRT>},
-      {"TRRT", &makePlanner<og::TRRT>},
-      {"BiTRRT", &makePlanner<og::BiTRRT>},
-      {"LazyRRT", &makePlanner<og::LazyRRT>},
-      {"PRM", &makePlanner<og::PRM>},
-      {"PRMstar", &makePlanner<og::PRMstar>},
-      {"LazyPRM", &makePlanner<og::LazyPRM>},
-      {"LazyPRMstar", &makePlanner<og::LazyPRMstar>},
-      {"SPARS", &makePlanner<og::SPARS>},
-      {"SPARStwo", &makePlanner<og::SPARStwo>},
-      {"EST", &makePlanner<og::EST>},
-      {"BiEST", &makePlanner<og::BiEST>},
-      {"ProjEST", &makePlanner<og::ProjEST>},
-      {"KPIECE1", &makePlanner<og::KPIECE1>},
-      {"BKPIECE1", &makePlanner<og::BKPIECE1>},
-      {"LBKPIECE1", &makePlanner<og::LBKPIECE1>},
-      {"SBL", &makePlanner<og::SBL>},
-      {"STRIDE", &makePlanner<og::STRIDE>},
-      {"PDST", &makePlanner<og::PDST>},
-      {"FMT", &makePlanner<og::FMT>},
-      {"BFMT", &makePlanner<og::BFMT>},
-      {"BITstar", &makePlanner<og::BITstar>},
-      {"ABITstar", &makePlanner<og::ABITstar>},
-      {"AITstar", &makePlanner<og::AITstar>},
-      {"SST", &makePlanner<og::SST>},
-      {"RLRT", &makePlanner<og::RLRT>},
-      {"BiRLRT", &makePlanner<og::BiRLRT>},
+      {"RRTConnect", &makePlanner<og::RRTConnect>, Local},
+      {"RRT", &makePlanner<og::RRT>, Local},
+      {"RRTstar", &makePlanner<og::RRTstar>, Local},
+      {"RRTsharp", &makePlanner<og::RRTsharp>, Local},
+      {"RRTXstatic", &makePlanner<og::RRTXstatic>, Local},
+      {"InformedRRTstar", &makePlanner<og::InformedRRTstar>, Serialized},
+      {"SORRTstar", &makePlanner<og::SORRTstar>, Serialized},
+      {"LBTRRT", &makePlanner<og::LBTRRT>, Local},
+      {"LazyLBTRRT", &makePlanner<og::LazyLBTRRT>, Local},
+      {"TRRT", &makePlanner<og::TRRT>, Local},
+      {"BiTRRT", &makePlanner<og::BiTRRT>, Local},
+      {"LazyRRT", &makePlanner<og::LazyRRT>, Local},
+      {"PRM", &makePlanner<og::PRM>, Threaded},
+      {"PRMstar", &makePlanner<og::PRMstar>, Threaded},
+      {"LazyPRM", &makePlanner<og::LazyPRM>, Local},
+      {"LazyPRMstar", &makePlanner<og::LazyPRMstar>, Local},
+      {"SPARS", &makePlanner<og::SPARS>, Threaded},
+      {"SPARStwo", &makePlanner<og::SPARStwo>, Threaded},
+      {"EST", &makePlanner<og::EST>, Local},
+      {"BiEST", &makePlanner<og::BiEST>, Local},
+      {"ProjEST", &makePlanner<og::ProjEST>, Serialized},
+      {"KPIECE1", &makePlanner<og::KPIECE1>, Serialized},
+      {"BKPIECE1", &makePlanner<og::BKPIECE1>, Serialized},
+      {"LBKPIECE1", &makePlanner<og::LBKPIECE1>, Serialized},
+      {"SBL", &makePlanner<og::SBL>, Serialized},
+      {"STRIDE", &makePlanner<og::STRIDE>, Serialized},
+      {"PDST", &makePlanner<og::PDST>, Serialized},
+      {"FMT", &makePlanner<og::FMT>, Local},
+      {"BFMT", &makePlanner<og::BFMT>, Local},
+      {"BITstar", &makePlanner<og::BITstar>, Serialized},
+      {"ABITstar", &makePlanner<og::ABITstar>, Serialized},
+      {"AITstar", &makePlanner<og::AITstar>, Serialized},
+      {"SST", &makePlanner<og::SST>, Local},
+      {"RLRT", &makePlanner<og::RLRT>, Local},
+      {"BiRLRT", &makePlanner<og::BiRLRT>, Local},
   };
   return table;
 }
 
-PlannerFactory findPlanner(const std::string& name) {
+const NamedPlanner* findPlanner(const std::string& name) {
   for (const NamedPlanner& p : plannerTable())
-    if (name == p.name) return p.make;
+    if (name == p.name) return &p;
   return nullptr;
 }
 
-void requireFinite(double value, bool positive, const char* option) {
-  if (std::isfinite(value) && (!positive || value > 0.0)) return;
+/// Throws LoadError "planner OPTION: is VALUE UNIT (must be RANGE)" unless ok.
+void requireRange(bool ok, double value, const char* option, const char* unit,
+                  const std::string& range) {
+  if (ok) return;
   std::ostringstream reason;
-  reason << "is " << value << (positive ? " (must be positive and finite)" : " (must be finite)");
+  reason << "is " << value << " " << unit << " (must be " << range << ")";
   throw LoadError("", 0, std::string("planner ") + option, reason.str());
 }
 
@@ -144,7 +216,7 @@ void silenceOmpl() {
 }
 
 /// The collision world as the planner sees it: kinematics and collision workspaces, the planning
-/// time and a count of the states checked.
+/// time, a count of the states checked and the deadline after which every check fails.
 struct PlanningWorld {
   PlanningWorld(const Model& m, const CollisionModel& c, double clearanceMargin)
       : model(m), collision(c), data(m), cdata(c), clearance(clearanceMargin), q(m.nq) {}
@@ -157,6 +229,31 @@ struct PlanningWorld {
   double time = 0.0;
   long checks = 0;
   VectorX q;
+  /// Atomic: PRM's solution thread reads it while a sampler allocation moves it (lockOmpl).
+  std::atomic<Clock::time_point> deadline = Clock::time_point::max();
+  bool expired = false;  ///< a check was refused for the deadline
+
+  void setDeadline(Clock::time_point t) {
+    deadline = t;
+    expired = false;
+  }
+  /// Moves a set deadline on by `wait`.
+  void postpone(Clock::duration wait) {
+    if (deadline.load() != Clock::time_point::max()) deadline = deadline.load() + wait;
+  }
+  bool overdue() const { return Clock::now() >= deadline.load(); }
+  /// Checks from now on fail after `seconds` (≤ kMaxPlannerTimeLimit: no clock overflow).
+  void startClock(double seconds) { setDeadline(Clock::now() + toDuration(seconds)); }
+  static Clock::duration toDuration(double seconds) {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  }
+
+  /// The deadline has passed. The clock is read every 32 checks: a check costs ≈ 1–2 µs, so a
+  /// time limit is overrun by well under a millisecond while reading it costs < 0.1 %.
+  bool pastDeadline() {
+    if (!expired && checks % 32 == 0) expired = Clock::now() >= deadline.load();
+    return expired;
+  }
 
   int jointOutsideLimits(const double* values) const {
     for (int i = 0; i < model.nq; ++i)
@@ -168,15 +265,16 @@ struct PlanningWorld {
 
   bool valid(const double* values) {
     ++checks;
-    if (jointOutsideLimits(values) >= 0) return false;
+    if (pastDeadline() || jointOutsideLimits(values) >= 0) return false;
     for (int i = 0; i < model.nq; ++i) q[i] = values[i];
     forwardKinematics(model, data, q);
     return !inCollision(collision, cdata, data, clearance, time);
   }
 
-  /// Some pair closer than `margin` at q (q within the limits).
+  /// Some pair closer than `margin` at q (q within the limits), or the deadline has passed.
   bool closerThan(const VectorX& config, double margin) {
     ++checks;
+    if (pastDeadline()) return true;
     forwardKinematics(model, data, config);
     return inCollision(collision, cdata, data, margin, time);
   }
@@ -215,20 +313,21 @@ VectorX reachBound(const Model& model, const CollisionModel& collision) {
 /// motion of any robot point over one coarse step: a sample that passes certifies the half steps
 /// beside it (every point then moves ≤ D/2, a pair's distance changes by ≤ D). Steps with a sample
 /// that does not pass are sampled at spacing ≤ rf and each state is tested for the clearance.
+/// False also when the world's deadline passes (w.expired tells).
 bool verifyMotion(PlanningWorld& w, const VectorX& rho, const VectorX& a, const VectorX& b,
                   double r, double rf) {
   const VectorX delta = b - a;
-  const int n = std::max(1, static_cast<int>(std::ceil(delta.norm() / r)));
-  const double D = rho.dot(delta.cwiseAbs()) / n;
-  std::vector<char> near(n + 1);
-  for (int k = 0; k <= n; ++k)
-    near[k] = w.closerThan(a + delta * (static_cast<double>(k) / n), w.clearance + D);
-  const int m = std::max(1, static_cast<int>(std::ceil(delta.norm() / n / rf)));
-  for (int k = 0; k < n; ++k) {
-    if (!near[k] && !near[k + 1]) continue;
-    for (int j = 0; j <= m; ++j)
-      if (w.closerThan(a + delta * ((k + static_cast<double>(j) / m) / n), w.clearance))
-        return false;
+  const long n = std::max(1L, static_cast<long>(std::ceil(delta.norm() / r)));
+  const double D = rho.dot(delta.cwiseAbs()) / static_cast<double>(n);
+  const long m = std::max(1L, static_cast<long>(std::ceil(delta.norm() / n / rf)));
+  const auto sample = [&](double k) { return a + delta * (k / static_cast<double>(n)); };
+  bool nearBefore = w.closerThan(sample(0.0), w.clearance + D);
+  for (long k = 0; k < n; ++k) {
+    const bool nearAfter = w.closerThan(sample(k + 1.0), w.clearance + D);
+    if (nearBefore || nearAfter)
+      for (long j = 0; j <= m; ++j)
+        if (w.closerThan(sample(k + static_cast<double>(j) / m), w.clearance)) return false;
+    nearBefore = nearAfter;
   }
   return true;
 }
@@ -251,8 +350,8 @@ double threadCpuSeconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
 std::string jointName(const Model& model, int i) { return model.jointName[model.bodyOfDof[i]]; }
@@ -275,11 +374,23 @@ void checkPlannerOptions(const PlannerOptions& options) {
     throw LoadError("", 0, "planner algorithm '" + options.algorithm + "'",
                     "unknown OMPL geometric planner", "one of " + known);
   }
-  requireFinite(options.timeLimit, true, "time limit");
-  requireFinite(options.clearance, false, "clearance");
-  requireFinite(options.resolution, true, "resolution");
-  if (options.range != 0.0) requireFinite(options.range, true, "range");
-  requireFinite(options.simplifyTimeLimit, true, "simplification time limit");
+  // Written so that NaN fails every test.
+  const auto duration = [](double t) { return t > 0.0 && t <= kMaxPlannerTimeLimit; };
+  const auto resolution = [](double r) { return r >= kMinPlannerResolution && std::isfinite(r); };
+  std::ostringstream maxTime, minResolution;
+  maxTime << "in (0, " << kMaxPlannerTimeLimit << "] s";
+  minResolution << "finite and ≥ " << kMinPlannerResolution << " rad";
+  const PlannerOptions& o = options;
+  requireRange(duration(o.timeLimit), o.timeLimit, "time limit", "s", maxTime.str());
+  requireRange(o.clearance >= 0.0 && std::isfinite(o.clearance), o.clearance, "clearance", "m",
+               "finite and ≥ 0 m");
+  requireRange(resolution(o.resolution), o.resolution, "resolution", "rad", minResolution.str());
+  requireRange(o.verifyResolution == 0.0 || resolution(o.verifyResolution), o.verifyResolution,
+               "verification resolution", "rad", "0 (none) or " + minResolution.str());
+  requireRange(o.range == 0.0 || (o.range > 0.0 && std::isfinite(o.range)), o.range, "range", "rad",
+               "0 (OMPL's default) or positive and finite");
+  requireRange(duration(o.simplifyTimeLimit), o.simplifyTimeLimit, "simplification time limit", "s",
+               maxTime.str());
 }
 
 struct JointSpacePlanner::Impl {
@@ -289,16 +400,19 @@ struct JointSpacePlanner::Impl {
   const Model& model;
   PlannerOptions options;
   PlanningWorld world;
-  PlannerFactory factory = nullptr;
+  const NamedPlanner* planner = nullptr;
   std::shared_ptr<ob::RealVectorStateSpace> space;
-  VectorX rho;  ///< reachBound
+  VectorX rho;                       ///< reachBound
+  std::mt19937 seeds;                ///< the seeds of the current search's RNGs, from options.seed
+  Clock::time_point searchDeadline;  ///< of the searches of one plan(), waits for the lock added
 
   /// Space information whose motion validator checks at spacing ≤ resolution [rad].
   ob::SpaceInformationPtr makeSpaceInformation(double resolution) {
     auto si = std::make_shared<ob::SpaceInformation>(space);
     si->setStateValidityChecker(std::make_shared<ValidityChecker>(si, world));
-    // OMPL's resolution is a fraction of the space's extent (its L2 diameter).
-    si->setStateValidityCheckingResolution(std::min(1.0, resolution / space->getMaximumExtent()));
+    // OMPL's resolution is a fraction of the space's extent (its L2 diameter), in (0, 1): at
+    // most 0.5, so a coarser resolution checks a motion at its ends and middle.
+    si->setStateValidityCheckingResolution(std::min(0.5, resolution / space->getMaximumExtent()));
     si->setup();
     return si;
   }
@@ -307,11 +421,17 @@ struct JointSpacePlanner::Impl {
     for (int i = 0; i < model.nq; ++i)
       state->as<ob::RealVectorStateSpace::StateType>()->values[i] = q[i];
   }
-  /// One OMPL query at planning resolution r within timeLimit [s]: the simplified path in `path`
-  /// (empty when none), OMPL's status returned; times added to result.
+  /// One OMPL query at planning resolution r, the search until searchDeadline, the simplification
+  /// within options.simplifyTimeLimit (whose clock runs on for the verification): the simplified
+  /// path in `path` (empty when none), OMPL's status returned; times added to result, and
+  /// result.reproducible cleared when a time limit may have cut the search or the simplification.
   std::string search(const VectorX& start, const std::vector<const VectorX*>& goals, double r,
-                     double timeLimit, PlanResult& result, std::vector<VectorX>& path) {
-    if (options.seed > 0) ompl::RNG::setSeed(options.seed);
+                     PlanResult& result, std::vector<VectorX>& path) {
+    seeds.seed(options.seed > 0 ? options.seed : std::random_device{}());
+    std::unique_lock<std::recursive_mutex> lock;
+    searchDeadline += lockOmpl(lock);
+    if (planner->seeding == Seeding::Serialized && options.seed > 0)
+      ompl::RNG::setSeed(options.seed);
     const ob::SpaceInformationPtr si = makeSpaceInformation(r);
     auto pdef = std::make_shared<ob::ProblemDefinition>(si);
     ob::ScopedState<> state(space);
@@ -329,37 +449,48 @@ struct JointSpacePlanner::Impl {
       objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
       pdef->setOptimizationObjective(objective);
     }
-    const ob::PlannerPtr planner = factory(si);
-    if (options.range > 0.0 && planner->params().hasParam("range"))
-      planner->params().setParam("range", std::to_string(options.range));
-    planner->setProblemDefinition(pdef);
-    planner->setup();
+    const ob::PlannerPtr p = planner->make(si, seeds());
+    if (options.range > 0.0 && p->params().hasParam("range"))
+      p->params().setParam("range", std::to_string(options.range));
+    p->setProblemDefinition(pdef);
+    p->setup();
+    std::optional<SeededSimplifier> simplifier;
+    if (options.simplify) simplifier.emplace(si, seeds());
+    if (planner->seeding != Seeding::Serialized) lock.unlock();
 
-    const auto tSearch = std::chrono::steady_clock::now();
-    const ob::PlannerStatus status = planner->solve(timeLimit);
+    // One deadline for the planner's termination condition and for every state check. (A
+    // condition of its own for each phase: RRTstar and RRTXstatic terminate() theirs.)
+    PlanningWorld& w = world;
+    const auto tSearch = Clock::now();
+    w.setDeadline(searchDeadline);
+    const ob::PlannerStatus status =
+        p->solve(ob::PlannerTerminationCondition([&w] { return w.overdue(); }));
     result.planningTime += secondsSince(tSearch);
+    searchDeadline = w.deadline;  // moved on by the sampler allocations' waits
+    if (w.expired || w.overdue()) result.reproducible = false;
+    if (lock.owns_lock()) lock.unlock();
     if (status != ob::PlannerStatus::EXACT_SOLUTION) return status.asString();
 
     og::PathGeometric& solution = *pdef->getSolutionPath()->as<og::PathGeometric>();
-    if (options.simplify) {
-      const auto tSimplify = std::chrono::steady_clock::now();
-      og::PathSimplifier simplifier(si);
-      const ob::PlannerTerminationCondition ptc =
-          ob::timedPlannerTerminationCondition(options.simplifyTimeLimit);
+    w.startClock(options.simplifyTimeLimit);
+    const ob::PlannerTerminationCondition ptc([&w] { return w.overdue(); });
+    if (simplifier) {
+      const auto tSimplify = Clock::now();
       if (options.smooth) {
-        simplifier.simplify(solution, ptc);
+        simplifier->simplify(solution, ptc);
       } else {
         // OMPL's simplify() without its B-spline pass: random vertex shortcuts, then shortcuts
         // between points inside segments, each repeated while it shortens the path (at most 5×).
         bool shorter = true;
         for (int k = 0; k < 5 && shorter && !ptc.eval(); ++k)
-          shorter = simplifier.reduceVertices(solution);
-        if (!ptc.eval()) simplifier.collapseCloseVertices(solution);
+          shorter = simplifier->reduceVertices(solution);
+        if (!ptc.eval()) simplifier->collapseCloseVertices(solution);
         shorter = true;
         for (int k = 0; k < 5 && shorter && !ptc.eval(); ++k)
-          shorter = simplifier.shortcutPath(solution);
+          shorter = simplifier->shortcutPath(solution);
       }
       result.simplifyTime += secondsSince(tSimplify);
+      if (w.expired || w.overdue()) result.reproducible = false;
     }
     for (const ob::State* s : solution.getStates()) path.push_back(toVector(s));
     return status.asString();
@@ -386,14 +517,22 @@ JointSpacePlanner::JointSpacePlanner(const Model& model, const CollisionModel& c
   silenceOmpl();
   impl_ = std::make_unique<Impl>(model, collision, std::move(options));
   Impl& I = *impl_;
-  I.factory = findPlanner(I.options.algorithm);
-  I.space = std::make_shared<ob::RealVectorStateSpace>(model.nq);
+  I.planner = findPlanner(I.options.algorithm);
   ob::RealVectorBounds bounds(model.nq);
   for (int i = 0; i < model.nq; ++i) {
     bounds.setLow(i, model.lowerPosition[i]);
     bounds.setHigh(i, model.upperPosition[i]);
   }
+  const std::lock_guard<std::recursive_mutex> lock(omplSeedMutex());  // setBounds: a projection
+  I.space = std::make_shared<ob::RealVectorStateSpace>(model.nq);
   I.space->setBounds(bounds);
+  // Every sampler of a search (the planner's, its valid-state samplers', the path repair's) is
+  // made here, in an order fixed by the search, with the next seed of the search's sequence.
+  I.space->setStateSamplerAllocator([&I](const ob::StateSpace* space) -> ob::StateSamplerPtr {
+    std::unique_lock<std::recursive_mutex> samplerLock;
+    I.world.postpone(lockOmpl(samplerLock));
+    return std::make_shared<SeededSampler>(space, I.seeds());
+  });
   I.rho = reachBound(model, collision);
 }
 
@@ -449,11 +588,12 @@ bool JointSpacePlanner::checkMotion(const VectorX& a, const VectorX& b, double t
                                     double resolution) {
   PlanningWorld& w = impl_->world;
   const double step = resolution > 0.0 ? resolution : impl_->options.resolution;
-  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
+  const long n = std::max(1L, static_cast<long>(std::ceil((b - a).norm() / step)));
   w.time = time;
+  w.startClock(impl_->options.timeLimit);
   VectorX q(a.size());
-  for (int k = 0; k <= n; ++k) {
-    q = a + (b - a) * (static_cast<double>(k) / n);
+  for (long k = 0; k <= n; ++k) {
+    q = a + (b - a) * (static_cast<double>(k) / static_cast<double>(n));
     if (!w.valid(q.data())) return false;
   }
   return true;
@@ -465,7 +605,7 @@ PlanResult JointSpacePlanner::plan(const VectorX& start, const VectorX& goal, do
 
 PlanResult JointSpacePlanner::plan(const VectorX& start, const std::vector<VectorX>& goals,
                                    double time) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = Clock::now();
   const double cpu0 = threadCpuSeconds();
   Impl& I = *impl_;
   PlanningWorld& w = I.world;
@@ -497,21 +637,28 @@ PlanResult JointSpacePlanner::plan(const VectorX& start, const std::vector<Vecto
 
   // Attempts at the planning resolution, halved after each path that fails the verification,
   // until one passes or the resolution reaches the verification's (whose own check then
-  // suffices), all within the time limit.
-  const auto tSearch = std::chrono::steady_clock::now();
+  // suffices), all within the time limit; each path's verification within the simplification's.
+  result.reproducible = I.options.seed > 0 && I.planner->seeding != Seeding::Threaded;
+  I.searchDeadline = Clock::now() + PlanningWorld::toDuration(I.options.timeLimit);
   const double rf = I.options.verifyResolution;
   for (double r = I.options.resolution;; r /= 2.0) {
     ++result.attempts;
     result.resolution = r;
-    const double remaining = I.options.timeLimit - secondsSince(tSearch);
-    if (remaining <= 0.0) return finish("Timeout");
+    if (Clock::now() >= I.searchDeadline) {
+      result.reproducible = false;
+      return finish("Timeout");
+    }
     std::vector<VectorX> path;
-    const std::string status = I.search(start, validGoals, r, remaining, result, path);
+    const std::string status = I.search(start, validGoals, r, result, path);
     if (path.empty()) return finish(status);
     const bool last = rf <= 0.0 || r <= rf;
     bool verified = true;
     for (std::size_t k = 1; k < path.size() && verified && !last; ++k)
       verified = verifyMotion(w, I.rho, path[k - 1], path[k], r, rf);
+    if (!last && w.expired) {
+      result.reproducible = false;
+      return finish("Timeout (verification)");
+    }
     if (verified) {
       result.path = std::move(path);
       result.success = true;

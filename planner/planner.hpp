@@ -20,13 +20,26 @@
 // ‖ρ‖₂ · verifyResolution / 2 (≤ 3.3 mm for the Panda at 1/320 rad), and is certified elsewhere.
 // Planning is outside the servo loop: it allocates.
 //
-// Determinism: with seed > 0 the planner calls ompl::RNG::setSeed(seed) before it builds the OMPL
-// objects of a search, so the same model, world, query, options and seed give the same path, and
-// the same number of states checked, when queries run one at a time in the process (and neither
-// the time limit nor simplifyTimeLimit cuts a search short). OMPL draws every RNG seed from one
-// process-wide generator: queries planned concurrently on several threads take seeds in an order
-// that depends on timing, and are reproducible only by planning them again one at a time. A
-// planner that refines until the time limit (optimize = true) gives a machine-dependent result.
+// Determinism: a plan depends on its model, world, query, options and seed only — not on the
+// thread it runs on, on plans running concurrently, or on what the process planned before. OMPL
+// gives every RNG it makes a seed from one process-wide generator (ompl::RNG::setSeed only resets
+// that generator), so the planner seeds each RNG of a search itself, from a std::mt19937 seeded
+// with options.seed: the state samplers (made through the state space's sampler allocator), the
+// planner's own rng_ and the path simplifier's. The motion validator has no RNG. OMPL's
+// nearest-neighbour structure (GNAT) draws its pivots from an RNG out of reach, but its queries are
+// exact, so the pivots change its speed, not its answers. Planners with other RNGs out of reach
+// (the informed samplers of InformedRRTstar, SORRTstar, BITstar, ABITstar, AITstar; the random
+// projections of KPIECE1, BKPIECE1, LBKPIECE1, ProjEST, SBL, PDST; STRIDE's tree) search one at a
+// time in the process after ompl::RNG::setSeed(seed), while every other planner makes its OMPL
+// objects: they are reproducible too, but do not plan in parallel. PRM, PRMstar, SPARS and SPARStwo
+// grow their roadmap while a second thread of theirs looks for a solution: their paths depend on
+// timing. A result says whether it can be reproduced (PlanResult::reproducible): not when a time
+// limit ended the search, the simplification or the verification, nor for seed = 0, optimize = true
+// with an asymptotically optimal planner (it refines until the time limit) or the threaded ones.
+//
+// Time limits hold whatever the resolution: after a deadline every state check fails, so a motion
+// check of any length ends there. The search has timeLimit (all attempts together), the
+// simplification and verification of each path found have simplifyTimeLimit.
 //
 // OMPL's console messages are switched off by the first planner made (its outcome is reported in
 // PlanResult::status).
@@ -42,17 +55,24 @@
 
 namespace cosmos {
 
+/// The ranges checkPlannerOptions enforces beyond "finite": a resolution below a micro-radian (a
+/// micrometre of hand motion per metre of reach) only multiplies the states of a motion check (OMPL
+/// counts them in an unsigned int), and a deadline a day away is as good as none.
+inline constexpr double kMinPlannerResolution = 1e-6;    ///< [rad]
+inline constexpr double kMaxPlannerTimeLimit = 86400.0;  ///< [s]
+
 struct PlannerOptions {
   /// An OMPL geometric planner by name, see plannerNames().
   std::string algorithm = "RRTConnect";
-  /// [s] for the planner's search (wall clock).
+  /// [s] for the planner's search, all attempts together (wall clock), in (0, 86400].
   double timeLimit = 1.0;
-  /// [m] minimum distance of every link to the world and to the links of its self pairs.
+  /// [m] minimum distance of every link to the world and to the links of its self pairs, ≥ 0.
   double clearance = 0.0;
-  /// [rad] largest ‖Δq‖₂ between the states checked on a motion (VAMP/MBM: 1/32).
+  /// [rad] largest ‖Δq‖₂ between the states checked on a motion (VAMP/MBM: 1/32), ≥ 1e-6.
   double resolution = 1.0 / 32.0;
   /// [rad] every path found is verified at this finer spacing near obstacles (see the file
-  /// comment) and planned again at half the resolution if it fails; 0: no verification.
+  /// comment) and planned again at half the resolution if it fails; 0: no verification, else
+  /// ≥ 1e-6.
   double verifyResolution = 1.0 / 320.0;
   /// [rad] longest motion of one tree extension (OMPL's "range") for the planners that have one;
   /// 0: OMPL's default, 0.2 × the space's L2 diameter (2.6 rad for the Panda). 0.5 rad halves
@@ -62,13 +82,15 @@ struct PlannerOptions {
   bool simplify = true;
   /// Then smooth it with B-splines (OMPL's full simplify(): many more waypoints).
   bool smooth = false;
-  /// [s] bound on the simplification; the passes are bounded, so it binds only on slow machines
-  /// (and then the path depends on the machine).
+  /// [s] bound on the simplification and the verification of each path found, in (0, 86400]; the
+  /// passes are bounded, so it binds only on slow machines or at fine resolutions (and then the
+  /// result is not reproducible; a verification it cuts short fails the plan).
   double simplifyTimeLimit = 1.0;
   /// Asymptotically optimal planners: false stops at the first solution, true refines it until
   /// the time limit (machine-dependent).
   bool optimize = false;
-  /// OMPL RNG seed (ompl::RNG::setSeed); 0 keeps OMPL's time-based seed (nondeterministic).
+  /// Seed of every RNG of a search (see the file comment); 0: a seed from std::random_device
+  /// (nondeterministic).
   std::uint32_t seed = 1;
 };
 
@@ -76,7 +98,8 @@ struct PlannerOptions {
 const std::vector<std::string>& plannerNames();
 
 /// Throws LoadError naming the option when the algorithm is unknown (the message lists the known
-/// names) or a number is out of range.
+/// names) or a number is outside the range given at its member, e.g. element "planner resolution",
+/// reason "is 1e-09 rad (must be finite and ≥ 1e-06 rad)".
 void checkPlannerOptions(const PlannerOptions& options);
 
 /// Why a configuration is invalid for the planner, or that it is valid.
@@ -103,6 +126,10 @@ struct PlanResult {
   int attempts = 0;           ///< searches run (each failed verification adds one)
   double resolution = 0.0;    ///< [rad] planning resolution of the last search
   long statesChecked = 0;     ///< collision queries: search, simplification, verification
+  /// The same inputs and seed give this result again, on any machine and thread: false when a
+  /// time limit ended the search, the simplification or the verification (or may have), for
+  /// seed = 0 and for the planners whose threads race (PRM, PRMstar, SPARS, SPARStwo).
+  bool reproducible = true;
 };
 
 /// A planner on one robot and collision world (both must outlive it). Holds its own kinematics and
@@ -127,7 +154,8 @@ class JointSpacePlanner {
   /// Validity of one configuration as plan() judges it, with the reason when invalid.
   StateCheck checkState(const VectorX& q, double time = 0.0);
   /// Whether the straight joint-space segment from a to b is valid when checked at spacing
-  /// `resolution` [rad] (the planner's own when ≤ 0), both ends included.
+  /// `resolution` [rad] (the planner's own when ≤ 0), both ends included; false also when the
+  /// check does not end within the planner's time limit.
   bool checkMotion(const VectorX& a, const VectorX& b, double time = 0.0, double resolution = 0.0);
 
  private:

@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "allocation_counter.hpp"
+#include "core/error.hpp"
 #include "planner/goal_sequencer.hpp"
 
 namespace cosmos {
@@ -41,6 +43,37 @@ TEST(IntermediateGoals, VerticesAfterTheStartWithLongSegmentsSplit) {
 
   EXPECT_EQ(intermediateGoals({v2(3, 4)}), std::vector<VectorX>{v2(3, 4)});
   EXPECT_THROW(intermediateGoals({}), std::invalid_argument);
+}
+
+// A step far below the path's length is raised so that at most kMaxIntermediateGoals goals come
+// out, evenly spaced as before; a negative or non-finite step is an error naming it.
+TEST(IntermediateGoals, TinyStepsAreBoundedAndBadStepsAreErrors) {
+  const std::vector<VectorX> path = {v2(0, 0), v2(1, 0), v2(1, 0.2)};
+  const std::vector<VectorX> goals = intermediateGoals(path, 1e-9);
+  EXPECT_LE(goals.size(), static_cast<std::size_t>(kMaxIntermediateGoals));
+  EXPECT_GT(goals.size(), static_cast<std::size_t>(kMaxIntermediateGoals) - 3);
+  EXPECT_EQ(goals.back(), path.back());
+  // Raised step: 1.2 rad of ‖Δq‖∞ over kMax − 2 goals (1e-12: rounding of the interpolation).
+  const double step = 1.2 / (kMaxIntermediateGoals - 2);
+  for (std::size_t k = 1; k < goals.size(); ++k)
+    EXPECT_LE((goals[k] - goals[k - 1]).cwiseAbs().maxCoeff(), step + 1e-12);
+
+  for (double bad : {-0.1, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    try {
+      intermediateGoals(path, bad);
+      ADD_FAILURE() << bad << ": no error";
+    } catch (const LoadError& e) {
+      EXPECT_EQ(e.element(), "planner waypoint step");
+    }
+  }
+  try {
+    checkWaypointStep(-0.1);
+    ADD_FAILURE() << "no error";
+  } catch (const LoadError& e) {
+    EXPECT_EQ(e.reason(), "is -0.1 rad (must be 0 (no split) or positive and finite)");
+  }
+  EXPECT_NO_THROW(checkWaypointStep(0.0));
+  EXPECT_NO_THROW(checkWaypointStep(1e-9));
 }
 
 /// Drives q at constant joint speed [rad/s] towards the sequencer's current goal and returns the

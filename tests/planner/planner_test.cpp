@@ -4,9 +4,13 @@
 // IK goals.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "collision/collision_check.hpp"
 #include "core/error.hpp"
@@ -116,6 +120,21 @@ TEST(Planner, ClearanceIsKeptAlongThePath) {
   EXPECT_GT(denseCheck(world, plan.path, 1.0 / 640.0).minimumDistance, 0.05 - 0.0033);
 }
 
+/// Whether two plans are the same to the bit: every vertex and the number of states checked.
+bool samePlan(const PlanResult& a, const PlanResult& b) {
+  return a.success && b.success && a.path == b.path && a.statesChecked == b.statesChecked;
+}
+
+PlanResult planWall(const CollisionModel& world, std::uint32_t seed,
+                    const std::string& algorithm = "RRTConnect", bool reverse = false) {
+  PlannerOptions options;
+  options.seed = seed;
+  options.algorithm = algorithm;
+  options.timeLimit = 5.0;
+  return planPath(test::panda().model, world, reverse ? kGoal : kStart, reverse ? kStart : kGoal,
+                  options);
+}
+
 TEST(Planner, SameSeedSamePlan) {
   const CollisionModel world = test::wallWorld();
   PlannerOptions options;
@@ -123,24 +142,94 @@ TEST(Planner, SameSeedSamePlan) {
   const PlanResult a = planPath(test::panda().model, world, kStart, kGoal, options);
   const PlanResult b = planPath(test::panda().model, world, kStart, kGoal, options);
   ASSERT_TRUE(a.success && b.success);
-  ASSERT_EQ(a.path.size(), b.path.size());
-  for (std::size_t k = 0; k < a.path.size(); ++k) EXPECT_EQ(a.path[k], b.path[k]) << "vertex " << k;
-  EXPECT_EQ(a.statesChecked, b.statesChecked);
+  EXPECT_TRUE(samePlan(a, b));
   // One planner object planning twice gives the same plan too.
   JointSpacePlanner planner(test::panda().model, world, options);
-  const PlanResult c = planner.plan(kStart, kGoal);
-  const PlanResult d = planner.plan(kStart, kGoal);
-  ASSERT_EQ(c.path.size(), a.path.size());
-  ASSERT_EQ(d.path.size(), a.path.size());
-  for (std::size_t k = 0; k < a.path.size(); ++k) {
-    EXPECT_EQ(c.path[k], a.path[k]);
-    EXPECT_EQ(d.path[k], a.path[k]);
-  }
+  EXPECT_TRUE(samePlan(planner.plan(kStart, kGoal), a));
+  EXPECT_TRUE(samePlan(planner.plan(kStart, kGoal), a));
   // Another seed explores differently (the comparison above is not vacuous).
   options.seed = 8;
   const PlanResult e = planPath(test::panda().model, world, kStart, kGoal, options);
   ASSERT_TRUE(e.success);
   EXPECT_NE(e.statesChecked, a.statesChecked);
+  EXPECT_NE(e.path, a.path);
+}
+
+// A plan depends on its seed, not on what the process planned before: unrelated plans with other
+// seeds, the other way and with a planner that is run one at a time (KPIECE1) change nothing.
+TEST(Planner, EarlierPlansDoNotChangeAPlan) {
+  const CollisionModel world = test::wallWorld();
+  for (const char* algorithm : {"RRTConnect", "KPIECE1"}) {
+    const PlanResult reference = planWall(world, 7, algorithm);
+    ASSERT_TRUE(reference.success) << algorithm << ": " << reference.status;
+    planWall(world, 8, "RRTConnect", true);
+    planWall(world, 9, "KPIECE1");
+    planWall(world, 10, "RRT");
+    EXPECT_TRUE(samePlan(planWall(world, 7, algorithm), reference)) << algorithm;
+    EXPECT_FALSE(samePlan(planWall(world, 8, algorithm), reference)) << algorithm;
+  }
+}
+
+// Plans of one seed made concurrently on four threads, each interleaved with plans of other seeds
+// and planners, equal the plan made alone: RRTConnect seeds every RNG of its own from the plan's
+// seed, KPIECE1 (a random projection it makes itself) is planned one at a time.
+TEST(Planner, ConcurrentPlansDependOnTheirSeedOnly) {
+  const CollisionModel world = test::wallWorld();
+  const std::vector<std::string> algorithms = {"RRTConnect", "KPIECE1"};
+  std::vector<PlanResult> reference;
+  for (const std::string& algorithm : algorithms)
+    reference.push_back(planWall(world, 7, algorithm));
+  constexpr int kThreads = 4;
+  constexpr int kRounds = 3;
+  std::vector<std::vector<PlanResult>> plans(kThreads);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kThreads; ++i)
+    threads.emplace_back([&, i] {
+      for (int k = 0; k < kRounds; ++k) {
+        planWall(world, 100 + 10 * i + k, algorithms[(i + k + 1) % 2], k % 2 == 1);
+        plans[i].push_back(planWall(world, 7, algorithms[(i + k) % 2]));
+      }
+    });
+  for (std::thread& t : threads) t.join();
+  for (int i = 0; i < kThreads; ++i)
+    for (int k = 0; k < kRounds; ++k)
+      EXPECT_TRUE(samePlan(plans[i][k], reference[(i + k) % 2]))
+          << "thread " << i << ", round " << k << ", " << algorithms[(i + k) % 2];
+}
+
+// Every planner by name, planned on two threads at once (one going through the list forwards, the
+// other backwards, so that each plan runs beside another planner's): a result that says it is
+// reproducible is the same on both; the planners whose threads race say they are not.
+TEST(Planner, EveryReproduciblePlanIsTheSameOnAnyThread) {
+  const CollisionModel world = test::wallWorld();
+  const std::vector<std::string>& names = plannerNames();
+  const auto planAll = [&](bool backwards, std::vector<PlanResult>& plans) {
+    plans.resize(names.size());
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const std::size_t i = backwards ? names.size() - 1 - k : k;
+      PlannerOptions options;
+      options.algorithm = names[i];
+      options.seed = 7;
+      options.timeLimit = 0.1;  // the slow ones time out and are not compared
+      plans[i] = planPath(test::panda().model, world, kStart, kGoal, options);
+    }
+  };
+  std::vector<PlanResult> forwards, backwards;
+  std::thread other([&] { planAll(true, backwards); });
+  planAll(false, forwards);
+  other.join();
+  int compared = 0;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == "PRM" || names[i] == "PRMstar" || names[i] == "SPARS" ||
+        names[i] == "SPARStwo") {
+      EXPECT_FALSE(forwards[i].reproducible) << names[i];
+    } else if (forwards[i].reproducible && backwards[i].reproducible) {
+      EXPECT_TRUE(samePlan(forwards[i], backwards[i])) << names[i];
+      ++compared;
+    }
+  }
+  // 16 of the 31 others solve the wall within 0.1 s on the 2-core development machine.
+  EXPECT_GE(compared, 12);
 }
 
 TEST(Planner, UnknownPlannerNameListsTheKnownOnes) {
@@ -158,17 +247,116 @@ TEST(Planner, UnknownPlannerNameListsTheKnownOnes) {
   }
 }
 
-TEST(Planner, BadNumbersAreLoadErrors) {
-  PlannerOptions options;
-  options.timeLimit = 0.0;
-  EXPECT_THROW(checkPlannerOptions(options), LoadError);
-  options = {};
-  options.resolution = std::nan("");
-  EXPECT_THROW(checkPlannerOptions(options), LoadError);
-  options = {};
-  options.range = -1.0;
-  EXPECT_THROW(checkPlannerOptions(options), LoadError);
+// Each option outside its range is a LoadError naming it, with the value and the range.
+TEST(Planner, OutOfRangeOptionsAreLoadErrors) {
+  struct Case {
+    const char* name;
+    void (*set)(PlannerOptions&);
+    const char* element;
+    const char* reason;
+  };
+  const Case cases[] = {
+      {"zero time limit", [](PlannerOptions& o) { o.timeLimit = 0.0; }, "planner time limit",
+       "is 0 s (must be in (0, 86400] s)"},
+      {"infinite time limit",
+       [](PlannerOptions& o) { o.timeLimit = std::numeric_limits<double>::infinity(); },
+       "planner time limit", "is inf s (must be in (0, 86400] s)"},
+      {"negative clearance", [](PlannerOptions& o) { o.clearance = -0.01; }, "planner clearance",
+       "is -0.01 m (must be finite and ≥ 0 m)"},
+      {"NaN clearance", [](PlannerOptions& o) { o.clearance = std::nan(""); }, "planner clearance",
+       "is nan m (must be finite and ≥ 0 m)"},
+      {"zero resolution", [](PlannerOptions& o) { o.resolution = 0.0; }, "planner resolution",
+       "is 0 rad (must be finite and ≥ 1e-06 rad)"},
+      {"nanoradian resolution", [](PlannerOptions& o) { o.resolution = 1e-9; },
+       "planner resolution", "is 1e-09 rad (must be finite and ≥ 1e-06 rad)"},
+      {"NaN resolution", [](PlannerOptions& o) { o.resolution = std::nan(""); },
+       "planner resolution", "is nan rad (must be finite and ≥ 1e-06 rad)"},
+      {"negative verification", [](PlannerOptions& o) { o.verifyResolution = -1.0; },
+       "planner verification resolution", "is -1 rad (must be 0 (none) or finite and ≥ 1e-06 rad)"},
+      {"negative range", [](PlannerOptions& o) { o.range = -1.0; }, "planner range",
+       "is -1 rad (must be 0 (OMPL's default) or positive and finite)"},
+      {"zero simplification time", [](PlannerOptions& o) { o.simplifyTimeLimit = 0.0; },
+       "planner simplification time limit", "is 0 s (must be in (0, 86400] s)"},
+  };
+  for (const Case& c : cases) {
+    PlannerOptions options;
+    c.set(options);
+    try {
+      checkPlannerOptions(options);
+      ADD_FAILURE() << c.name << ": no error";
+    } catch (const LoadError& e) {
+      EXPECT_EQ(e.element(), c.element) << c.name;
+      EXPECT_EQ(e.reason(), c.reason) << c.name;
+    }
+    EXPECT_THROW(JointSpacePlanner(test::panda().model, test::panda().robot, options), LoadError)
+        << c.name;
+  }
   EXPECT_NO_THROW(checkPlannerOptions(PlannerOptions{}));
+  PlannerOptions edges;
+  edges.resolution = kMinPlannerResolution;
+  edges.verifyResolution = 0.0;
+  edges.range = 0.0;
+  edges.timeLimit = kMaxPlannerTimeLimit;
+  EXPECT_NO_THROW(checkPlannerOptions(edges));
+}
+
+// At the finest resolution a motion check takes seconds (2.6 rad, OMPL's default range, at 1e-6
+// rad: 2.6e6 states of ≈ 1.5 µs), yet the plan ends at its time limit. The bound below is 20× the
+// limit: the time a plan overruns its deadline by is one state check plus the setup.
+TEST(Planner, TimeLimitHoldsAtTheFinestResolution) {
+  const CollisionModel world = test::wallWorld();
+  PlannerOptions options;
+  options.resolution = kMinPlannerResolution;
+  options.range = 0.0;
+  options.timeLimit = 0.05;
+  const PlanResult plan = planPath(test::panda().model, world, kStart, kGoal, options);
+  EXPECT_FALSE(plan.success);
+  EXPECT_FALSE(plan.reproducible);
+  EXPECT_LT(plan.totalTime, 1.0) << plan.status;
+
+  // The straight motion without obstacles is valid, but not known to be within the time limit.
+  JointSpacePlanner planner(test::panda().model, test::panda().robot, options);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(planner.checkMotion(kStart, kGoal));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  EXPECT_TRUE(planner.checkMotion(kStart, kGoal, 0.0, 1.0 / 32.0));
+}
+
+// A simplification cut short by its time limit leaves a valid path that says it is not
+// reproducible; a verification cut short fails the plan.
+TEST(Planner, SimplificationTimeLimitIsReported) {
+  const CollisionModel world = test::wallWorld();
+  PlannerOptions options;
+  options.clearance = 0.02;
+  options.verifyResolution = 0.0;
+  const PlanResult full = planPath(test::panda().model, world, kStart, kGoal, options);
+  ASSERT_TRUE(full.success) << full.status;
+  EXPECT_TRUE(full.reproducible);
+  options.simplifyTimeLimit = 1e-9;
+  const PlanResult cut = planPath(test::panda().model, world, kStart, kGoal, options);
+  ASSERT_TRUE(cut.success) << cut.status;
+  EXPECT_FALSE(cut.reproducible);
+  EXPECT_GT(cut.path.size(), full.path.size());  // not shortcut
+  EXPECT_GT(denseCheck(world, cut.path, 1.0 / 320.0).minimumDistance, 0.0);
+
+  options.verifyResolution = 1.0 / 320.0;
+  const PlanResult unverified = planPath(test::panda().model, world, kStart, kGoal, options);
+  EXPECT_FALSE(unverified.success);
+  EXPECT_EQ(unverified.status, "Timeout (verification)");
+  EXPECT_FALSE(unverified.reproducible);
+}
+
+// A resolution beyond the space's diameter checks each motion at its ends and middle (OMPL takes
+// no fraction of the extent ≥ 1); the verification then halves it until the path passes.
+TEST(Planner, CoarseResolutionPlans) {
+  const CollisionModel world = test::wallWorld();
+  PlannerOptions options;
+  options.resolution = 100.0;
+  PlanResult plan;
+  EXPECT_NO_THROW(plan = planPath(test::panda().model, world, kStart, kGoal, options));
+  ASSERT_TRUE(plan.success) << plan.status;
+  EXPECT_GT(plan.attempts, 1);
+  EXPECT_GT(denseCheck(world, plan.path, 1.0 / 640.0).minimumDistance, -0.0033);
 }
 
 // A few planners of different families by name, on the wall problem: each finds a path that the
