@@ -17,7 +17,7 @@ int Model::addBody(int parentBody, JointType type, const Vector3& unitAxis, cons
                    const JointLimits& limits) {
   const int last = nbodies - 1;
   bool onPath = false;  // depth-first order: the parent must be the last body or an ancestor of it
-  for (int a = last; a >= 0; a = parent[a]) onPath = onPath || a == parentBody;
+  for (int a = last; a >= 0 && !onPath; a = parent[a]) onPath = a == parentBody;
   if (parentBody < 0 || !onPath) {
     throw std::invalid_argument("Model::addBody: body '" + body +
                                 "' breaks the depth-first order (its parent must be the last body "

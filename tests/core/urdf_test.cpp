@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "core/error.hpp"
 #include "core/urdf.hpp"
@@ -237,6 +238,123 @@ TEST_F(UrdfErrors, UrdfdomRejectionIsReported) {
   // Two roots: urdfdom refuses the tree; its reason is passed on.
   const std::string msg = loadError(arm(kGoodInertial, "", "<link name=\"stray\"/>"));
   EXPECT_NE(msg.find("urdfdom rejected the file"), std::string::npos) << msg;
+}
+
+TEST_F(UrdfErrors, CoaxialJointsOnAMasslessLinkMakeMSingular) {
+  // j1 and j2 turn about the same axis and link1 has no inertia: M = [[a, a], [a, a]], whose
+  // diagonal is positive; the articulated-body pivot of j1 is the zero one.
+  const std::string msg = loadError(R"(<?xml version="1.0"?>
+<robot name="arm">
+  <link name="base"/><link name="link1"/>
+  <link name="link2">)" + kGoodInertial +
+                                    R"(</link>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="link1"/><axis xyz="0 0 1"/></joint>
+  <joint name="j2" type="continuous"><parent link="link1"/><child link="link2"/><axis xyz="0 0 1"/></joint>
+</robot>
+)");
+  EXPECT_EQ(msg, (dir / "robot.urdf").string() +
+                     ":5: joint 'j1': M(q) is singular at the neutral configuration (hint: check "
+                     "the inertias of the links near the end of the chain)");
+}
+
+// Robots without a movable joint, and joint graphs that are not trees: a LoadError each (they
+// crashed the loader, or were loaded with a link twice).
+TEST_F(UrdfErrors, OneLinkRobotHasNoMovableJoint) {
+  const std::string msg = loadError("<robot name=\"x\">\n  <link name=\"base\">" + kGoodInertial +
+                                    "</link>\n</robot>\n");
+  EXPECT_EQ(msg,
+            (dir / "robot.urdf").string() +
+                ":1: robot 'x': no movable joint is reachable from the root link 'base' (hint: "
+                "a COSMOS robot needs at least one revolute, continuous, prismatic or "
+                "floating joint)");
+}
+
+TEST_F(UrdfErrors, AllFixedChainHasNoMovableJoint) {
+  const std::string msg =
+      loadError(R"(<robot name="x">
+  <link name="base"/><link name="a">)" +
+                kGoodInertial + R"(</link><link name="b">)" + kGoodInertial + R"(</link>
+  <joint name="j1" type="fixed"><parent link="base"/><child link="a"/></joint>
+  <joint name="j2" type="fixed"><parent link="a"/><child link="b"/></joint>
+</robot>
+)");
+  EXPECT_NE(msg.find("robot.urdf:1: robot 'x': no movable joint is reachable from the root link "
+                     "'base'"),
+            std::string::npos)
+      << msg;
+}
+
+TEST_F(UrdfErrors, JointWhoseChildIsTheRootClosesALoop) {
+  const std::string msg = loadError(arm(kGoodInertial, kGoodJoint, R"(
+  <joint name="j3" type="fixed"><parent link="link2"/><child link="base"/></joint>)"));
+  EXPECT_NE(msg.find("robot.urdf:18: joint 'j3': closes a kinematic loop: its child link 'base' "
+                     "is also its ancestor (hint: a URDF is a tree: closed kinematic chains are "
+                     "not supported; remove one joint of the loop)"),
+            std::string::npos)
+      << msg;
+}
+
+TEST_F(UrdfErrors, LoopBesideTheTreeIsFound) {
+  // urdfdom accepts this one: 'base' is the only root, the loop link1 → link2 → link1 hangs on
+  // nothing.
+  const std::string msg =
+      loadError(R"(<robot name="x">
+  <link name="base"/><link name="link1">)" +
+                kGoodInertial + R"(</link><link name="link2">)" + kGoodInertial + R"(</link>
+  <joint name="j1" type="revolute"><parent link="link2"/><child link="link1"/></joint>
+  <joint name="j2" type="revolute"><parent link="link1"/><child link="link2"/></joint>
+</robot>
+)");
+  EXPECT_NE(msg.find("robot.urdf:4: joint 'j2': closes a kinematic loop: its child link 'link2' "
+                     "is also its ancestor"),
+            std::string::npos)
+      << msg;
+}
+
+TEST_F(UrdfErrors, JointWhoseChildIsItsParent) {
+  const std::string msg = loadError(arm(kGoodInertial, R"(<joint name="j2" type="revolute">
+    <parent link="link2"/><child link="link2"/><axis xyz="0 1 0"/>
+  </joint>)"));
+  EXPECT_NE(msg.find("robot.urdf:14: joint 'j2': link 'link2' is both its parent and its child "
+                     "(hint: a joint connects two different links)"),
+            std::string::npos)
+      << msg;
+}
+
+TEST_F(UrdfErrors, LinkWithTwoParentJoints) {
+  const std::string msg = loadError(arm(kGoodInertial, kGoodJoint, R"(
+  <joint name="j3" type="fixed"><parent link="base"/><child link="link2"/></joint>)"));
+  EXPECT_NE(msg.find("robot.urdf:18: joint 'j3': link 'link2' is already the child of joint 'j2' "
+                     "on line 14 (hint: a URDF is a tree: closed kinematic chains are not "
+                     "supported; give each link one parent joint)"),
+            std::string::npos)
+      << msg;
+}
+
+TEST(UrdfDeepChain, TenThousandLinksLoad) {
+  // The tree is walked with an explicit stack and M(q) is checked without forming it: a chain this
+  // deep overflowed the call stack.
+  constexpr int kLinks = 10000;
+  std::ostringstream xml;
+  xml << "<robot name=\"chain\"><link name=\"l0\"/>\n";
+  for (int k = 1; k <= kLinks; ++k) {
+    xml << "<link name=\"l" << k << "\"><inertial><mass value=\"1\"/><inertia ixx=\"1e-4\" "
+        << "iyy=\"1e-4\" izz=\"1e-4\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\n"
+        << "<joint name=\"j" << k << "\" type=\"revolute\"><parent link=\"l" << k - 1
+        << "\"/><child link=\"l" << k << "\"/><origin xyz=\"0 0 0.01\"/><axis xyz=\"0 1 0\"/>"
+        << "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n";
+  }
+  xml << "</robot>\n";
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "cosmos_urdf_test_deep_chain.urdf";
+  std::ofstream(path) << xml.str();
+  const Model model = loadUrdf(path.string());
+  std::filesystem::remove(path);
+  EXPECT_EQ(model.nq, kLinks);
+  EXPECT_EQ(model.nbodies, kLinks + 1);
+  EXPECT_EQ(model.parent[kLinks], kLinks - 1);
+  EXPECT_EQ(model.jointName[kLinks], "j10000");
+  EXPECT_EQ(model.frames.size(), static_cast<std::size_t>(kLinks + 1));
 }
 
 }  // namespace
