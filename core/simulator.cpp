@@ -1,5 +1,6 @@
 #include "core/simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -101,6 +102,7 @@ void Plant::reset(const VectorX& q, const VectorX& v, double t) {
   t0_ = t;
   steps_ = 0;
   saturations_ = 0;
+  limitStops_ = 0;
   tauApplied_.setZero();
   acceleration_.setZero();
   rng_.seed(options_.seed);
@@ -122,6 +124,27 @@ long Plant::saturateCommand(const VectorX& tauCommand) {
       }
     }
     tauApplied_[k] = tk;
+  }
+  return n;
+}
+
+long Plant::applyJointStops() {
+  // Inelastic stops (simulator.hpp): back onto the limit, the velocity into it zeroed.
+  long n = 0;
+  for (int i = 1; i < model_.nbodies; ++i) {
+    if (model_.jointType[i] == JointType::Floating) continue;
+    const int iq = model_.idxQ[i];
+    double& q = qNext_[iq];
+    double& v = vNext_[model_.idxV[i]];
+    if (q > model_.upperPosition[iq]) {
+      q = model_.upperPosition[iq];
+      v = std::min(v, 0.0);
+      ++n;
+    } else if (q < model_.lowerPosition[iq]) {
+      q = model_.lowerPosition[iq];
+      v = std::max(v, 0.0);
+      ++n;
+    }
   }
   return n;
 }
@@ -201,6 +224,9 @@ StepStatus Plant::step(const VectorX& tauCommand) {
   const bool ok =
       options_.integrator == Integrator::RungeKutta4 ? stepRungeKutta4() : stepSemiImplicitEuler();
   if (!ok || !qNext_.allFinite() || !vNext_.allFinite()) return StepStatus::NonFinite;
+  // Checked before the stops, so that a joint slamming into one is reported too.
+  if ((vNext_.array().abs() > kDivergenceSpeed).any()) return StepStatus::Diverged;
+  limitStops_ += applyJointStops();
   acceleration_ = kv_[0];
   q_.swap(qNext_);
   v_.swap(vNext_);

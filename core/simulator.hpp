@@ -23,6 +23,23 @@
 //   [·,·] the se(3) bracket crossMotion, zero on the joint coordinates). It is plain RK4 on a
 //   fixed-base robot; the bracket terms keep it fourth order on the floating base.
 //
+// Joint stops: the position limits of revolute and prismatic joints are hard stops. After each
+// integration step a joint the step carried past a limit is put back on it and its velocity into
+// the limit is zeroed: a perfectly inelastic stop (restitution 0). The stop acts on that joint
+// alone: there is no impact impulse or constraint torque through M⁻¹, so the other joints keep
+// their velocities and, while a joint rests on its stop, move as if it were free to accelerate
+// into it. Exact for one joint, an approximation for coupled ones (an active-set constrained
+// q̈ would be the physical model); it keeps every joint in its range. Continuous joints and the
+// floating base have no limits, hence no stops.
+//
+// Divergence: a step is refused as Diverged when a joint speed would exceed
+// Plant::kDivergenceSpeed = 1000 rad/s (m/s): ~10 000 rpm, beyond any robot joint, and a radian per
+// step at the default 1 ms, where the step no longer resolves the motion. An unstable loop grows
+// exponentially and passes it within a few steps, long before it overflows. Not 10 × the URDF
+// velocity limit: the plant has no drive speed limit, and the rigid-body dynamics under the URDF's
+// own effort limits passes that within milliseconds (the Panda at q = 0 under saturated torques:
+// joint 3 at 10 × its limit after 3 ms), which is no divergence.
+//
 // Rates (khatib §3, §7): the plant steps at dt; RateSchedule tells the loop on which physics ticks
 // the servo and the dynamic coefficients are due — the COSMOS two-level architecture ran the servo
 // at 225 Hz and the coefficients at 100 Hz.
@@ -69,6 +86,7 @@ struct PlantOptions {
 enum class StepStatus {
   Ok,
   NonFinite,  ///< q̈ or the new state was not finite: the state was left unchanged
+  Diverged,   ///< a joint speed exceeded Plant::kDivergenceSpeed: the state was left unchanged
 };
 
 /// Servo and coefficient-update rates of the control loop (khatib §3, §7).
@@ -110,17 +128,21 @@ class RateSchedule {
 /// and seed give a bit-identical trajectory.
 class Plant {
  public:
+  /// The joint speed past which a step is Diverged [rad/s], [m/s] (see the top of this file).
+  static constexpr double kDivergenceSpeed = 1e3;
+
   /// Copies the model. Starts at the neutral configuration at rest, t = 0. Throws
   /// std::invalid_argument for inconsistent options (dt ≤ 0, friction of the wrong size or
   /// negative, negative noise, a push on a body that does not exist or with end < start).
   Plant(const Model& model, const PlantOptions& options);
 
-  /// Restarts at (q, v) (sizes nq, nv) and time t [s]; the saturation count and the noise
-  /// generator restart too (reseeded with options.seed). Throws std::invalid_argument on sizes.
+  /// Restarts at (q, v) (sizes nq, nv) and time t [s]; the saturation and stop counts and the noise
+  /// generator restart too (reseeded with options.seed). Throws std::invalid_argument on sizes. A
+  /// joint outside its limits is put on them by the next step.
   void reset(const VectorX& q, const VectorX& v, double t = 0.0);
 
-  /// One physics step of dt with tauCommand (size nv) [N·m], [N] held over the step. On NonFinite
-  /// the state, the time and the saturation count are unchanged.
+  /// One physics step of dt with tauCommand (size nv) [N·m], [N] held over the step, then the joint
+  /// stops. On NonFinite or Diverged the state, the time and the counts are unchanged.
   StepStatus step(const VectorX& tauCommand);
 
   /// The state as the sensors see it: q ⊕ n_q (n_q ∈ ℝ^nv, so a floating base's quaternion stays
@@ -137,6 +159,8 @@ class Plant {
   const VectorX& acceleration() const { return acceleration_; }
   /// Joint-ticks whose command exceeded the effort limit since the last reset.
   long saturations() const { return saturations_; }
+  /// Joint-steps on which a joint stop acted (a joint put back on its limit) since the last reset.
+  long limitStops() const { return limitStops_; }
   const Model& model() const { return model_; }
   const PlantOptions& options() const { return options_; }
   /// The plant's workspace: after step() it holds the last dynamics evaluation (not necessarily at
@@ -151,6 +175,8 @@ class Plant {
   bool stepRungeKutta4();
   /// Saturates tauCommand into tauApplied_; returns the number of joints that saturated.
   long saturateCommand(const VectorX& tauCommand);
+  /// The joint stops on (qNext_, vNext_); returns the number of joints put back on a limit.
+  long applyJointStops();
 
   Model model_;
   PlantOptions options_;
@@ -159,6 +185,7 @@ class Plant {
   double t0_ = 0.0;
   long steps_ = 0;
   long saturations_ = 0;
+  long limitStops_ = 0;
   VectorX tauApplied_, tau_, acceleration_;
   std::vector<char> pushActive_;  ///< per push: acts during the current step
   bool anyPushActive_ = false;

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -37,7 +38,16 @@ struct EnergyRun {
   double peakKinetic = 0.0;  ///< max_t T(t) [J]: the energy scale of the motion
 };
 
-// Zero torque from a random state (seeded), effort limits off.
+// The model with its position limits removed: the plant's joint stops, inelastic, would take
+// energy out of the free motion the energy checks measure.
+Model withoutStops(Model model) {
+  model.lowerPosition.setConstant(-std::numeric_limits<double>::infinity());
+  model.upperPosition.setConstant(std::numeric_limits<double>::infinity());
+  return model;
+}
+
+// Zero torque from a random state (seeded, within the joint limits), effort limits and joint stops
+// off.
 EnergyRun runUnactuated(const Model& model, Integrator integrator, double dt, double duration,
                         const VectorX& friction = {}, std::vector<double>* energies = nullptr) {
   PlantOptions options;
@@ -45,7 +55,7 @@ EnergyRun runUnactuated(const Model& model, Integrator integrator, double dt, do
   options.integrator = integrator;
   options.limitEffort = false;
   options.viscousFriction = friction;
-  Plant plant(model, options);
+  Plant plant(withoutStops(model), options);
   std::mt19937 rng(3);
   const VectorX q0 = test::randomConfiguration(model, rng);
   const VectorX v0 = test::randomVector(model.nv, rng, 1.0);
@@ -81,6 +91,20 @@ Model freeBody() {
   const Matrix3 Ic = Vector3(0.1, 0.3, 0.35).asDiagonal();
   model.addBody(0, JointType::Floating, Vector3::Zero(), SE3{},
                 Inertia::fromMassComInertia(2.0, Vector3(0.1, -0.05, 0.2), Ic), "box", "free");
+  return model;
+}
+
+// A rod pendulum about y: m = 1 kg at 0.5 m along x, so q > 0 lowers it under gravity −z, with
+// position limits [lower, upper] (infinite: a continuous joint).
+Model pendulum(double lower, double upper) {
+  Model model;
+  JointLimits limits;
+  limits.lower = lower;
+  limits.upper = upper;
+  const Matrix3 Ic = Vector3(1e-4, 0.02, 0.02).asDiagonal();
+  model.addBody(0, JointType::Revolute, Vector3::UnitY(), SE3{},
+                Inertia::fromMassComInertia(1.0, Vector3(0.5, 0.0, 0.0), Ic), "rod", "hinge",
+                limits);
   return model;
 }
 
@@ -207,6 +231,95 @@ TEST(SimulatorSaturation, DisabledPassesTheCommandThrough) {
   ASSERT_EQ(plant.step(command), StepStatus::Ok);
   EXPECT_EQ(plant.appliedTorque(), command);
   EXPECT_EQ(plant.saturations(), 0);
+}
+
+TEST(SimulatorJointStops, PendulumFallsOntoItsStopAndRestsThere) {
+  // From rest at the lower limit, gravity swings it onto the upper one: the inelastic stop puts it
+  // back on the limit and zeroes the speed into it, every step from the impact on (exact: the stop
+  // copies the limit).
+  const Model model = pendulum(-0.5, 0.5);
+  for (Integrator integrator : {Integrator::SemiImplicitEuler, Integrator::RungeKutta4}) {
+    SCOPED_TRACE(integrator == Integrator::RungeKutta4 ? "RK4" : "semi-implicit Euler");
+    PlantOptions options;
+    options.integrator = integrator;
+    Plant plant(model, options);
+    plant.reset(VectorX::Constant(1, -0.5), VectorX::Zero(1));
+    const VectorX zero = VectorX::Zero(1);
+    long onStop = 0;
+    for (int k = 0; k < 1000; ++k) {
+      ASSERT_EQ(plant.step(zero), StepStatus::Ok);
+      ASSERT_LE(plant.q()[0], 0.5) << "step " << k;
+      if (plant.q()[0] == 0.5) {
+        ASSERT_EQ(plant.v()[0], 0.0) << "step " << k;
+        ++onStop;
+      }
+    }
+    EXPECT_GT(onStop, 500);  // the swing takes ~0.3 s; then it stays
+    EXPECT_EQ(plant.limitStops(), onStop);
+    plant.reset(VectorX::Zero(1), VectorX::Zero(1));
+    EXPECT_EQ(plant.limitStops(), 0);
+  }
+}
+
+TEST(SimulatorJointStops, ArmDrivenHardIntoItsLimitsNeverPassesThem) {
+  // Planar arm (no gravity torque), every joint pushed at its full 50 N·m effort, alternately
+  // towards its upper and lower limit, for 2 s: checked on every step.
+  const Model model = test::loadRobot("planar3.urdf");
+  for (Integrator integrator : {Integrator::SemiImplicitEuler, Integrator::RungeKutta4}) {
+    SCOPED_TRACE(integrator == Integrator::RungeKutta4 ? "RK4" : "semi-implicit Euler");
+    PlantOptions options;
+    options.integrator = integrator;
+    Plant plant(model, options);
+    const VectorX command = Vector3(1.0, -1.0, 1.0).cwiseProduct(model.effortLimit);
+    for (int k = 0; k < 2000; ++k) {
+      ASSERT_EQ(plant.step(command), StepStatus::Ok) << "step " << k;
+      for (int j = 0; j < model.nv; ++j) {
+        ASSERT_GE(plant.q()[j], model.lowerPosition[j]) << "joint " << j << ", step " << k;
+        ASSERT_LE(plant.q()[j], model.upperPosition[j]) << "joint " << j << ", step " << k;
+      }
+    }
+    EXPECT_GT(plant.limitStops(), 0);
+    // It comes to rest on a stop of every joint; which one is the coupling's doing (joint 1 ends on
+    // its lower stop: the stops give no constraint torque, see simulator.hpp).
+    for (int j = 0; j < model.nv; ++j) {
+      EXPECT_TRUE(plant.q()[j] == model.lowerPosition[j] || plant.q()[j] == model.upperPosition[j])
+          << "joint " << j << " at " << plant.q()[j];
+      EXPECT_EQ(plant.v()[j], 0.0) << "joint " << j;
+    }
+  }
+}
+
+TEST(SimulatorStatus, HugeTorqueIsDivergedOnTheFirstStep) {
+  // 1e9 N·m (effort limits off) on the arm's last joint: q̇ would pass kDivergenceSpeed in the
+  // step, which is refused, the state left as it was.
+  const Model model = test::loadRobot("planar3.urdf");
+  for (Integrator integrator : {Integrator::SemiImplicitEuler, Integrator::RungeKutta4}) {
+    PlantOptions options;
+    options.integrator = integrator;
+    options.limitEffort = false;
+    Plant plant(model, options);
+    const VectorX q = Vector3(0.1, 0.2, 0.3), v = Vector3(0.5, -0.5, 0.5);
+    plant.reset(q, v);
+    EXPECT_EQ(plant.step(Vector3(0.0, 0.0, 1e9)), StepStatus::Diverged);
+    EXPECT_TRUE(bitIdentical(plant.q(), q));
+    EXPECT_TRUE(bitIdentical(plant.v(), v));
+    EXPECT_EQ(plant.time(), 0.0);
+    EXPECT_EQ(plant.step(VectorX::Zero(3)), StepStatus::Ok);  // and it carries on
+  }
+}
+
+TEST(SimulatorStatus, DivergedExactlyPastTheSpeedBound) {
+  // A continuous joint (no stop, no velocity limit) spinning freely without gravity keeps its
+  // speed: just under the bound steps on, just over it is Diverged.
+  Model model =
+      pendulum(-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
+  model.gravity.setZero();
+  Plant plant(model, PlantOptions{});
+  const VectorX zero = VectorX::Zero(1);
+  plant.reset(zero, VectorX::Constant(1, 0.999 * Plant::kDivergenceSpeed));
+  EXPECT_EQ(plant.step(zero), StepStatus::Ok);
+  plant.reset(zero, VectorX::Constant(1, -1.001 * Plant::kDivergenceSpeed));
+  EXPECT_EQ(plant.step(zero), StepStatus::Diverged);
 }
 
 // World linear momentum m ċ_W = m R (v + ω × c) of the free body (v, ω body-frame twist at the
