@@ -19,6 +19,7 @@
 #include "core/kinematics.hpp"
 #include "core/trajectory.hpp"
 #include "core/urdf.hpp"
+#include "planner/goal_sequencer.hpp"
 #include "planner/ik.hpp"
 
 namespace cosmos {
@@ -782,6 +783,19 @@ void parsePlanner(Parser& P, const WorldNode& node, PlannerSpec& s) {
   P.number(r, "waypoint_tolerance", s.waypointTolerance, Bound::Positive, "[rad]");
   P.number(r, "stall_progress", s.stallProgress, Bound::Positive, "[rad]");
   P.number(r, "goal_range_fraction", s.goalRangeFraction, Bound::NonNegative);
+  // The planner's own ranges (planner/ checkPlannerOptions, checkWaypointStep), at their key: the
+  // element "planner time limit" is the key time_limit. An unknown algorithm is reported above.
+  const std::vector<std::string>& known = plannerNames();
+  if (std::find(known.begin(), known.end(), s.options.algorithm) == known.end()) return;
+  try {
+    checkPlannerOptions(s.options);
+    checkWaypointStep(s.waypointStep);
+  } catch (const LoadError& e) {
+    std::string key = e.element().substr(e.element().find(' ') + 1);
+    std::replace(key.begin(), key.end(), ' ', '_');
+    const WorldNode* at = node.isMap() ? node.find(key) : nullptr;
+    P.problems().add(at != nullptr ? at->where : node.where, "planner." + key + ": " + e.reason());
+  }
 }
 
 void parseTrajectory(Parser& P, const WorldNode& node, TrajectorySpec& t) {

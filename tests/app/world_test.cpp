@@ -365,6 +365,21 @@ TEST_F(WorldFiles, PlannerSectionAndJointGoals) {
   EXPECT_EQ(problemsOf(bad), expected);
 }
 
+TEST_F(WorldFiles, PlannerSettingsOutOfTheirRanges) {
+  const std::string path = write(
+      "p.yaml", pumaWorld("planner: {resolution: 1e-9, time_limit: 1e6, waypoint_step: 1e-9}\n"));
+  // One problem at a time from the planner's checks: the first out-of-range setting.
+  EXPECT_EQ(problemsOf(path),
+            std::vector<std::string>{path + ":12:41: planner.time_limit: is 1e+06 s (must be in "
+                                            "(0, 86400] s)"});
+  const std::string fine = write("f.yaml", pumaWorld("planner: {resolution: 1e-9}\n"));
+  EXPECT_EQ(problemsOf(fine), std::vector<std::string>{fine + ":12:23: planner.resolution: is "
+                                                              "1e-09 rad (must be finite and ≥ "
+                                                              "1e-06 rad)"});
+  // A tiny waypoint step is no longer a problem: a route yields at most 1000 intermediate goals.
+  EXPECT_NO_THROW(loadWorld(write("w.yaml", pumaWorld("planner: {waypoint_step: 1e-9}\n"))));
+}
+
 TEST_F(WorldFiles, MissingAndWronglyTypedSections) {
   const std::string path = write("m.yaml",
                                  "robot: {frame: flange}\n"
