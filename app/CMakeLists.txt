@@ -17,6 +17,7 @@ add_library(cosmos_app
   tracking.cpp
   world.cpp
   world_node.cpp
+  world_yaml.cpp
 )
 find_package(Threads REQUIRED)
 target_link_libraries(cosmos_app PUBLIC cosmos_core cosmos_collision cosmos_fields cosmos_planner

@@ -438,6 +438,20 @@ std::string junitXml(const BatchReport& report) {
   return s.str();
 }
 
+std::string reportPageHead(const std::string& title) {
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+         "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" +
+         escapeMarkup(title) +
+         "</title>\n<style>\n"
+         "body{font:14px/1.45 system-ui,sans-serif;color:#1d2330;margin:24px auto;max-width:1100px;"
+         "padding:0 16px}\n"
+         "table{border-collapse:collapse;margin:12px 0}th,td{padding:4px 10px;border-bottom:1px "
+         "solid #e3e6eb;text-align:right}\n"
+         "th{background:#f4f5f7}td.name,th.name{text-align:left}code{font-size:12px}\n"
+         ".pass{color:#2e8b57}.fail{color:#c0392b}.note{color:#5c6577}\n</style>\n</head>\n"
+         "<body>\n";
+}
+
 std::string batchReportHtml(const BatchReport& report, const std::map<int, std::string>& replays,
                             int replayLimit) {
   const auto e = [](const std::string& text) { return escapeMarkup(text); };
@@ -447,15 +461,7 @@ std::string batchReportHtml(const BatchReport& report, const std::map<int, std::
   const int expected = static_cast<int>(
       shardRuns(report.totalRuns, report.options.shardIndex, report.options.shardCount).size());
   std::ostringstream s;
-  s << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-    << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-    << "<title>COSMOS batch — " << report.runs.size() << " runs</title>\n<style>\n"
-    << "body{font:14px/1.45 system-ui,sans-serif;color:#1d2330;margin:24px auto;max-width:1100px;"
-       "padding:0 16px}\n"
-    << "table{border-collapse:collapse;margin:12px 0}th,td{padding:4px 10px;border-bottom:1px "
-       "solid #e3e6eb;text-align:right}\n"
-    << "th{background:#f4f5f7}td.name,th.name{text-align:left}code{font-size:12px}\n"
-    << ".pass{color:#2e8b57}.fail{color:#c0392b}.note{color:#5c6577}\n</style>\n</head>\n<body>\n";
+  s << reportPageHead("COSMOS batch — " + std::to_string(report.runs.size()) + " runs");
   s << "<h1>COSMOS batch</h1>\n<p id=\"batch-summary\">" << report.runs.size() << " runs";
   if (static_cast<int>(report.runs.size()) < expected)
     s << " of " << expected << " (" << expected - static_cast<int>(report.runs.size())

@@ -92,6 +92,10 @@ std::string batchRunsCsv(const BatchReport& report);
 /// prefixed by its index when two worlds of the batch share a name.
 std::string runFileStem(const BatchReport& report, const BatchRun& run);
 
+/// The start of a report page up to <body>: the title (escaped) and the inline style of the batch
+/// report (tables, .pass / .fail colours, .note), shared by the MotionBenchMaker failure index.
+std::string reportPageHead(const std::string& title);
+
 /// The report as one self-contained HTML page (inline style, no script): the per-world table
 /// (runs, as expected, rate, collisions, clearance p5 / p50, time to goal p50 / p95) and every
 /// run not as expected with its reason, the command that reproduces it and, when `replays` has

@@ -1,14 +1,23 @@
 #include "app/benchmark_command.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <set>
 #include <sstream>
 
+#include "app/atomic_file.hpp"
+#include "app/batch.hpp"
 #include "app/episode.hpp"
+#include "app/format.hpp"
 #include "app/parallel.hpp"
+#include "app/replay.hpp"
+#include "app/run_file.hpp"
+#include "app/world_yaml.hpp"
 #include "core/error.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"
@@ -104,8 +113,11 @@ std::string millimetres(double m) {
 
 constexpr const char* kPandaHandFrame = "panda_hand_tcp";
 
-MbmClosedLoopOutcome runClosedLoop(const WorldSpec& world) {
-  Episode episode(world);
+// The episode of a problem; with a replay page, recorded and, when it fails, written there.
+MbmClosedLoopOutcome runClosedLoop(const WorldSpec& world, const std::string& replayPage) {
+  EpisodeOptions options;
+  options.record = !replayPage.empty();
+  Episode episode(world, options);
   const EpisodeResult r = episode.run();
   MbmClosedLoopOutcome o;
   o.run = true;
@@ -118,7 +130,30 @@ MbmClosedLoopOutcome runClosedLoop(const WorldSpec& world) {
   o.stalls = r.stalls;
   o.planningTime = r.planningTime;
   if (!r.failures.empty()) o.failure = r.failures.front();
+  o.planned =
+      std::any_of(r.plans.begin(), r.plans.end(), [](const PlanRecord& p) { return p.success; });
+  if (options.record && !r.success) {
+    writeReplayHtml(replaySceneOfRun(runDocument(episode, r), world.file), replayPage);
+    o.replay = std::filesystem::path(replayPage).filename().string();
+  }
   return o;
+}
+
+// Each selected problem as DIR/STEM.yaml, read back by loadWorld; one it refuses is removed.
+void exportWorlds(const std::vector<WorldSpec>& worlds, const std::vector<std::string>& stems,
+                  const std::string& dir, MbmBenchmarkReport& report) {
+  std::filesystem::create_directories(dir);
+  for (std::size_t k = 0; k < worlds.size(); ++k) {
+    const std::string file = (std::filesystem::path(dir) / (stems[k] + ".yaml")).string();
+    writeFileAtomically(file, worldYaml(worlds[k]));
+    try {
+      loadWorld(file);
+      ++report.worldsExported;
+    } catch (const WorldError& e) {
+      std::filesystem::remove(file);
+      report.worldsNotExported.push_back(worlds[k].name + ": " + e.problems().front().message);
+    }
+  }
 }
 
 std::vector<MbmClosedLoopSummary> summarizeClosedLoop(const MbmBenchmarkReport& report) {
@@ -147,6 +182,43 @@ std::vector<MbmClosedLoopSummary> summarizeClosedLoop(const MbmBenchmarkReport& 
 }
 
 }  // namespace
+
+std::string mbmFileStem(const std::string& family, const std::string& id) {
+  const std::string prefix = family + "/";
+  std::string stem = family + "_" + (id.rfind(prefix, 0) == 0 ? id.substr(prefix.size()) : id);
+  for (char& c : stem)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != '_') c = '_';
+  return stem;
+}
+
+const std::vector<std::pair<std::string, std::string>>& pandaSrdfDisabledPairs() {
+  static const std::vector<std::pair<std::string, std::string>> pairs = {
+      {"panda_link0", "panda_link1"},       {"panda_link0", "panda_link2"},
+      {"panda_link0", "panda_link3"},       {"panda_link0", "panda_link4"},
+      {"panda_link1", "panda_link2"},       {"panda_link1", "panda_link3"},
+      {"panda_link1", "panda_link4"},       {"panda_link2", "panda_link3"},
+      {"panda_link2", "panda_link4"},       {"panda_link2", "panda_link6"},
+      {"panda_link3", "panda_link4"},       {"panda_link3", "panda_link5"},
+      {"panda_link3", "panda_link6"},       {"panda_link3", "panda_link7"},
+      {"panda_link4", "panda_link5"},       {"panda_link4", "panda_link6"},
+      {"panda_link4", "panda_link7"},       {"panda_link5", "panda_link6"},
+      {"panda_link6", "panda_link7"},       {"panda_hand", "panda_leftfinger"},
+      {"panda_hand", "panda_rightfinger"},  {"panda_leftfinger", "panda_rightfinger"},
+      {"panda_hand", "panda_link3"},        {"panda_hand", "panda_link4"},
+      {"panda_hand", "panda_link6"},        {"panda_hand", "panda_link7"},
+      {"panda_leftfinger", "panda_link3"},  {"panda_leftfinger", "panda_link4"},
+      {"panda_leftfinger", "panda_link6"},  {"panda_leftfinger", "panda_link7"},
+      {"panda_link3", "panda_rightfinger"}, {"panda_link4", "panda_rightfinger"},
+      {"panda_link6", "panda_rightfinger"}, {"panda_link7", "panda_rightfinger"}};
+  return pairs;
+}
+
+std::string mbmFailureKind(const MbmClosedLoopOutcome& o) {
+  if (o.success) return "";
+  if (o.collided) return "collided";
+  if (!o.planned) return "no plan";
+  return o.stalls > 0 ? "stalled" : "not reached";
+}
 
 WorldSpec mbmProblemWorld(const MbmProblem& problem, const std::string& urdf,
                           const std::vector<std::pair<std::string, std::string>>& disabledPairs,
@@ -205,8 +277,26 @@ WorldSpec mbmProblemWorld(const MbmProblem& problem, const std::string& urdf,
 
 std::vector<std::string> loadMbmFamilyNames(const std::string& dir) {
   const std::string file = dir + "/index.json";
-  const json index = readJson(file);
   std::vector<std::string> names;
+  if (!std::filesystem::exists(file)) {
+    if (!std::filesystem::is_directory(dir))
+      throw LoadError(dir, 0, "", "no such folder",
+                      "give the MotionBenchMaker folder, e.g. shared/benchmarks/mbm");
+    std::error_code error;
+    for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
+      const std::filesystem::path& path = entry.path();
+      if (path.extension() != ".json" || !entry.is_regular_file()) continue;
+      const json doc = readJson(path.string());
+      if (doc.is_object() && doc.value("format", "") == "mbm-neutral-json/1")
+        names.push_back(path.stem().string());
+    }
+    if (error || names.empty())
+      throw LoadError(dir, 0, "", "no index.json and no MotionBenchMaker family file",
+                      "a family file FAMILY.json has \"format\": \"mbm-neutral-json/1\"");
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+  const json index = readJson(file);
   for (const auto& [name, entry] :
        field(index, "families", json::value_t::object, file, "index").items())
     names.push_back(name);
@@ -270,15 +360,30 @@ MbmBenchmarkReport runMbmBenchmark(const MbmBenchmarkOptions& options,
                                    const std::function<void(int, int)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   checkPlannerOptions(options.planner);
+  if (!options.html.empty()) {
+    if (!options.closedLoop)
+      throw LoadError(options.html, 0, "--html",
+                      "replay pages are of closed-loop runs, and --plan-only runs none",
+                      "drop --plan-only");
+    checkReplayPagePath(options.html + "/index.html");
+  }
+  MbmBenchmarkReport report;
   const Model model = loadUrdf(options.robot);
   CollisionOptions collisionOptions;
-  collisionOptions.disabledLinkPairs = loadMbmDisabledPairs(options.dir + "/panda_spheres.json");
+  const std::string spheres = options.dir + "/panda_spheres.json";
+  report.disabledPairsFromFile = std::filesystem::exists(spheres);
+  collisionOptions.disabledLinkPairs =
+      report.disabledPairsFromFile ? loadMbmDisabledPairs(spheres) : pandaSrdfDisabledPairs();
   const CollisionModel robot = loadCollisionModel(model, options.robot, collisionOptions);
   if (options.closedLoop && !(options.duration > 0.0))
     throw LoadError("", 0, "--duration", "the closed-loop duration must be > 0 s");
+  const std::string validity = options.dir + "/validity.json";
+  report.validityFromFile = std::filesystem::exists(validity);
   const std::map<std::string, MbmReferenceValidity> reference =
-      loadMbmValidity(options.dir + "/validity.json");
+      report.validityFromFile ? loadMbmValidity(validity)
+                              : std::map<std::string, MbmReferenceValidity>{};
 
+  report.familiesFromIndex = std::filesystem::exists(options.dir + "/index.json");
   std::vector<std::string> families = loadMbmFamilyNames(options.dir);
   if (!options.family.empty()) {
     if (std::find(families.begin(), families.end(), options.family) == families.end()) {
@@ -305,9 +410,28 @@ MbmBenchmarkReport runMbmBenchmark(const MbmBenchmarkOptions& options,
     }
   }
 
-  // Problems are independent: workers take them in turn (one planner and episode per problem).
-  MbmBenchmarkReport report;
   const int total = static_cast<int>(problems.size());
+  std::vector<std::string> stems;
+  std::set<std::string> distinct;
+  for (int k = 0; k < total; ++k) {
+    stems.push_back(mbmFileStem(problems[k].family, problems[k].id));
+    if (!distinct.insert(stems.back()).second &&
+        (!options.html.empty() || !options.exportWorlds.empty()))
+      throw LoadError(problemFiles[k], 0, "problem '" + problems[k].id + "'",
+                      "another problem has the file name " + stems.back(),
+                      "give every problem its own id");
+  }
+  if (!options.exportWorlds.empty()) {
+    std::vector<WorldSpec> worlds;
+    for (int k = 0; k < total; ++k)
+      worlds.push_back(mbmProblemWorld(problems[k], options.robot,
+                                       collisionOptions.disabledLinkPairs, options,
+                                       problemFiles[k]));
+    exportWorlds(worlds, stems, options.exportWorlds, report);
+  }
+  if (!options.html.empty()) std::filesystem::create_directories(options.html);
+
+  // Problems are independent: workers take them in turn (one planner and episode per problem).
   report.outcomes.resize(total);
   report.closedLoop.resize(total);
   parallelFor(
@@ -316,36 +440,46 @@ MbmBenchmarkReport runMbmBenchmark(const MbmBenchmarkOptions& options,
         report.outcomes[k] =
             planMbmProblem(model, robot, problems[k], options.planner, options.recheckResolution);
         if (options.closedLoop && !report.outcomes[k].skipped) {
-          report.closedLoop[k] = runClosedLoop(mbmProblemWorld(problems[k], options.robot,
-                                                               collisionOptions.disabledLinkPairs,
-                                                               options, problemFiles[k]));
+          report.closedLoop[k] = runClosedLoop(
+              mbmProblemWorld(problems[k], options.robot, collisionOptions.disabledLinkPairs,
+                              options, problemFiles[k]),
+              options.html.empty()
+                  ? ""
+                  : (std::filesystem::path(options.html) / (stems[k] + ".html")).string());
         }
       },
       progress);
-
-  for (const MbmOutcome& o : report.outcomes) {
-    const auto it = reference.find(o.id);
-    if (it == reference.end()) {
-      report.validityDisagreements.push_back(o.id + ": not in validity.json");
-      continue;
-    }
-    const std::pair<const char*, std::pair<bool, bool>> states[] = {
-        {"start", {o.startValid, it->second.startValid}},
-        {"goal", {o.goalValid, it->second.goalValid}}};
-    for (const auto& [name, verdicts] : states) {
-      ++report.validityStates;
-      if (verdicts.first == verdicts.second) {
-        ++report.validityAgreements;
-      } else {
-        report.validityDisagreements.push_back(
-            o.id + " " + name + ": ours " + (verdicts.first ? "valid" : "invalid") +
-            ", validity.json " + (verdicts.second ? "valid" : "invalid"));
+  if (report.validityFromFile) {
+    for (const MbmOutcome& o : report.outcomes) {
+      const auto it = reference.find(o.id);
+      if (it == reference.end()) {
+        report.validityDisagreements.push_back(o.id + ": not in validity.json");
+        continue;
+      }
+      const std::pair<const char*, std::pair<bool, bool>> states[] = {
+          {"start", {o.startValid, it->second.startValid}},
+          {"goal", {o.goalValid, it->second.goalValid}}};
+      for (const auto& [name, verdicts] : states) {
+        ++report.validityStates;
+        if (verdicts.first == verdicts.second) {
+          ++report.validityAgreements;
+        } else {
+          report.validityDisagreements.push_back(
+              o.id + " " + name + ": ours " + (verdicts.first ? "valid" : "invalid") +
+              ", validity.json " + (verdicts.second ? "valid" : "invalid"));
+        }
       }
     }
   }
   report.summaries = summarizeMbm(report.outcomes);
   report.closedLoopSummaries = summarizeClosedLoop(report);
   report.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!options.html.empty()) {
+    for (const MbmClosedLoopOutcome& c : report.closedLoop)
+      report.replaysWritten += c.replay.empty() ? 0 : 1;
+    writeFileAtomically((std::filesystem::path(options.html) / "index.html").string(),
+                        mbmFailuresHtml(report, options));
+  }
   return report;
 }
 
@@ -355,7 +489,24 @@ std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmark
   s << "MotionBenchMaker, OMPL " << p.algorithm << " (time limit " << p.timeLimit
     << " s, clearance " << p.clearance << " m, resolution " << p.resolution << " rad, "
     << (p.simplify ? (p.smooth ? "shortcut + B-spline" : "shortcut") : "no simplification")
-    << ", seed " << p.seed << ")\nrobot " << options.robot << "\n\n";
+    << ", seed " << p.seed << ")\nrobot " << options.robot << "\n";
+  if (!report.familiesFromIndex) {
+    s << "index.json not found in " << options.dir << ": the families of its family files (";
+    for (const MbmFamilySummary& f : report.summaries)
+      if (f.family != "all") s << (&f == report.summaries.data() ? "" : ", ") << f.family;
+    s << ")\n";
+  }
+  if (!report.disabledPairsFromFile)
+    s << "panda_spheres.json not found in " << options.dir
+      << ": self-collision pairs disabled as in the Panda SRDF (" << pandaSrdfDisabledPairs().size()
+      << " pairs, built in)\n";
+  if (!report.validityFromFile) {
+    int valid = 0;
+    for (const MbmOutcome& o : report.outcomes) valid += o.startValid && o.goalValid ? 1 : 0;
+    s << "validity.json not found in " << options.dir << ": start/goal validity computed (" << valid
+      << " of " << report.outcomes.size() << " valid)\n";
+  }
+  s << "\n";
   s << "times: wall clock of the whole query, median and 95th percentile; CPU: median thread CPU\n"
        "time (below the wall clock on a loaded machine); states: median states checked; recheck:\n"
        "paths with an invalid state when re-checked at the --recheck resolution\n\n";
@@ -387,8 +538,11 @@ std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmark
     }
     s << "\n";
   }
-  s << "\nvalidity.json (urdf_capsule): " << report.validityAgreements << " of "
-    << report.validityStates << " start/goal verdicts agree\n";
+  if (report.validityFromFile)
+    s << "\nvalidity.json (urdf_capsule): " << report.validityAgreements << " of "
+      << report.validityStates << " start/goal verdicts agree\n";
+  else
+    s << "\n";
   for (const std::string& d : report.validityDisagreements) s << "  disagrees: " << d << "\n";
   int failures = 0;
   for (const MbmOutcome& o : report.outcomes) {
@@ -400,11 +554,69 @@ std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmark
   for (std::size_t k = 0; k < report.outcomes.size(); ++k) {
     const MbmClosedLoopOutcome& c = report.closedLoop[k];
     if (c.run && !c.success)
-      s << "  closed loop failed " << report.outcomes[k].id << ": " << c.failure << " (" << c.plans
-        << " plans, " << c.stalls << " stalls)\n";
+      s << "  closed loop failed " << report.outcomes[k].id << " (" << mbmFailureKind(c)
+        << "): " << c.failure << " (" << c.plans << " plans, " << c.stalls << " stalls)\n";
   }
-  s << "planning failures: " << failures << "\nwall time " << std::fixed << std::setprecision(1)
-    << report.wallTime << " s\n";
+  s << "planning failures: " << failures << "\n";
+  if (!options.exportWorlds.empty()) {
+    s << "world files: " << report.worldsExported << " of " << report.outcomes.size()
+      << " problems written to " << options.exportWorlds << " (FAMILY_N.yaml)\n";
+    for (const std::string& n : report.worldsNotExported) s << "  not exported " << n << "\n";
+  }
+  if (!options.html.empty())
+    s << "replay pages: " << report.replaysWritten << " closed-loop failures written to "
+      << options.html << ", listed in "
+      << (std::filesystem::path(options.html) / "index.html").string() << "\n";
+  s << "wall time " << std::fixed << std::setprecision(1) << report.wallTime << " s\n";
+  return s.str();
+}
+
+std::string mbmFailuresHtml(const MbmBenchmarkReport& report, const MbmBenchmarkOptions& options) {
+  const auto e = [](const std::string& text) { return escapeMarkup(text); };
+  int runs = 0, failed = 0;
+  for (const MbmClosedLoopOutcome& c : report.closedLoop) {
+    runs += c.run ? 1 : 0;
+    failed += c.run && !c.success ? 1 : 0;
+  }
+  std::ostringstream s;
+  s << reportPageHead("COSMOS benchmark mbm — " + std::to_string(failed) + " closed-loop failures");
+  s << "<h1>MotionBenchMaker closed-loop failures</h1>\n<p id=\"summary\">" << failed << " of "
+    << runs << " closed-loop runs <b class=\"" << (failed == 0 ? "pass\">reached" : "fail\">failed")
+    << "</b> (problems of <code>" << e(options.dir) << "</code>, " << options.duration
+    << " s allowed, planner " << e(options.planner.algorithm) << "). Each page replays the run as "
+    << "the benchmark recorded it.</p>\n";
+  if (failed == 0) {
+    s << "<p id=\"failures\">Every closed-loop run reached its goal configuration without "
+         "contact.</p>\n";
+  } else {
+    s << "<table id=\"failures\">\n<tr><th class=\"name\">problem</th><th class=\"name\">why</th>"
+         "<th class=\"name\">first failed criterion</th><th>plans</th><th>stalls</th>"
+         "<th>min clearance [mm]</th><th class=\"name\">replay</th>"
+      << (options.exportWorlds.empty() ? "" : "<th class=\"name\">reproduce</th>") << "</tr>\n";
+    for (std::size_t k = 0; k < report.closedLoop.size(); ++k) {
+      const MbmClosedLoopOutcome& c = report.closedLoop[k];
+      if (!c.run || c.success) continue;
+      s << "<tr><td class=\"name\">" << e(report.outcomes[k].id) << "</td><td class=\"name\">"
+        << e(mbmFailureKind(c)) << "</td><td class=\"name\">" << e(c.failure) << "</td><td>"
+        << c.plans << "</td><td>" << c.stalls << "</td><td>" << fixed(1e3 * c.minClearance, 1)
+        << "</td><td class=\"name\">";
+      if (!c.replay.empty())
+        s << "<a class=\"replay\" href=\"" << e(c.replay) << "\">replay</a>";
+      else
+        s << "<span class=\"note\">—</span>";
+      s << "</td>";
+      if (!options.exportWorlds.empty()) {
+        const std::string world =
+            (std::filesystem::path(options.exportWorlds) /
+             (mbmFileStem(report.outcomes[k].family, report.outcomes[k].id) + ".yaml"))
+                .string();
+        s << "<td class=\"name\"><code>cosmos run " << e(world) << " --html OUT.html</code></td>";
+      }
+      s << "</tr>\n";
+    }
+    s << "</table>\n";
+  }
+  s << "</body>\n</html>\n";
   return s.str();
 }
 
@@ -455,7 +667,8 @@ nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmar
                     {"min_clearance", nullptr},
                     {"replans", nullptr},
                     {"stalls", nullptr},
-                    {"failure", nullptr}};
+                    {"failure", nullptr},
+                    {"failure_kind", nullptr}};
     if (c.run) {
       problem["closed_loop_success"] = c.success;
       problem["collided"] = c.collided;
@@ -464,6 +677,7 @@ nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmar
       problem["replans"] = c.replans;
       problem["stalls"] = c.stalls;
       problem["failure"] = c.failure.empty() ? json(nullptr) : json(c.failure);
+      problem["failure_kind"] = c.success ? json(nullptr) : json(mbmFailureKind(c));
     }
     problems.push_back(problem);
   }
@@ -473,7 +687,8 @@ nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmar
           {"problems", problems},
           {"skipped", skipped},
           {"validity",
-           {{"states", report.validityStates},
+           {{"source", report.validityFromFile ? "validity.json" : "computed"},
+            {"states", report.validityStates},
             {"agree", report.validityAgreements},
             {"disagreements", report.validityDisagreements}}},
           {"planner",

@@ -4,6 +4,13 @@
 // executed in closed loop: the problem as a world (mbmProblemWorld) run as an episode — planner
 // intermediate goals, FIRAS on every link, the khatib controller on the simulated Panda — reached
 // when every joint is within 0.05 rad of the goal for 0.2 s without any contact.
+//
+// Any folder of problems in the MotionBenchMaker neutral JSON format runs: index.json,
+// validity.json and panda_spheres.json are optional (the families are then the folder's family
+// files, the start/goal verdicts ours alone, the self-collision exclusions the Panda SRDF's), and
+// the report says so. Failures can be looked at: --html writes the replay page of every
+// closed-loop failure, recorded as it ran, and --export-worlds every problem as a world file that
+// `cosmos run` executes with the benchmark's closed loop.
 #pragma once
 
 #include <functional>
@@ -19,8 +26,8 @@
 namespace cosmos {
 
 struct MbmBenchmarkOptions {
-  std::string dir;     ///< the benchmark folder: index.json, FAMILY.json, panda_spheres.json,
-                       ///< validity.json
+  std::string dir;     ///< the benchmark folder: FAMILY.json files; optional index.json,
+                       ///< panda_spheres.json, validity.json
   std::string robot;   ///< URDF of the Panda with its hand (fingers fixed at MBM's 0.065 m)
   std::string family;  ///< only this family; empty: every family of index.json
   int limit = 0;       ///< the first N problems of each family; 0: all
@@ -34,7 +41,21 @@ struct MbmBenchmarkOptions {
   /// straight route is clear; auto goes straight to the goal then.
   PlannerMode closedLoopPlanner = PlannerMode::Always;
   double closedLoopClearance = 0.01;  ///< [m] planning clearance in closed loop
+  /// Folder for the replay pages of the closed-loop failures, mbmFileStem(…).html, and their
+  /// index.html (empty: none). The failing runs are recorded as they run (exact with any jobs).
+  std::string html;
+  /// Folder for every selected problem as a world file, mbmFileStem(…).yaml (empty: none).
+  std::string exportWorlds;
 };
+
+/// The file name stem of a problem's replay page and world file: FAMILY_N for the id FAMILY/N,
+/// FAMILY_ID otherwise, every character but letters, digits, '.', '-' and '_' as '_'.
+std::string mbmFileStem(const std::string& family, const std::string& id);
+
+/// The self-collision exclusions of the Panda SRDF (robowflex_resources / VAMP panda.srdf: its
+/// "Adjacent", "Never" and "Default" pairs), as panda_spheres.json lists them: used when a folder
+/// has no panda_spheres.json.
+const std::vector<std::pair<std::string, std::string>>& pandaSrdfDisabledPairs();
 
 /// A problem as a world: the Panda with its hand at the origin, the obstacles, start = q0, one
 /// joint-space goal (0.05 rad, 0.2 s dwell), the khatib pose task toward the hand's pose on the
@@ -55,7 +76,13 @@ struct MbmClosedLoopOutcome {
   int plans = 0, replans = 0, stalls = 0;
   double planningTime = 0.0;  ///< [s] planner calls in the episode
   std::string failure;        ///< the first failed criterion
+  bool planned = false;       ///< some planner call gave a route
+  std::string replay;         ///< its replay page, a file name in MbmBenchmarkOptions::html
 };
+
+/// Why a closed-loop run failed: "collided", "no plan" (no planner call gave a route), "stalled"
+/// or "not reached"; "" for a success.
+std::string mbmFailureKind(const MbmClosedLoopOutcome& outcome);
 
 /// Per-family closed-loop figures (the "all" row pools every problem).
 struct MbmClosedLoopSummary {
@@ -81,11 +108,19 @@ struct MbmBenchmarkReport {
   int validityStates = 0;  ///< start and goal states compared with validity.json
   int validityAgreements = 0;
   std::vector<std::string>
-      validityDisagreements;  ///< "ID start: ours valid, validity.json invalid"
-  double wallTime = 0.0;      ///< [s]
+      validityDisagreements;          ///< "ID start: ours valid, validity.json invalid"
+  double wallTime = 0.0;              ///< [s]
+  bool familiesFromIndex = true;      ///< false: no index.json, the folder's family files
+  bool validityFromFile = true;       ///< false: no validity.json, our verdicts only
+  bool disabledPairsFromFile = true;  ///< false: no panda_spheres.json, pandaSrdfDisabledPairs()
+  int worldsExported = 0;             ///< world files written (--export-worlds)
+  std::vector<std::string> worldsNotExported;  ///< "ID: why", a world cosmos validate refuses
+  int replaysWritten = 0;                      ///< replay pages written (--html)
 };
 
-/// The family names of DIR/index.json ("families" keys), in file order.
+/// The family names of DIR/index.json ("families" keys), in file order; without index.json, the
+/// stems of the DIR/*.json files whose "format" is "mbm-neutral-json/1", sorted. Throws LoadError
+/// when there are none.
 std::vector<std::string> loadMbmFamilyNames(const std::string& dir);
 /// The problems of one family file. Throws LoadError naming the file, the problem and the field.
 std::vector<MbmProblem> loadMbmFamily(const std::string& file);
@@ -95,11 +130,20 @@ std::vector<std::pair<std::string, std::string>> loadMbmDisabledPairs(const std:
 /// validity.json's `urdf_capsule` verdicts by problem id.
 std::map<std::string, MbmReferenceValidity> loadMbmValidity(const std::string& file);
 
-/// Loads, judges and plans every selected problem. `progress(done, total)` after each problem.
+/// Loads, judges and plans every selected problem and runs the valid ones in closed loop; writes
+/// the world files first (each read back by loadWorld: one it refuses, e.g. a goal outside the
+/// URDF's limits, is removed and listed), and the replay pages as the failures finish, then their
+/// index. `progress(done, total)` after each problem.
 MbmBenchmarkReport runMbmBenchmark(const MbmBenchmarkOptions& options,
                                    const std::function<void(int, int)>& progress = {});
 
-/// The per-family table, the validity comparison and the skipped problems, as plain text.
+/// The index of the replay pages (MbmBenchmarkOptions::html): every closed-loop failure with its
+/// kind, first failed criterion, plans, stalls, minimum clearance and a link to its page, on the
+/// batch report's page style (reportPageHead).
+std::string mbmFailuresHtml(const MbmBenchmarkReport& report, const MbmBenchmarkOptions& options);
+
+/// The optional files that were absent, the per-family table, the validity comparison, the
+/// skipped problems and failures, and the world files and replay pages written, as plain text.
 std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmarkOptions& options);
 
 /// {"families": {name: {"problems", "skipped", "plan_success", "plan_time_median",
@@ -108,7 +152,8 @@ std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmark
 /// "all": {…the same pooled…}, "problems": [{"id", "plan_success", "plan_time", "plan_cpu_time",
 /// "states_checked", "recheck_valid", "attempts", "closed_loop_success", "collided",
 /// "time_to_goal", "min_clearance", "replans", "stalls", "failure"}], "skipped": [{"id",
-/// "reason"}], "validity": {"states", "agree", "disagreements"}, "planner": {…options…}}. Times
+/// "reason"}], "validity": {"source" ("validity.json" or "computed"), "states", "agree",
+/// "disagreements"}, "planner": {…options…}}. Times
 /// in seconds, distances in metres; closed-loop keys are null when the closed loop was off.
 nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmarkOptions& options);
 

@@ -167,7 +167,11 @@ int main(int argc, char** argv) {
       "mbm",
       "MotionBenchMaker problems: OMPL plan success and planning time per family, and closed-loop "
       "execution (planner intermediate goals + FIRAS + khatib on the simulated Panda)");
-  mbm->add_option("dir", mbmOptions.dir, "Folder with index.json, FAMILY.json, validity.json")
+  mbm->add_option("dir", mbmOptions.dir,
+                  "Folder of MotionBenchMaker problems: FAMILY.json files (format "
+                  "mbm-neutral-json/1); index.json, validity.json and panda_spheres.json optional "
+                  "(absent: the folder's family files, validity computed, the Panda SRDF's "
+                  "self-collision pairs; the report says so)")
       ->required();
   mbm->add_option("--family", mbmOptions.family, "Only this family");
   mbm->add_option("--limit", mbmOptions.limit, "First N problems of each family (0: all)")
@@ -199,6 +203,18 @@ int main(int argc, char** argv) {
   mbm->add_option("--closed-loop-clearance", mbmOptions.closedLoopClearance,
                   "Closed loop: planning clearance [m] (0 when start or goal is closer)")
       ->check(CLI::NonNegativeNumber);
+  mbm->add_option("--html", mbmOptions.html,
+                  "Write the replay page of every closed-loop failure (not reached, collided, "
+                  "stalled, no plan) as DIR/FAMILY_N.html, recorded as it ran, and DIR/index.html "
+                  "listing them with their reasons")
+      ->type_name("DIR");
+  mbm->add_option("--export-worlds", mbmOptions.exportWorlds,
+                  "Write every selected problem (--family, --limit) as a world file "
+                  "DIR/FAMILY_N.yaml that cosmos run executes with this closed loop (robot, "
+                  "obstacles, start, goal, planner, fields, duration, success criteria); one "
+                  "that cosmos validate refuses (a goal outside the URDF's limits) is listed, not "
+                  "written")
+      ->type_name("DIR");
 
   std::vector<std::string> validateFiles;
   CLI::App* validate = app.add_subcommand(

@@ -752,6 +752,7 @@ void parsePlanner(Parser& P, const WorldNode& node, PlannerSpec& s) {
   P.number(r, "time_limit", s.options.timeLimit, Bound::Positive, "[s]");
   P.number(r, "clearance", s.options.clearance, Bound::NonNegative, "[m]");
   P.number(r, "resolution", s.options.resolution, Bound::Positive, "[rad]");
+  P.number(r, "verify_resolution", s.options.verifyResolution, Bound::NonNegative, "[rad]");
   P.number(r, "range", s.options.range, Bound::NonNegative, "[rad]");
   P.boolean(r, "simplify", s.options.simplify);
   P.boolean(r, "smooth", s.options.smooth);

@@ -1,7 +1,7 @@
 # Tests: one GoogleTest executable per module, run by CTest. Benchmarks are built here too but never
 # run by CTest: timing never decides a test.
 set(COSMOS_ROBOTS_DIR "${PROJECT_SOURCE_DIR}/worlds/robots")
-# The MotionBenchMaker problems (not in the repository): the planner's MBM test and benchmark.
+# The MotionBenchMaker problems (not in the repository): the planner's and the app's MBM tests.
 set(COSMOS_MBM_DIR "${PROJECT_SOURCE_DIR}/../shared/benchmarks/mbm" CACHE PATH
     "MotionBenchMaker problems folder (index.json, FAMILY.json, validity.json)")
 
@@ -62,12 +62,14 @@ if(COSMOS_BUILD_TESTS)
   add_executable(test_app allocation_counter.cpp app/dynamics_command_test.cpp
                           app/compare_command_test.cpp app/world_test.cpp app/episode_test.cpp
                           app/run_command_test.cpp app/batch_test.cpp app/worlds_test.cpp
-                          app/planner_episode_test.cpp app/atomic_file_test.cpp)
+                          app/planner_episode_test.cpp app/atomic_file_test.cpp
+                          app/world_yaml_test.cpp app/mbm_command_test.cpp)
   target_link_libraries(test_app PRIVATE cosmos_app GTest::gtest_main)
   target_include_directories(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_app PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
                                                COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
-                                               COSMOS_EXE="$<TARGET_FILE:cosmos>")
+                                               COSMOS_EXE="$<TARGET_FILE:cosmos>"
+                                               COSMOS_MBM_DIR="${COSMOS_MBM_DIR}")
   add_dependencies(test_app cosmos)
   gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60)
 

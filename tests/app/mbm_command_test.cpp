@@ -1,0 +1,191 @@
+// `cosmos benchmark mbm` on any folder of MotionBenchMaker problems, and the tools to look at its
+// failures. A folder written here (one family file; no index.json, validity.json or
+// panda_spheres.json) runs, validity computed and the Panda SRDF's pairs used, as the report says;
+// --export-worlds writes worlds that `cosmos validate` accepts and whose runs give the benchmark's
+// closed-loop results; --html writes the failure's replay page and the index. With the shared
+// data (COSMOS_MBM_DIR, skipped when absent): the same on real problems, and the built-in pairs
+// are panda_spheres.json's.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "app/benchmark_command.hpp"
+#include "app/episode.hpp"
+#include "app/replay.hpp"
+#include "app/world.hpp"
+#include "core/error.hpp"
+#include "temp_dir.hpp"
+
+namespace cosmos {
+namespace {
+
+const std::string kRobot = std::string(COSMOS_ROBOTS_DIR) + "/panda_hand.urdf";
+const std::string kMbm = COSMOS_MBM_DIR;
+
+// Three problems among a turned box, a tilted cylinder and a ball 5 cm beside the way: a short
+// turn of joint 1 (reached in about 0.8 s), a long one (not reached in 3 s), and a start inside a
+// block (invalid, skipped).
+std::string miniFamily() {
+  using nlohmann::json;
+  const json ready = {0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785};
+  json near = ready, far = ready;
+  near[0] = 0.4;
+  far[0] = 2.8;
+  far[3] = -1.356;
+  json obstacles = {{{"name", "post"},
+                     {"type", "box"},
+                     {"position", {0.0, -0.5, 0.3}},
+                     {"quat_wxyz", {0.9238795325112867, 0.0, 0.0, 0.3826834323650898}},
+                     {"half_extents", {0.05, 0.05, 0.3}}},
+                    {{"name", "can"},
+                     {"type", "cylinder"},
+                     {"position", {-0.4, 0.3, 0.2}},
+                     {"quat_wxyz", {0.9659258262890683, 0.25881904510252074, 0.0, 0.0}},
+                     {"radius", 0.04},
+                     {"length", 0.2}},
+                    {{"name", "ball"},
+                     {"type", "sphere"},
+                     {"position", {0.42, 0.09, 0.5}},
+                     {"quat_wxyz", {1.0, 0.0, 0.0, 0.0}},
+                     {"radius", 0.04}}};
+  json blocked = obstacles;
+  blocked.push_back({{"name", "block"},
+                     {"type", "box"},
+                     {"position", {0.28, 0.12, 0.48}},
+                     {"quat_wxyz", {1.0, 0.0, 0.0, 0.0}},
+                     {"half_extents", {0.1, 0.1, 0.1}}});
+  auto problem = [&](const char* id, const json& goal, const json& obs) {
+    return json{{"id", id}, {"start", ready}, {"goals", {goal}}, {"obstacles", obs}};
+  };
+  return json{{"format", "mbm-neutral-json/1"},
+              {"family", "mini"},
+              {"problems",
+               {problem("mini/0001", near, obstacles), problem("mini/0002", far, obstacles),
+                problem("mini/0003", near, blocked)}}}
+      .dump(1);
+}
+
+// The exported world of problem k, run as `cosmos run` runs it, against the benchmark's outcome.
+void expectSameRun(const MbmBenchmarkReport& report, std::size_t k, const std::string& worlds) {
+  const MbmOutcome& o = report.outcomes[k];
+  const MbmClosedLoopOutcome& c = report.closedLoop[k];
+  const WorldSpec world = loadWorld(worlds + "/" + mbmFileStem(o.family, o.id) + ".yaml");
+  const EpisodeResult r = runEpisode(world, world.simulation.seed);
+  EXPECT_EQ(r.success, c.success) << o.id;
+  EXPECT_EQ(r.collisions > 0, c.collided) << o.id;
+  EXPECT_EQ(r.timeToGoal, c.timeToGoal) << o.id;
+  // Orientations read back to within a rounding (world_yaml.hpp): distances agree to ~1e-16 m.
+  EXPECT_NEAR(r.minClearance, c.minClearance, 1e-9) << o.id;
+  EXPECT_EQ(static_cast<int>(r.plans.size()), c.plans) << o.id;
+  EXPECT_EQ(r.stalls, c.stalls) << o.id;
+}
+
+TEST(MbmCommand, FolderWithoutOptionalFilesRunsExportsAndReplaysItsFailures) {
+  test::TempDir tmp;
+  tmp.write("in/mini.json", miniFamily());
+  MbmBenchmarkOptions options;
+  options.dir = tmp.file("in");
+  options.robot = kRobot;
+  options.duration = 3.0;
+  options.exportWorlds = tmp.file("worlds");
+  if (replayPageAvailable()) options.html = tmp.file("html");
+  const MbmBenchmarkReport report = runMbmBenchmark(options);
+
+  EXPECT_FALSE(report.familiesFromIndex);
+  EXPECT_FALSE(report.validityFromFile);
+  EXPECT_FALSE(report.disabledPairsFromFile);
+  ASSERT_EQ(report.outcomes.size(), 3u);
+  EXPECT_FALSE(report.outcomes[0].skipped);
+  EXPECT_FALSE(report.outcomes[1].skipped);
+  EXPECT_TRUE(report.outcomes[2].skipped);
+  EXPECT_FALSE(report.outcomes[2].startValid);
+  EXPECT_TRUE(report.closedLoop[0].success) << report.closedLoop[0].failure;
+  EXPECT_LT(report.closedLoop[0].minClearance, 0.1);  // the ball is within the field's ρ0
+  EXPECT_FALSE(report.closedLoop[1].success);
+  EXPECT_EQ(mbmFailureKind(report.closedLoop[1]), "not reached");
+  EXPECT_FALSE(report.closedLoop[2].run);
+  const std::string text = formatMbmReport(report, options);
+  EXPECT_NE(text.find("validity.json not found in " + options.dir +
+                      ": start/goal validity computed (2 of 3 valid)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("panda_spheres.json not found in " + options.dir +
+                      ": self-collision pairs disabled as in the Panda SRDF (34 pairs"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("index.json not found in " + options.dir), std::string::npos);
+  EXPECT_EQ(mbmReportJson(report, options)["validity"]["source"], "computed");
+
+  // Every problem, the invalid one too, is a world file that validates; the two run ones give
+  // the benchmark's results, in this process and through the command line.
+  EXPECT_EQ(report.worldsExported, 3);
+  EXPECT_TRUE(report.worldsNotExported.empty());
+  expectSameRun(report, 0, options.exportWorlds);
+  expectSameRun(report, 1, options.exportWorlds);
+  const std::string w1 = options.exportWorlds + "/mini_0001.yaml";
+  const std::string w2 = options.exportWorlds + "/mini_0002.yaml";
+  const std::string w3 = options.exportWorlds + "/mini_0003.yaml";
+  const test::CommandResult validate = test::runCosmos("validate " + w1 + " " + w2 + " " + w3);
+  EXPECT_EQ(validate.exitCode, 0) << validate.out;
+  EXPECT_EQ(test::runCosmos("run --quiet " + w1).exitCode, 0);
+  EXPECT_EQ(test::runCosmos("run --quiet " + w2).exitCode, 1);
+
+  if (!replayPageAvailable()) GTEST_SKIP() << "this build has no replay page";
+  EXPECT_EQ(report.replaysWritten, 1);
+  EXPECT_EQ(report.closedLoop[1].replay, "mini_0002.html");
+  EXPECT_TRUE(std::filesystem::is_regular_file(options.html + "/mini_0002.html"));
+  EXPECT_FALSE(std::filesystem::exists(options.html + "/mini_0001.html"));
+  const std::string index = test::readText(options.html + "/index.html");
+  EXPECT_NE(index.find("mini/0002"), std::string::npos);
+  EXPECT_NE(index.find("not reached"), std::string::npos);
+  EXPECT_NE(index.find("href=\"mini_0002.html\""), std::string::npos);
+  EXPECT_NE(index.find("cosmos run " + w2), std::string::npos);
+  EXPECT_EQ(index.find("mini/0001"), std::string::npos);
+}
+
+TEST(MbmCommand, FolderErrors) {
+  test::TempDir tmp;
+  tmp.write("in/notes.json", R"({"format": "something else"})");
+  try {
+    loadMbmFamilyNames(tmp.file("in"));
+    FAIL() << "no error for a folder without family files";
+  } catch (const LoadError& e) {
+    EXPECT_EQ(e.file(), tmp.file("in"));
+    EXPECT_EQ(e.reason(), "no index.json and no MotionBenchMaker family file");
+  }
+  tmp.write("in/mini.json", miniFamily());
+  MbmBenchmarkOptions options;
+  options.dir = tmp.file("in");
+  options.robot = kRobot;
+  options.closedLoop = false;
+  options.html = tmp.file("html");
+  EXPECT_THROW(runMbmBenchmark(options), LoadError);  // replay pages need the closed loop
+  EXPECT_EQ(mbmFileStem("box", "box/0001"), "box_0001");
+  EXPECT_EQ(mbmFileStem("a b", "x/y z"), "a_b_x_y_z");
+}
+
+TEST(MbmCommand, RealProblemsExportedRunAsTheBenchmark) {
+  if (!std::filesystem::exists(kMbm + "/index.json"))
+    GTEST_SKIP() << "no MotionBenchMaker data at " << kMbm;
+  EXPECT_EQ(loadMbmDisabledPairs(kMbm + "/panda_spheres.json"), pandaSrdfDisabledPairs());
+  test::TempDir tmp;
+  MbmBenchmarkOptions options;
+  options.dir = kMbm;
+  options.robot = kRobot;
+  options.family = "table_pick";  // obstacles turned about z, boxes and cylinders
+  options.limit = 2;
+  options.exportWorlds = tmp.file("worlds");
+  const MbmBenchmarkReport report = runMbmBenchmark(options);
+  EXPECT_TRUE(report.validityFromFile);
+  EXPECT_TRUE(report.disabledPairsFromFile);
+  EXPECT_EQ(report.worldsExported, 2);
+  ASSERT_EQ(report.closedLoop.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    ASSERT_TRUE(report.closedLoop[k].run);
+    expectSameRun(report, k, options.exportWorlds);
+  }
+}
+
+}  // namespace
+}  // namespace cosmos
