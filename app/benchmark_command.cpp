@@ -365,6 +365,11 @@ MbmBenchmarkReport runMbmBenchmark(const MbmBenchmarkOptions& options,
       throw LoadError(options.html, 0, "--html",
                       "replay pages are of closed-loop runs, and --plan-only runs none",
                       "drop --plan-only");
+    const std::string extension = std::filesystem::path(options.html).extension().string();
+    if (extension == ".html" || extension == ".htm")
+      throw LoadError(options.html, 0, "--html",
+                      "names the folder of the replay pages (and their index.html), not a page",
+                      "give a folder, e.g. --html failures");
     checkReplayPagePath(options.html + "/index.html");
   }
   MbmBenchmarkReport report;

@@ -3,8 +3,8 @@
 // panda_spheres.json) runs, validity computed and the Panda SRDF's pairs used, as the report says;
 // --export-worlds writes worlds that `cosmos validate` accepts and whose runs give the benchmark's
 // closed-loop results; --html writes the failure's replay page and the index. With the shared
-// data (COSMOS_MBM_DIR, skipped when absent): the same on real problems, and the built-in pairs
-// are panda_spheres.json's.
+// data (COSMOS_MBM_DIR, skipped when absent): the same on real problems, the built-in pairs are
+// panda_spheres.json's, and a copy of a family alone judges its problems as validity.json does.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -161,6 +161,15 @@ TEST(MbmCommand, FolderErrors) {
   options.closedLoop = false;
   options.html = tmp.file("html");
   EXPECT_THROW(runMbmBenchmark(options), LoadError);  // replay pages need the closed loop
+  options.closedLoop = true;
+  options.html = tmp.file("failures.html");
+  try {
+    runMbmBenchmark(options);
+    FAIL() << "no error for a page name as the folder";
+  } catch (const LoadError& e) {
+    EXPECT_EQ(e.element(), "--html");
+  }
+  EXPECT_FALSE(std::filesystem::exists(options.html));
   EXPECT_EQ(mbmFileStem("box", "box/0001"), "box_0001");
   EXPECT_EQ(mbmFileStem("a b", "x/y z"), "a_b_x_y_z");
 }
@@ -185,6 +194,33 @@ TEST(MbmCommand, RealProblemsExportedRunAsTheBenchmark) {
     ASSERT_TRUE(report.closedLoop[k].run);
     expectSameRun(report, k, options.exportWorlds);
   }
+}
+
+TEST(MbmCommand, RealFamilyWithoutValidityAndSpheresFilesJudgesAsWithThem) {
+  if (!std::filesystem::exists(kMbm + "/index.json"))
+    GTEST_SKIP() << "no MotionBenchMaker data at " << kMbm;
+  test::TempDir tmp;
+  std::filesystem::copy_file(kMbm + "/cage.json", tmp.file("cage.json"));
+  MbmBenchmarkOptions options;
+  options.dir = tmp.path().string();
+  options.robot = kRobot;
+  options.limit = 20;  // cage/0020's goal is in collision (validity.json)
+  options.closedLoop = false;
+  const MbmBenchmarkReport report = runMbmBenchmark(options);
+  EXPECT_FALSE(report.familiesFromIndex);
+  EXPECT_FALSE(report.validityFromFile);
+  EXPECT_FALSE(report.disabledPairsFromFile);
+  const std::map<std::string, MbmReferenceValidity> reference =
+      loadMbmValidity(kMbm + "/validity.json");
+  ASSERT_EQ(report.outcomes.size(), 20u);
+  for (const MbmOutcome& o : report.outcomes) {
+    EXPECT_EQ(o.startValid, reference.at(o.id).startValid) << o.id;
+    EXPECT_EQ(o.goalValid, reference.at(o.id).goalValid) << o.id;
+  }
+  EXPECT_NE(formatMbmReport(report, options)
+                .find("validity.json not found in " + options.dir +
+                      ": start/goal validity computed (19 of 20 valid)"),
+            std::string::npos);
 }
 
 }  // namespace
