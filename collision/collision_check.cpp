@@ -2,7 +2,8 @@
 // other, then the narrow phase of distance.cpp (through fcl_bridge.hpp) on the pairs that remain.
 //
 // Parts: every link geometry is a part (loadCollisionModel has already fused URDF capsules). A
-// pair of parts is checked for self-collision when the CollisionModel lists it as a self pair.
+// pair of parts is checked for self-collision when the CollisionModel lists it as a self pair, a
+// part against an obstacle unless the pair is invariant (CollisionModel::invariantPair).
 #include "collision/collision_check.hpp"
 
 #include <fcl/narrowphase/collision.h>
@@ -118,6 +119,7 @@ struct CollisionCheckData::Impl {
 
   std::vector<Vector3> obstacleHalfExtents;
   std::vector<bool> obstacleHalfSpace;
+  std::vector<char> invariant;  ///< CollisionModel::invariantPair per (part, obstacle), part-major
   std::vector<Vector3> obstacleLower, obstacleUpper;  ///< world AABB of the box at the last call
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> partObjects;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacleObjects;
@@ -222,6 +224,9 @@ CollisionCheckData::CollisionCheckData(const CollisionModel& model)
   }
   for (std::size_t o = 0; o < model.obstacles.size(); ++o)
     updateObstacleBox(I, static_cast<int>(o), oMo[o]);
+  for (const Impl::Part& part : I.parts)
+    for (int o = 0; o < static_cast<int>(model.obstacles.size()); ++o)
+      I.invariant.push_back(model.invariantPair(part.geometry, o));
 }
 
 CollisionCheckData::~CollisionCheckData() = default;
@@ -333,7 +338,9 @@ bool inCollision(const CollisionModel& model, CollisionCheckData& data, const Da
     for (int o = 0; o < nobs; ++o) {
       if (!sphereNearObstacle(data, o, I.groupCentre[k], group.radius, margin)) continue;
       for (int p : group.parts) {
-        if (!sphereNearObstacle(data, o, I.partCentre[p], I.parts[p].radius, margin)) continue;
+        if (I.invariant[p * nobs + o] ||
+            !sphereNearObstacle(data, o, I.partCentre[p], I.parts[p].radius, margin))
+          continue;
         if (closerThan(model, data, robotData, p, o, false, margin)) return true;
       }
     }

@@ -49,7 +49,8 @@ struct CollisionCheckData {
 double shapeBoundingRadius(const Shape& shape);
 
 /// True when some robot geometry is closer than `margin` [m] to an obstacle placed at `time` [s]
-/// (obstaclePoseAt), or to a geometry of a self pair. margin = 0 asks for contact (touching
+/// (obstaclePoseAt), the invariant pairs left out (CollisionModel::invariantPair), or to a
+/// geometry of a self pair. margin = 0 asks for contact (touching
 /// counts); margin > 0 for a clearance, margin < 0 tolerates that much penetration. Reads
 /// robotData.oMi (run forwardKinematics first). `data` must come from `model`. Allocates nothing.
 bool inCollision(const CollisionModel& model, CollisionCheckData& data, const Data& robotData,

@@ -28,11 +28,23 @@ int CollisionModel::addObstacle(std::string name, const Shape& shape, const SE3&
   return static_cast<int>(obstacles.size()) - 1;
 }
 
+bool CollisionModel::invariantPair(int geometry, int obstacle) const {
+  constexpr double kMobility = 1e-12;  // (1 µrad)²: sin² of an axis' angle to ∥ or ⊥ n
+  const LinkGeometry& g = geometries[geometry];
+  const Obstacle& o = obstacles[obstacle];
+  if (o.motion.moving()) return false;
+  if (g.body == 0) return true;
+  if (o.shape.type != ShapeType::HalfSpace) return false;
+  const Vector3 n = o.pose.R.col(2);  // the solid z ≤ 0 of its frame
+  return n.dot(g.heightMobility * n) <= kMobility;
+}
+
 std::vector<CollisionPair> CollisionModel::allPairs() const {
   std::vector<CollisionPair> pairs;
   pairs.reserve(geometries.size() * obstacles.size() + selfPairs.size());
   for (int g = 0; g < static_cast<int>(geometries.size()); ++g)
-    for (int o = 0; o < static_cast<int>(obstacles.size()); ++o) pairs.push_back({g, o, false});
+    for (int o = 0; o < static_cast<int>(obstacles.size()); ++o)
+      if (!invariantPair(g, o)) pairs.push_back({g, o, false});
   pairs.insert(pairs.end(), selfPairs.begin(), selfPairs.end());
   return pairs;
 }
@@ -113,6 +125,17 @@ CollisionModel loadCollisionModel(const Model& model, const std::string& urdfPat
   if (!urdf)
     throw LoadError(urdfPath, 0, "robot", "cannot parse the URDF file",
                     "load it with loadUrdf first to see the problem");
+  // heightMobility of each body (LinkGeometry): its parent's plus its own joint's term.
+  Data neutral(model);
+  forwardKinematics(model, neutral, model.neutralConfiguration());
+  std::vector<Matrix3> mobility(model.nbodies, Matrix3::Zero());
+  for (int i = 1; i < model.nbodies; ++i) {
+    const Vector3 a = neutral.oMi[i].R * model.axis[i];  // world axis
+    Matrix3 own = Matrix3::Identity();                   // floating
+    if (model.jointType[i] == JointType::Revolute) own -= a * a.transpose();
+    if (model.jointType[i] == JointType::Prismatic) own = a * a.transpose();
+    mobility[i] = mobility[model.parent[i]] + own;
+  }
   CollisionModel collision;
   for (const auto& [linkName, link] : urdf->links_) {
     if (!link || link->collision_array.empty()) continue;
@@ -132,7 +155,8 @@ CollisionModel loadCollisionModel(const Model& model, const std::string& urdfPat
       checkShape(shape, element, urdfPath);
       const SE3 placement = f.placement * toSE3(c->origin);
       checkPose(placement, element, urdfPath);
-      collision.geometries.push_back({std::move(name), linkName, f.body, placement, shape});
+      collision.geometries.push_back(
+          {std::move(name), linkName, f.body, placement, shape, mobility[f.body]});
     }
     if (options.fuseCapsules) fuseCapsules(collision.geometries, first);
   }
@@ -157,14 +181,12 @@ CollisionModel loadCollisionModel(const Model& model, const std::string& urdfPat
     }
   }
   if (options.disableTouchingAtNeutral) {
-    Data data(model);
-    forwardKinematics(model, data, model.neutralConfiguration());
     std::vector<CollisionPair> kept;
     for (const CollisionPair& pair : collision.selfPairs) {
       const LinkGeometry& a = collision.geometries[pair.geometry];
       const LinkGeometry& b = collision.geometries[pair.other];
-      const double d = computeShapeDistance(a.shape, data.oMi[a.body] * a.placement, b.shape,
-                                            data.oMi[b.body] * b.placement)
+      const double d = computeShapeDistance(a.shape, neutral.oMi[a.body] * a.placement, b.shape,
+                                            neutral.oMi[b.body] * b.placement)
                            .distance;
       (d <= 0.0 ? collision.touchingAtNeutral : kept).push_back(pair);
     }
@@ -185,6 +207,7 @@ struct CollisionData::Impl {
   std::shared_ptr<fcl::Boxd> probeBox = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
   fcl::CollisionObjectd probe{probeBox};
   std::vector<int> candidates;  ///< capacity = obstacle count
+  std::vector<char> invariant;  ///< CollisionModel::invariantPair, geometry-major
   detail::DistanceRequests requests;
   fcl::DistanceResultd result;
   fcl::CollisionResultd contacts;  // general meshes in contact
@@ -229,6 +252,9 @@ CollisionData::CollisionData(const CollisionModel& model)
   }
   impl->fixedObstacles.setup();
   impl->candidates.reserve(model.obstacles.size());
+  for (int g = 0; g < static_cast<int>(model.geometries.size()); ++g)
+    for (int o = 0; o < static_cast<int>(model.obstacles.size()); ++o)
+      impl->invariant.push_back(model.invariantPair(g, o));
 }
 
 CollisionData::~CollisionData() = default;
@@ -338,7 +364,9 @@ void computeProximity(const CollisionModel& model, CollisionData& data, const Da
     for (const int o : impl.listedObstacles)
       if (listedCandidate(model, data, o, box, rho0)) impl.candidates.push_back(o);
     std::sort(impl.candidates.begin(), impl.candidates.end());
-    for (const int o : impl.candidates) queryPair(model, data, {g, o, false}, rho0, time);
+    const char* invariant = impl.invariant.data() + g * model.obstacles.size();
+    for (const int o : impl.candidates)
+      if (!invariant[o]) queryPair(model, data, {g, o, false}, rho0, time);
   }
   for (const CollisionPair& pair : model.selfPairs)
     if (overlapInflated(impl.geometryObjects[pair.geometry]->getAABB(),

@@ -30,6 +30,15 @@ struct LinkGeometry {
   int body = 0;      ///< Model body the link is merged into
   SE3 placement;     ///< X_body,shape
   Shape shape;
+  /// How the joints between the world and `body` move the geometry along a unit direction n:
+  /// nᵀ·heightMobility·n = 0 when no configuration changes n·x of any of its points (its
+  /// distance to a fixed half-space of normal n is then invariant). The sum over those joints,
+  /// world axes a at the neutral configuration, of I − a aᵀ (revolute: zero for a ∥ n), a aᵀ
+  /// (prismatic: zero for a ⊥ n) and I (floating); zero on body 0. Since a turn about n keeps n
+  /// and a slide ⊥ n keeps every n·x, the joints downstream keep their axes' relation to n for
+  /// every q: what holds at the neutral configuration holds everywhere. loadCollisionModel fills
+  /// it; the default (identity) claims no invariance.
+  Matrix3 heightMobility = Matrix3::Identity();
 };
 
 /// An obstacle of the world, fixed or moving.
@@ -78,8 +87,18 @@ struct CollisionModel {
   int addObstacle(std::string name, const Shape& shape, const SE3& pose,
                   const ObstacleMotion& motion = {});
 
-  /// Every pair queried by computeProximity: each geometry with each obstacle (geometry-major),
-  /// then the self pairs. Its size is the capacity of CollisionData::proximities.
+  /// Whether no configuration changes the distance between link geometry `geometry` and obstacle
+  /// `obstacle`: a fixed obstacle and (a) geometry on body 0 (the world, the robot's fixed base
+  /// placed in it), or (b) a half-space whose normal n has nᵀ·heightMobility·n ≤ 1e-12 (joint
+  /// axes within 1 µrad of their relation to n: the first link of an arm turning about a
+  /// floor's normal). A moving obstacle never. Such a pair is a fact of the world, not of the
+  /// motion (a base standing on the floor touches it throughout): computeProximity, inCollision
+  /// and allPairs leave it out.
+  bool invariantPair(int geometry, int obstacle) const;
+
+  /// Every pair queried by computeProximity: each geometry with each obstacle (geometry-major)
+  /// but the invariant pairs, then the self pairs. Its size is the capacity of
+  /// CollisionData::proximities.
   std::vector<CollisionPair> allPairs() const;
 };
 
@@ -129,10 +148,10 @@ struct CollisionData {
 };
 
 /// Places the link geometry from robotData.oMi (call forwardKinematics first) and the obstacles
-/// at `time` [s] (obstaclePoseAt), and, for every pair
-/// whose bounding boxes inflated by ρ0 [m] overlap, computes the signed distance; pairs with
-/// distance < ρ0 are written to data.proximities[0, data.count) in pair order. `data` must have
-/// been made from `model` after its last addObstacle. Allocates nothing itself.
+/// at `time` [s] (obstaclePoseAt), and, for every pair but the invariant ones whose bounding
+/// boxes inflated by ρ0 [m] overlap, computes the signed distance; pairs with distance < ρ0 are
+/// written to data.proximities[0, data.count) in pair order. `data` must have been made from
+/// `model` after its last addObstacle. Allocates nothing itself.
 void computeProximity(const CollisionModel& model, CollisionData& data, const Data& robotData,
                       double rho0, double time = 0.0);
 

@@ -3,6 +3,7 @@
 // self pairs, and load errors with their messages.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -428,7 +429,10 @@ TEST(PandaCollision, FarObstacleIsCulledBeforeTheNarrowPhase) {
 
   collision.addObstacle("far", Shape::box(0.5, 0.5, 0.5), at(10, 0, 0));
   CollisionData with(collision);
-  EXPECT_EQ(with.pairs.size(), without.pairs.size() + collision.geometries.size());
+  // One pair per link geometry but the base's (fixed to the world: an invariant pair).
+  const auto base = std::count_if(collision.geometries.begin(), collision.geometries.end(),
+                                  [](const LinkGeometry& g) { return g.body == 0; });
+  EXPECT_EQ(with.pairs.size(), without.pairs.size() + collision.geometries.size() - base);
   computeProximity(collision, with, data, 0.1);
   EXPECT_EQ(with.narrowPhaseCount, without.narrowPhaseCount);
   EXPECT_EQ(with.count, without.count);
@@ -465,6 +469,10 @@ TEST(PandaCollision, ProximitiesMatchOneOffQueries) {
 }
 
 // ---- Unbounded obstacles (half-spaces) beside many others -----------------------------------
+
+// A floor through link 1 of the Panda: link 2 (joint 2's axis is horizontal) is within ρ0 of it.
+// The base and link 1 (turning about the floor's normal) are invariant pairs, never queried.
+constexpr double kFloorHeight = 0.1;  // [m]
 
 /// Checks data.proximities against every pair of the model queried one by one
 /// (computeShapeDistance): the pairs closer than ρ0, in pair order, with the same distances.
@@ -519,7 +527,7 @@ TEST(UnboundedObstacles, HalfSpacesBesideManyObstaclesMatchBruteForce) {
                                    : Shape::sphere(size(random)),
                         at(0.4, -0.8 + 0.1 * k, 0.5));
     }
-    const int floor = world.addObstacle("floor", Shape::halfSpace(), at(0, 0, -0.05));
+    const int floor = world.addObstacle("floor", Shape::halfSpace(), at(0, 0, kFloorHeight));
     CollisionData cdata(world);
     Data data(model);
     for (int trial = 0; trial < 4; ++trial) {
@@ -545,7 +553,7 @@ TEST(UnboundedObstacles, FloorAloneIsFoundNearAndCulledFar) {
   computeProximity(selfOnly, selfData, data, rho0);
 
   CollisionModel near = selfOnly;
-  const int floor = near.addObstacle("floor", Shape::halfSpace(), at(0, 0, -0.05));
+  const int floor = near.addObstacle("floor", Shape::halfSpace(), at(0, 0, kFloorHeight));
   CollisionData nearData(near);
   computeProximity(near, nearData, data, rho0);
   EXPECT_GT(expectProximitiesMatchBruteForce(near, nearData, data, rho0, floor), 0);

@@ -886,12 +886,13 @@ TEST(OccupancyProximity, PumaInAMapMatchesTheQueryAndIsCulledWhenFar) {
     ++fromMap;
   }
   EXPECT_GE(fromMap, 3);
-  // Every geometry the query left out is farther than ρ0.
+  // Every geometry the query left out is farther than ρ0, or fixed to the world (the base: an
+  // invariant pair, never queried).
   for (std::size_t g = 0; g < world.geometries.size(); ++g) {
     bool reported = false;
     for (int k = 0; k < cdata.count; ++k)
       reported |= cdata.proximities[k].obstacle == wall && cdata.proximities[k].geometry == int(g);
-    if (!reported) {
+    if (!reported && !world.invariantPair(static_cast<int>(g), wall)) {
       EXPECT_GE(bruteForce(leaves, SE3{}, world.geometries[g].shape, cdata.oMg[g]).distance,
                 rho0 - kDistanceTol)
           << world.geometries[g].name;
