@@ -579,9 +579,6 @@ struct Episode::State {
       if (set == nullptr) continue;
       for (int k = 0; k < set->count; ++k) {
         const Proximity& p = set->proximities[static_cast<std::size_t>(k)];
-        // Geometry fixed to the world (the base) against an obstacle cannot move: not a contact
-        // the controller could cause or avoid (a base standing on a floor touches it throughout).
-        if (p.body == 0 && p.obstacle >= 0) continue;
         bodyDistance[static_cast<std::size_t>(p.body)] =
             std::min(bodyDistance[static_cast<std::size_t>(p.body)], p.distance);
         if (p.obstacle < 0) {
@@ -633,7 +630,6 @@ struct Episode::State {
     for (const double d : bodyDistance) r.bodyDistance.push_back(d);
     for (int k = 0; k < fieldData.status.activePairs; ++k) {
       const PairField& f = fieldData.forces[static_cast<std::size_t>(k)];
-      if (f.body == 0 && f.obstacle >= 0) continue;  // the base's geometry: it never moves
       RecordedPair p;
       p.body = f.body;
       p.obstacle = f.obstacle;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -961,6 +962,56 @@ void checkWithModel(Parser& P, WorldSpec& w, const Pending& pending, const Model
   }
 }
 
+/// The start configuration (robot.q0, the base placed) against the obstacles whose shape and
+/// motion were read without a problem (`valid`) and the self pairs the episode checks: a pair
+/// inside another there is a problem, the deepest one per obstacle (at the obstacle) and per pair
+/// of links (at robot.q0). The pairs no configuration changes (CollisionModel::invariantPair: a
+/// base standing in the floor) are not: no motion could avoid them, and the run leaves them out.
+/// `links` holds the robot's geometry only; an OctoMap obstacle is skipped beside mesh links
+/// (already a problem).
+void checkStart(Problems& problems, const WorldSpec& w, const std::vector<bool>& valid,
+                const Pending& pending, const Model& model, CollisionModel links, bool meshLinks) {
+  if (w.robot.q0.size() != model.nq || !w.robot.q0.allFinite()) return;
+  std::vector<const ObstacleSpec*> specOf;
+  for (std::size_t k = 0; k < w.obstacles.size(); ++k) {
+    const ObstacleSpec& o = w.obstacles[k];
+    if (!valid[k] || (o.kind == ObstacleKind::OccupancyMap && meshLinks)) continue;
+    links.addObstacle(o.name, o.shape, o.pose, o.motion);
+    specOf.push_back(&o);
+  }
+  CollisionData cdata(links);
+  Data data(model);
+  forwardKinematics(model, data, w.robot.q0);
+  computeProximity(links, cdata, data, 0.0);  // ρ0 = 0: the pairs with a negative distance
+  std::vector<const Proximity*> deepest(specOf.size(), nullptr);
+  std::map<std::pair<std::string, std::string>, double> selfDepth;
+  for (int k = 0; k < cdata.count; ++k) {
+    const Proximity& p = cdata.proximities[static_cast<std::size_t>(k)];
+    const std::string& link = links.geometries[static_cast<std::size_t>(p.geometry)].link;
+    if (p.obstacle >= 0) {
+      const Proximity*& d = deepest[static_cast<std::size_t>(p.obstacle)];
+      if (d == nullptr || p.distance < d->distance) d = &p;
+    } else {
+      const std::string& other = links.geometries[static_cast<std::size_t>(p.otherGeometry)].link;
+      double& depth = selfDepth[std::minmax(link, other)];
+      depth = std::max(depth, -p.distance);
+    }
+  }
+  for (std::size_t o = 0; o < specOf.size(); ++o) {
+    if (deepest[o] == nullptr) continue;
+    const std::string& link = links.geometries[static_cast<std::size_t>(deepest[o]->geometry)].link;
+    problems.add(specOf[o]->where, "obstacles." + specOf[o]->name +
+                                       ": the start configuration puts link '" + link + "' " +
+                                       formatNumber(-deepest[o]->distance) +
+                                       " m inside this obstacle (robot.q0)");
+  }
+  for (const auto& [pair, depth] : selfDepth) {
+    problems.add(pending.q0.given ? pending.q0.where : w.robot.where,
+                 "robot.q0: the start configuration puts links '" + pair.first + "' and '" +
+                     pair.second + "' " + formatNumber(depth) + " m inside each other");
+  }
+}
+
 }  // namespace
 
 void placeRobotBase(Model& model, const SE3& base) {
@@ -1101,6 +1152,7 @@ WorldSpec loadWorld(const std::string& path) {
         checkMotion(o.motion, "obstacles." + o.name + ".motion");
       } catch (const LoadError& e) {
         problems.add(o.where, e.what());
+        obstacleRead[k] = false;  // nor placed for the start check
       }
     }
   } else if (problems.empty()) {
@@ -1114,15 +1166,18 @@ WorldSpec loadWorld(const std::string& path) {
       placeRobotBase(model, w.robot.base);
       CollisionOptions options;
       options.disabledLinkPairs = w.fields.disabledPairs;
+      std::optional<CollisionModel> links;
+      bool meshLinks = false;
       try {
-        const CollisionModel links = loadCollisionModel(model, w.robot.urdf, options);
+        links = loadCollisionModel(model, w.robot.urdf, options);
         // The occupancy-map query handles primitive link geometry only (collision/occupancy_map).
         const auto mesh = std::find_if(
-            links.geometries.begin(), links.geometries.end(), [](const LinkGeometry& g) {
+            links->geometries.begin(), links->geometries.end(), [](const LinkGeometry& g) {
               return g.shape.type == ShapeType::Mesh || g.shape.type == ShapeType::ConvexMesh;
             });
+        meshLinks = mesh != links->geometries.end();
         for (const ObstacleSpec& o : w.obstacles) {
-          if (o.kind == ObstacleKind::OccupancyMap && mesh != links.geometries.end()) {
+          if (o.kind == ObstacleKind::OccupancyMap && meshLinks) {
             problems.add(o.where, "obstacles." + o.name +
                                       ": an OctoMap obstacle is checked "
                                       "against primitive link geometry only, and link '" +
@@ -1135,6 +1190,9 @@ WorldSpec loadWorld(const std::string& path) {
         problems.add(pending.urdf, std::string("robot.urdf: collision geometry: ") + e.what());
       }
       checkWithModel(P, w, pending, model);
+      if (links) {
+        checkStart(problems, w, obstacleRead, pending, model, std::move(*links), meshLinks);
+      }
     } catch (const LoadError& e) {
       problems.add(pending.urdf, std::string("robot.urdf: ") + e.what());
     }

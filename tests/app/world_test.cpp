@@ -508,6 +508,49 @@ TEST_F(WorldFiles, OctomapObstacleWithMeshLinksIsAProblem) {
                       "<collision> shapes)");
 }
 
+// A start configuration inside an obstacle, or with two checked links inside each other, is a
+// problem naming the link(s) and the depth, at the obstacle (at robot.q0 for links). A pair no
+// motion changes is not: the Panda's link 1 dips 6 cm into a floor at z = 0 turning about its
+// normal, the PUMA's base stands 0.1 m deep in a raised one.
+TEST_F(WorldFiles, StartConfigurationInCollisionIsAProblem) {
+  // Link 3's capsule (radius 6 cm, its axis' upper end at x = −0.0727 m) 12.7 mm into the box
+  // face at x = −0.12 m.
+  const std::string box = write("start_box.yaml",
+                                "robot:\n"
+                                "  urdf: " +
+                                    kRobots +
+                                    "/panda.urdf\n"
+                                    "  q0: [0, -0.3, 0, -2.0, 0, 1.7, 0.785]\n"
+                                    "simulation: {duration: 1}\n"
+                                    "obstacles:\n"
+                                    "  floor: {type: plane, position: [0, 0, 0]}\n"
+                                    "  box: {type: box, size: [0.2, 0.2, 0.2], "
+                                    "position: [-0.22, 0, 0.55]}\n"
+                                    "goals: [{position: [0.4, 0, 0.6]}]\n");
+  EXPECT_EQ(problemsOf(box), std::vector<std::string>{box + ":7:8: obstacles.box: the start "
+                                                            "configuration puts link 'panda_link3' "
+                                                            "0.012698 m inside this obstacle "
+                                                            "(robot.q0)"});
+  // Wrist folded back onto the upper arm.
+  const std::string folded = write("start_self.yaml",
+                                   "robot:\n"
+                                   "  urdf: " +
+                                       kRobots +
+                                       "/panda.urdf\n"
+                                       "  q0: [0, 0, 0, -3.0, 0, 0, 0]\n"
+                                       "simulation: {duration: 1}\n"
+                                       "goals: [{position: [0.4, 0, 0.6]}]\n");
+  EXPECT_EQ(problemsOf(folded),
+            std::vector<std::string>{
+                folded + ":3:7: robot.q0: the start configuration puts links "
+                         "'panda_link2' and 'panda_link7' 0.0151893 m inside each other"});
+
+  EXPECT_NO_THROW(loadWorld(write("start_floor.yaml", pumaWorld("",
+                                                                "obstacles:\n"
+                                                                "  floor: {type: plane, "
+                                                                "position: [0, 0, 0.1]}\n"))));
+}
+
 TEST_F(WorldFiles, RandomPositionMovesAWaypointPathWithTheObstacle) {
   const std::string obstacles =
       "obstacles:\n"
