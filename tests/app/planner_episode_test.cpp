@@ -111,6 +111,38 @@ TEST(PlannerEpisode, ObstacleMovingIntoTheRouteTriggersAReplan) {
   EXPECT_EQ(r.collisions, 0);
 }
 
+// The PUMA's base stands on puma_box's floor (touching it) and link 1 turns about its normal:
+// with a plan for every goal, the planner's start check leaves those pairs out as the episode
+// does (every plan failed with "invalid start: base_link_collision_0 within 0 m of obstacle
+// 'floor'"), and the arm reaches both goals around the box without a contact (the routes pass
+// closer to the box than the 2 cm the field alone keeps: that criterion is not asked here).
+TEST(PlannerEpisode, PumaOnAFloorPlansEveryGoal) {
+  WorldSpec w = world("puma_box");
+  ASSERT_TRUE(std::any_of(w.obstacles.begin(), w.obstacles.end(), [](const ObstacleSpec& o) {
+    return o.shape.type == ShapeType::HalfSpace && o.pose.p.z() == 0.0;
+  }));
+  w.planner.mode = PlannerMode::Always;
+  const EpisodeResult r = runEpisode(w, 0);
+  EXPECT_EQ(r.reached, 2);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_GT(r.minClearance, 0.0);
+  ASSERT_EQ(r.plans.size(), 2u);
+  for (const PlanRecord& plan : r.plans) EXPECT_TRUE(plan.success) << plan.status;
+}
+
+// The Panda on a floor at z = 0 (its link 1 6 cm into it, turning about the normal): every goal
+// planned and reached without a contact (worlds/panda_floor.yaml).
+TEST(PlannerEpisode, PandaOnAFloorPlansEveryGoal) {
+  const WorldSpec w = world("panda_floor");
+  ASSERT_EQ(w.planner.mode, PlannerMode::Always);
+  const EpisodeResult r = runEpisode(w, 0);
+  EXPECT_TRUE(r.success) << (r.failures.empty() ? "" : r.failures.front());
+  EXPECT_EQ(r.reached, 2);
+  EXPECT_EQ(r.collisions, 0);
+  ASSERT_EQ(r.plans.size(), 2u);
+  for (const PlanRecord& plan : r.plans) EXPECT_TRUE(plan.success) << plan.status;
+}
+
 TEST(PlannerEpisode, RunFileAndReplayCarryTheIntermediateGoals) {
   EpisodeOptions options;
   options.record = true;

@@ -30,8 +30,9 @@ std::string pathOf(const std::string& name) { return (kWorlds / (name + ".yaml")
 
 TEST(BundledWorlds, AllValidateFromTheCommandLine) {
   const std::vector<std::string> names = bundledWorlds();
-  const std::vector<std::string> expected = {"panda_figure8", "panda_shelf", "puma_box",
-                                             "puma_room",     "puma_sphere", "puma_trap"};
+  const std::vector<std::string> expected = {"panda_figure8", "panda_floor", "panda_shelf",
+                                             "puma_box",      "puma_room",   "puma_sphere",
+                                             "puma_trap"};
   for (const std::string& e : expected) {
     EXPECT_NE(std::find(names.begin(), names.end(), e), names.end()) << e;
   }
