@@ -31,8 +31,8 @@ struct LinkGeometry {
   SE3 placement;     ///< X_body,shape
   Shape shape;
   /// How the joints between the world and `body` move the geometry along a unit direction n:
-  /// nᵀ·heightMobility·n = 0 when no configuration changes n·x of any of its points (its
-  /// distance to a fixed half-space of normal n is then invariant). The sum over those joints,
+  /// when nᵀ·heightMobility·n = 0, no configuration changes n·x of any of its points (its
+  /// distance to a fixed half-space of normal n is invariant). The sum over those joints,
   /// world axes a at the neutral configuration, of I − a aᵀ (revolute: zero for a ∥ n), a aᵀ
   /// (prismatic: zero for a ⊥ n) and I (floating); zero on body 0. Since a turn about n keeps n
   /// and a slide ⊥ n keeps every n·x, the joints downstream keep their axes' relation to n for
