@@ -185,9 +185,20 @@ Barrier barrierFrom(const Barrier& base, const BarrierSpec& spec, const char* el
                  spec.forceCap.value_or(base.forceMax()), element);
 }
 
+// How long the field torques are held (FieldOptions::servoPeriod): the servo period, or the
+// coefficient period when the fields run with the coefficients, on the plant's dt grid.
+double fieldPeriod(const SimulationSpec& s) {
+  double period = s.rates.servoRate > 0.0 ? 1.0 / s.rates.servoRate : 0.0;
+  if (s.proximityWithCoefficients && s.rates.coefficientRate > 0.0)
+    period = std::max(period, 1.0 / s.rates.coefficientRate);
+  return std::max(1.0, std::ceil(period / s.dt - 1e-9)) * s.dt;
+}
+
 FieldOptions buildFieldOptions(const WorldSpec& w, const CollisionModel& cmodel) {
   const FieldSpec& f = w.fields;
   FieldOptions o;
+  o.servoPeriod = fieldPeriod(w.simulation);
+  if (f.stiffnessBound) o.stiffnessBound = *f.stiffnessBound;
   o.obstacle = barrierFrom(o.obstacle, f.obstacle, "fields");
   if (f.decoupled) o.mapping = *f.decoupled ? FieldMapping::Decoupled : FieldMapping::Jacobian;
   if (f.decoupledForceMax) o.decoupledForceMax = *f.decoupledForceMax;
@@ -653,15 +664,17 @@ struct Episode::State {
     // The proximity set and the fields: every servo tick, or with the coefficients (khatib §7,
     // DESIGN.md "optionally the proximity set"), their torques held in between.
     const bool proximityTick = !proximityWithCoefficients || coefficientTick;
+    // The coefficients first: the fields read their M⁻¹ (the stiffness bound, the decoupled
+    // mapping) instead of computing it again.
+    if (coefficientTick) controller->updateCoefficients(q, v);
     if (proximityTick) {
       computeJointJacobians(controlModel, data, q);
       computeProximity(cmodel, cdata, data, range, t);
-      if (computeFields(controlModel, data, cmodel, cdata, fieldOptions, fieldData, q, v) ==
-          FieldResult::NonFinite) {
+      if (computeFields(controlModel, data, cmodel, cdata, fieldOptions, fieldData, q, v,
+                        &controller->data().Minv) == FieldResult::NonFinite) {
         ++nonFiniteTicks;
       }
     }
-    if (coefficientTick) controller->updateCoefficients(q, v);
 
     // Evaluation on the true state: the hand every servo tick, contacts and clearance with the
     // proximity set.

@@ -477,6 +477,7 @@ void parseFields(Parser& P, const WorldNode& node, FieldSpec& f, Pending& pendin
   }
   P.optionalNumber(r, "decoupled_force_max", f.decoupledForceMax, Bound::Positive, "[N]");
   P.optionalNumber(r, "damping", f.damping, Bound::NonNegative, "[N·s/m]");
+  P.optionalNumber(r, "stiffness_bound", f.stiffnessBound, Bound::NonNegative);
   P.number(r, "v_max", f.vMax, Bound::Positive, "[m/s]");
   P.optionalNumber(r, "w_max", f.wMax, Bound::Positive, "[rad/s]");
   if (const WorldNode* n = r.get("joint_limits")) {

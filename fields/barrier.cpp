@@ -1,7 +1,9 @@
 // The capped FIRAS barrier (Khatib 1986, khatib §6): ρ_min by Newton's method on the cubic
-// η s² (s − s0) = F_max, s = 1/ρ_min, s0 = 1/ρ0.
+// η s² (s − s0) = F_max, s = 1/ρ_min, s0 = 1/ρ0; its stiffness-limited form, ρ_k by Newton's
+// method on the quartic η s³ (3 s − 2 s0) = k_max.
 #include "fields/barrier.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -52,6 +54,41 @@ BarrierValue Barrier::evaluate(double rho) const {
   const double w = inv - 1.0 / rho0_;
   b.potential = 0.5 * eta_ * w * w;
   b.force = eta_ * w * inv * inv;
+  return b;
+}
+
+double Barrier::stiffnessLimit(double stiffnessMax) const {
+  // k(s) = η s³ (3 s − 2 s0) is increasing and convex for s ≥ s0, k(s0) = η s0⁴, and at
+  // s = ∜(k_max/η) ≥ s0 it is ≥ η s⁴ = k_max: Newton's method started there decreases
+  // monotonically to the root.
+  const double s0 = 1.0 / rho0_;
+  double s = std::sqrt(std::sqrt(stiffnessMax / eta_));
+  if (!(s > s0)) return rho0_;
+  for (int k = 0; k < 100; ++k) {
+    const double g = eta_ * s * s * s * (3.0 * s - 2.0 * s0) - stiffnessMax;
+    const double dg = 6.0 * eta_ * s * s * (2.0 * s - s0);
+    const double step = g / dg;
+    s -= step;
+    if (!(std::abs(step) > 1e-15 * s)) break;
+  }
+  return 1.0 / s;
+}
+
+BarrierValue Barrier::evaluate(double rho, double stiffnessMax) const {
+  BarrierValue b = evaluate(rho);
+  if (!b.active || !std::isfinite(stiffnessMax)) return b;
+  const double rhoK = stiffnessLimit(stiffnessMax);
+  if (!(rho < rhoK) || !(rhoK > rhoMin_)) return b;
+  // The spring f(ρ_k) + k_max (ρ_k − ρ) below ρ_k, reaching F_max at depth `toCap` below ρ_k.
+  const BarrierValue k = evaluate(rhoK);  // f, U at ρ_k (0 at ρ_k = ρ0)
+  const double depth = rhoK - rho;
+  const double toCap = (forceMax_ - k.force) / stiffnessMax;
+  const double spring = std::min(depth, toCap);
+  b.limited = true;
+  b.saturated = depth > toCap;
+  b.force = b.saturated ? forceMax_ : k.force + stiffnessMax * spring;
+  b.potential =
+      k.potential + (k.force + 0.5 * stiffnessMax * spring) * spring + forceMax_ * (depth - spring);
   return b;
 }
 

@@ -15,6 +15,16 @@
 //
 // The same barrier serves obstacles (ρ [m], f [N]), joint limits (ρ [rad] or [m], f [N·m] or [N])
 // and, under the decoupled mapping, operational accelerations (f [m/s²]).
+//
+// Stiffness-limited form (evaluate(ρ, k_max), the sampled loop's bound of fields.hpp): the slope
+// k(ρ) = −df/dρ = η s³ (3 s − 2/ρ0), s = 1/ρ, grows without bound towards contact. Below ρ_k, where
+// k(ρ_k) = k_max (ρ_k = ρ0 when k(ρ0) = η/ρ0⁴ is already above k_max), the force goes on as the
+// spring of slope k_max, still capped at F_max:
+//
+//   f(ρ) = min(F_max, f(ρ_k) + k_max (ρ_k − ρ)),   U(ρ) = U(ρ_k) + ∫_ρ^ρ_k f,   ρ < ρ_k,
+//
+// so f = −dU/dρ and 0 ≤ f ≤ F_max hold as before. ρ_k is the root of the increasing, convex
+// η s³ (3 s − 2/ρ0) = k_max (Newton's method from above, a few steps).
 #pragma once
 
 namespace cosmos {
@@ -24,7 +34,8 @@ struct BarrierValue {
   double potential = 0.0;  ///< U [J] (η's units × length⁻²)
   double force = 0.0;      ///< f = −dU/dρ ≥ 0, pushing ρ up [N], [N·m] or [m/s²]
   bool active = false;     ///< ρ < ρ0
-  bool saturated = false;  ///< ρ < ρ_min: f = F_max
+  bool saturated = false;  ///< f = F_max (ρ < ρ_min, or deeper when the slope is limited)
+  bool limited = false;    ///< evaluate(ρ, k_max) only: ρ < ρ_k, the slope is held at k_max
 };
 
 /// One FIRAS barrier: parameters fixed at construction, ρ_min derived from them.
@@ -43,6 +54,11 @@ class Barrier {
 
   /// U and f at ρ (any finite value; ρ ≤ 0 is penetration). Allocates nothing.
   BarrierValue evaluate(double rho) const;
+  /// The same with the slope −df/dρ limited to stiffnessMax > 0 (+∞: evaluate(ρ)); see the file
+  /// comment. Allocates nothing.
+  BarrierValue evaluate(double rho, double stiffnessMax) const;
+  /// ρ_k: the distance below which the slope would exceed stiffnessMax > 0 (ρ0 at most).
+  double stiffnessLimit(double stiffnessMax) const;
 
  private:
   double eta_, rho0_, forceMax_;

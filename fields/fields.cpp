@@ -25,14 +25,22 @@ const Barrier& obstacleBarrier(const FieldOptions& options, int obstacle) {
 }
 
 /// The barrier compressed to range r ≤ ρ0 (addGoalRanges): f_r(ρ) = f(ρ ρ0 / r),
-/// U_r(ρ) = (r / ρ0) U(ρ ρ0 / r); r ≥ ρ0 is the barrier itself, r = 0 no barrier.
-BarrierValue compressedBarrier(const Barrier& barrier, double rho, double range) {
-  if (range >= barrier.rho0()) return barrier.evaluate(rho);
+/// U_r(ρ) = (r / ρ0) U(ρ ρ0 / r); r ≥ ρ0 is the barrier itself, r = 0 no barrier. Its slope
+/// is limited to stiffnessMax (the barrier's own to stiffnessMax r / ρ0, since df_r/dρ =
+/// (ρ0 / r) f'(ρ ρ0 / r)).
+BarrierValue compressedBarrier(const Barrier& barrier, double rho, double range,
+                               double stiffnessMax = kInfinity) {
+  if (range >= barrier.rho0()) return barrier.evaluate(rho, stiffnessMax);
   if (!(range > 0.0)) return {};
   const double compression = barrier.rho0() / range;
-  BarrierValue b = barrier.evaluate(rho * compression);
+  BarrierValue b = barrier.evaluate(rho * compression, stiffnessMax / compression);
   b.potential /= compression;
   return b;
+}
+
+/// Whether the sampled loop's bound is on (FieldOptions::servoPeriod, stiffnessBound).
+bool bounded(const FieldOptions& options) {
+  return options.servoPeriod > 0.0 && options.stiffnessBound > 0.0;
 }
 
 /// A proximity computeFields can use: finite distance and points, a unit normal.
@@ -54,6 +62,8 @@ FieldData::FieldData(const Model& model, const CollisionModel& cmodel,
       Jb(Matrix6X::Zero(6, model.nv)),
       Jrel(Matrix3X::Zero(3, model.nv)),
       MinvJt(MatrixX::Zero(model.nv, 3)),
+      Jn(VectorX::Zero(model.nv)),
+      MinvJn(VectorX::Zero(model.nv)),
       LambdaInv(TaskMatrix::Zero(3, 3)),
       Lambda(TaskMatrix::Zero(3, 3)),
       lambdaInverse(3, singular),
@@ -127,6 +137,10 @@ void checkFieldOptions(const FieldOptions& options, const CollisionModel& cmodel
     throw LoadError({}, 0, "field options", "decoupledForceMax must be finite and > 0");
   if (!std::isfinite(options.dampingGain) || options.dampingGain < 0.0)
     throw LoadError({}, 0, "field options", "dampingGain must be finite and ≥ 0");
+  if (!std::isfinite(options.servoPeriod) || options.servoPeriod < 0.0)
+    throw LoadError({}, 0, "field options", "servoPeriod must be finite and ≥ 0");
+  if (!std::isfinite(options.stiffnessBound) || options.stiffnessBound < 0.0)
+    throw LoadError({}, 0, "field options", "stiffnessBound must be finite and ≥ 0");
 }
 
 double proximityRange(const FieldOptions& options) {
@@ -139,9 +153,11 @@ double proximityRange(const FieldOptions& options) {
 
 double addJointLimitField(const Model& model, const FieldOptions& options, const VectorX& q,
                           VectorX& tau, int& active, std::span<const double> lowerRange,
-                          std::span<const double> upperRange) {
+                          std::span<const double> upperRange, const MatrixX* Minv) {
   double energy = 0.0;
   active = 0;
+  const double T = options.servoPeriod;
+  const bool limit = Minv != nullptr && bounded(options);
   for (int i = 1; i < model.nbodies; ++i) {
     if (model.jointType[i] == JointType::Floating) continue;
     const Barrier& barrier =
@@ -150,9 +166,14 @@ double addJointLimitField(const Model& model, const FieldOptions& options, const
     // ρ = q − q_lower pushes q up, ρ = q_upper − q pushes it down; an infinite limit gives ρ = ∞.
     const double rLower = lowerRange.empty() ? kInfinity : lowerRange[iq];
     const double rUpper = upperRange.empty() ? kInfinity : upperRange[iq];
-    const BarrierValue lower = compressedBarrier(barrier, q[iq] - model.lowerPosition[iq], rLower);
-    const BarrierValue upper = compressedBarrier(barrier, model.upperPosition[iq] - q[iq], rUpper);
-    tau[model.idxV[i]] += lower.force - upper.force;
+    const int iv = model.idxV[i];
+    // k_max = κ m_i / T² with m_i = 1 / (M⁻¹)_ii, the joint's effective inertia.
+    const double kMax = limit ? options.stiffnessBound / (T * T * (*Minv)(iv, iv)) : kInfinity;
+    const BarrierValue lower =
+        compressedBarrier(barrier, q[iq] - model.lowerPosition[iq], rLower, kMax);
+    const BarrierValue upper =
+        compressedBarrier(barrier, model.upperPosition[iq] - q[iq], rUpper, kMax);
+    tau[iv] += lower.force - upper.force;
     energy += lower.potential + upper.potential;
     active += (lower.active ? 1 : 0) + (upper.active ? 1 : 0);
   }
@@ -168,11 +189,19 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
   s.obstacleEnergy = s.selfEnergy = s.jointLimitEnergy = 0.0;
   s.minDistance = s.minSelfDistance = kInfinity;
   std::fill(s.bodyDistance.begin(), s.bodyDistance.end(), kInfinity);
-  s.activePairs = s.saturatedPairs = s.penetratingPairs = s.activeJointLimits = 0;
+  s.activePairs = s.saturatedPairs = s.limitedPairs = s.penetratingPairs = 0;
+  s.activeJointLimits = 0;
   s.nonFiniteProximities = 0;
   fd.tau.setZero();
   if (!q.allFinite() || !v.allFinite()) return FieldResult::NonFinite;
   const bool decoupled = options.mapping == FieldMapping::Decoupled;
+  const bool limit = bounded(options);
+  const double T = options.servoPeriod;
+  // M⁻¹(q): the caller's, or computed once when a pair or the joint limits first need it.
+  auto inverseInertia = [&]() -> const MatrixX& {
+    if (Minv == nullptr) Minv = &computeMinverse(model, fd.dynamics, q);
+    return *Minv;
+  };
 
   for (int k = 0; k < cdata.count; ++k) {
     const Proximity& p = cdata.proximities[k];
@@ -197,8 +226,7 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
         self ? barrier.rho0()
              : fd.pairRange[static_cast<std::size_t>(p.geometry) * cmodel.obstacles.size() +
                             static_cast<std::size_t>(p.obstacle)];
-    const BarrierValue b = compressedBarrier(barrier, p.distance, range);
-    if (!b.active) continue;
+    if (!compressedBarrier(barrier, p.distance, range).active) continue;
 
     // J_rel: the linear Jacobian of the link point, minus the other link point's for a self pair.
     bodyPointJacobian(model, robotData, p.body, p.pointOnLink, fd.Ja);
@@ -208,20 +236,37 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
       fd.Jrel -= fd.Jb.topRows<3>();
     }
 
+    // The loop's bound: slope ≤ κ m_eff / T², damping gain ≤ 2 √κ m_eff / T, with 1 / m_eff =
+    // nᵀ J M⁻¹ Jᵀ n (1 under the decoupled mapping; 0, a point the joints cannot move: no bound).
+    double stiffnessMax = kInfinity, dampingGain = options.dampingGain;
+    if (limit) {
+      double inverseMass = 1.0;
+      if (!decoupled) {
+        fd.Jn.noalias() = fd.Jrel.transpose() * p.normal;
+        fd.MinvJn.noalias() = inverseInertia() * fd.Jn;
+        inverseMass = fd.Jn.dot(fd.MinvJn);
+      }
+      if (inverseMass > 0.0) {
+        stiffnessMax = options.stiffnessBound / (inverseMass * T * T);
+        dampingGain =
+            std::min(dampingGain, 2.0 * std::sqrt(options.stiffnessBound) / (inverseMass * T));
+      }
+    }
+    const BarrierValue b = compressedBarrier(barrier, p.distance, range, stiffnessMax);
+
     // Direction-aware damping: F_d = −k_d a(ρ) min(0, ρ̇) n, ρ̇ = n·(v_p − v_o), capped at F_max.
     double damping = 0.0;
     if (options.damping) {
       const Vector3 relativeVelocity = fd.Jrel * v - p.otherVelocity;
       const double rhoDot = p.normal.dot(relativeVelocity);
       const double a = 1.0 - std::max(p.distance, 0.0) / std::min(range, barrier.rho0());
-      damping = std::min(barrier.forceMax(), options.dampingGain * a * a * std::max(0.0, -rhoDot));
+      damping = std::min(barrier.forceMax(), dampingGain * a * a * std::max(0.0, -rhoDot));
     }
 
     Vector3 force = (b.force + damping) * p.normal;  // F (Jacobian) or F* (decoupled)
     if (decoupled) {
       // Λ_p = (J_p M⁻¹ J_pᵀ)⁻¹ (khatib eq. 27 for the point), singular directions dropped.
-      if (Minv == nullptr) Minv = &computeMinverse(model, fd.dynamics, q);
-      fd.MinvJt.noalias() = *Minv * fd.Jrel.transpose();
+      fd.MinvJt.noalias() = inverseInertia() * fd.Jrel.transpose();
       fd.LambdaInv.noalias() = fd.Jrel * fd.MinvJt;
       fd.lambdaInverse.compute(fd.LambdaInv, fd.Lambda);
       force = fd.Lambda * force;
@@ -245,13 +290,16 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
     out.dampingForce = damping;
     out.force = force;
     out.saturated = b.saturated;
+    out.limited = b.limited;
     if (b.saturated) ++s.saturatedPairs;
+    if (b.limited) ++s.limitedPairs;
     (self ? s.selfEnergy : s.obstacleEnergy) += b.potential;
   }
 
   if (options.jointLimits)
-    s.jointLimitEnergy = addJointLimitField(model, options, q, fd.tau, s.activeJointLimits,
-                                            fd.lowerRange, fd.upperRange);
+    s.jointLimitEnergy =
+        addJointLimitField(model, options, q, fd.tau, s.activeJointLimits, fd.lowerRange,
+                           fd.upperRange, limit ? &inverseInertia() : nullptr);
   s.energy = s.obstacleEnergy + s.selfEnergy + s.jointLimitEnergy;
 
   if (!fd.tau.allFinite()) {

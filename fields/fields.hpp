@@ -30,6 +30,21 @@
 // Joint limits (FieldOptions::jointLimits): the same barrier in joint space on ρ = q − q_lower and
 // ρ = q_upper − q of every revolute and prismatic joint with finite limits (Khatib 1986), Γ_i =
 // f(q − q_lower) − f(q_upper − q) = −∂U/∂q_i.
+// The sampled loop's bound (FieldOptions::servoPeriod T, stiffnessBound κ). The torques are held
+// for T between servo ticks (zero-order hold). A spring k on a mass m sampled so is stable only
+// with a damping c in kT/2 < c < 2m/T (energy × (1 + kT²/2m − cT/m) per tick), so kT²/m < 4 at
+// best, while the barrier's slope |df/dρ| grows without bound towards contact and a light link
+// (the PUMA's wrist: 1e-4..1e-3 kg·m²) has a tiny m. Each pair's slope is therefore limited to
+//   k_max = κ m_eff / T²,   m_eff = 1 / (nᵀ J_p M⁻¹ J_pᵀ n),
+// the point's effective mass along the force (J_p the relative Jacobian of a self pair; 1 under the
+// decoupled mapping, whose F* is an acceleration); each joint-limit barrier's to κ / (T² (M⁻¹)_ii);
+// and the damping gain to the critical damping of that spring, 2 √κ m_eff / T. Below ρ_k, where
+// the slope reaches k_max, the barrier goes on as a spring of slope k_max (barrier.hpp), so a tick
+// moves the point by about ½ κ of its depth below ρ_k at most, never through the barrier. κ = 1
+// keeps a factor 4 to the undamped limit for pairs that add up, the hold rounded to the plant's
+// dt and model error (worlds/puma_oscillating at 225 Hz: κ = 8 diverges, 4 passes just; see
+// fields/README.md). Beyond ρ_k nothing changes (f = −dU/dρ exactly); within, m_eff(q) makes the
+// field no longer the exact gradient in q, as the cap does (PairField::limited).
 //
 // The goal attractor is the Khatib controller's velocity-limited mode (khatib 20-21,
 // core/controller_khatib.hpp, KhatibOptions::attractor): the fields never pull the hand. See
@@ -74,6 +89,12 @@ struct FieldOptions {
   bool selfCollision = false;  ///< repulsion between the self pairs of the CollisionModel
   Barrier self{0.005, 0.05, 200.0, "self-collision barrier"};  ///< η [N·m³], ρ0 [m], F_max [N]
 
+  /// Period T [s] at which the field torques are recomputed and held (the servo period, or the
+  /// coefficient period when the fields run with the coefficients) and κ: each barrier's slope is
+  /// at most κ m_eff / T² (see the file comment). κ = 0 or T = 0: no bound.
+  double servoPeriod = 1e-3;
+  double stiffnessBound = 1.0;
+
   bool jointLimits = true;  ///< joint-limit repulsion
   /// Revolute joints: η [N·m·rad²], ρ0 [rad], cap [N·m]. Default 5 N·m at 0.05 rad, cap 50 N·m.
   Barrier jointRevolute{1.25e-3, 0.1, 50.0, "revolute joint-limit barrier"};
@@ -105,7 +126,8 @@ struct PairField {
   /// The force applied at p, world [N]: (f + |F_d|) n (Jacobian), Λ_p (f + |F_d|) n (decoupled).
   /// A self pair applies −force at the other link's point.
   Vector3 force = Vector3::Zero();
-  bool saturated = false;  ///< ρ < ρ_min: the barrier is at its cap
+  bool saturated = false;  ///< the barrier is at its cap
+  bool limited = false;    ///< the barrier's slope is at the loop's bound (servoPeriod)
 };
 
 /// What a run checks every tick.
@@ -123,6 +145,7 @@ struct FieldStatus {
   std::vector<double> bodyDistance;
   int activePairs = 0;           ///< valid entries of FieldData::forces
   int saturatedPairs = 0;        ///< active pairs at the barrier cap
+  int limitedPairs = 0;          ///< active pairs whose slope is at the loop's bound
   int penetratingPairs = 0;      ///< pairs with ρ ≤ 0
   int activeJointLimits = 0;     ///< joint-limit barriers with ρ < ρ0
   int nonFiniteProximities = 0;  ///< proximities skipped for a non-finite distance, point or normal
@@ -157,6 +180,7 @@ struct FieldData {
   Matrix6X Ja, Jb;               ///< point Jacobians of the two points of a pair
   Matrix3X Jrel;                 ///< J_a − J_b (linear rows), 3×nv
   MatrixX MinvJt;                ///< M⁻¹ J_relᵀ, nv×3
+  VectorX Jn, MinvJn;            ///< J_relᵀ n and M⁻¹ J_relᵀ n, size nv (m_eff)
   TaskMatrix LambdaInv, Lambda;  ///< J M⁻¹ Jᵀ and Λ_p, 3×3
   TaskMatrixInverse lambdaInverse;
   Data dynamics;  ///< M⁻¹ when the caller does not supply one
@@ -165,8 +189,9 @@ struct FieldData {
 /// The fields at state (q, v): writes fieldData.tau, fieldData.forces and fieldData.status.
 /// Preconditions: robotData holds computeJointJacobians(model, robotData, q) (placements and
 /// joint Jacobians at q); cdata holds computeProximity(cmodel, cdata, robotData, r, t) with
-/// r ≥ proximityRange(options). `Minv` (decoupled mapping only): M⁻¹(q), e.g. the controller's
-/// Controller::data().Minv after updateCoefficients; when null, computeFields computes it.
+/// r ≥ proximityRange(options). `Minv`: M⁻¹(q) (decoupled mapping, stiffness bound), e.g. the
+/// controller's Controller::data().Minv after updateCoefficients; when null, computeFields
+/// computes it once if an active pair or joint limit needs it.
 /// Allocates nothing; the torque is finite and bounded whatever the state.
 FieldResult computeFields(const Model& model, const Data& robotData, const CollisionModel& cmodel,
                           const CollisionData& cdata, const FieldOptions& options,
@@ -199,9 +224,10 @@ void clearGoalRanges(FieldData& fieldData);
 
 /// The joint-limit field alone: adds Γ_i = f(q − q_lower) − f(q_upper − q) to tau (size nv) and
 /// returns Σ U; `active` counts barriers with ρ < ρ0. Ranges per configuration coordinate
-/// (FieldData::lowerRange, upperRange) compress the barriers; empty: none. Allocates nothing.
+/// (FieldData::lowerRange, upperRange) compress the barriers; empty: none. `Minv`: M⁻¹(q) for
+/// the stiffness bound (options.servoPeriod); null: no bound. Allocates nothing.
 double addJointLimitField(const Model& model, const FieldOptions& options, const VectorX& q,
                           VectorX& tau, int& active, std::span<const double> lowerRange = {},
-                          std::span<const double> upperRange = {});
+                          std::span<const double> upperRange = {}, const MatrixX* Minv = nullptr);
 
 }  // namespace cosmos

@@ -30,8 +30,9 @@ std::string pathOf(const std::string& name) { return (kWorlds / (name + ".yaml")
 
 TEST(BundledWorlds, AllValidateFromTheCommandLine) {
   const std::vector<std::string> names = bundledWorlds();
-  const std::vector<std::string> expected = {"panda_figure8", "panda_shelf", "puma_box",
-                                             "puma_room",     "puma_sphere", "puma_trap"};
+  const std::vector<std::string> expected = {"panda_figure8", "panda_shelf",      "puma_box",
+                                             "puma_room",     "puma_oscillating", "puma_sphere",
+                                             "puma_trap"};
   for (const std::string& e : expected) {
     EXPECT_NE(std::find(names.begin(), names.end(), e), names.end()) << e;
   }
@@ -100,6 +101,26 @@ TEST(BundledWorlds, TrapStallsInFrontOfTheWallWithoutColliding) {
                                   [](const Event& e) { return e.type == EventType::Stall; });
   ASSERT_NE(stall, r.events.end());
   EXPECT_EQ(stall->goal, 0);
+}
+
+TEST(BundledWorlds, OscillatingBallsNeedTheStiffnessBoundAtTheCosmos1987Rates) {
+  // puma_oscillating at 225 Hz: the balls throw the light wrist onto its limit, where barriers
+  // stiffer than the servo can hold (fields.hpp, the sampled loop's bound) made it chatter between
+  // its limits, saturate and diverge (4 of seeds 0-4). With the bound: no saturation, finite.
+  WorldSpec world = loadWorld(pathOf("puma_oscillating"));
+  ASSERT_EQ(world.simulation.rates.servoRate, 225.0);
+  for (const std::uint64_t seed : {1, 2}) {
+    const EpisodeResult with = runEpisode(world, seed);
+    EXPECT_FALSE(with.diverged) << seed;
+    EXPECT_EQ(with.saturations, 0) << seed;
+    EXPECT_EQ(with.collisions, 0) << seed;
+  }
+  world.fields.stiffnessBound = 0.0;
+  for (const std::uint64_t seed : {1, 2}) {
+    const EpisodeResult without = runEpisode(world, seed);
+    EXPECT_TRUE(without.diverged) << seed;
+    EXPECT_GT(without.saturations, 1000) << seed;  // measured 13423 and 8504 joint-ticks
+  }
 }
 
 TEST(BundledWorlds, RunFileReplaysTheSameTrajectory) {

@@ -1,5 +1,6 @@
 // The capped FIRAS barrier: closed-form values, f = −dU/dρ in every region, continuity at ρ0 and
-// ρ_min, the bound F_max whatever ρ (contact and penetration included), and the load errors.
+// ρ_min, the bound F_max whatever ρ (contact and penetration included), the stiffness-limited
+// form (slope ≤ k_max, still f = −dU/dρ), and the load errors.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -83,6 +84,56 @@ TEST(Barrier, BoundedByTheCapWhateverTheDistance) {
   }
   // Penetration by 1 cm: U keeps growing linearly with the cap as its slope.
   EXPECT_NEAR(b.evaluate(-0.01).potential - b.evaluate(0.0).potential, 2.0, 1e-9);
+}
+
+TEST(Barrier, StiffnessLimitIsWhereTheSlopeReachesTheBound) {
+  const Barrier b(0.005, 0.1, 200.0);
+  // −f'(ρ) = η (3/ρ⁴ − 2/(ρ0 ρ³)): 1600 N/m at 5 cm (η (480000 − 160000)).
+  EXPECT_NEAR(b.stiffnessLimit(1600.0), 0.05, 1e-12);
+  for (double k : {1e3, 1e4, 1e5}) {
+    const double r = b.stiffnessLimit(k);
+    EXPECT_NEAR(0.005 * (3.0 / std::pow(r, 4) - 2.0 / (0.1 * std::pow(r, 3))) / k, 1.0, 1e-12);
+  }
+  // Below the slope at ρ0, η/ρ0⁴ = 50 N/m, the whole barrier is limited.
+  EXPECT_EQ(b.stiffnessLimit(10.0), 0.1);
+}
+
+TEST(Barrier, LimitedSlopeIsTheSpringBelowRhoKAndStillMinusDUDRho) {
+  const Barrier b(0.005, 0.1, 200.0);
+  const double k = 1600.0, rk = b.stiffnessLimit(k);  // ρ_k = 5 cm, f(ρ_k) = 20 N
+  // Above ρ_k the barrier itself; below, 20 N + k (ρ_k − ρ) up to the cap, reached 11.25 cm below
+  // ρ_k (ρ = −6.25 cm: deep in penetration, where the plain barrier was capped from 2.6 cm).
+  for (double rho : {0.09, 0.06, 0.0501}) {
+    const BarrierValue v = b.evaluate(rho, k);
+    EXPECT_FALSE(v.limited);
+    EXPECT_EQ(v.force, b.evaluate(rho).force);
+    EXPECT_EQ(v.potential, b.evaluate(rho).potential);
+  }
+  for (double rho : {0.04, 0.02, 0.0, -0.05}) {
+    const BarrierValue v = b.evaluate(rho, k);
+    EXPECT_TRUE(v.limited);
+    EXPECT_FALSE(v.saturated);
+    EXPECT_NEAR(v.force, 20.0 + k * (rk - rho), 1e-9) << rho;
+    EXPECT_LE(v.force, b.evaluate(rho).force);
+  }
+  EXPECT_TRUE(b.evaluate(-0.07, k).saturated);
+  EXPECT_EQ(b.evaluate(-0.07, k).force, 200.0);
+  // f = −dU/dρ on both sides of ρ_k and of the cap, and at a bound below the slope at ρ0.
+  for (const double bound : {k, 10.0}) {
+    for (double rho : {0.0999, 0.07, 0.0501, 0.0499, 0.03, 0.0, -0.06, -0.065, -0.2}) {
+      const double h = 1e-7;  // U is C¹ at ρ_k and at the cap: central differences hold there
+      const double dU =
+          (b.evaluate(rho + h, bound).potential - b.evaluate(rho - h, bound).potential) / (2 * h);
+      EXPECT_NEAR(b.evaluate(rho, bound).force, -dU, 1e-6 * std::max(1.0, std::abs(dU)))
+          << bound << " " << rho;
+    }
+  }
+  // The slope never exceeds the bound (differences of f over 0.1 mm, anywhere).
+  for (double rho = -0.3; rho < 0.1; rho += 1e-4)
+    EXPECT_LE(b.evaluate(rho, k).force - b.evaluate(rho + 1e-4, k).force, k * 1e-4 * (1 + 1e-9))
+        << rho;
+  // +∞: the barrier itself.
+  EXPECT_EQ(b.evaluate(0.01, std::numeric_limits<double>::infinity()).force, 200.0);
 }
 
 TEST(Barrier, ZeroGainActsNowhere) {

@@ -296,6 +296,97 @@ TEST(JointLimitField, TorquesAreMinusTheEnergyGradientAndCappedBeyondTheLimit) {
   EXPECT_EQ(step.fields.status.jointLimitEnergy, 0.0);
 }
 
+/// The PUMA with a sphere on the hand (link 6, 5 cm out along its axis: moved sideways by the light
+/// wrist) and one on the forearm (moved by the heavy arm), each with a ball `gap` beside it.
+FieldWorld handAndForearmWorld(double gap) {
+  const Model model = loadUrdf(test::kPumaUrdf);
+  CollisionModel world;
+  world.geometries.push_back(
+      {"hand", "link6", 6, translation(0.0, 0.0, 0.05), Shape::sphere(0.04)});
+  world.geometries.push_back(
+      {"forearm", "link3", 3, translation(0.02, 0.2, 0.15), Shape::sphere(0.06)});
+  FieldWorld w(model, world);
+  const VectorX q = test::pumaReady();
+  const SE3 hand = w.geometryPose("hand", q), forearm = w.geometryPose("forearm", q);
+  w.world.addObstacle(
+      "by_hand", Shape::sphere(0.04),
+      besides(w.world.geometries[0], hand, across(hand, Vector3::UnitZ()), 0.04, gap));
+  w.world.addObstacle("by_forearm", Shape::sphere(0.04),
+                      besides(w.world.geometries[1], forearm, -Vector3::UnitZ(), 0.04, gap));
+  return w;
+}
+
+TEST(StiffnessBound, EachPairsSlopeIsAtMostKappaMEffOverTSquared) {
+  // At 225 Hz (T = 4.4 ms), 3 cm from a ball: the hand point's effective mass along n is a few
+  // hundred grams (the wrist), so its barrier becomes the spring of slope κ m_eff / T² below ρ_k;
+  // the forearm point's is kilograms and its barrier stays the barrier.
+  const FieldWorld w = handAndForearmWorld(0.03);
+  FieldStep step(w);
+  FieldOptions options = obstaclesOnly();
+  options.servoPeriod = 1.0 / 225.0;
+  const VectorX q = test::pumaReady();
+  Data d(w.model);
+  const MatrixX Minv = computeMinverse(w.model, d, q);
+  step.run(options, q, VectorX::Zero(6), 0.0, &Minv);
+  ASSERT_EQ(step.fields.status.activePairs, 2);
+  EXPECT_EQ(step.fields.status.limitedPairs, 1);
+  Matrix6X J(6, 6);
+  for (int k = 0; k < 2; ++k) {
+    const PairField& p = step.fields.forces[k];
+    bodyPointJacobian(w.model, step.data, p.body, p.point, J);
+    const VectorX Jn = J.topRows<3>().transpose() * p.normal;
+    const double mass = 1.0 / Jn.dot(Minv * Jn);
+    const double T = options.servoPeriod;
+    const BarrierValue expected =
+        options.obstacle.evaluate(p.distance, options.stiffnessBound * mass / (T * T));
+    EXPECT_NEAR(p.barrierForce, expected.force, 1e-9 * expected.force);
+    EXPECT_EQ(p.limited, expected.limited);
+    const bool hand = w.world.geometries[p.geometry].name == "hand";
+    EXPECT_EQ(p.limited, hand) << "m_eff " << mass << " kg";
+    if (hand) {
+      EXPECT_LT(p.barrierForce, options.obstacle.evaluate(p.distance).force);
+    }
+  }
+  // Computing M⁻¹ itself gives the same; without a period (or κ = 0), the barriers themselves.
+  const VectorX tau = step.fields.tau;
+  step.run(options, q, VectorX::Zero(6));
+  EXPECT_LT((step.fields.tau - tau).norm(), 1e-12 * tau.norm());
+  for (const double period : {0.0, 1.0 / 225.0}) {
+    options.servoPeriod = period;
+    options.stiffnessBound = period > 0.0 ? 0.0 : 1.0;
+    step.run(options, q, VectorX::Zero(6));
+    EXPECT_EQ(step.fields.status.limitedPairs, 0);
+    for (int k = 0; k < 2; ++k) {
+      const PairField& p = step.fields.forces[k];
+      EXPECT_EQ(p.barrierForce, options.obstacle.evaluate(p.distance).force);
+    }
+  }
+}
+
+TEST(StiffnessBound, JointLimitSlopeIsAtMostKappaOverTSquaredInverseInertia) {
+  // The wrist (joint 5) 0.06 rad from its upper limit at 225 Hz: its barrier's slope is bounded
+  // by κ / (T² (M⁻¹)_55); the shoulder (joint 2) 0.04 rad from its lower limit is heavy enough
+  // for the barrier itself.
+  FieldWorld w;
+  FieldStep step(w);
+  FieldOptions options;
+  options.servoPeriod = 1.0 / 225.0;
+  VectorX q = test::pumaReady();
+  q[1] = w.model.lowerPosition[1] + 0.04;
+  q[4] = w.model.upperPosition[4] - 0.06;
+  Data d(w.model);
+  const MatrixX Minv = computeMinverse(w.model, d, q);
+  step.run(options, q, VectorX::Zero(6), 0.0, &Minv);
+  const Barrier& b = options.jointRevolute;
+  const double T = options.servoPeriod;
+  const double wristBound = options.stiffnessBound / (T * T * Minv(4, 4));
+  ASSERT_TRUE(b.evaluate(0.06, wristBound).limited) << wristBound << " N·m/rad";
+  EXPECT_NEAR(step.fields.tau[4], -b.evaluate(0.06, wristBound).force, 1e-12);
+  EXPECT_GT(step.fields.tau[4], -0.8 * b.evaluate(0.06).force);
+  EXPECT_NEAR(step.fields.tau[1], b.evaluate(0.04).force, 1e-12);
+  EXPECT_FALSE(b.evaluate(0.04, options.stiffnessBound / (T * T * Minv(1, 1))).limited);
+}
+
 TEST(ObstacleField, BoundedAtContactAndInPenetration) {
   // A sphere pushed into the wrist sphere from 5 cm away to 3 cm deep: the torque stays finite
   // and within Σ ‖J_pᵀ‖ F_max. (Deeper, towards concentric spheres, FCL's EPA takes seconds per
@@ -717,7 +808,7 @@ TEST(GoalRanges, JointLimitsOfAGoalNearOrOnTheLimit) {
 }
 
 TEST(FieldAllocation, ComputeFieldsAllocatesNothing) {
-  // Every option on, the decoupled mapping computing its own M⁻¹. computeProximity is not
+  // Every option on, M⁻¹ computed by computeFields itself. computeProximity is not
   // counted: FCL allocates inside its distance queries.
   const FieldWorld w = obstacleWorld();
   FieldStep step(w);
@@ -725,12 +816,14 @@ TEST(FieldAllocation, ComputeFieldsAllocatesNothing) {
   options.damping = true;
   options.selfCollision = true;
   options.obstacleOverrides = {{1, Barrier(0.01, 0.12, 150.0)}};
+  options.servoPeriod = 0.01;  // fields at 100 Hz: the stiffness bound acts on some pairs
   const VectorX q = test::pumaReady();
   const VectorX v = VectorX::Constant(6, 0.3);
   for (FieldMapping mapping : {FieldMapping::Jacobian, FieldMapping::Decoupled}) {
     options.mapping = mapping;
     step.run(options, q, v);
     ASSERT_GT(step.fields.status.activePairs, 3);
+    EXPECT_GT(step.fields.status.limitedPairs, 0);
     EXPECT_EQ(test::allocationsDuring([&] {
                 computeFields(w.model, step.data, w.world, step.cdata, options, step.fields, q, v);
               }),
