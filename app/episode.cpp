@@ -700,17 +700,18 @@ struct Episode::State {
     // The proximity set and the fields: every servo tick, or with the coefficients (khatib §7,
     // DESIGN.md "optionally the proximity set"), their torques held in between.
     const bool proximityTick = !proximityWithCoefficients || coefficientTick;
-    // The coefficients first: the fields read their M⁻¹ (the stiffness bound, the decoupled
-    // mapping) instead of computing it again.
-    if (coefficientTick) controller->updateCoefficients(q, v);
     if (proximityTick) {
       computeJointJacobians(controlModel, data, q);
       computeProximity(cmodel, cdata, data, range, t);
-      if (computeFields(controlModel, data, cmodel, cdata, fieldOptions, fieldData, q, v,
-                        &controller->data().Minv) == FieldResult::NonFinite) {
+      // The fields compute M⁻¹ at q themselves when they need it (the stiffness bound, the
+      // decoupled mapping): the controller's is up to a coefficient period old, and handing it
+      // over let a replanning PUMA at 225 Hz touch an obstacle (tests/app/planner_episode_test).
+      if (computeFields(controlModel, data, cmodel, cdata, fieldOptions, fieldData, q, v) ==
+          FieldResult::NonFinite) {
         ++nonFiniteTicks;
       }
     }
+    if (coefficientTick) controller->updateCoefficients(q, v);
 
     // Evaluation on the true state: the hand every servo tick, contacts and clearance with the
     // proximity set.
