@@ -359,11 +359,11 @@ class Builder {
 // forming M (a 10 000-link chain's M alone is 800 MB):
 // - the diagonal M_kk = S_kᵀ Iᶜ_i S_k + armature_k from the composite inertias Iᶜ (crba) names a
 //   joint that nothing it moves has inertia along;
-// - the articulated-body pivots D_i = S_iᵀ Iᵃ_i S_i + armature_i (aba, Featherstone 2008,
-// Table 7.1)
-//   decide the rest: M = L D Lᵀ with L unit block-triangular and D = diag(D_i) (the innovations
-//   factorization, Rodriguez, Jain & Kreutz-Delgado 1991), so M ≻ 0 iff every D_i ≻ 0 (Sylvester's
-//   law of inertia). Swept from the leaves, the first D_i found singular is the joint to fix.
+// - the articulated-body pivots D_i = S_iᵀ Iᵃ_i S_i + armature_i (aba, Featherstone 2008, Table
+//   7.1) decide the rest: M = L D Lᵀ with L unit block-triangular and D = diag(D_i) (the
+//   innovations factorization, Rodriguez, Jain & Kreutz-Delgado, IJRR 1991), so M ≻ 0 iff every
+//   D_i ≻ 0 (Sylvester's law of inertia). Swept from the leaves, the first singular D_i is the
+//   joint to fix.
 void checkInertiaMatrix(const std::string& path, const XmlIndex& index, const Model& model) {
   using Matrix6N = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
   using MatrixN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
