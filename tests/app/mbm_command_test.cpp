@@ -117,16 +117,21 @@ TEST(MbmCommand, FolderWithoutOptionalFilesRunsExportsAndReplaysItsFailures) {
   EXPECT_NE(text.find("index.json not found in " + options.dir), std::string::npos);
   EXPECT_EQ(mbmReportJson(report, options)["validity"]["source"], "computed");
 
-  // Every problem, the invalid one too, is a world file that validates; the two run ones give
-  // the benchmark's results, in this process and through the command line.
-  EXPECT_EQ(report.worldsExported, 3);
-  EXPECT_TRUE(report.worldsNotExported.empty());
+  // Every valid problem is a world file that validates; the two run ones give the benchmark's
+  // results, in this process and through the command line. The invalid one starts inside an
+  // obstacle, which cosmos validate refuses: it is listed with the reason, not written.
+  EXPECT_EQ(report.worldsExported, 2);
+  ASSERT_EQ(report.worldsNotExported.size(), 1u);
+  EXPECT_EQ(report.worldsNotExported[0].rfind("mini/0003: ", 0), 0u) << report.worldsNotExported[0];
+  EXPECT_NE(report.worldsNotExported[0].find("the start configuration puts link"),
+            std::string::npos)
+      << report.worldsNotExported[0];
   expectSameRun(report, 0, options.exportWorlds);
   expectSameRun(report, 1, options.exportWorlds);
   const std::string w1 = options.exportWorlds + "/mini_0001.yaml";
   const std::string w2 = options.exportWorlds + "/mini_0002.yaml";
-  const std::string w3 = options.exportWorlds + "/mini_0003.yaml";
-  const test::CommandResult validate = test::runCosmos("validate " + w1 + " " + w2 + " " + w3);
+  EXPECT_FALSE(std::filesystem::exists(options.exportWorlds + "/mini_0003.yaml"));
+  const test::CommandResult validate = test::runCosmos("validate " + w1 + " " + w2);
   EXPECT_EQ(validate.exitCode, 0) << validate.out;
   EXPECT_EQ(test::runCosmos("run --quiet " + w1).exitCode, 0);
   EXPECT_EQ(test::runCosmos("run --quiet " + w2).exitCode, 1);

@@ -117,7 +117,9 @@ TEST(BundledWorlds, TrapStallsInFrontOfTheWallWithoutColliding) {
 TEST(BundledWorlds, OscillatingBallsNeedTheStiffnessBoundAtTheCosmos1987Rates) {
   // puma_oscillating at 225 Hz: the balls throw the light wrist onto its limit, where barriers
   // stiffer than the servo can hold (fields.hpp, the sampled loop's bound) made it chatter between
-  // its limits, saturate and diverge (4 of seeds 0-4). With the bound: no saturation, finite.
+  // its limits, saturate and diverge (4 of seeds 0-4). The plant's joint stops now keep it from
+  // diverging, but without the bound it still chatters: 640-680 saturated joint-ticks and the goal
+  // missed on seeds 1-4. With the bound: no saturation, the goal reached.
   WorldSpec world = loadWorld(pathOf("puma_oscillating"));
   ASSERT_EQ(world.simulation.rates.servoRate, 225.0);
   for (const std::uint64_t seed : {1, 2}) {
@@ -125,12 +127,13 @@ TEST(BundledWorlds, OscillatingBallsNeedTheStiffnessBoundAtTheCosmos1987Rates) {
     EXPECT_FALSE(with.diverged) << seed;
     EXPECT_EQ(with.saturations, 0) << seed;
     EXPECT_EQ(with.collisions, 0) << seed;
+    EXPECT_TRUE(with.success) << seed;
   }
   world.fields.stiffnessBound = 0.0;
   for (const std::uint64_t seed : {1, 2}) {
     const EpisodeResult without = runEpisode(world, seed);
-    EXPECT_TRUE(without.diverged) << seed;
-    EXPECT_GT(without.saturations, 1000) << seed;  // measured 13423 and 8504 joint-ticks
+    EXPECT_FALSE(without.success) << seed;
+    EXPECT_GT(without.saturations, 300) << seed;  // measured 675 and 655 joint-ticks
   }
 }
 
