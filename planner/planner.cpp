@@ -4,6 +4,7 @@
 // every RNG seeded from the plan's seed (planner.hpp, "Determinism").
 #include "planner/planner.hpp"
 
+#include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
@@ -216,7 +217,7 @@ void silenceOmpl() {
 }
 
 /// The collision world as the planner sees it: kinematics and collision workspaces, the planning
-/// time, a count of the states checked and the deadline after which every check fails.
+/// time, a count of the states checked and the deadline after which every motion check fails.
 struct PlanningWorld {
   PlanningWorld(const Model& m, const CollisionModel& c, double clearanceMargin)
       : model(m), collision(c), data(m), cdata(c), clearance(clearanceMargin), q(m.nq) {}
@@ -263,9 +264,13 @@ struct PlanningWorld {
     return -1;
   }
 
-  bool valid(const double* values) {
+  /// Whether q is within the limits and clear. A state of a motion check (`motion`) also fails
+  /// once the deadline has passed, so that a time limit holds at any resolution; a state asked on
+  /// its own is always answered truly (SPARS and SPARStwo assert that a state they found valid
+  /// still is).
+  bool valid(const double* values, bool motion) {
     ++checks;
-    if (pastDeadline() || jointOutsideLimits(values) >= 0) return false;
+    if ((motion && pastDeadline()) || jointOutsideLimits(values) >= 0) return false;
     for (int i = 0; i < model.nq; ++i) q[i] = values[i];
     forwardKinematics(model, data, q);
     return !inCollision(collision, cdata, data, clearance, time);
@@ -332,16 +337,43 @@ bool verifyMotion(PlanningWorld& w, const VectorX& rho, const VectorX& a, const 
   return true;
 }
 
+/// Motion checks under way on this thread (MotionValidator): the states OMPL's motion validator
+/// asks about, as opposed to states asked about on their own.
+thread_local int motionChecks = 0;
+
 class ValidityChecker final : public ob::StateValidityChecker {
  public:
   ValidityChecker(const ob::SpaceInformationPtr& si, PlanningWorld& world)
       : ob::StateValidityChecker(si), world_(world) {}
   bool isValid(const ob::State* state) const override {
-    return world_.valid(state->as<ob::RealVectorStateSpace::StateType>()->values);
+    return world_.valid(state->as<ob::RealVectorStateSpace::StateType>()->values, motionChecks > 0);
   }
 
  private:
   PlanningWorld& world_;
+};
+
+/// OMPL's discrete motion validator, its state checks marked as those of a motion.
+class MotionValidator final : public ob::DiscreteMotionValidator {
+ public:
+  using ob::DiscreteMotionValidator::DiscreteMotionValidator;
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    const Scope scope;
+    return ob::DiscreteMotionValidator::checkMotion(a, b);
+  }
+  bool checkMotion(const ob::State* a, const ob::State* b,
+                   std::pair<ob::State*, double>& lastValid) const override {
+    const Scope scope;
+    return ob::DiscreteMotionValidator::checkMotion(a, b, lastValid);
+  }
+
+ private:
+  struct Scope {
+    Scope() { ++motionChecks; }
+    ~Scope() { --motionChecks; }
+    Scope(const Scope&) = delete;
+    Scope& operator=(const Scope&) = delete;
+  };
 };
 
 double threadCpuSeconds() {
@@ -410,6 +442,7 @@ struct JointSpacePlanner::Impl {
   ob::SpaceInformationPtr makeSpaceInformation(double resolution) {
     auto si = std::make_shared<ob::SpaceInformation>(space);
     si->setStateValidityChecker(std::make_shared<ValidityChecker>(si, world));
+    si->setMotionValidator(std::make_shared<MotionValidator>(si));
     // OMPL's resolution is a fraction of the space's extent (its L2 diameter), in (0, 1): at
     // most 0.5, so a coarser resolution checks a motion at its ends and middle.
     si->setStateValidityCheckingResolution(std::min(0.5, resolution / space->getMaximumExtent()));
@@ -594,7 +627,7 @@ bool JointSpacePlanner::checkMotion(const VectorX& a, const VectorX& b, double t
   VectorX q(a.size());
   for (long k = 0; k <= n; ++k) {
     q = a + (b - a) * (static_cast<double>(k) / static_cast<double>(n));
-    if (!w.valid(q.data())) return false;
+    if (!w.valid(q.data(), true)) return false;
   }
   return true;
 }

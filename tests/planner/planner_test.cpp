@@ -322,6 +322,23 @@ TEST(Planner, TimeLimitHoldsAtTheFinestResolution) {
   EXPECT_TRUE(planner.checkMotion(kStart, kGoal, 0.0, 1.0 / 32.0));
 }
 
+// SPARS and SPARStwo assert that a state they found valid still is (si_->isValid(state)): a time
+// limit may fail motion checks, never a state asked about on its own. Time limits of a few
+// milliseconds end searches at every point of their construction; the process must not abort.
+TEST(Planner, TimeLimitsNeverMakeAValidStateInvalid) {
+  const CollisionModel world = test::wallWorld();
+  for (const char* name : {"SPARS", "SPARStwo"}) {
+    for (const double limit : {0.001, 0.003, 0.01, 0.03}) {
+      PlannerOptions options;
+      options.algorithm = name;
+      options.seed = 7;
+      options.timeLimit = limit;
+      const PlanResult plan = planPath(test::panda().model, world, kStart, kGoal, options);
+      EXPECT_FALSE(plan.status.empty()) << name << " " << limit;
+    }
+  }
+}
+
 // A simplification cut short by its time limit leaves a valid path that says it is not
 // reproducible; a verification cut short fails the plan.
 TEST(Planner, SimplificationTimeLimitIsReported) {
