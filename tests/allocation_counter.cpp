@@ -1,5 +1,5 @@
 // Replacements of the C allocation functions that count calls while a flag is set, forwarding to
-// glibc's own implementations.
+// glibc's own implementations (under AddressSanitizer, its allocation hook instead).
 #include <cerrno>
 #include <cstddef>
 
@@ -18,6 +18,21 @@ void count() {
 }
 }  // namespace
 
+#if defined(__SANITIZE_ADDRESS__)
+// Under AddressSanitizer the C allocation functions are the sanitizer's own: count through its
+// allocation hook instead of replacing them.
+// (GCC ships no sanitizer headers: the hook's declaration from the sanitizer interface.)
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*onAllocation)(const volatile void*,
+                                                                              std::size_t),
+                                                         void (*onRelease)(const volatile void*));
+
+namespace {
+void onAllocation(const volatile void*, std::size_t) { count(); }
+void onRelease(const volatile void*) {}
+[[maybe_unused]] const int installed =
+    __sanitizer_install_malloc_and_free_hooks(onAllocation, onRelease);
+}  // namespace
+#else
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -46,3 +61,4 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
   return *out ? 0 : ENOMEM;
 }
 }
+#endif
