@@ -13,10 +13,10 @@
 #include "core/controller_khatib.hpp"
 #include "core/crba.hpp"
 #include "core/error.hpp"
-#include "core/jacobian.hpp"
 #include "core/kinematics.hpp"
 #include "core/model_error.hpp"
 #include "core/urdf.hpp"
+#include "fields/servo_step.hpp"
 #include "planner/goal_sequencer.hpp"
 #include "planner/ik.hpp"
 
@@ -233,6 +233,36 @@ std::optional<Trajectory> buildTrajectory(const WorldSpec& w) {
   return std::nullopt;
 }
 
+// The world's control law on the controller's model (khatib: the attractor in goal mode).
+std::unique_ptr<Controller> buildController(const WorldSpec& w, const Model& controlModel,
+                                            const std::string& law, int frame, bool tracking) {
+  const double servoPeriod =
+      w.simulation.rates.servoRate > 0.0 ? 1.0 / w.simulation.rates.servoRate : w.simulation.dt;
+  const ControllerConfig config = controllerConfig(w, controlModel, law, frame, servoPeriod);
+  if (law != "khatib") return makeController(law, controlModel, config);
+  KhatibOptions k;
+  k.attractor = !tracking;
+  k.vMax = w.fields.vMax;
+  if (w.fields.wMax) k.wMax = *w.fields.wMax;
+  k.xi = w.controller.xi;
+  const bool jointGoals = std::any_of(w.goals.begin(), w.goals.end(),
+                                      [](const GoalSpec& g) { return g.joints.size() > 0; });
+  k.nullSpaceGravity =
+      w.controller.nullSpaceGravity.value_or(w.planner.mode != PlannerMode::Never || jointGoals);
+  return std::make_unique<KhatibController>(controlModel, config, k);
+}
+
+// The servo step's model: the controller's model, the collision world and the fields at the
+// world's rates, the proximity range wide enough for the clearance criterion too.
+ServoModel buildServoModel(const WorldSpec& w, const Model& controlModel,
+                           const CollisionModel& cmodel, const FieldOptions& fieldOptions) {
+  ServoModel m(controlModel, cmodel, fieldOptions, w.simulation.dt, w.simulation.rates);
+  m.range = std::max(m.range, w.success.minClearance.value_or(0.0));
+  m.proximityWithCoefficients = w.simulation.proximityWithCoefficients;
+  m.limitEffort = w.simulation.limitEffort;
+  return m;
+}
+
 }  // namespace
 
 struct Episode::State {
@@ -242,40 +272,22 @@ struct Episode::State {
         law(lawOf(w, options)),
         frame(frameOf(w, model)),
         plant(model, plantOptions(w, model)),
-        schedule(w.simulation.dt, w.simulation.rates),
         cmodel(buildCollision(w, controlModel)),
         selfModel(takeSelfPairs(cmodel, selfFieldOn(w))),
-        cdata(cmodel),
         truthCdata(cmodel),
         selfData(selfModel),
         truthSelfData(selfModel),
         fieldOptions(buildFieldOptions(w, cmodel)),
-        fieldData(controlModel, cmodel),
-        data(controlModel),
         truthData(model),
         trajectory(buildTrajectory(w)),
+        controller(buildController(w, controlModel, law, frame, trajectory.has_value())),
+        servoModel(buildServoModel(w, controlModel, cmodel, fieldOptions)),
+        servo(servoModel, *controller),
+        fieldData(servo.fields),
         targetData(controlModel),
         targetCdata(cmodel) {
-    const double servoPeriod =
-        w.simulation.rates.servoRate > 0.0 ? 1.0 / w.simulation.rates.servoRate : w.simulation.dt;
-    const ControllerConfig config = controllerConfig(w, controlModel, law, frame, servoPeriod);
-    if (law == "khatib") {
-      KhatibOptions k;
-      k.attractor = !trajectory.has_value();
-      k.vMax = w.fields.vMax;
-      if (w.fields.wMax) k.wMax = *w.fields.wMax;
-      k.xi = w.controller.xi;
-      const bool jointGoals = std::any_of(w.goals.begin(), w.goals.end(),
-                                          [](const GoalSpec& g) { return g.joints.size() > 0; });
-      k.nullSpaceGravity = w.controller.nullSpaceGravity.value_or(
-          w.planner.mode != PlannerMode::Never || jointGoals);
-      controller = std::make_unique<KhatibController>(controlModel, config, k);
-    } else {
-      controller = makeController(law, controlModel, config);
-    }
     separateTruth = w.simulation.noiseQ > 0.0 || w.simulation.noiseV > 0.0;
-    proximityWithCoefficients = w.simulation.proximityWithCoefficients;
-    range = std::max(proximityRange(fieldOptions), w.success.minClearance.value_or(0.0));
+    range = servoModel.range;
     separateSelf = !selfModel.selfPairs.empty();
     selfRange = separateSelf ? kSelfContactRange : range;
     duration = w.simulation.duration;
@@ -294,14 +306,11 @@ struct Episode::State {
                     1u;
     }
     stopAtGoal = w.simulation.stopAtGoal;
-    limitEffort = w.simulation.limitEffort;
     goals = w.goals;
     if (plannerSpec.goalRangeFraction > 0.0) findGoalConfigurations(w.robot.q0);
 
     q.resize(model.nq);
     v.resize(model.nv);
-    tau = VectorX::Zero(model.nv);
-    applied = VectorX::Zero(model.nv);
     saturatedLast.assign(model.nv, 0);
     bodyDistance.assign(model.nbodies, kInf);
     events.reserve(kEventCapacity);
@@ -669,7 +678,7 @@ struct Episode::State {
     const VectorX& vt = plant.v();
     for (int k = 0; k < model.nq; ++k) r.q.push_back(qt[k]);
     for (int k = 0; k < model.nv; ++k) r.v.push_back(vt[k]);
-    for (int k = 0; k < model.nv; ++k) r.tau.push_back(applied[k]);
+    for (int k = 0; k < model.nv; ++k) r.tau.push_back(servo.applied[k]);
     const Eigen::Quaterniond o(hand.R);
     for (const double x : {hand.p.x(), hand.p.y(), hand.p.z(), o.w(), o.x(), o.y(), o.z()}) {
       r.hand.push_back(x);
@@ -687,45 +696,21 @@ struct Episode::State {
       p.otherBody = f.otherBody;
       p.distance = f.distance;
       p.pointOnLink = f.point;
-      p.pointOnOther = cdata.proximities[static_cast<std::size_t>(f.proximity)].pointOnOther;
+      p.pointOnOther =
+          servo.collision.proximities[static_cast<std::size_t>(f.proximity)].pointOnOther;
       p.force = f.force;
       r.pairs.push_back(p);
     }
     r.pairBegin.push_back(static_cast<int>(r.pairs.size()));
   }
 
+  // One servo tick: the goal driver sets the reference (and, on a new target, the posture and the
+  // field ranges), the servo step computes the torque (fields/servo_step.hpp), the evaluation
+  // reads the proximities of the true state.
   void servoTick(double t) {
     plant.measure(q, v);
-    const bool coefficientTick = schedule.coefficientsDue(t);
-    // The proximity set and the fields: every servo tick, or with the coefficients (khatib §7,
-    // DESIGN.md "optionally the proximity set"), their torques held in between.
-    const bool proximityTick = !proximityWithCoefficients || coefficientTick;
-    if (proximityTick) {
-      computeJointJacobians(controlModel, data, q);
-      computeProximity(cmodel, cdata, data, range, t);
-      // The fields compute M⁻¹ at q themselves when they need it (the stiffness bound, the
-      // decoupled mapping): the controller's is up to a coefficient period old, and handing it
-      // over let a replanning PUMA at 225 Hz touch an obstacle (tests/app/planner_episode_test).
-      if (computeFields(controlModel, data, cmodel, cdata, fieldOptions, fieldData, q, v) ==
-          FieldResult::NonFinite) {
-        ++nonFiniteTicks;
-      }
-    }
-    if (coefficientTick) controller->updateCoefficients(q, v);
-
-    // Evaluation on the true state: the hand every servo tick, contacts and clearance with the
-    // proximity set.
     forwardKinematics(model, truthData, plant.q());
     const SE3 hand = framePlacement(model, truthData, frame);
-    if (proximityTick) {
-      const Data& state = separateTruth ? truthData : data;
-      CollisionData& obstacles = separateTruth ? truthCdata : cdata;
-      CollisionData& self = separateTruth ? truthSelfData : selfData;
-      if (separateTruth) computeProximity(cmodel, obstacles, state, range, t);
-      if (separateSelf) computeProximity(selfModel, self, state, selfRange, t);
-      evaluateProximities(t, obstacles, separateSelf ? &self : nullptr);
-    }
-
     const bool goalMode = !trajectory.has_value();
     if (goalMode) {
       updateGoals(t, hand);
@@ -736,14 +721,20 @@ struct Episode::State {
     } else {
       reference = trajectory->at(t);
     }
-    if (controller->computeTorque(q, v, reference, fieldData.tau, tau) ==
-        ControlStatus::NonFinite) {
+    if (servoStep(servoModel, servo, q, v, reference, t) == ServoStatus::NonFinite)
       ++nonFiniteTicks;
+
+    // Evaluation on the true state, with the proximity set: contacts, clearance, self distance.
+    // Without sensor noise the step's proximities are the true state's (the plant's kinematics
+    // are the controller model's, core/model_error.hpp).
+    if (servo.proximityTick) {
+      CollisionData& obstacles = separateTruth ? truthCdata : servo.collision;
+      CollisionData& self = separateTruth ? truthSelfData : selfData;
+      if (separateTruth) computeProximity(cmodel, obstacles, truthData, range, t);
+      if (separateSelf) computeProximity(selfModel, self, truthData, selfRange, t);
+      evaluateProximities(t, obstacles, separateSelf ? &self : nullptr);
     }
-    for (int k = 0; k < model.nv; ++k) {
-      const double limit = limitEffort ? model.effortLimit[k] : kInf;
-      applied[k] = std::clamp(tau[k], -limit, limit);
-    }
+
     if (!goalMode) {
       const double error = (reference.p - hand.p).norm();
       maxTrackingError = std::max(maxTrackingError, error);
@@ -764,11 +755,11 @@ struct Episode::State {
       return false;
     }
     const double t = plant.time();
-    if (schedule.servoDue(t)) {
+    if (servo.schedule.servoDue(t)) {
       servoTick(t);
       if (finished) return false;
     }
-    if (plant.step(tau) != StepStatus::Ok) {
+    if (plant.step(servo.tau) != StepStatus::Ok) {
       diverged = true;
       Event e;
       e.time = t;
@@ -787,13 +778,14 @@ struct Episode::State {
       }
     }
     for (int k = 0; k < model.nv; ++k) {
-      const bool saturated = limitEffort && std::abs(tau[k]) > model.effortLimit[k];
+      const bool saturated =
+          servoModel.limitEffort && std::abs(servo.tau[k]) > model.effortLimit[k];
       if (saturated && !saturatedLast[static_cast<std::size_t>(k)]) {
         Event e;
         e.time = t;
         e.type = EventType::Saturation;
         e.joint = k;
-        e.value = tau[k];
+        e.value = servo.tau[k];
         addEvent(e);
       }
       saturatedLast[static_cast<std::size_t>(k)] = saturated ? 1 : 0;
@@ -806,26 +798,26 @@ struct Episode::State {
   std::string law;
   int frame;
   Plant plant;
-  RateSchedule schedule;
   CollisionModel cmodel, selfModel;
-  CollisionData cdata, truthCdata, selfData, truthSelfData;
+  CollisionData truthCdata, selfData, truthSelfData;
   FieldOptions fieldOptions;
-  FieldData fieldData;
-  Data data, truthData;
+  Data truthData;
   std::optional<Trajectory> trajectory;
   std::unique_ptr<Controller> controller;
+  ServoModel servoModel;
+  ServoData servo;       ///< the controller's Data at the measured state, proximities, fields
+  FieldData& fieldData;  ///< servo.fields: the goal driver sets its ranges
   std::vector<GoalSpec> goals;
 
   bool separateTruth = false;
-  bool proximityWithCoefficients = false;
   bool separateSelf = false;  ///< self pairs in selfModel, checked for contact only
   double selfRange = 0.0;     ///< [m]
   double range = 0.0, duration = 0.0, vMax = 0.3;
   StallOptions stall;
-  bool stopAtGoal = true, limitEffort = true, record = false;
+  bool stopAtGoal = true, record = false;
   long totalSteps = 0, steps = 0;
 
-  VectorX q, v, tau, applied;
+  VectorX q, v;
   TaskReference reference;
 
   // Goals.

@@ -1,6 +1,7 @@
 #include "core/controller.hpp"
 
 #include "core/crba.hpp"
+#include "core/jacobian.hpp"
 #include "core/kinematics.hpp"
 
 namespace cosmos {
@@ -25,8 +26,8 @@ Controller::Controller(const Model& model, const ControllerConfig& config)
       force_(TaskVector::Zero(os_.m)),
       work_(VectorX::Zero(model.nv)),
       work2_(VectorX::Zero(model.nv)),
-      qCoefficients_(model.neutralConfiguration()),
-      vCoefficients_(VectorX::Zero(model.nv)) {
+      qKinematics_(model.neutralConfiguration()),
+      vKinematics_(VectorX::Zero(model.nv)) {
   config_.Kw = orDefault(config.Kw, model.nv, 1.0);
   config_.Kqd = orDefault(config.Kqd, model.nv, 1.0);
   config_.Kqp = orDefault(config.Kqp, model.nv, 0.0);
@@ -57,9 +58,23 @@ void Controller::updateCoefficients(const VectorX& q, const VectorX& v) {
   nullPinv_.setIdentity();
   nullPinv_.noalias() -= Jpinv_ * os_.J;
   ++coefficientUpdates_;
-  qCoefficients_ = q;
-  vCoefficients_ = v;
-  kinematicsCurrent_ = true;  // the passes above leave oMi and v at (q, v)
+  qKinematics_ = q;
+  vKinematics_ = v;
+  kinematicsCurrent_ = true;  // the passes above leave oMi, v and J at (q, v)
+}
+
+bool Controller::kinematicsAt(const VectorX& q, const VectorX& v) const {
+  return kinematicsCurrent_ && q == qKinematics_ && v == vKinematics_;
+}
+
+const Data& Controller::computeKinematics(const VectorX& q, const VectorX& v) {
+  if (kinematicsAt(q, v)) return data_;
+  forwardKinematics(model_, data_, q, v);
+  computeJointJacobians(model_, data_);
+  qKinematics_ = q;
+  vKinematics_ = v;
+  kinematicsCurrent_ = true;
+  return data_;
 }
 
 void Controller::computeNullGradient(const VectorX& q) {
@@ -81,10 +96,9 @@ void Controller::computeNullCommand(const VectorX& q, const VectorX& v) {
 ControlStatus Controller::computeTorque(const VectorX& q, const VectorX& v,
                                         const TaskReference& reference, const VectorX& extraTorque,
                                         VectorX& tau) {
-  // The coefficient pass of this tick already placed the bodies at (q, v); otherwise measure anew.
-  if (!kinematicsCurrent_ || q != qCoefficients_ || v != vCoefficients_) {
-    forwardKinematics(model_, data_, q, v);
-  }
+  // The coefficient or kinematics pass of this tick already placed the bodies at (q, v);
+  // otherwise measure anew.
+  if (!kinematicsAt(q, v)) forwardKinematics(model_, data_, q, v);
   x_ = measureTask(model_, data_, config_.frame);
   control(q, v, reference, tau);
   kinematicsCurrent_ = false;  // laws may run RNEA at other states in data_

@@ -55,6 +55,12 @@ class Controller {
   void setRestPosture(const VectorX& qRest);
   /// The low-rate level: dynamic coefficients at (q, v), including M(q) in data_.M.
   void updateCoefficients(const VectorX& q, const VectorX& v);
+  /// The servo-rate kinematics at (q, v) in the workspace: placements, body velocities and the
+  /// joint Jacobian columns data().J, unless a pass at this state already left them there (the
+  /// coefficient pass of this tick). data() is then the robot Data of the measured state that the
+  /// other stages of the step read (fields/servo_step.hpp), and computeTorque at (q, v) does not
+  /// measure again. Allocates nothing.
+  const Data& computeKinematics(const VectorX& q, const VectorX& v);
   /// The servo: joint torques τ (size nv) for the measured (q, v) toward `reference`, plus
   /// `extraTorque` (size nv, or empty) such as potential-field torques Σ J_pᵀ F. Allocates nothing.
   ControlStatus computeTorque(const VectorX& q, const VectorX& v, const TaskReference& reference,
@@ -68,8 +74,9 @@ class Controller {
   const OperationalSpace& operationalSpace() const { return os_; }
   /// The operational point as measured by the last computeTorque().
   const TaskState& taskState() const { return x_; }
-  /// The controller's workspace. After updateCoefficients(q, v) it holds M⁻¹(q) in Minv (read by
-  /// the decoupled mapping of fields/fields.hpp instead of computing it again).
+  /// The controller's workspace. After updateCoefficients(q, v) it holds M⁻¹(q) in Minv; after
+  /// computeKinematics(q, v) the placements, velocities and joint Jacobians at (q, v), until
+  /// computeTorque (laws may run RNEA at other states in it).
   const Data& data() const { return data_; }
 
  protected:
@@ -99,9 +106,12 @@ class Controller {
   VectorX work_, work2_;           ///< nv scratch
 
  private:
+  /// Whether data_ holds forwardKinematics at (q, v) from a pass since the last computeTorque.
+  bool kinematicsAt(const VectorX& q, const VectorX& v) const;
+
   long coefficientUpdates_ = 0;
-  VectorX qCoefficients_, vCoefficients_;  ///< the state of the last coefficient update
-  bool kinematicsCurrent_ = false;         ///< data_ still holds forwardKinematics at that state
+  VectorX qKinematics_, vKinematics_;  ///< the state of the last coefficient or kinematics pass
+  bool kinematicsCurrent_ = false;     ///< data_ still holds forwardKinematics at that state
   bool restGiven_ = false;  ///< qRest came with the config (else it is the reset posture)
 };
 

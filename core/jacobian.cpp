@@ -6,6 +6,10 @@ namespace cosmos {
 
 const Matrix6X& computeJointJacobians(const Model& model, Data& data, const VectorX& q) {
   forwardKinematics(model, data, q);
+  return computeJointJacobians(model, data);
+}
+
+const Matrix6X& computeJointJacobians(const Model& model, Data& data) {
   for (int k = 0; k < model.nv; ++k) {
     data.J.col(k) = data.oMi[model.bodyOfDof[k]].actMotion(model.motionSubspace[k]);
   }

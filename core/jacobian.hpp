@@ -12,6 +12,8 @@ namespace cosmos {
 /// data.J: column k = S_k mapped to the world frame at the world origin (forwardKinematics(q) is
 /// run first). Returns data.J.
 const Matrix6X& computeJointJacobians(const Model& model, Data& data, const VectorX& q);
+/// The same at the placements data.oMi already holds (from any forwardKinematics at this q).
+const Matrix6X& computeJointJacobians(const Model& model, Data& data);
 
 /// 6×nv Jacobian of a point fixed on a body, the point given in world coordinates p_W [m], from
 /// data.J (computeJointJacobians). Columns of joints that do not move the body are zero.

@@ -39,9 +39,7 @@ void computeDynamicCoefficients(const Model& model, Data& data, const VectorX& q
                                 const VectorX& v) {
   data.ddq.setZero();
   forwardKinematics(model, data, q, v, data.ddq);
-  for (int k = 0; k < model.nv; ++k) {
-    data.J.col(k) = data.oMi[model.bodyOfDof[k]].actMotion(model.motionSubspace[k]);
-  }
+  computeJointJacobians(model, data);
   computeMinverse(model, data);
   computeNonLinearEffectsAndGravity(model, data);
 }

@@ -3,6 +3,9 @@
 // 1000 spheres and boxes scattered in the workspace (fixed seed), and against 10 primitives all
 // within ρ0 = 0.1 m of the arm. The arm moves through 64 states near a working pose; obstacles
 // closer than 1 cm to the arm in any of them are redrawn (so no query is a penetration).
+// ServoStep_PumaNearby10 is the whole servo step (fields/servo_step.hpp, coefficients every tick)
+// in the nearby scene, PairCosts_PumaNearby10 the narrow-phase costs of its proximities alone:
+// their ratio, from --benchmark_format=json, is the step's cost over the distance queries.
 //
 //   ./build/tests/bench_fields --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -14,9 +17,12 @@
 #include <vector>
 
 #include "collision/collision_model.hpp"
+#include "collision/gjk.hpp"
+#include "core/controller_khatib.hpp"
 #include "core/jacobian.hpp"
 #include "core/urdf.hpp"
 #include "fields/fields.hpp"
+#include "fields/servo_step.hpp"
 
 namespace {
 
@@ -163,11 +169,80 @@ void BM_Fields_Nearby_Decoupled(benchmark::State& state) {
 void BM_AvoidanceStep_Scattered(benchmark::State& state) { avoidanceStep(state, false); }
 void BM_AvoidanceStep_Nearby(benchmark::State& state) { avoidanceStep(state, true); }
 
+/// The whole servo step (fields/servo_step.hpp) with the coefficients every tick: the Khatib
+/// attractor's coefficient pass (kinematics, Jacobians, M⁻¹, C q̇ + g, Λ, μ, p, N, J†), the
+/// proximity query on its Data, the fields with its M⁻¹, the law and saturation.
+void BM_ServoStep_PumaNearby10(benchmark::State& state) {
+  const World& w = world(10, true);
+  const ServoModel model(w.model, w.world, w.options, 1e-3);
+  ControllerConfig config;
+  config.frame = w.model.frameIndex("flange");
+  KhatibOptions attractor;
+  attractor.attractor = true;
+  KhatibController law(w.model, config, attractor);
+  law.reset(w.q[0], w.v[0]);
+  ServoData data(model, law);
+  TaskReference reference;
+  reference.p = Vector3(0.3, 0.4, 0.5);
+  int s = 0, active = 0, proximities = 0, narrow = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(servoStep(model, data, w.q[s], w.v[s], reference, 1e-3 * s));
+    active += data.fields.status.activePairs;
+    proximities += data.collision.count;
+    narrow += data.collision.narrowPhaseCount;
+    s = (s + 1) % kStates;
+  }
+  state.counters["active_pairs"] = benchmark::Counter(active, benchmark::Counter::kAvgIterations);
+  state.counters["proximities"] =
+      benchmark::Counter(proximities, benchmark::Counter::kAvgIterations);
+  state.counters["narrow_phase"] = benchmark::Counter(narrow, benchmark::Counter::kAvgIterations);
+}
+
+/// The raw narrow-phase costs of the same states' proximities (every pair computeProximity
+/// reports within ρ0, obstacle and self pairs), summed per state: GJK on the placed shapes alone,
+/// without the broad phase, FCL or the fields. ServoStep_PumaNearby10 / this is the step's
+/// overhead over the distance queries it cannot avoid.
+void BM_PairCosts_PumaNearby10(benchmark::State& state) {
+  struct Pair {
+    const Shape* a;
+    SE3 X_WA;
+    const Shape* b;
+    SE3 X_WB;
+  };
+  const World& w = world(10, true);
+  std::vector<std::vector<Pair>> pairs(kStates);
+  Step step(w);
+  for (int s = 0; s < kStates; ++s) {
+    step.run(s);
+    for (int k = 0; k < step.cdata.count; ++k) {
+      const Proximity& p = step.cdata.proximities[k];
+      const bool self = p.obstacle < 0;
+      const int other = self ? p.otherGeometry : p.obstacle;
+      pairs[s].push_back({&w.world.geometries[p.geometry].shape, step.cdata.oMg[p.geometry],
+                          self ? &w.world.geometries[other].shape : &w.world.obstacles[other].shape,
+                          self ? step.cdata.oMg[other] : step.cdata.oMo[other]});
+    }
+  }
+  ShapeDistance d;
+  int s = 0, count = 0;
+  for (auto _ : state) {
+    for (const Pair& p : pairs[s]) {
+      if (!detail::convexCoreDistance(*p.a, p.X_WA, *p.b, p.X_WB, d)) state.SkipWithError("EPA");
+      benchmark::DoNotOptimize(d.distance);
+    }
+    count += static_cast<int>(pairs[s].size());
+    s = (s + 1) % kStates;
+  }
+  state.counters["pairs"] = benchmark::Counter(count, benchmark::Counter::kAvgIterations);
+}
+
 BENCHMARK(BM_Fields_Scattered)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Fields_Nearby)->Arg(10)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Fields_Nearby_Decoupled)->Arg(10)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AvoidanceStep_Scattered)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AvoidanceStep_Nearby)->Arg(10)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ServoStep_PumaNearby10)->Name("ServoStep_PumaNearby10")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PairCosts_PumaNearby10)->Name("PairCosts_PumaNearby10")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
