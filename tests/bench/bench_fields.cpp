@@ -198,6 +198,30 @@ void BM_ServoStep_PumaNearby10(benchmark::State& state) {
   state.counters["narrow_phase"] = benchmark::Counter(narrow, benchmark::Counter::kAvgIterations);
 }
 
+/// The same tick wired as the episode did before the servo step: kinematics and Jacobians on a
+/// Data of its own, the fields computing M⁻¹ again, the coefficient pass on the controller's Data.
+/// ServoStep_PumaNearby10 subtracted from this is the double work the step removed.
+void BM_StagesByHand_PumaNearby10(benchmark::State& state) {
+  const World& w = world(10, true);
+  ControllerConfig config;
+  config.frame = w.model.frameIndex("flange");
+  KhatibOptions attractor;
+  attractor.attractor = true;
+  KhatibController law(w.model, config, attractor);
+  law.reset(w.q[0], w.v[0]);
+  Step step(w);
+  TaskReference reference;
+  reference.p = Vector3(0.3, 0.4, 0.5);
+  VectorX tau = VectorX::Zero(w.model.nv);
+  int s = 0;
+  for (auto _ : state) {
+    step.run(s);
+    law.updateCoefficients(w.q[s], w.v[s]);
+    benchmark::DoNotOptimize(law.computeTorque(w.q[s], w.v[s], reference, step.fields.tau, tau));
+    s = (s + 1) % kStates;
+  }
+}
+
 /// The raw narrow-phase costs of the same states' proximities (every pair computeProximity
 /// reports within ρ0, obstacle and self pairs), summed per state: GJK on the placed shapes alone,
 /// without the broad phase, FCL or the fields. ServoStep_PumaNearby10 / this is the step's
@@ -242,6 +266,9 @@ BENCHMARK(BM_Fields_Nearby_Decoupled)->Arg(10)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AvoidanceStep_Scattered)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AvoidanceStep_Nearby)->Arg(10)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ServoStep_PumaNearby10)->Name("ServoStep_PumaNearby10")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StagesByHand_PumaNearby10)
+    ->Name("StagesByHand_PumaNearby10")
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PairCosts_PumaNearby10)->Name("PairCosts_PumaNearby10")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
