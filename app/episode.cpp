@@ -778,8 +778,8 @@ struct Episode::State {
       }
     }
     for (int k = 0; k < model.nv; ++k) {
-      const bool saturated =
-          servoModel.limitEffort && std::abs(servo.tau[k]) > model.effortLimit[k];
+      // The servo step's saturation (ServoData::applied), held until the next servo tick.
+      const bool saturated = servo.applied[k] != servo.tau[k];
       if (saturated && !saturatedLast[static_cast<std::size_t>(k)]) {
         Event e;
         e.time = t;
