@@ -199,6 +199,8 @@ CollisionModel loadCollisionModel(const Model& model, const std::string& urdfPat
 /// others (moving ones, half-spaces) one by one. A probe box, resized each query to a link
 /// geometry's AABB inflated by ρ0, collects the overlapping tree obstacles into a preallocated
 /// list, which is sorted so that the proximities come out in pair order whatever the tree's shape.
+/// Pairs whose boxes overlap then meet the bounding-capsule pre-test (beyondRange) before the
+/// narrow phase.
 struct CollisionData::Impl {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> geometryObjects;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacleObjects;
@@ -208,6 +210,8 @@ struct CollisionData::Impl {
   fcl::CollisionObjectd probe{probeBox};
   std::vector<int> candidates;  ///< capacity = obstacle count
   std::vector<char> invariant;  ///< CollisionModel::invariantPair, geometry-major
+  std::vector<detail::BoundingCapsule> geometryCapsules, obstacleCapsules;  ///< shape frames
+  std::vector<detail::BoundingCapsule> placedGeometry, placedObstacles;     ///< world, last call
   detail::DistanceRequests requests;
   fcl::DistanceResultd result;
   fcl::CollisionResultd contacts;  // general meshes in contact
@@ -234,12 +238,17 @@ CollisionData::CollisionData(const CollisionModel& model)
       oMo(model.obstacles.size()),
       proximities(pairs.size()),
       impl(std::make_unique<Impl>()) {
-  for (const LinkGeometry& g : model.geometries)
+  for (const LinkGeometry& g : model.geometries) {
     impl->geometryObjects.push_back(std::make_unique<fcl::CollisionObjectd>(
         detail::makeFclGeometry(g.shape), detail::toFcl(g.placement)));
+    impl->geometryCapsules.push_back(detail::boundingCapsule(g.shape));
+  }
+  impl->placedGeometry = impl->geometryCapsules;
   for (std::size_t o = 0; o < model.obstacles.size(); ++o) {
     const Obstacle& obstacle = model.obstacles[o];
     oMo[o] = obstacle.pose;
+    impl->obstacleCapsules.push_back(detail::boundingCapsule(obstacle.shape));
+    impl->placedObstacles.push_back(detail::placedCapsule(impl->obstacleCapsules[o], oMo[o]));
     auto object = std::make_unique<fcl::CollisionObjectd>(detail::makeFclGeometry(obstacle.shape),
                                                           detail::toFcl(obstacle.pose));
     object->computeAABB();
@@ -283,6 +292,20 @@ bool listedCandidate(const CollisionModel& model, const CollisionData& data, int
   return n.dot(box.center() - X_WO.p) - n.cwiseAbs().dot(h) <= 0.0;
 }
 
+/// Whether the shapes in the placed bounding capsules A and B are certainly ρ0 or more apart:
+/// their distance is at least that of the capsules' segments less both radii. kMargin, far above
+/// the rounding of this bound and the narrow phase's tolerance (FCL's GJK: 1e-6 m; our GJK on
+/// curved cores: 1e-12 of the distance), makes every pair rejected here one the narrow phase
+/// would have found at ρ0 or beyond, so the proximities are unchanged.
+bool beyondRange(const detail::BoundingCapsule& A, const detail::BoundingCapsule& B, double rho0) {
+  constexpr double kMargin = 1e-5;  // [m]
+  if (A.radius < 0.0 || B.radius < 0.0) return false;
+  Vector3 onA, onB;
+  detail::closestSegmentSegment(A.a, A.b, B.a, B.b, onA, onB);
+  const double reach = A.radius + B.radius + rho0 + kMargin;
+  return (onA - onB).squaredNorm() >= reach * reach;
+}
+
 /// Broad-phase callback: the tree object is a fixed obstacle whose box overlaps the probe.
 bool collectCandidate(fcl::CollisionObjectd* obstacle, fcl::CollisionObjectd*, void* candidates) {
   static_cast<std::vector<int>*>(candidates)
@@ -298,10 +321,14 @@ void placeProbe(CollisionData::Impl& impl, const fcl::AABBd& box, double rho0) {
   impl.probe.computeAABB();
 }
 
-/// Narrow phase of one pair; appends a Proximity when closer than ρ0.
+/// Narrow phase of one pair unless beyondRange; appends a Proximity when closer than ρ0.
 void queryPair(const CollisionModel& model, CollisionData& data, const CollisionPair& pair,
                double rho0, double time) {
   CollisionData::Impl& impl = *data.impl;
+  if (beyondRange(impl.placedGeometry[pair.geometry],
+                  pair.self ? impl.placedGeometry[pair.other] : impl.placedObstacles[pair.other],
+                  rho0))
+    return;
   const LinkGeometry& geometry = model.geometries[pair.geometry];
   const fcl::CollisionObjectd& objA = *impl.geometryObjects[pair.geometry];
   const fcl::CollisionObjectd& objB =
@@ -344,6 +371,7 @@ void computeProximity(const CollisionModel& model, CollisionData& data, const Da
     fcl::CollisionObjectd& object = *impl.obstacleObjects[o];
     object.setTransform(data.oMo[o].R, data.oMo[o].p);
     object.computeAABB();
+    impl.placedObstacles[o] = detail::placedCapsule(impl.obstacleCapsules[o], data.oMo[o]);
   }
   const int ngeom = static_cast<int>(model.geometries.size());
   for (int g = 0; g < ngeom; ++g) {
@@ -352,6 +380,7 @@ void computeProximity(const CollisionModel& model, CollisionData& data, const Da
     fcl::CollisionObjectd& object = *impl.geometryObjects[g];
     object.setTransform(data.oMg[g].R, data.oMg[g].p);
     object.computeAABB();
+    impl.placedGeometry[g] = detail::placedCapsule(impl.geometryCapsules[g], data.oMg[g]);
   }
 
   data.count = 0;

@@ -141,7 +141,8 @@ struct CollisionData {
   std::vector<SE3> oMo;                ///< X_world,shape of each obstacle at the last call
   std::vector<Proximity> proximities;  ///< capacity = pairs.size(); the first `count` are valid
   int count = 0;                       ///< pairs closer than ρ0 at the last call
-  int narrowPhaseCount = 0;            ///< pairs that passed the AABB test at the last call
+  int narrowPhaseCount = 0;  ///< pairs that passed the AABB and bounding-capsule tests at the
+                             ///< last call (whose distance was computed)
 
   struct Impl;  ///< FCL objects, request, result (private)
   std::unique_ptr<Impl> impl;

@@ -5,6 +5,7 @@
 // towards H is its support point s in the direction −n (for a mesh, a vertex: the minimum of a
 // linear function over a polyhedron is at a vertex); the signed distance is d = n·(s − o)
 // (negative inside H), the point on H is s − d n, and the normal from H towards B is n.
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -111,6 +112,45 @@ Vector3 supportPoint(const Shape& shape, const Vector3& u) {
       break;
   }
   throw std::invalid_argument("supportPoint: a half-space or a map has no support point");
+}
+
+BoundingCapsule boundingCapsule(const Shape& shape) {
+  const Vector3& s = shape.size;
+  const Vector3 halfAxis(0.0, 0.0, 0.5 * s.z());
+  switch (shape.type) {
+    case ShapeType::Sphere:
+      return {Vector3::Zero(), Vector3::Zero(), s.x()};
+    case ShapeType::Capsule:
+    case ShapeType::Cylinder:
+    case ShapeType::Cone:
+      return {-halfAxis, halfAxis, s.x()};
+    case ShapeType::Box: {
+      int longest = 0;
+      s.maxCoeff(&longest);
+      Vector3 half = Vector3::Zero();
+      half[longest] = s[longest];
+      Vector3 across = s;
+      across[longest] = 0.0;
+      return {-half, half, across.norm()};
+    }
+    case ShapeType::Mesh:
+    case ShapeType::ConvexMesh: {
+      const std::vector<Vector3>& vertices = shape.triangleMesh->vertices;
+      Vector3 lo = vertices.front(), hi = vertices.front();
+      for (const Vector3& v : vertices) {
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+      }
+      const Vector3 centre = 0.5 * (lo + hi);
+      double radius = 0.0;
+      for (const Vector3& v : vertices) radius = std::max(radius, (v - centre).norm());
+      return {centre, centre, radius};
+    }
+    case ShapeType::HalfSpace:
+    case ShapeType::OccupancyMap:
+      break;
+  }
+  return {};
 }
 
 namespace {

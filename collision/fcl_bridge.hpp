@@ -67,6 +67,27 @@ void shapeDistance(const Shape& a, const SE3& X_WA, const fcl::CollisionObjectd&
 /// farthest along u (for a mesh, its vertex farthest along u), both in the shape frame.
 Vector3 supportPoint(const Shape& shape, const Vector3& u);
 
+/// Closest points of segments p1q1 and p2q2 (Ericson §5.1.9): p1 + s d1 and p2 + t d2 with
+/// s, t ∈ [0, 1] minimising the distance; a zero-length segment is its point.
+void closestSegmentSegment(const Vector3& p1, const Vector3& q1, const Vector3& p2,
+                           const Vector3& q2, Vector3& c1, Vector3& c2);
+
+/// A capsule containing a shape: the segment [a, b] swept by `radius` (shape frame, or world once
+/// placed by placedCapsule). None (radius < 0) for a half-space or an occupancy map.
+struct BoundingCapsule {
+  Vector3 a = Vector3::Zero(), b = Vector3::Zero();
+  double radius = -1.0;
+};
+
+/// A sphere or capsule is its own; a cylinder or cone its axis and its (base) radius; a box its
+/// longest axis and the half-diagonal of the other two; a mesh the centre of its vertices' box
+/// and the farthest vertex from it.
+BoundingCapsule boundingCapsule(const Shape& shape);
+
+inline BoundingCapsule placedCapsule(const BoundingCapsule& local, const SE3& X) {
+  return {X.actPoint(local.a), X.actPoint(local.b), local.radius};
+}
+
 /// A = general mesh (objA holds its MeshBvh), B = any shape but a half-space, as shapeDistance
 /// (collision/mesh_distance.cpp).
 void meshDistance(const Shape& a, const SE3& X_WA, const fcl::CollisionObjectd& objA,

@@ -30,6 +30,35 @@
 
 namespace cosmos::detail {
 
+void closestSegmentSegment(const Vector3& p1, const Vector3& q1, const Vector3& p2,
+                           const Vector3& q2, Vector3& c1, Vector3& c2) {
+  const Vector3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0.0, t = 0.0;
+  if (a == 0.0 && e == 0.0) {
+  } else if (a == 0.0) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e == 0.0) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denominator = a * e - b * b;
+      s = denominator > 0.0 ? std::clamp((b * f - c * e) / denominator, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  c1 = p1 + s * d1;
+  c2 = p2 + t * d2;
+}
+
 namespace {
 
 Vector3 closestPointOnSegment(const Vector3& p, const Vector3& a, const Vector3& b) {
@@ -69,37 +98,6 @@ Vector3 closestPointOnTriangle(const Vector3& p, const Vector3& a, const Vector3
     return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
   const double denominator = 1.0 / (va + vb + vc);
   return a + ab * (vb * denominator) + ac * (vc * denominator);
-}
-
-/// Closest points of segments p1q1 and p2q2 (Ericson §5.1.9): p1 + s d1 and p2 + t d2 with
-/// s, t ∈ [0, 1] minimising the distance; a zero-length segment is its point.
-void closestSegmentSegment(const Vector3& p1, const Vector3& q1, const Vector3& p2,
-                           const Vector3& q2, Vector3& c1, Vector3& c2) {
-  const Vector3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  double s = 0.0, t = 0.0;
-  if (a == 0.0 && e == 0.0) {
-  } else if (a == 0.0) {
-    t = std::clamp(f / e, 0.0, 1.0);
-  } else {
-    const double c = d1.dot(r);
-    if (e == 0.0) {
-      s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = d1.dot(d2), denominator = a * e - b * b;
-      s = denominator > 0.0 ? std::clamp((b * f - c * e) / denominator, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0.0) {
-        t = 0.0;
-        s = std::clamp(-c / a, 0.0, 1.0);
-      } else if (t > 1.0) {
-        t = 1.0;
-        s = std::clamp((b - c) / a, 0.0, 1.0);
-      }
-    }
-  }
-  c1 = p1 + s * d1;
-  c2 = p2 + t * d2;
 }
 
 /// Closest points of the segment PQ and the hierarchy's triangle k (never of zero area).

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -564,6 +565,83 @@ TEST(UnboundedObstacles, FloorAloneIsFoundNearAndCulledFar) {
   computeProximity(far, farData, data, rho0);
   EXPECT_EQ(farData.narrowPhaseCount, selfData.narrowPhaseCount);
   EXPECT_EQ(farData.count, selfData.count);
+}
+
+// ---- The bounding-capsule pre-test -----------------------------------------------------------
+
+// A long capsule tilted 45° has a broad-phase box (FCL: the cube around its bounding sphere) that
+// holds points 0.4 m from it: a ball there passes the box test, and the pre-test (distance of the
+// bounding capsules' segments less their radii ≥ ρ0) keeps it out of the narrow phase; 5 cm from
+// the capsule it is queried and found.
+TEST(BoundingCapsules, FarPairInsideTheBoxIsNotQueried) {
+  const Model model = loadUrdf(kPanda);
+  Data data(model);
+  forwardKinematics(model, data, pandaPose(model));
+  const SE3 X_WC = rotated(Vector3::UnitX(), M_PI / 4, Vector3(0.3, 0.2, 0.6));
+  CollisionModel world;
+  world.geometries.push_back(
+      {"rod", "panda_link3", 3, data.oMi[3].inverse() * X_WC, Shape::capsule(0.01, 1.0)});
+  const double rho0 = 0.1;  // [m]
+  for (const double gap : {0.4, 0.05}) {
+    CollisionModel w = world;
+    w.addObstacle("ball", Shape::sphere(0.01), at(0.3 + gap + 0.02, 0.2, 0.6));
+    CollisionData cdata(w);
+    computeProximity(w, cdata, data, rho0);
+    EXPECT_EQ(cdata.narrowPhaseCount, gap < rho0 ? 1 : 0) << gap;
+    ASSERT_EQ(cdata.count, gap < rho0 ? 1 : 0) << gap;
+    if (gap < rho0) {
+      EXPECT_NEAR(cdata.proximities[0].distance, gap, 1e-12);
+    }
+  }
+}
+
+// Obstacles of every shape around the Panda in random postures: the proximities are, bit for bit
+// and in pair order, those of every pair queried one by one (the pre-test rejects only pairs the
+// narrow phase finds at ρ0 or beyond).
+TEST(BoundingCapsules, ProximitiesEqualOneByOneQueriesBitForBit) {
+  const Model model = loadUrdf(kPanda);
+  CollisionModel world = loadCollisionModel(model, kPanda);
+  const auto sphere = std::make_shared<const TriangleMesh>(test::icosphere(0.05, 1));
+  const Shape shapes[] = {Shape::sphere(0.04),       Shape::box(0.02, 0.05, 0.08),
+                          Shape::capsule(0.03, 0.2), Shape::cylinder(0.04, 0.15),
+                          Shape::cone(0.05, 0.1),    Shape::convexMesh(sphere),
+                          Shape::mesh(sphere)};
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 35; ++k)
+    world.addObstacle(std::to_string(k), shapes[k % 7],
+                      rotated(Vector3(u(random), u(random), u(random)), M_PI * u(random),
+                              Vector3(0.6 * u(random), 0.6 * u(random), 0.5 + 0.4 * u(random))));
+  CollisionData cdata(world);
+  Data data(model);
+  const double rho0 = 0.15;  // [m]
+  int found = 0;
+  for (int posture = 0; posture < 20; ++posture) {
+    VectorX q = pandaPose(model);
+    for (int j = 0; j < model.nq; ++j) q[j] += 0.5 * u(random);
+    forwardKinematics(model, data, q);
+    computeProximity(world, cdata, data, rho0);
+    int k = 0;
+    for (const CollisionPair& pair : cdata.pairs) {
+      const LinkGeometry& g = world.geometries[pair.geometry];
+      const Shape& other =
+          pair.self ? world.geometries[pair.other].shape : world.obstacles[pair.other].shape;
+      const SE3 X_WO = pair.self ? cdata.oMg[pair.other] : world.obstacles[pair.other].pose;
+      const ShapeDistance d = computeShapeDistance(g.shape, cdata.oMg[pair.geometry], other, X_WO);
+      if (d.distance >= rho0) continue;
+      ASSERT_LT(k, cdata.count) << posture;
+      const Proximity& p = cdata.proximities[k++];
+      ASSERT_EQ(p.geometry, pair.geometry) << posture;
+      ASSERT_EQ(pair.self ? p.otherGeometry : p.obstacle, pair.other) << posture;
+      EXPECT_EQ(p.distance, d.distance) << g.name << " with " << pair.other;
+      EXPECT_EQ(p.pointOnLink, d.pointOnA) << g.name << " with " << pair.other;
+      EXPECT_EQ(p.pointOnOther, d.pointOnB) << g.name << " with " << pair.other;
+      EXPECT_EQ(p.normal, d.normal) << g.name << " with " << pair.other;
+    }
+    EXPECT_EQ(k, cdata.count) << posture;
+    found += cdata.count;
+  }
+  EXPECT_GT(found, 100);
 }
 
 // ---- Errors ---------------------------------------------------------------------------------
