@@ -10,6 +10,7 @@
 #include "collision/mesh.hpp"
 
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -62,10 +63,16 @@ struct Vertex {
   Vector3 w, a, b;  ///< w = a − b
 };
 
+/// The support points of one query: the simplex refers to them by slot, so that trying, reducing
+/// and keeping a simplex copies a few indices instead of the vertices.
+using VertexPool = std::array<Vertex, 4>;
+
 struct Simplex {
-  std::array<Vertex, 4> vertex;
+  const VertexPool* pool = nullptr;
+  std::array<int, 4> slot{};       ///< pool slots of the vertices
   std::array<double, 4> lambda{};  ///< barycentric coordinates of v
   int size = 0;
+  const Vertex& vertex(int i) const { return (*pool)[slot[i]]; }
 };
 
 Vertex support(const Shape& a, const SE3& X_WA, const Shape& b, const SE3& X_WB, const Vector3& d) {
@@ -78,22 +85,22 @@ Vertex support(const Shape& a, const SE3& X_WA, const Shape& b, const SE3& X_WB,
 
 /// Reduces the simplex to `indices` with the given barycentric coordinates.
 void keep(Simplex& s, std::initializer_list<int> indices, std::initializer_list<double> lambda) {
-  std::array<Vertex, 4> kept;
+  std::array<int, 4> kept{};
   int k = 0;
   auto l = lambda.begin();
   for (const int i : indices) {
-    kept[k] = s.vertex[i];
+    kept[k] = s.slot[i];
     s.lambda[k] = *l++;
     ++k;
   }
-  s.vertex = kept;
+  s.slot = kept;
   s.size = k;
 }
 
 /// Closest point of segment (i, j) to the origin (Ericson §5.1.2), as the reduced simplex.
 Vector3 closestOnSegment(Simplex& s, int i, int j) {
-  const Vector3 A = s.vertex[i].w;
-  const Vector3 ab = s.vertex[j].w - A;
+  const Vector3 A = s.vertex(i).w;
+  const Vector3 ab = s.vertex(j).w - A;
   const double ab2 = ab.squaredNorm();
   const double t = ab2 > 0.0 ? -A.dot(ab) / ab2 : 0.0;
   if (t <= 0.0) {
@@ -102,7 +109,7 @@ Vector3 closestOnSegment(Simplex& s, int i, int j) {
   }
   if (t >= 1.0) {
     keep(s, {j}, {1.0});
-    return s.vertex[0].w;
+    return s.vertex(0).w;
   }
   keep(s, {i, j}, {1.0 - t, t});
   return A + t * ab;
@@ -110,7 +117,7 @@ Vector3 closestOnSegment(Simplex& s, int i, int j) {
 
 /// Closest point of triangle (i, j, k) to the origin (Ericson §5.1.5, with p = 0).
 Vector3 closestOnTriangle(Simplex& s, int i, int j, int k) {
-  const Vector3 A = s.vertex[i].w, B = s.vertex[j].w, C = s.vertex[k].w;
+  const Vector3 A = s.vertex(i).w, B = s.vertex(j).w, C = s.vertex(k).w;
   const Vector3 ab = B - A, ac = C - A;
   const double d1 = -ab.dot(A), d2 = -ac.dot(A);
   if (d1 <= 0.0 && d2 <= 0.0) {
@@ -176,7 +183,7 @@ bool originOutsideFace(const Vector3& a, const Vector3& b, const Vector3& c, con
 /// Closest point of the tetrahedron to the origin (Ericson §5.1.6); false when it contains the
 /// origin (the cores intersect).
 bool closestOnTetrahedron(Simplex& s, Vector3& v) {
-  const Vector3 A = s.vertex[0].w, B = s.vertex[1].w, C = s.vertex[2].w, D = s.vertex[3].w;
+  const Vector3 A = s.vertex(0).w, B = s.vertex(1).w, C = s.vertex(2).w, D = s.vertex(3).w;
   const std::array<std::array<int, 4>, 4> faces{
       {{0, 1, 2, 3}, {0, 2, 3, 1}, {0, 3, 1, 2}, {1, 3, 2, 0}}};
   const std::array<Vector3, 4> w{A, B, C, D};
@@ -250,23 +257,29 @@ bool convexCoreDistance(const Shape& a, const SE3& X_WA, const Shape& b, const S
   constexpr int kMaxIterations = 128;
   constexpr double kRelativeGap = 1e-12;  // on ‖v‖² − v·w relative to ‖v‖²
   constexpr double kContact = 1e-24;      // [m²] cores touching: no direction to report
+  VertexPool pool;
   Simplex s;
+  s.pool = &pool;
   Vector3 d = X_WA.p - X_WB.p;
   if (d.squaredNorm() == 0.0) d = Vector3::UnitX();
-  s.vertex[0] = support(a, X_WA, b, X_WB, -d);
+  pool[0] = support(a, X_WA, b, X_WB, -d);
   s.lambda[0] = 1.0;
   s.size = 1;
-  Vector3 v = s.vertex[0].w;
+  Vector3 v = pool[0].w;
   for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
     const double vv = v.squaredNorm();
     if (vv <= kContact) break;
     const Vertex w = support(a, X_WA, b, X_WB, -v);
     if (vv - v.dot(w.w) <= kRelativeGap * vv) break;
     bool repeated = false;
-    for (int i = 0; i < s.size; ++i) repeated = repeated || s.vertex[i].w == w.w;
+    for (int i = 0; i < s.size; ++i) repeated = repeated || s.vertex(i).w == w.w;
     if (repeated) break;
+    unsigned used = 0;  // s holds at most 3 vertices here: a slot is free
+    for (int i = 0; i < s.size; ++i) used |= 1u << s.slot[i];
+    const int free = std::countr_one(used);
+    pool[free] = w;
     Simplex next = s;
-    next.vertex[next.size++] = w;
+    next.slot[next.size++] = free;
     Vector3 vNext;
     switch (next.size) {
       case 2:
@@ -284,8 +297,8 @@ bool convexCoreDistance(const Shape& a, const SE3& X_WA, const Shape& b, const S
   }
   Vector3 pA = Vector3::Zero(), pB = Vector3::Zero();
   for (int i = 0; i < s.size; ++i) {
-    pA += s.lambda[i] * s.vertex[i].a;
-    pB += s.lambda[i] * s.vertex[i].b;
+    pA += s.lambda[i] * s.vertex(i).a;
+    pB += s.lambda[i] * s.vertex(i).b;
   }
   const double coreDistance = v.norm();
   if (coreDistance * coreDistance <= kContact) {
