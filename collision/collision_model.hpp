@@ -150,7 +150,8 @@ struct CollisionData {
 
 /// Places the link geometry from robotData.oMi (call forwardKinematics first) and the obstacles
 /// at `time` [s] (obstaclePoseAt), and, for every pair but the invariant ones whose bounding
-/// boxes inflated by ρ0 [m] overlap, computes the signed distance; pairs with distance < ρ0 are
+/// boxes inflated by ρ0 [m] overlap and whose bounding capsules are not ρ0 apart, computes the
+/// signed distance; pairs with distance < ρ0 are
 /// written to data.proximities[0, data.count) in pair order. `data` must have been made from
 /// `model` after its last addObstacle. Allocates nothing itself.
 void computeProximity(const CollisionModel& model, CollisionData& data, const Data& robotData,
