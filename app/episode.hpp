@@ -8,11 +8,11 @@
 //   every tick: plant.step(τ) (zero-order hold between servo ticks)
 //
 // The goal sequencer makes the active goal the reference: the khatib law pulls the hand toward it
-// with its velocity-limited attractor (khatib 20-21, speed ≤ V_max); every other law tracks a
+// with its velocity-limited attractor (khatib (20-21), speed ≤ V_max); every other law tracks a
 // minimum-jerk segment (Hogan 1984, core/trajectory.hpp) from where the hand was when the goal
 // became active to the goal, of duration T = 1.875 d / V_max so that its peak speed (15/8 d/T) is
 // V_max. A goal is reached when the hand has been within its tolerance for its dwell time; the
-// next goal then becomes active. A world with a trajectory tracks it instead (khatib 19 for the
+// next goal then becomes active. A world with a trajectory tracks it instead (khatib (19) for the
 // khatib law). A joint-space goal is reached when every joint is within its tolerance for its
 // dwell; the attractor pulls the hand toward its pose there and the null-space posture is it.
 //

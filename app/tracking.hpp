@@ -1,6 +1,7 @@
 // One closed-loop tracking run: a plant, a controller on its own (possibly perturbed) model, and a
 // task-space trajectory, stepped at the plant's dt with the servo and coefficient rates of khatib
-// §3, §7. Measures what nakanishi §6 reports: RMS position error [m] and RMS of ‖e_o‖ (eq. 72).
+// §3, §7. Measures what nakanishi §6 reports: RMS position error [m] and RMS of ‖e_o‖,
+// nakanishi (72).
 #pragma once
 
 #include "core/controller.hpp"

@@ -106,7 +106,7 @@ struct FieldSpec {
   std::optional<double> damping;            ///< approach damping gain [N·s/m]; 0 switches it off
   /// κ of the barriers' stiffness bound κ m_eff / T² at the servo period T; 0 switches it off.
   std::optional<double> stiffnessBound;
-  double vMax = 0.3;  ///< attractor speed limit V_max [m/s] (khatib 20-21)
+  double vMax = 0.3;  ///< attractor speed limit V_max [m/s] (khatib (20-21))
   /// Attractor angular speed limit W_max [rad/s] of the khatib law's orientation rows; unset = ∞.
   std::optional<double> wMax;
   std::optional<bool> selfCollision;

@@ -51,7 +51,7 @@ void Controller::updateCoefficients(const VectorX& q, const VectorX& v) {
   computeDynamicCoefficients(model_, data_, q, v);
   computeOperationalSpace(model_, data_, os_);
   crba(model_, data_);  // at the placements of the coefficient pass
-  // J† = Jᵀ (J Jᵀ)⁻¹ (nakanishi eq. 5), singular directions treated as for Λ.
+  // J† = Jᵀ (J Jᵀ)⁻¹ (nakanishi (5)), singular directions treated as for Λ.
   JJt_.noalias() = os_.J * os_.J.transpose();
   pinvInverse_.compute(JJt_, JJtInv_);
   Jpinv_.noalias() = os_.J.transpose() * JJtInv_;

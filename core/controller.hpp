@@ -18,17 +18,17 @@ namespace cosmos {
 struct ControllerConfig {
   int frame = -1;                  ///< operational frame (Model::frameIndex)
   TaskType task = TaskType::Pose;  ///< Position or Pose
-  TaskGains gains;                 ///< task-space gains (nakanishi 74-78)
-  VectorX qRest;  ///< rest posture of the null-space cost (nakanishi eq. 9); default q at reset
+  TaskGains gains;                 ///< task-space gains (nakanishi (74-78))
+  VectorX qRest;  ///< rest posture q_rest of the null-space cost, nakanishi (9); default q at reset
   VectorX Kw;     ///< diagonal weights of that cost [N·m/rad]; default 1
-  double alpha = 1.0;  ///< null-space cost gain α (nakanishi 11, 60, 66)
+  double alpha = 1.0;  ///< null-space cost gain α (nakanishi (11, 60, 66))
   /// Null-space / joint damping K_q,d; default 1. A torque gain [N·m·s/rad] for the laws whose
   /// null-space term is a torque (5, 6, 7, khatib, the baselines) and in (14), (23); an
   /// acceleration gain [1/s] where the term is an acceleration (3 as K_N, 4, 8). α K_w changes
   /// units the same way.
   VectorX Kqd;
   VectorX Kqp;  ///< joint stiffness K_q,p of the velocity-based law (14) [N·m/rad]; default 0
-  double servoPeriod = 1e-3;  ///< Δt of the numerical derivative and integral (nakanishi 12-13) [s]
+  double servoPeriod = 1e-3;  ///< Δt of nakanishi (12-13), numerical derivative and integral [s]
   OperationalSpaceOptions singular;  ///< singular-direction thresholds (khatib §5)
 };
 
@@ -50,7 +50,7 @@ class Controller {
   /// Restarts at state (q, v): internal integrators and differentiators, the rest posture if
   /// none was configured, and the coefficients.
   virtual void reset(const VectorX& q, const VectorX& v);
-  /// A new rest posture q_rest of the null-space cost (nakanishi eq. 9), size nq, e.g. the
+  /// A new rest posture q_rest of the null-space cost (nakanishi (9)), size nq, e.g. the
   /// configuration of a planner's intermediate goal (khatib §6). Allocates nothing; kept by reset.
   void setRestPosture(const VectorX& qRest);
   /// The low-rate level: dynamic coefficients at (q, v), including M(q) in data_.M.
@@ -84,9 +84,9 @@ class Controller {
   virtual void control(const VectorX& q, const VectorX& v, const TaskReference& reference,
                        VectorX& tau) = 0;
 
-  /// ∇g = K_w (q − q_rest) of the null-space cost (nakanishi eq. 9), into nullGradient_.
+  /// ∇g = K_w (q − q_rest) of the null-space cost (nakanishi (9)), into nullGradient_.
   void computeNullGradient(const VectorX& q);
-  /// The posture command −K_q,d q̇ − α ∇g of nakanishi (46), (60), (66) (a torque or an
+  /// The posture command −K_q,d q̇ − α ∇g of nakanishi (46, 60, 66) (a torque or an
   /// acceleration depending on the law), into nullCommand_; updates nullGradient_.
   void computeNullCommand(const VectorX& q, const VectorX& v);
 

@@ -21,11 +21,11 @@ void KhatibController::control(const VectorX& q, const VectorX& v, const TaskRef
                                VectorX& tau) {
   const TaskGains& k = config_.gains;
   const bool position = config_.task != TaskType::Orientation;
-  // F*_m: trajectory tracking (khatib 19, with nakanishi 77-78 for the rows).
+  // F*_m: trajectory tracking (khatib (19), with nakanishi (77-78) for the rows).
   referenceAcceleration(reference, x_, k, config_.task, xr_);
   nu_ = 1.0;
   if (options_.attractor && position) {
-    // khatib 20-21: a velocity-limited pull to the goal position.
+    // khatib (20-21): a velocity-limited pull to the goal position.
     const Vector3 xdDesired = k.Kp.cwiseQuotient(k.Kd).cwiseProduct(reference.p - x_.p);
     const double speed = xdDesired.norm();
     nu_ = speed > options_.vMax ? options_.vMax / speed : 1.0;
@@ -46,14 +46,14 @@ void KhatibController::control(const VectorX& q, const VectorX& v, const TaskRef
   } else {
     xdot_ << x_.pd, x_.w;
   }
-  // F = Λ (Ω F*_m − Ω̄ k_vf ẋ) + Ω̄ F_d + μ + p (khatib 17-19, Fig. 2).
+  // F = Λ (Ω F*_m − Ω̄ k_vf ẋ) + Ω̄ F_d + μ + p (khatib (17-19), Fig. 2).
   const auto& omega = options_.selection;
   force_ = omega.cwiseProduct(xr_) -
            (TaskVector::Ones(os_.m) - omega).cwiseProduct(options_.forceDamping * xdot_);
   xr_.noalias() = os_.Lambda * force_;
   force_ =
       xr_ + (TaskVector::Ones(os_.m) - omega).cwiseProduct(options_.forceTarget) + os_.mu + os_.p;
-  // Γ₀ = −ξ_q M q̇ − α ∇g (+ g), applied through Nᵀ (khatib 34-38).
+  // Γ₀ = −ξ_q M q̇ − α ∇g (+ g), applied through Nᵀ (khatib (34-38)).
   computeNullGradient(q);
   work_.noalias() = data_.M * v;
   work_ *= -options_.xi;

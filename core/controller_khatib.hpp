@@ -1,15 +1,16 @@
 // The operational-space controller of Khatib 1987 (khatib §3-§5), the COSMOS law:
-//   Γ = Jᵀ F + Nᵀ Γ₀,   F = Λ (Ω F*_m − Ω̄ k_vf ẋ) + Ω̄ F_d + μ + p            (khatib 16-19, Fig. 2)
-// with F*_m either trajectory tracking, F*_m = ẍ_d − k_p (x − x_d) − k_v (ẋ − ẋ_d) (khatib 19, the
-// angular rows with the quaternion error of nakanishi 72), or the velocity-limited goal attractor
-//   ẋ_d = (k_p / k_v)(x_d − x),  ν = min(1, V_max / |ẋ_d|),  F*_m = −k_v (ẋ − ν ẋ_d)   (khatib
-//   20-21)
+//   Γ = Jᵀ F + Nᵀ Γ₀,   F = Λ (Ω F*_m − Ω̄ k_vf ẋ) + Ω̄ F_d + μ + p        (khatib (16-19), Fig. 2)
+// with F*_m either trajectory tracking, F*_m = ẍ_d − k_p (x − x_d) − k_v (ẋ − ẋ_d) (khatib (19),
+// the angular rows with the quaternion error of nakanishi (72)), or the velocity-limited goal
+// attractor
+//   ẋ_d = (k_p / k_v)(x_d − x),  ν = min(1, V_max / |ẋ_d|),  F*_m = −k_v (ẋ − ν ẋ_d)
+//   (khatib (20-21))
 // on the position rows, so that far from the goal the hand travels a straight line at V_max, and
-// the same limit on the angular rows when W_max is finite: ω_d = −(k_o / k_a) e_o (nakanishi 72),
-// ν_o = min(1, W_max / |ω_d|), F*_o = −k_a (ω − ν_o ω_d). Ω is
-// the selection matrix of motion-controlled rows, Ω̄ = I − Ω the force-controlled ones (khatib 17).
-// The redundant arm is stabilised in the null space, Γ₀ = −ξ_q M q̇ − α ∇g (khatib 34-38 with the
-// posture cost of nakanishi 9). Singular directions are dropped from Λ (khatib §5,
+// the same limit on the angular rows when W_max is finite: ω_d = −(k_o / k_a) e_o (nakanishi (72)),
+// ν_o = min(1, W_max / |ω_d|), F*_o = −k_a (ω − ν_o ω_d). Ω is the selection matrix of
+// motion-controlled rows, Ω̄ = I − Ω the force-controlled ones (khatib (17)).
+// The redundant arm is stabilised in the null space, Γ₀ = −ξ_q M q̇ − α ∇g (khatib (34-38) with the
+// posture cost of nakanishi (9)). Singular directions are dropped from Λ (khatib §5,
 // core/operational_space).
 #pragma once
 
@@ -20,7 +21,7 @@
 namespace cosmos {
 
 struct KhatibOptions {
-  bool attractor = false;  ///< goal attractor (khatib 20-21) instead of trajectory tracking (19)
+  bool attractor = false;  ///< goal attractor (khatib (20-21)) instead of trajectory tracking (19)
   double vMax = 0.3;       ///< attractor speed limit V_max [m/s]
   /// Attractor angular speed limit W_max [rad/s] (Pose and Orientation tasks); ∞ = the
   /// orientation rows track the goal orientation with the gains alone.
@@ -30,7 +31,7 @@ struct KhatibOptions {
   double forceDamping = 20.0;  ///< k_vf on the force rows [1/s]
   double xi = 10.0;            ///< ξ_q, null-space velocity damping [1/s]
   /// Add g(q) to Γ₀: since Jᵀ J̄ᵀ + Nᵀ = I, Jᵀ p + Nᵀ g = g, so gravity is compensated in the
-  /// null space too. Off, as in khatib 34-38, only its task part p = J̄ᵀ g is, and the
+  /// null space too. Off, as in khatib (34-38), only its task part p = J̄ᵀ g is, and the
   /// self-motion sags under gravity against the posture stiffness alone: on when the posture is a
   /// configuration to reach (a planner's intermediate goal), not a mere preference.
   bool nullSpaceGravity = false;
@@ -42,7 +43,7 @@ class KhatibController : public Controller {
                    const KhatibOptions& options = {});
   std::string name() const override { return "khatib"; }
   const KhatibOptions& options() const { return options_; }
-  /// ν of khatib eq. 21 at the last servo tick (1 when not limiting; tracking mode: 1).
+  /// ν of khatib (21) at the last servo tick (1 when not limiting; tracking mode: 1).
   double velocityScale() const { return nu_; }
 
  protected:

@@ -29,7 +29,7 @@ void computeFrameJacobian(const Model& model, Data& data, const VectorX& q, int 
 Motion frameVelocity(const Model& model, const Data& data, int frame);
 /// Classical acceleration [p̈; ω̇] of the frame origin in world-aligned coordinates, from
 /// forwardKinematics(q, v, a): p̈ = a_f + ω_f × v_f in the frame's own coordinates, rotated to the
-/// world. With a = 0 it is J̇ q̇ (khatib eq. 14, h(q, q̇)).
+/// world. With a = 0 it is J̇ q̇ (khatib (14), h(q, q̇)).
 Motion frameClassicalAcceleration(const Model& model, const Data& data, int frame);
 
 }  // namespace cosmos

@@ -7,7 +7,7 @@
 
 namespace cosmos {
 
-/// X_λ(i),i(q) = jointPlacement[i] · X_J(q_i) (Featherstone eq. 4.9, in pose form).
+/// X_λ(i),i(q) = jointPlacement[i] · X_J(q_i) (Featherstone (4.9), in pose form).
 inline SE3 placementInParent(const Model& model, int i, const VectorX& q) {
   const SE3& X0 = model.jointPlacement[i];
   const int iq = model.idxQ[i];

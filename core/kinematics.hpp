@@ -11,8 +11,8 @@ void forwardKinematics(const Model& model, Data& data, const VectorX& q);
 /// Placements and body velocities: data.v[i] = X_i,λ v_λ + S_i q̇_i (body frame).
 void forwardKinematics(const Model& model, Data& data, const VectorX& q, const VectorX& v);
 /// Placements, velocities and accelerations without gravity:
-/// data.a[i] = X_i,λ a_λ + S_i q̈_i + v_i × S_i q̇_i (Featherstone eq. 5.7). With q̈ = 0 these are the
-/// velocity-product accelerations, J̇ q̇ in spatial form.
+/// data.a[i] = X_i,λ a_λ + S_i q̈_i + v_i × S_i q̇_i (Featherstone (5.7)). With q̈ = 0 these are
+/// the velocity-product accelerations, J̇ q̇ in spatial form.
 void forwardKinematics(const Model& model, Data& data, const VectorX& q, const VectorX& v,
                        const VectorX& a);
 /// data.oMf from data.oMi (call after forwardKinematics).

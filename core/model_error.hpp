@@ -2,7 +2,7 @@
 //
 // Every moving body's mass m, centre of mass c and rotational inertia about the centre of mass I_c
 // are scaled by independent factors drawn uniformly from [1 − s, 1 + s]. A rigid body's parameters
-// are physically consistent (nakanishi Appendix B, eqs. 80-89: positive mass, I_c positive
+// are physically consistent (nakanishi (80-89), Appendix B: positive mass, I_c positive
 // definite, the first moment h = m c and the origin inertia Ī = I_c + m (cᵀc E − c cᵀ) related by
 // the parallel-axis theorem) and, beyond Appendix B, satisfy the triangle inequality of the
 // principal moments J_a ≤ J_b + J_c, which holds exactly when the second moment of the mass

@@ -3,9 +3,10 @@
 //   velocity level      1 VelIntegration (10-14), 2 VelNoIntegration (23);
 //   acceleration level  3 AccHsu (26-36), 4 AccSimplifiedM (38-42), 5 AccSimplified (43-48);
 //   force level         6 Gauss (53-57), 7 DynDecoupling (58-62), 8 DynDecouplingM (63-68).
-// The task reference is ẋ_r of eqs. 74-76 for the velocity laws (gains K_p, K_o) and ẍ_r of eqs.
-// 77-79 for the others (K_p, K_d, K_o, K_a), over the rows of the task (Position: 3, Pose: 6). The
-// null-space cost is g(q) = ½ (q − q_rest)ᵀ K_w (q − q_rest) (eq. 9), ∇g = K_w (q − q_rest).
+// The task reference is ẋ_r of nakanishi (74-76) for the velocity laws (gains K_p, K_o) and ẍ_r of
+// nakanishi (77-79) for the others (K_p, K_d, K_o, K_a), over the rows of the task (Position: 3,
+// Pose: 6). The null-space cost is g(q) = ½ (q − q_rest)ᵀ K_w (q − q_rest), nakanishi (9),
+// ∇g = K_w (q − q_rest).
 //
 // J, J̇ q̇, J† = Jᵀ (J Jᵀ)⁻¹, I − J† J, Λ, μ, p, J̄, N = I − J̄ J, M, C q̇ + g are the coefficients of
 // Controller::updateCoefficients(). The joint-space laws 1-5 evaluate M q̈_r + C + g with one RNEA
@@ -32,7 +33,7 @@ class VelIntegration : public Controller {
   VelIntegration(const Model& model, const ControllerConfig& config);
   std::string name() const override { return "vel_integration"; }
   void reset(const VectorX& q, const VectorX& v) override;
-  /// q_r of eq. 13 after the last servo tick (size nq).
+  /// q_r of nakanishi (13) after the last servo tick (size nq).
   const VectorX& referencePosition() const { return qr_; }
 
  protected:
@@ -72,7 +73,7 @@ class VelNoIntegration : public Controller {
 ///   τ = M (J† (ẍ_r − J̇ q̇) + φ_N) + C + g                                  (27, 32-34)
 ///   φ_N = (I − J† J) ξ₂,                                                    (31)
 ///   ξ₂ = J̇† J (q̇ − ξ₁) + ξ̇₁ − K_N (I − J† J)(q̇ − ξ₁),  ξ₁ = h = −α ∇g      (35-36)
-/// which is eq. 28 with e_N of eq. 29 rearranged by the paper (31) using J̇ J† = −J J̇†; in this
+/// which is (28) with e_N of (29) rearranged by the paper (31) using J̇ J† = −J J̇†; in this
 /// form J φ_N = 0 holds exactly whatever the estimate of J̇†, so the task error dynamics are (30)
 /// ë + K_d ė + K_p e = 0. J̇† is the backward difference of J† over Δt (the paper differentiates
 /// numerically too, §6.2); ξ̇₁ = −α K_w q̇ exactly. K_N = diag(ControllerConfig::Kqd) [1/s].

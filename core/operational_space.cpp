@@ -111,11 +111,11 @@ bool computeOperationalSpace(const Model& model, const Data& data, OperationalSp
   os.h = h6.segment(r0, os.m);
 
   os.MinvJt.noalias() = data.Minv * os.J.transpose();  // M⁻¹ Jᵀ
-  os.LambdaInv.noalias() = os.J * os.MinvJt;           // J M⁻¹ Jᵀ (khatib eq. 27)
+  os.LambdaInv.noalias() = os.J * os.MinvJt;           // J M⁻¹ Jᵀ (khatib (27))
   os.singularDirections = os.inverse.compute(os.LambdaInv, os.Lambda);
 
-  os.Jbar.noalias() = os.MinvJt * os.Lambda;  // J̄ = M⁻¹ Jᵀ Λ (khatib eq. 28)
-  // μ = J̄ᵀ b − Λ h with b = C q̇ = nle − g; p = J̄ᵀ g (khatib eq. 27).
+  os.Jbar.noalias() = os.MinvJt * os.Lambda;  // J̄ = M⁻¹ Jᵀ Λ (khatib (28))
+  // μ = J̄ᵀ b − Λ h with b = C q̇ = nle − g; p = J̄ᵀ g (khatib (27)).
   os.p.noalias() = os.Jbar.transpose() * data.g;
   os.mu.noalias() = os.Jbar.transpose() * data.nle;
   os.mu -= os.p;

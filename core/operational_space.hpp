@@ -1,4 +1,4 @@
-// Operational-space quantities of one operational point (khatib eqs. 13-14, 27-28):
+// Operational-space quantities of one operational point (khatib (13-14, 27-28)):
 //   Λ = (J M⁻¹ Jᵀ)⁻¹,  J̄ = M⁻¹ Jᵀ Λ,  μ = J̄ᵀ b − Λ J̇ q̇,  p = J̄ᵀ g,  N = I − J̄ J,
 // so that Λ ẍ + μ + p = F for joint torques Γ = Jᵀ F, and Nᵀ Γ₀ produces no task acceleration.
 //
@@ -67,7 +67,7 @@ struct OperationalSpace {
   int m;  ///< task dimension: 3 or 6
 
   MatrixX J;             ///< m×nv task Jacobian (world-aligned, at the frame origin)
-  TaskVector h;          ///< J̇ q̇ (khatib eq. 14)
+  TaskVector h;          ///< J̇ q̇ (khatib (14))
   TaskMatrix LambdaInv;  ///< J M⁻¹ Jᵀ
   TaskMatrix Lambda;     ///< Λ [kg, kg·m²]
   TaskVector mu;         ///< μ, Coriolis and centrifugal forces in operational space

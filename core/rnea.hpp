@@ -1,5 +1,5 @@
 // Recursive Newton-Euler inverse dynamics (Featherstone 2008, Table 5.1) and the joint-space terms
-// it yields: τ = M(q) q̈ + C(q, q̇) q̇ + g(q) (khatib eq. 12 with A = M, b = C q̇).
+// it yields: τ = M(q) q̈ + C(q, q̇) q̇ + g(q) (khatib (12) with A = M, b = C q̇).
 #pragma once
 
 #include "core/data.hpp"

@@ -1,5 +1,5 @@
 // Exponential maps on SO(3) and SE(3) (Murray, Li & Sastry, "A Mathematical Introduction to Robotic
-// Manipulation", 1994, eqs. 2.14 and 2.36).
+// Manipulation", 1994, (2.14, 2.36)).
 #include "core/spatial.hpp"
 
 #include <cmath>

@@ -42,7 +42,7 @@ struct SE3 {
   /// p_B = Rᵀ (p_A − p).
   Vector3 actInvPoint(const Vector3& pA) const { return R.transpose() * (pA - p); }
 
-  /// Motion expressed in B → in A (Featherstone eq. 2.24: ω' = R ω, v' = R v + p × R ω).
+  /// Motion expressed in B → in A (Featherstone (2.24): ω' = R ω, v' = R v + p × R ω).
   template <typename D>
   Motion actMotion(const Eigen::MatrixBase<D>& m) const {
     Motion r;
@@ -89,7 +89,7 @@ struct SE3 {
   }
 };
 
-/// Spatial cross product for motions, m1 × m2 (Featherstone eq. 2.31).
+/// Spatial cross product for motions, m1 × m2 (Featherstone (2.31)).
 template <typename D1, typename D2>
 Motion crossMotion(const Eigen::MatrixBase<D1>& m1, const Eigen::MatrixBase<D2>& m2) {
   Motion r;
@@ -100,7 +100,7 @@ Motion crossMotion(const Eigen::MatrixBase<D1>& m1, const Eigen::MatrixBase<D2>&
   return r;
 }
 
-/// Spatial cross product of a motion with a force, m ×* f (Featherstone eq. 2.32).
+/// Spatial cross product of a motion with a force, m ×* f (Featherstone (2.32)).
 template <typename D1, typename D2>
 Force crossForce(const Eigen::MatrixBase<D1>& m, const Eigen::MatrixBase<D2>& f) {
   Force r;
@@ -129,7 +129,7 @@ struct Inertia {
     return Y;
   }
 
-  /// f = Y m: [m v − h × ω; Ī ω + h × v] (Featherstone eq. 2.63 in [linear; angular] order).
+  /// f = Y m: [m v − h × ω; Ī ω + h × v] (Featherstone (2.63) in [linear; angular] order).
   template <typename D>
   Force operator*(const Eigen::MatrixBase<D>& v) const {
     Force f;
@@ -177,7 +177,7 @@ struct Inertia {
 };
 
 /// Articulated-body inertia (a general symmetric 6×6) expressed in A, given it in B and X = X_AB:
-/// I_A = X* I_B X⁻¹ (Featherstone eq. 2.66), computed on 3×3 blocks.
+/// I_A = X* I_B X⁻¹ (Featherstone (2.66)), computed on 3×3 blocks.
 inline Matrix6 expressInertiaMatrixIn(const SE3& X, const Matrix6& IB) {
   // Rotate: A = diag(R, R) I diag(Rᵀ, Rᵀ).
   Matrix6 A;
@@ -201,7 +201,7 @@ inline Matrix6 expressInertiaMatrixIn(const SE3& X, const Matrix6& IB) {
 
 /// Rotation exp([ω]×) by Rodrigues' formula, with a Taylor expansion near zero.
 Matrix3 exp3(const Vector3& w);
-/// SE3 exponential of a twist [v; ω] expressed in the moving frame (Murray, Li & Sastry eq. 2.36).
+/// SE3 exponential of a twist [v; ω] expressed in the moving frame (Murray, Li & Sastry (2.36)).
 SE3 exp6(const Motion& nu);
 /// Rotation from a unit axis and an angle [rad] (Rodrigues).
 Matrix3 axisAngle(const Vector3& unitAxis, double angle);

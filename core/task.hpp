@@ -1,5 +1,5 @@
 // Task-space references and errors of an operational point (nakanishi §4): position, and
-// orientation as a unit quaternion with the error of nakanishi eq. (72).
+// orientation as a unit quaternion with the error of nakanishi (72).
 #pragma once
 
 #include "core/data.hpp"
@@ -17,7 +17,7 @@ struct TaskReference {
   Vector3 wd = Vector3::Zero();  ///< angular acceleration ω̇_d [rad/s²]
 };
 
-/// Task-space feedback gains (nakanishi eqs. 74-78), diagonal.
+/// Task-space feedback gains (nakanishi (74-78)), diagonal.
 struct TaskGains {
   Vector3 Kp = Vector3::Constant(100.0);  ///< position stiffness [1/s²] (velocity laws: [1/s])
   Vector3 Kd = Vector3::Constant(20.0);   ///< position damping [1/s]
@@ -33,19 +33,19 @@ struct TaskState {
   Vector3 w = Vector3::Zero();
 };
 
-/// e_o = η_d ε − η ε_d + [ε_d ×] ε (nakanishi eq. 72): zero when the orientations agree, ≈ −½ of
+/// e_o = η_d ε − η ε_d + [ε_d ×] ε (nakanishi (72)): zero when the orientations agree, ≈ −½ of
 /// the rotation vector taking the current orientation to the desired one (world frame) when small.
 Vector3 quaternionError(const Eigen::Quaterniond& desired, const Eigen::Quaterniond& current);
 
 /// The operational point's state from data after forwardKinematics(q, v).
 TaskState measureTask(const Model& model, const Data& data, int frame);
 
-/// Reference acceleration ẍ_r (nakanishi eqs. 77-79): p̈_d + K_d (ṗ_d − ṗ) + K_p (p_d − p), and
+/// Reference acceleration ẍ_r (nakanishi (77-79)): p̈_d + K_d (ṗ_d − ṗ) + K_p (p_d − p), and
 /// ω̇_d + K_a (ω_d − ω) − K_o e_o. Writes the rows of `type` (3 or 6) into xdd.
 void referenceAcceleration(const TaskReference& ref, const TaskState& x, const TaskGains& gains,
                            TaskType type, TaskVector& xdd);
 
-/// Reference velocity ẋ_r (nakanishi eqs. 74-76): ṗ_d + K_p (p_d − p), and ω_d − K_o e_o.
+/// Reference velocity ẋ_r (nakanishi (74-76)): ṗ_d + K_p (p_d − p), and ω_d − K_o e_o.
 void referenceVelocity(const TaskReference& ref, const TaskState& x, const TaskGains& gains,
                        TaskType type, TaskVector& xd);
 

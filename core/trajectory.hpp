@@ -117,7 +117,8 @@ Trajectory step(const Vector3& start, const Vector3& offset = Vector3(0.0, 0.05,
 enum class GainSetting { High, Low };
 
 /// Which family of controllers the gains are for (nakanishi §3): velocity-based (controllers 1-2,
-/// eqs. 74-76: only K_p [1/s] and K_o used) or acceleration- and force-based (3-8, eqs. 77-79).
+/// nakanishi (74-76): only K_p [1/s] and K_o used) or acceleration- and force-based (3-8,
+/// nakanishi (77-79)).
 enum class GainLaw { Velocity, Acceleration };
 
 /// The paper's task-space gains (nakanishi §6.1): velocity-based K_p = 10, K_o = 50 (high);

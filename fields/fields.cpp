@@ -265,7 +265,7 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
 
     Vector3 force = (b.force + damping) * p.normal;  // F (Jacobian) or F* (decoupled)
     if (decoupled) {
-      // Λ_p = (J_p M⁻¹ J_pᵀ)⁻¹ (khatib eq. 27 for the point), singular directions dropped.
+      // Λ_p = (J_p M⁻¹ J_pᵀ)⁻¹ (khatib (27) for the point), singular directions dropped.
       fd.MinvJt.noalias() = inverseInertia() * fd.Jrel.transpose();
       fd.LambdaInv.noalias() = fd.Jrel * fd.MinvJt;
       fd.lambdaInverse.compute(fd.LambdaInv, fd.Lambda);

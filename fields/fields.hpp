@@ -13,7 +13,7 @@
 //   Jacobian:   Γ_k = J_pᵀ F_k, J_p the 3×nv Jacobian of p_k (a point fixed on the link). For a
 //               convex link and a convex obstacle ∂ρ/∂q = nᵀ J_p at the closest points, so
 //               Σ Γ_k = −∂(Σ U_k)/∂q: the field torques are the gradient of the field energy.
-//   Decoupled:  Γ_k = J_pᵀ Λ_p F*_k, Λ_p = (J_p M⁻¹ J_pᵀ)⁻¹ (khatib eq. 27 for the 3-D point), so
+//   Decoupled:  Γ_k = J_pᵀ Λ_p F*_k, Λ_p = (J_p M⁻¹ J_pᵀ)⁻¹ (khatib (27) for the 3-D point), so
 //   the
 //               point accelerates by J_p M⁻¹ Γ_k = F*_k: the barrier output is then an acceleration
 //               [m/s²] and η, F_max take those units. Singular directions of Λ_p (points near a
@@ -46,7 +46,7 @@
 // fields/README.md). Beyond ρ_k nothing changes (f = −dU/dρ exactly); within, m_eff(q) makes the
 // field no longer the exact gradient in q, as the cap does (PairField::limited).
 //
-// The goal attractor is the Khatib controller's velocity-limited mode (khatib 20-21,
+// The goal attractor is the Khatib controller's velocity-limited mode (khatib (20-21),
 // core/controller_khatib.hpp, KhatibOptions::attractor): the fields never pull the hand. See
 // fields/README.md for how the two combine.
 #pragma once

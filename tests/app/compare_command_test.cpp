@@ -43,7 +43,7 @@ TEST_F(Comparison, EveryLawTracksWithAPerfectModel) {
         EXPECT_LT(r.rmsPosition[t][c], 0.015) << where;
       } else if (r.controllers[c] == "acc_simplified" &&
                  r.tasks[t].find("orient") == std::string::npos) {
-        // nakanishi eq. (48): the null-space term of controller 5 drives the task error. With a
+        // nakanishi (48): the null-space term of controller 5 drives the task error. With a
         // 3-D task on a 7-DOF arm the interference is a few cm at most.
         EXPECT_LT(r.rmsPosition[t][c], 0.03) << where;
       } else {

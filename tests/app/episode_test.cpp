@@ -115,7 +115,7 @@ TEST_F(Episodes, SameSeedSameRunOtherSeedOtherRun) {
 }
 
 TEST_F(Episodes, KhatibAttractorHoldsTheHandAtVmax) {
-  // khatib 20-21: far from the goal the hand moves at V_max, never faster (no obstacle).
+  // khatib (20-21): far from the goal the hand moves at V_max, never faster (no obstacle).
   const WorldSpec world =
       load(puma("fields: {v_max: 0.2}\n"
                 "goals: [{position: [0.55, 0.45, 0.5]}]\n",

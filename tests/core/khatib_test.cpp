@@ -73,7 +73,7 @@ TEST(Khatib, TrackingGivesTheReferenceAccelerationWhateverTheNullSpaceTerm) {
 
 TEST(Khatib, ForceRowsReceiveTheirForceAndMotionRowsTheirAcceleration) {
   // Ω = diag(1 1 0 1 1 1): z is force controlled with F_d = 10 N; task acceleration is then
-  // Ω F*_m − Ω̄ k_vf ẋ + Λ⁻¹ Ω̄ F_d (khatib 17-19).
+  // Ω F*_m − Ω̄ k_vf ẋ + Λ⁻¹ Ω̄ F_d (khatib (17-19)).
   const Model model = test::loadRobot("panda.urdf");
   std::mt19937 rng(2);
   KhatibOptions o;
@@ -170,7 +170,7 @@ TEST(Khatib, NullSpaceGravityHoldsThePostureOfARedundantArm) {
   double drift[2];
   for (const bool withGravity : {true, false}) {
     KhatibOptions o;
-    o.nullSpaceGravity = withGravity;  // default off: khatib 34-38
+    o.nullSpaceGravity = withGravity;  // default off: khatib (34-38)
     KhatibController c(model, cfg, o);
     Loop loop(model, q0);
     for (int k = 0; k < 2000; ++k) loop.step(c, hold, 1e-3);

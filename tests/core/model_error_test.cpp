@@ -1,7 +1,7 @@
 // Seeded model errors (core/model_error.hpp): the perturbed inertias stay physically consistent in
-// the sense of nakanishi Appendix B (m > 0, I_c positive definite, parallel-axis theorem; eqs.
-// 80-89) and keep the triangle inequality of the principal moments, every factor lies in
-// [1 − s, 1 + s], s = 0 changes nothing, and the result depends only on the seed.
+// the sense of nakanishi Appendix B (m > 0, I_c positive definite, parallel-axis theorem;
+// nakanishi (80-89)) and keep the triangle inequality of the principal moments, every factor lies
+// in [1 − s, 1 + s], s = 0 changes nothing, and the result depends only on the seed.
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>

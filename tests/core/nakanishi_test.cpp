@@ -135,7 +135,7 @@ TaskVector taskAcceleration(const Model& model, Data& plant, int frame, TaskType
   return taskRows(frameClassicalAcceleration(model, plant, frame), type);
 }
 
-// ẍ_r of nakanishi 77-79 from the plant's own measurement of the operational point.
+// ẍ_r of nakanishi (77-79) from the plant's own measurement of the operational point.
 TaskVector referenceFromPlant(const Model& model, Data& plant, int frame, TaskType type,
                               const VectorX& q, const VectorX& v, const TaskReference& ref,
                               const TaskGains& gains) {

@@ -1,4 +1,4 @@
-// Operational-space quantities (khatib eqs. 13, 27-28) against their naive definitions and the
+// Operational-space quantities (khatib (13, 27-28)) against their naive definitions and the
 // closed-loop identities they promise; singular configurations (khatib §5).
 #include <gtest/gtest.h>
 
@@ -62,7 +62,7 @@ TEST_P(OperationalSpaceProperties, MatchesNaiveFormulasAwayFromSingularities) {
 }
 
 TEST_P(OperationalSpaceProperties, DecouplingCommandYieldsTheCommandedTaskAcceleration) {
-  // Γ = Jᵀ (Λ ẍ* + μ + p) makes the plant's task acceleration J q̈ + J̇ q̇ equal ẍ* (khatib eq. 9
+  // Γ = Jᵀ (Λ ẍ* + μ + p) makes the plant's task acceleration J q̈ + J̇ q̇ equal ẍ* (khatib (9)
   // with F = Λ ẍ* + μ + p), whatever null-space torque Nᵀ Γ₀ is added.
   Data data(model), plant(model);
   OperationalSpace os(model, frame, GetParam().type);

@@ -1,5 +1,5 @@
 // The goal attractor the fields combine with: the Khatib controller's velocity-limited mode
-// (khatib 20-21) on the PUMA 560, position and orientation. With W_max the hand turns at no more
+// (khatib (20-21)) on the PUMA 560, position and orientation. With W_max the hand turns at no more
 // than W_max while it travels at no more than V_max, and reaches the goal pose.
 #include <gtest/gtest.h>
 

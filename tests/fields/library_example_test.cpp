@@ -37,7 +37,7 @@ TEST(LibraryExample, ReachesAcrossABallWithTheServoStep) {
   config.frame = robot.frameIndex("flange");
   config.task = TaskType::Position;
   KhatibOptions attractor;
-  attractor.attractor = true;  // straight to the goal at V_max = 0.3 m/s (khatib 20-21)
+  attractor.attractor = true;  // straight to the goal at V_max = 0.3 m/s (khatib (20-21))
   KhatibController law(robot, config, attractor);
   law.reset(q, v);
   ServoData data(model, law);  // the last allocation before the loop

@@ -1,5 +1,5 @@
 // Closed-loop avoidance on the PUMA 560: the Khatib controller's velocity-limited attractor
-// (khatib 20-21) pulls the hand to a goal, the fields add their joint torques through
+// (khatib (20-21)) pulls the hand to a goal, the fields add their joint torques through
 // computeTorque's extraTorque, and the plant integrates at 1 kHz. Each scenario asserts what a user
 // checks: the goal is reached, and the clearance never fell below a stated bound.
 #include <gtest/gtest.h>
