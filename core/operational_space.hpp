@@ -1,4 +1,4 @@
-// Operational-space quantities of one operational point (khatib (13-14, 27-28)):
+// Operational-space quantities of one operational point (khatib (9, 13-14, 27-28)):
 //   Λ = (J M⁻¹ Jᵀ)⁻¹,  J̄ = M⁻¹ Jᵀ Λ,  μ = J̄ᵀ b − Λ J̇ q̇,  p = J̄ᵀ g,  N = I − J̄ J,
 // so that Λ ẍ + μ + p = F for joint torques Γ = Jᵀ F, and Nᵀ Γ₀ produces no task acceleration.
 //

@@ -15,7 +15,8 @@ if(COSMOS_BUILD_TESTS)
   add_executable(test_core allocation_counter.cpp core/test_models.cpp ${COSMOS_CORE_TESTS})
   target_link_libraries(test_core PRIVATE cosmos_core GTest::gtest_main)
   target_include_directories(test_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(test_core PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
+  target_compile_definitions(test_core PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
+                             COSMOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60)
 
   # A cross-check against orocos KDL on the serial arms: test-only, never a runtime dependency.
