@@ -242,6 +242,9 @@ WorldSpec mbmProblemWorld(const MbmProblem& problem, const std::string& urdf,
   w.robot.q0Range = VectorX::Zero(model.nq);
   w.robot.qLower = model.lowerPosition;
   w.robot.qUpper = model.upperPosition;
+  w.robot.modelError = options.modelError;
+  if (options.payload > 0.0)
+    w.robot.payload = PayloadSpec{options.payload, Vector3::Zero(), !options.payloadUnknown};
   w.simulation.duration = options.duration;
   w.simulation.seed = 1;
   w.controller.task = TaskType::Pose;
@@ -271,7 +274,8 @@ WorldSpec mbmProblemWorld(const MbmProblem& problem, const std::string& urdf,
   // current one then stays close to the joint-space route among shelves and under tables
   // (0.15 / 0.2 rad grazed the table in 1 of 40 table_under_pick problems, 0.1 / 0.12 in none).
   w.planner.waypointStep = 0.1;
-  w.planner.waypointTolerance = 0.12;
+  w.planner.waypointTolerance = 0.2;
+  w.planner.waypointSpeed = 2.0;
   return w;
 }
 
@@ -495,6 +499,10 @@ std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmark
     << " s, clearance " << p.clearance << " m, resolution " << p.resolution << " rad, "
     << (p.simplify ? (p.smooth ? "shortcut + B-spline" : "shortcut") : "no simplification")
     << ", seed " << p.seed << ")\nrobot " << options.robot << "\n";
+  if (options.closedLoop && (options.modelError > 0.0 || options.payload > 0.0))
+    s << "closed loop: model error " << options.modelError << ", payload " << options.payload
+      << " kg at " << kPandaHandFrame
+      << (options.payloadUnknown ? " (unknown to the controller)" : "") << "\n";
   if (!report.familiesFromIndex) {
     s << "index.json not found in " << options.dir << ": the families of its family files (";
     for (const MbmFamilySummary& f : report.summaries)
@@ -711,7 +719,10 @@ nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmar
            {{"enabled", options.closedLoop},
             {"duration", options.duration},
             {"planner", options.closedLoopPlanner == PlannerMode::Always ? "always" : "auto"},
-            {"clearance", options.closedLoopClearance}}}};
+            {"clearance", options.closedLoopClearance},
+            {"model_error", options.modelError},
+            {"payload", options.payload},
+            {"payload_known", !options.payloadUnknown}}}};
 }
 
 }  // namespace cosmos

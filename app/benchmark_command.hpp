@@ -41,6 +41,9 @@ struct MbmBenchmarkOptions {
   /// straight route is clear; auto goes straight to the goal then.
   PlannerMode closedLoopPlanner = PlannerMode::Always;
   double closedLoopClearance = 0.01;  ///< [m] planning clearance in closed loop
+  double modelError = 0.0;            ///< robot.model_error of every closed-loop world
+  double payload = 0.0;         ///< [kg] robot.payload at the hand's operational point; 0: none
+  bool payloadUnknown = false;  ///< the controller's model lacks the payload
   /// Folder for the replay pages of the closed-loop failures, mbmFileStem(…).html, and their
   /// index.html (empty: none). The failing runs are recorded as they run (exact with any jobs).
   std::string html;

@@ -68,14 +68,29 @@ std::uint64_t streamSeed(std::uint64_t seed, const char (&tag)[5]) {
   return rng();
 }
 
-Model buildModel(const WorldSpec& w) {
+// The robot of the world; with its payload (robot.payload) unless withPayload is false: a point
+// mass at the payload's centre of mass added to the operational frame's body.
+Model buildModel(const WorldSpec& w, bool withPayload = true) {
   Model model = loadUrdf(w.robot.urdf);
   placeRobotBase(model, w.robot.base);
   model.gravity = w.simulation.gravity;
+  if (withPayload && w.robot.payload) {
+    const int f = model.frameIndex(w.robot.frame);
+    if (f < 0) throw LoadError(w.robot.urdf, 0, "robot.frame", "no frame '" + w.robot.frame + "'");
+    const Frame& frame = model.frames[static_cast<std::size_t>(f)];
+    model.appendInertia(frame.body,
+                        Inertia::fromMassComInertia(w.robot.payload->mass,
+                                                    frame.placement.actPoint(w.robot.payload->com),
+                                                    Matrix3::Zero()));
+  }
   return model;
 }
 
-Model buildControlModel(const WorldSpec& w, const Model& model) {
+// The controller's model: the plant's, without a payload it does not know of, perturbed by
+// robot.model_error.
+Model buildControlModel(const WorldSpec& w, const Model& plantModel) {
+  const bool unknownPayload = w.robot.payload && !w.robot.payload->known;
+  const Model model = unknownPayload ? buildModel(w, false) : plantModel;
   if (w.robot.modelError <= 0.0) return model;
   const std::uint64_t s = streamSeed(w.simulation.seed, "merr");
   std::seed_seq sequence{static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(s >> 32)};
@@ -281,6 +296,7 @@ struct Episode::State {
     duration = w.simulation.duration;
     totalSteps = std::lround(duration / w.simulation.dt);
     vMax = w.fields.vMax;
+    wMax = w.fields.wMax.value_or(kInf);
     stall = {w.simulation.stallTime, w.simulation.stallSpeed, w.simulation.stallProgress};
     plannerSpec = w.planner;
     if (plannerSpec.mode != PlannerMode::Never) {
@@ -360,12 +376,52 @@ struct Episode::State {
     }
   }
 
-  // The reference at time t (goal mode): the current intermediate goal's pose, or the goal's.
+  // The reference at time t (goal mode): the pose at the sequencer's target (the current
+  // intermediate goal's, or the carrot's), or the goal's once the target is the final goal; the
+  // null-space posture at that target.
   void goalReference(double t) {
     const GoalSpec& g = currentGoal();
-    const bool waypoint = following && !sequencer.finalGoalActive();
-    const SE3* pose =
-        waypoint ? &waypointPoses[static_cast<std::size_t>(sequencer.currentIndex())] : nullptr;
+    const bool carrot = following && sequencer.options().carrotSpeed > 0.0;
+    const bool waypoint = following && (!sequencer.finalGoalActive() ||
+                                        (carrot && sequencer.target() != sequencer.currentGoal()));
+    SE3 carrotPose;
+    if (waypoint && carrot) {
+      forwardKinematics(controlModel, targetData, sequencer.target());
+      carrotPose = framePlacement(controlModel, targetData, frame);
+      controller->setRestPosture(sequencer.target());
+      // Velocity feed-forward through the attractor (khatib 20): its command is
+      // ẋ_d = (Kp/Kd)(x_ref − x), so x_ref = x_c + (Kd/Kp) ẋ_c gives ẋ_d = ẋ_c + (Kp/Kd)(x_c − x)
+      // and the hand keeps up with the moving carrot instead of trailing it by (Kd/Kp) ẋ_c; the
+      // same on the angular rows. ẋ_c, ω_c: the carrot pose's change since the last tick.
+      // A carrot placed anew (a new plan starts it at the arm) has no velocity: no feed-forward
+      // from a step longer than the carrot moves in dt.
+      const SE3 now = carrotPose;
+      const double dt = t - carrotTime;
+      const double moved = (sequencer.target() - lastCarrotQ).cwiseAbs().maxCoeff();
+      if (carrotTime >= 0.0 && dt > 0.0 &&
+          moved <= sequencer.options().carrotSpeed * dt * (1.0 + 1e-9)) {
+        const TaskGains& k = controller->config().gains;
+        carrotPose.p += k.Kd.cwiseQuotient(k.Kp).cwiseProduct(now.p - lastCarrot.p) / dt;
+        const Eigen::AngleAxisd turn(Matrix3(now.R * lastCarrot.R.transpose()));
+        // The hand's speed limits (v_max, w_max) bound the carrot's from the next tick: at the
+        // joint speed where its pose would move at those speeds along its current direction.
+        if (moved > 0.0) {
+          const double linear = (now.p - lastCarrot.p).norm() / moved;  // [m/rad]
+          const double angular = turn.angle() / moved;                  // [rad/rad]
+          sequencer.limitCarrotSpeed(
+              std::min(linear > 0.0 ? vMax / linear : kInf, angular > 0.0 ? wMax / angular : kInf));
+        }
+        const Vector3 lead = k.Ka.cwiseQuotient(k.Ko).cwiseProduct(turn.angle() * turn.axis()) / dt;
+        if (lead.norm() > 0.0)
+          carrotPose.R = Eigen::AngleAxisd(lead.norm(), lead.normalized()) * now.R;
+      }
+      lastCarrot = now;
+      lastCarrotQ = sequencer.target();
+      carrotTime = t;
+    }
+    const SE3* pose = !waypoint ? nullptr
+                      : carrot  ? &carrotPose
+                               : &waypointPoses[static_cast<std::size_t>(sequencer.currentIndex())];
     const Vector3& target = pose != nullptr ? pose->p : g.position;
     if (law == "khatib") {
       reference = TaskReference{};
@@ -554,6 +610,8 @@ struct Episode::State {
     followedFirst = waypointCount;
     waypointCount += static_cast<int>(record.waypoints.size());
     sequencer.setGoals(record.waypoints, t);
+    carrotTime = -1.0;
+    lastCarrotQ = q;  // sized here, where planning allocates anyway
     following = true;
     if (afterStall) ++replans;
     plans.push_back(std::move(record));
@@ -572,6 +630,7 @@ struct Episode::State {
     directStalled = false;
     SequencerOptions o;
     o.waypointTolerance = plannerSpec.waypointTolerance;
+    o.carrotSpeed = plannerSpec.waypointSpeed;
     const GoalSpec& g = currentGoal();
     o.goalTolerance = g.joints.size() > 0 ? g.jointTolerance : o.goalTolerance;
     o.holdTime = g.dwell;
@@ -821,6 +880,7 @@ struct Episode::State {
   bool separateSelf = false;  ///< self pairs in selfModel, checked for contact only
   double selfRange = 0.0;     ///< [m]
   double range = 0.0, duration = 0.0, vMax = 0.3;
+  double wMax = kInf;  ///< [rad/s] fields.w_max (the carrot's hand speed bound)
   StallOptions stall;
   bool stopAtGoal = true, limitEffort = true, record = false;
   long totalSteps = 0, steps = 0;
@@ -852,8 +912,11 @@ struct Episode::State {
   bool gaveUp = false;     ///< stalled on the plan with no replans left
   int goalReplans = 0;     ///< plans after a stall for activeGoal
   std::vector<SE3> waypointPoses;
-  int waypointCount = 0;  ///< waypoints of every plan so far
-  int followedFirst = 0;  ///< numbering of the followed plan's first waypoint
+  SE3 lastCarrot;            ///< the carrot's pose at the last tick (its velocity feed-forward)
+  double carrotTime = -1.0;  ///< [s] that tick; −1: none since the last plan
+  VectorX lastCarrotQ;       ///< the carrot's configuration at that tick
+  int waypointCount = 0;     ///< waypoints of every plan so far
+  int followedFirst = 0;     ///< numbering of the followed plan's first waypoint
   std::vector<PlanRecord> plans;
   int replans = 0;
   double planningTime = 0.0;

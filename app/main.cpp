@@ -195,6 +195,16 @@ int main(int argc, char** argv) {
   mbm->add_option("--duration", mbmOptions.duration,
                   "Closed loop: simulated time allowed per problem [s]")
       ->check(CLI::PositiveNumber);
+  mbm->add_option("--model-error", mbmOptions.modelError,
+                  "Closed loop: the controller's masses, COMs, inertias scaled by factors in "
+                  "[1-s, 1+s] (robot.model_error)")
+      ->check(CLI::Range(0.0, 0.99));
+  mbm->add_option("--payload", mbmOptions.payload,
+                  "Closed loop: a point mass [kg] at the hand's operational point "
+                  "(robot.payload), known to the controller unless --payload-unknown")
+      ->check(CLI::NonNegativeNumber);
+  mbm->add_flag("--payload-unknown", mbmOptions.payloadUnknown,
+                "Closed loop: the controller's model lacks the --payload");
   std::string closedLoopPlanner = "always";
   mbm->add_option("--closed-loop-planner", closedLoopPlanner,
                   "Closed loop: plan 'auto' (when the straight route is blocked, or after a "

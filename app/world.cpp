@@ -278,6 +278,15 @@ void parseRobot(Parser& P, const WorldNode& node, RobotSpec& robot, Pending& pen
       robot.modelError = s;
     }
   }
+  if (const WorldNode* n = r.get("payload")) {
+    MapReader pr(*n, "robot.payload", P.problems());
+    PayloadSpec payload;
+    if (pr.require("mass") != nullptr)
+      P.number(pr, "mass", payload.mass, Bound::NonNegative, "[kg]");
+    P.vector3(pr, "com", payload.com);
+    P.boolean(pr, "known", payload.known);
+    robot.payload = payload;
+  }
   if (const WorldNode* n = r.get("random")) {
     MapReader rr(*n, "robot.random", P.problems());
     pending.q0Range = P.jointVector(rr, "q0", Bound::NonNegative);
@@ -784,6 +793,7 @@ void parsePlanner(Parser& P, const WorldNode& node, PlannerSpec& s) {
   }
   P.number(r, "waypoint_step", s.waypointStep, Bound::NonNegative, "[rad]");
   P.number(r, "waypoint_tolerance", s.waypointTolerance, Bound::Positive, "[rad]");
+  P.number(r, "waypoint_speed", s.waypointSpeed, Bound::NonNegative, "[rad/s]");
   P.number(r, "stall_progress", s.stallProgress, Bound::Positive, "[rad]");
   P.number(r, "goal_range_fraction", s.goalRangeFraction, Bound::NonNegative);
   // The planner's own ranges (planner/ checkPlannerOptions, checkWaypointStep), at their key: the

@@ -29,6 +29,13 @@
 
 namespace cosmos {
 
+/// A load held by the operational frame: a point mass (worlds/SCHEMA.md robot.payload).
+struct PayloadSpec {
+  double mass = 0.0;              ///< [kg]
+  Vector3 com = Vector3::Zero();  ///< centre of mass in the operational frame [m]
+  bool known = true;              ///< the controller's model carries it too
+};
+
 struct RobotSpec {
   std::string urdf;         ///< path of the URDF, resolved against the world file's folder
   std::string frame;        ///< operational frame name (default: the model's last frame)
@@ -38,7 +45,8 @@ struct RobotSpec {
   VectorX q0Range;          ///< half-widths of a uniform draw around q0 [rad], [m], size nq
   VectorX qLower, qUpper;   ///< the URDF's position limits, size nq (filled by loadWorld)
   double modelError = 0.0;  ///< s of ModelErrorSpec for the controller's model (0 = exact)
-  SourceLocation where;     ///< the robot section
+  std::optional<PayloadSpec> payload;  ///< on the plant's model (and the controller's if known)
+  SourceLocation where;                ///< the robot section
 };
 
 struct PushSpec {
@@ -183,7 +191,11 @@ struct PlannerSpec {
   int maxReplans = 3;              ///< plans after stalls, per goal
   double waypointStep = 0.15;      ///< [rad] longest joint step between intermediate goals
   double waypointTolerance = 0.2;  ///< [rad] ‖q − g‖∞ at which an intermediate goal is passed
-  double stallProgress = 0.02;     ///< [rad] progress toward an intermediate goal (stall watch)
+                                   ///< (with waypointSpeed: how far the carrot runs ahead)
+  /// [rad/s] the target slides along the route at this joint speed (‖·‖∞) while the arm keeps
+  /// within waypointTolerance of it (planner/ GoalSequencer's carrot); 0: waypoint by waypoint.
+  double waypointSpeed = 0.0;
+  double stallProgress = 0.02;  ///< [rad] progress toward an intermediate goal (stall watch)
   /// Goal-consistent ranges (fields addGoalRanges): each pair's range is this fraction of its
   /// distance at the targeted configuration; 0 keeps every ρ0.
   double goalRangeFraction = 0.5;

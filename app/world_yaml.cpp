@@ -100,6 +100,11 @@ std::string worldYaml(const WorldSpec& w) {
     s << "  base: {" << pose(w.robot.base) << "}\n";
   if (w.robot.q0.size() > 0) s << "  q0: " << list(w.robot.q0) << "\n";
   if (w.robot.v0.size() > 0) s << "  v0: " << list(w.robot.v0) << "\n";
+  if (w.robot.modelError > 0.0) s << "  model_error: " << number(w.robot.modelError) << "\n";
+  if (w.robot.payload)
+    s << "  payload: {mass: " << number(w.robot.payload->mass) << ", com: ["
+      << number(w.robot.payload->com.x()) << ", " << number(w.robot.payload->com.y()) << ", "
+      << number(w.robot.payload->com.z()) << "], known: " << flag(w.robot.payload->known) << "}\n";
 
   s << "simulation:\n  duration: " << number(w.simulation.duration)
     << "\n  dt: " << number(w.simulation.dt) << "\n  seed: " << w.simulation.seed << "\n";
@@ -144,6 +149,7 @@ std::string worldYaml(const WorldSpec& w) {
       << "\n  smooth: " << flag(p.options.smooth) << "\n  seed: " << p.options.seed
       << "\n  max_replans: " << p.maxReplans << "\n  waypoint_step: " << number(p.waypointStep)
       << "\n  waypoint_tolerance: " << number(p.waypointTolerance)
+      << "\n  waypoint_speed: " << number(p.waypointSpeed)
       << "\n  stall_progress: " << number(p.stallProgress)
       << "\n  goal_range_fraction: " << number(p.goalRangeFraction) << "\n";
   }

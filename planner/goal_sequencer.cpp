@@ -1,6 +1,7 @@
 // Intermediate goals of a path and the tolerance-switched goal sequence with stall detection.
 #include "planner/goal_sequencer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -110,6 +111,12 @@ void GoalSequencer::setGoals(std::vector<VectorX> goals, double t) {
   if (goals.empty()) throw std::invalid_argument("GoalSequencer::setGoals: empty goal list");
   goals_ = std::move(goals);
   current_ = 0;
+  carrot_ = goals_.front();
+  carrotTime_ = -1.0;
+  carrotLimit_ = options_.carrotSpeed;
+  routeLeft_.assign(goals_.size(), 0.0);
+  for (std::size_t k = goals_.size() - 1; k-- > 0;)
+    routeLeft_[k] = routeLeft_[k + 1] + (goals_[k + 1] - goals_[k]).cwiseAbs().maxCoeff();
   status_ = SequencerStatus::Tracking;
   restartStallWatch(t);
   // Room for every event update() can record before the next setGoals: one switch per goal and
@@ -128,11 +135,42 @@ void GoalSequencer::reportReplanFailure(double t) {
   record(SequencerEventType::ReplanFailed, t, 0.0);
 }
 
+void GoalSequencer::advanceCarrot(double t, const VectorX& q) {
+  if (carrotTime_ < 0.0) carrot_ = q;  // a new goal list: the route starts where the arm is
+  // Full speed while the arm is within half the tolerance of the carrot, slower beyond, waiting
+  // at the tolerance: a smooth governor (a carrot that runs and stops would make its pose, with
+  // the velocity feed-forward, jump back and forth). Half: the arm's self-motion may trail the
+  // carrot's configuration by a steady offset with the hand on track.
+  const double lag = (q - carrot_).cwiseAbs().maxCoeff() / options_.waypointTolerance;
+  const double left = (goals_[current_] - carrot_).cwiseAbs().maxCoeff() +
+                      routeLeft_[static_cast<std::size_t>(current_)];
+  const double speed = std::min(
+      {options_.carrotSpeed, carrotLimit_, std::sqrt(2.0 * options_.carrotDeceleration * left)});
+  double step =
+      carrotTime_ < 0.0 ? 0.0 : speed * std::clamp(2.0 * (1.0 - lag), 0.0, 1.0) * (t - carrotTime_);
+  carrotTime_ = t;
+  if (step <= 0.0) return;
+  for (;;) {
+    const double remaining = (goals_[current_] - carrot_).cwiseAbs().maxCoeff();
+    if (step < remaining) {
+      carrot_ += (goals_[current_] - carrot_) * (step / remaining);
+      return;
+    }
+    carrot_ = goals_[current_];
+    if (finalGoalActive()) return;
+    step -= remaining;
+    ++current_;
+    restartStallWatch(t);
+    record(SequencerEventType::Switched, t, (q - goals_[current_]).cwiseAbs().maxCoeff());
+  }
+}
+
 SequencerStatus GoalSequencer::update(double t, const VectorX& q, double commandNorm) {
   if (status_ != SequencerStatus::Tracking || goals_.empty()) return status_;
+  if (carrotOn()) advanceCarrot(t, q);
   double distance = (q - goals_[current_]).cwiseAbs().maxCoeff();
   // Pass every intermediate goal already within tolerance (several at once when they are close).
-  while (!finalGoalActive() && distance <= options_.waypointTolerance) {
+  while (!carrotOn() && !finalGoalActive() && distance <= options_.waypointTolerance) {
     ++current_;
     restartStallWatch(t);
     distance = (q - goals_[current_]).cwiseAbs().maxCoeff();

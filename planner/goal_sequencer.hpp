@@ -7,6 +7,14 @@
 // Distances are joint-space: ‖q − g‖∞ [rad] for the tolerances (the MotionBenchMaker criterion:
 // every joint within 0.05 rad), ‖q − g‖₂ [rad] for progress.
 //
+// Carrot (SequencerOptions::carrotSpeed > 0, time-parametrised following): instead of handing
+// over each goal in turn, the sequencer slides a target configuration c (target()) along the
+// polyline q_start → goals at carrotSpeed·(1 − ‖q − c‖∞ / waypointTolerance) [rad/s] in ‖·‖∞:
+// full speed while the arm keeps up, slower as it falls behind, waiting at waypointTolerance. The
+// arm then moves without slowing down at each dense goal, and never further than waypointTolerance
+// behind the route. The current goal is the vertex the carrot heads for; passing one is a Switched
+// event.
+//
 // Stall: the current goal is not reached and, for stallTime, either the attractor command stayed
 // below stallCommand or ‖q − g‖₂ did not shrink by minProgress below its best value. Within the
 // final goal's tolerance nothing stalls: the arm is holding.
@@ -76,14 +84,18 @@ class StallWatch {
 };
 
 struct SequencerOptions {
-  double waypointTolerance = 0.1;  ///< [rad] ‖q − g‖∞ at which an intermediate goal is passed
-  double goalTolerance = 0.05;     ///< [rad] ‖q − g‖∞ of the final goal
-  double holdTime = 0.2;           ///< [s] within goalTolerance this long: reached
-  double stallTime = 1.0;          ///< [s] without command or progress before a stall
-  double stallCommand = 1e-3;      ///< attractor command magnitude below which the arm is not
-                                   ///< driven (the caller's units, e.g. [m/s] or [rad/s])
-  double minProgress = 0.01;       ///< [rad] decrease of ‖q − g‖₂ that counts as progress
-  int maxReplans = 3;              ///< stalls answered by a new plan; the next one fails the run
+  double waypointTolerance = 0.1;  ///< [rad] ‖q − g‖∞ at which an intermediate goal is passed;
+                                   ///< with the carrot, ‖q − c‖∞ beyond which it waits
+  double carrotSpeed = 0.0;         ///< [rad/s] the carrot's speed in ‖·‖∞; 0: no carrot
+  double carrotDeceleration = 2.0;  ///< [rad/s²] the carrot brakes to rest at the final goal:
+                                    ///< speed ≤ √(2 a · the route left)
+  double goalTolerance = 0.05;      ///< [rad] ‖q − g‖∞ of the final goal
+  double holdTime = 0.2;            ///< [s] within goalTolerance this long: reached
+  double stallTime = 1.0;           ///< [s] without command or progress before a stall
+  double stallCommand = 1e-3;       ///< attractor command magnitude below which the arm is not
+                                    ///< driven (the caller's units, e.g. [m/s] or [rad/s])
+  double minProgress = 0.01;        ///< [rad] decrease of ‖q − g‖₂ that counts as progress
+  int maxReplans = 3;               ///< stalls answered by a new plan; the next one fails the run
 };
 
 enum class SequencerStatus {
@@ -126,12 +138,18 @@ class GoalSequencer {
   /// After ReplanNeeded when no plan was found: goes on with the current goals (a replan spent).
   void reportReplanFailure(double t);
 
+  /// The carrot's speed [rad/s] from the next tick on: min(carrotSpeed, speed) (a caller bounding
+  /// the speed of the frame it drives, e.g. the hand's at the velocity limit of its attractor).
+  void limitCarrotSpeed(double speed) { carrotLimit_ = speed; }
+
   /// One tick at time t [s], configuration q, attractor command magnitude commandNorm.
   /// Allocates nothing.
   SequencerStatus update(double t, const VectorX& q, double commandNorm);
 
   SequencerStatus status() const { return status_; }
   const VectorX& currentGoal() const { return goals_[current_]; }
+  /// The configuration to drive to: the carrot, or currentGoal() without one.
+  const VectorX& target() const { return carrotOn() ? carrot_ : goals_[current_]; }
   int currentIndex() const { return current_; }
   int goalCount() const { return static_cast<int>(goals_.size()); }
   bool finalGoalActive() const { return current_ + 1 == goalCount(); }
@@ -142,6 +160,9 @@ class GoalSequencer {
  private:
   void record(SequencerEventType type, double t, double distance);
   void restartStallWatch(double t);
+  bool carrotOn() const { return options_.carrotSpeed > 0.0; }
+  /// Moves the carrot by carrotSpeed·(t − last tick) along the goals, passing those it reaches.
+  void advanceCarrot(double t, const VectorX& q);
 
   SequencerOptions options_;
   std::vector<VectorX> goals_;
@@ -150,8 +171,12 @@ class GoalSequencer {
   int current_ = 0;
   int replans_ = 0;
   bool started_ = false;
-  StallWatch stall_;         ///< on ‖q − g‖₂ to the current goal and the attractor command
-  double holdSince_ = -1.0;  ///< [s] start of the current stay within goalTolerance, −1 if none
+  StallWatch stall_;          ///< on ‖q − g‖₂ to the current goal and the attractor command
+  double holdSince_ = -1.0;   ///< [s] start of the current stay within goalTolerance, −1 if none
+  VectorX carrot_;            ///< [rad] the carrot (sized by setGoals)
+  double carrotTime_ = -1.0;  ///< [s] last carrot update, −1: placed at q on the next tick
+  double carrotLimit_ = 0.0;  ///< [rad/s] limitCarrotSpeed's bound (reset by setGoals)
+  std::vector<double> routeLeft_;  ///< [rad] per goal: ‖·‖∞ length of the route after it
 };
 
 }  // namespace cosmos

@@ -255,5 +255,45 @@ TEST(GoalSequencer, UpdateAllocatesNothing) {
   EXPECT_EQ(stallAllocations, 0);
 }
 
+// The carrot: from where the arm is, along the goals at carrotSpeed while the arm follows it
+// exactly, each goal passed as the carrot reaches it, braking at carrotDeceleration a into the
+// last one (speed √(2 a ℓ) with ℓ the route left); with the arm held still it slows down and waits
+// at waypointTolerance, then the stall watch asks for a replan.
+TEST(GoalSequencer, CarrotSlidesAtItsSpeedAndWaitsForTheArm) {
+  SequencerOptions options;
+  options.carrotSpeed = 1.0;
+  options.waypointTolerance = 0.1;
+  GoalSequencer s(options);
+  s.setGoals({v2(0.5, 0), v2(0.5, 0.5)}, 0.0);
+  VectorX q = v2(0, 0);
+  SequencerStatus status = SequencerStatus::Tracking;
+  double t = 0.0;
+  const long allocations = test::allocationsDuring([&] {
+    for (int k = 0; status == SequencerStatus::Tracking && k < 2000; ++k) {
+      t = k * kDt;
+      status = s.update(t, q, 1.0);
+      q = s.target();  // the arm is where the carrot is
+    }
+  });
+  EXPECT_EQ(allocations, 0);
+  ASSERT_EQ(status, SequencerStatus::Reached);
+  // 1 rad/s, a = 2 rad/s² over 0.5 + 0.5 rad: full speed until ℓ = 0.25 rad (0.75 s), then
+  // ℓ(τ) = (0.5 − τ)², within goalTolerance 0.05 at τ = 0.5 − √0.05, held for 0.2 s.
+  EXPECT_NEAR(t, 0.75 + 0.5 - std::sqrt(0.05) + 0.2, 2 * kDt);
+  ASSERT_EQ(s.events().size(), 3u);  // started, switched at 0.5 s, reached
+  EXPECT_EQ(s.events()[1].type, SequencerEventType::Switched);
+  EXPECT_NEAR(s.events()[1].time, 0.5, 2 * kDt);
+
+  GoalSequencer held(options);
+  held.setGoals({v2(1, 0)}, 0.0);
+  const VectorX still = v2(0, 0);
+  for (int k = 0; k < 500; ++k) held.update(k * kDt, still, 1.0);
+  EXPECT_LT(held.target()[0], options.waypointTolerance);
+  EXPECT_GT(held.target()[0], 0.9 * options.waypointTolerance);
+  EXPECT_EQ(held.status(), SequencerStatus::Tracking);
+  for (int k = 500; k < 1200; ++k) held.update(k * kDt, still, 1.0);
+  EXPECT_EQ(held.status(), SequencerStatus::ReplanNeeded);
+}
+
 }  // namespace
 }  // namespace cosmos
