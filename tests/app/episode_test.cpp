@@ -134,6 +134,32 @@ TEST_F(Episodes, KhatibAttractorHoldsTheHandAtVmax) {
   EXPECT_GT(r.timeToGoal, 1.0 / 0.2);
 }
 
+// robot.payload: a point mass at com in the operational frame, on the plant's model and, when
+// known, on the controller's; a 5 kg load the controller does not know of holds the hand off
+// the goal (gravity compensated without it), one it knows does not.
+TEST_F(Episodes, PayloadIsCarriedByThePlantAndKnownToTheControllerUnlessNot) {
+  const std::string goal = "goals: [{position: [0.55, 0.45, 0.5]}]\n";
+  const auto run = [&](const std::string& payload) {
+    EpisodeOptions options;
+    options.record = true;
+    Episode episode(load(puma(goal, "  duration: 8\n  stop_at_goal: false\n", payload)), options);
+    const EpisodeResult r = episode.run();
+    const Eigen::Map<const Vector3> hand(&r.recording.hand[7 * (r.recording.samples() - 1)]);
+    double mass = 0.0;
+    for (const Inertia& y : episode.model().inertia) mass += y.m;
+    return std::make_pair(mass, (hand - Vector3(0.55, 0.45, 0.5)).norm());
+  };
+  const auto [bare, bareError] = run("");
+  const auto [known, knownError] = run("  payload: {mass: 5, com: [0, 0, 0.1]}\n");
+  const auto [unknown, unknownError] =
+      run("  payload: {mass: 5, com: [0, 0, 0.1], known: false}\n");
+  EXPECT_NEAR(known - bare, 5.0, 1e-9);
+  EXPECT_NEAR(unknown - bare, 5.0, 1e-9);
+  EXPECT_LT(bareError, 0.01);
+  EXPECT_LT(knownError, 0.01);
+  EXPECT_GT(unknownError, 2.0 * knownError + 0.01) << bareError << " " << knownError;
+}
+
 TEST_F(Episodes, OtherLawsTrackAMinimumJerkSegmentPeakingAtVmax) {
   const WorldSpec world =
       load(puma("fields: {v_max: 0.3}\n"

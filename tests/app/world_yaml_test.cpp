@@ -51,6 +51,9 @@ TEST(WorldYaml, MbmWorldRoundTrip) {
   options.planner.seed = 7;
   options.closedLoopPlanner = PlannerMode::Auto;
   options.closedLoopClearance = 0.015;
+  options.modelError = 0.1;
+  options.payload = 3.0;
+  options.payloadUnknown = true;
   const WorldSpec w = mbmProblemWorld(
       problem(), kRobot, {{"panda_link0", "panda_link2"}, {"panda_hand", "panda_link6"}}, options,
       "mini.json");
@@ -67,6 +70,11 @@ TEST(WorldYaml, MbmWorldRoundTrip) {
   EXPECT_EQ(r.robot.q0Range, w.robot.q0Range);
   EXPECT_EQ(r.robot.qLower, w.robot.qLower);
   EXPECT_EQ(r.robot.qUpper, w.robot.qUpper);
+  EXPECT_EQ(r.robot.modelError, 0.1);
+  ASSERT_TRUE(r.robot.payload.has_value());
+  EXPECT_EQ(r.robot.payload->mass, 3.0);
+  EXPECT_EQ(r.robot.payload->com, Vector3::Zero());
+  EXPECT_FALSE(r.robot.payload->known);
   EXPECT_EQ(r.simulation.duration, w.simulation.duration);
   EXPECT_EQ(r.simulation.dt, w.simulation.dt);
   EXPECT_EQ(r.simulation.seed, w.simulation.seed);
@@ -107,6 +115,7 @@ TEST(WorldYaml, MbmWorldRoundTrip) {
   EXPECT_EQ(r.planner.maxReplans, w.planner.maxReplans);
   EXPECT_EQ(r.planner.waypointStep, w.planner.waypointStep);
   EXPECT_EQ(r.planner.waypointTolerance, w.planner.waypointTolerance);
+  EXPECT_EQ(r.planner.waypointSpeed, w.planner.waypointSpeed);
   EXPECT_EQ(r.planner.stallProgress, w.planner.stallProgress);
   EXPECT_EQ(r.planner.goalRangeFraction, w.planner.goalRangeFraction);
   EXPECT_EQ(r.success.reachGoals, w.success.reachGoals);
