@@ -270,9 +270,11 @@ WorldSpec mbmProblemWorld(const MbmProblem& problem, const std::string& urdf,
   w.planner.mode = options.closedLoopPlanner;
   w.planner.options = options.planner;
   w.planner.options.clearance = options.closedLoopClearance;
-  // Dense waypoints, each passed just before the next is reached: the hand's straight line to the
-  // current one then stays close to the joint-space route among shelves and under tables
-  // (0.15 / 0.2 rad grazed the table in 1 of 40 table_under_pick problems, 0.1 / 0.12 in none).
+  // A carrot sliding along the route through dense waypoints (planner/README.md §3): the hand
+  // follows the route's own task-space path instead of straight lines between waypoints handed
+  // over one by one (those, 0.1 rad apart and passed at 0.12 rad, visited at ≈ 0.3 rad/s), and
+  // the arm stays within 0.2 rad of the route (0.3 rad, without the v_max bound, touched the
+  // cage in 2 of 15 runs).
   w.planner.waypointStep = 0.1;
   w.planner.waypointTolerance = 0.2;
   w.planner.waypointSpeed = 2.0;

@@ -63,8 +63,9 @@ const std::vector<std::pair<std::string, std::string>>& pandaSrdfDisabledPairs()
 /// A problem as a world: the Panda with its hand at the origin, the obstacles, start = q0, one
 /// joint-space goal (0.05 rad, 0.2 s dwell), the khatib pose task toward the hand's pose on the
 /// way (W_max = 1 rad/s), default fields (ρ0 = 0.1 m, goal-consistent ranges), the planner
-/// section from `options` with waypoints 0.1 rad apart passed at 0.12 rad, success = goal
-/// reached without contact. `urdf` is the robot file, `disabledPairs` the SRDF's.
+/// section from `options` with waypoints 0.1 rad apart followed by a carrot at 2 rad/s at most
+/// 0.2 rad ahead, the options' model error and payload (at the hand's operational point), success
+/// = goal reached without contact. `urdf` is the robot file, `disabledPairs` the SRDF's.
 WorldSpec mbmProblemWorld(const MbmProblem& problem, const std::string& urdf,
                           const std::vector<std::pair<std::string, std::string>>& disabledPairs,
                           const MbmBenchmarkOptions& options, const std::string& file);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "allocation_counter.hpp"
 #include "app/episode.hpp"
 #include "app/replay.hpp"
 #include "app/run_file.hpp"
@@ -45,6 +46,27 @@ TEST(PlannerEpisode, TrapIsFreedByThePlannerAndStallsWithoutIt) {
   EXPECT_FALSE(without.success);
   EXPECT_GE(without.stalls, 1);
   EXPECT_TRUE(without.plans.empty());
+}
+
+// planner.waypoint_speed: the carrot slides along the same route; the trap is freed without
+// contact and the ticks after the plan allocate nothing. (Not sooner here: 5.7 s against 4.9 s
+// waypoint by waypoint, whose tolerance 0.2 rad above the 0.15 rad step already runs ahead, while
+// the carrot keeps the hand's pose within v_max and w_max.)
+TEST(PlannerEpisode, CarrotFollowsTheRouteWithoutAllocating) {
+  WorldSpec w = world("puma_trap_planner");
+  w.planner.waypointSpeed = 2.0;
+  Episode episode(instantiateWorld(w, 0));
+  for (int k = 0; k < 10; ++k) episode.step();  // the plan, at the first tick
+  const long allocations = test::allocationsDuring([&] {
+    while (episode.step()) {
+    }
+  });
+  const EpisodeResult carrot = episode.result();
+  EXPECT_TRUE(carrot.success) << (carrot.failures.empty() ? "" : carrot.failures.front());
+  EXPECT_EQ(carrot.collisions, 0);
+  ASSERT_EQ(carrot.plans.size(), 1u);
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GE(carrot.minClearance, 0.02);
 }
 
 TEST(PlannerEpisode, PlannedRouteIsCollisionFreeWhenRecheckedDensely) {
