@@ -600,7 +600,20 @@ struct Episode::State {
     if (!result.success) {
       plans.push_back(std::move(record));
       addGoalEvent(t, EventType::PlanFailed, plans.back().planningTime);
-      if (following) sequencer.reportReplanFailure(t);
+      if (following) {
+        sequencer.reportReplanFailure(t);
+      } else if (plannerSpec.waypointSpeed > 0.0 && currentGoal().joints.size() > 0) {
+        // No route to a joint goal: the carrot slides along the straight joint-space segment
+        // instead of the posture being pulled across the whole way at once (that asked 924 N·m
+        // of the Panda's joint 2 at t = 0 in table_under_pick/0013); a stall on it plans again.
+        sequencer.setGoals(intermediateGoals({q, currentGoal().joints}, plannerSpec.waypointStep),
+                           t);
+        carrotTime = -1.0;
+        lastCarrotQ = q;
+        following = true;
+        straight = true;
+        targetChanged(t, handPosition);
+      }
       return;
     }
     record.waypoints = intermediateGoals(result.path, plannerSpec.waypointStep);
@@ -610,6 +623,7 @@ struct Episode::State {
     followedFirst = waypointCount;
     waypointCount += static_cast<int>(record.waypoints.size());
     sequencer.setGoals(record.waypoints, t);
+    straight = false;
     carrotTime = -1.0;
     lastCarrotQ = q;  // sized here, where planning allocates anyway
     following = true;
@@ -624,6 +638,7 @@ struct Episode::State {
   void startGoal(double t, const Vector3& handPosition) {
     goalStarted = true;
     following = false;
+    straight = false;
     gaveUp = false;
     goalReplans = 0;
     directStall.restart(t);
@@ -736,7 +751,8 @@ struct Episode::State {
     for (int k = 0; k < 3; ++k) r.reference.push_back(reference.p[k]);
     const bool goalActive = !trajectory && activeGoal < static_cast<int>(goals.size());
     r.goal.push_back(goalActive ? activeGoal : -1);
-    r.waypoint.push_back(goalActive && following ? followedFirst + sequencer.currentIndex() : -1);
+    r.waypoint.push_back(
+        goalActive && following && !straight ? followedFirst + sequencer.currentIndex() : -1);
     for (const double d : bodyDistance) r.bodyDistance.push_back(d);
     for (int k = 0; k < fieldData.status.activePairs; ++k) {
       const PairField& f = fieldData.forces[static_cast<std::size_t>(k)];
@@ -909,6 +925,7 @@ struct Episode::State {
   std::uint32_t plannerSeed = 1;
   GoalSequencer sequencer;
   bool following = false;  ///< the attractor follows the sequencer's intermediate goals
+  bool straight = false;   ///< … those of the straight joint segment, no plan's waypoints
   bool gaveUp = false;     ///< stalled on the plan with no replans left
   int goalReplans = 0;     ///< plans after a stall for activeGoal
   std::vector<SE3> waypointPoses;

@@ -14,6 +14,7 @@
 #include "collision/collision_model.hpp"
 #include "core/urdf.hpp"
 #include "planner/planner.hpp"
+#include "temp_dir.hpp"
 
 namespace cosmos {
 namespace {
@@ -67,6 +68,34 @@ TEST(PlannerEpisode, CarrotFollowsTheRouteWithoutAllocating) {
   ASSERT_EQ(carrot.plans.size(), 1u);
   EXPECT_EQ(allocations, 0);
   EXPECT_GE(carrot.minClearance, 0.02);
+}
+
+// No route found (a 1e-9 s time limit) to a joint goal far from the start: with the carrot the
+// arm slides along the straight joint segment and reaches the goal without contact; without it
+// the posture is pulled across the whole way at once and the Panda touches itself.
+TEST(PlannerEpisode, WithoutARouteTheCarrotSlidesAlongTheStraightSegment) {
+  test::TempDir tmp;
+  const auto run = [&](const char* speed) {
+    return runEpisode(
+        loadWorld(tmp.write("no_route.yaml",
+                            "robot:\n  urdf: " + (kWorlds / "robots/panda_hand.urdf").string() +
+                                "\n  frame: panda_hand_tcp\n"
+                                "  q0: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]\n"
+                                "simulation: {duration: 15}\ncontroller: {task: pose}\n"
+                                "fields: {w_max: 1}\n"
+                                "goals: [{joints: [2.0, 0.3, 0.5, -1.5, 0.5, 2.0, 0.0]}]\n"
+                                "planner: {enabled: always, time_limit: 1.0e-9, waypoint_step: "
+                                "0.1, waypoint_tolerance: 0.2, waypoint_speed: " +
+                                std::string(speed) + "}\n")),
+        0);
+  };
+  const EpisodeResult carrot = run("2");
+  ASSERT_EQ(carrot.plans.size(), 1u);
+  EXPECT_FALSE(carrot.plans.front().success);
+  EXPECT_TRUE(carrot.success) << (carrot.failures.empty() ? "" : carrot.failures.front());
+  EXPECT_EQ(carrot.collisions, 0);
+  const EpisodeResult direct = run("0");
+  EXPECT_GT(direct.collisions, 0);
 }
 
 TEST(PlannerEpisode, PlannedRouteIsCollisionFreeWhenRecheckedDensely) {
