@@ -199,12 +199,14 @@ int main(int argc, char** argv) {
                   "Closed loop: the controller's masses, COMs, inertias scaled by factors in "
                   "[1-s, 1+s] (robot.model_error)")
       ->check(CLI::Range(0.0, 0.99));
-  mbm->add_option("--payload", mbmOptions.payload,
-                  "Closed loop: a point mass [kg] at the hand's operational point "
-                  "(robot.payload), known to the controller unless --payload-unknown")
-      ->check(CLI::NonNegativeNumber);
+  CLI::Option* payloadOption =
+      mbm->add_option("--payload", mbmOptions.payload,
+                      "Closed loop: a point mass [kg] at the hand's operational point "
+                      "(robot.payload), known to the controller unless --payload-unknown")
+          ->check(CLI::NonNegativeNumber);
   mbm->add_flag("--payload-unknown", mbmOptions.payloadUnknown,
-                "Closed loop: the controller's model lacks the --payload");
+                "Closed loop: the controller's model lacks the --payload")
+      ->needs(payloadOption);
   std::string closedLoopPlanner = "always";
   mbm->add_option("--closed-loop-planner", closedLoopPlanner,
                   "Closed loop: plan 'auto' (when the straight route is blocked, or after a "
