@@ -398,7 +398,7 @@ struct Episode::State {
       forwardKinematics(controlModel, targetData, sequencer.target());
       carrotPose = framePlacement(controlModel, targetData, frame);
       controller->setRestPosture(sequencer.target());
-      // Velocity feed-forward through the attractor (khatib 20): its command is
+      // Velocity feed-forward through the attractor (khatib (20)): its command is
       // ẋ_d = (Kp/Kd)(x_ref − x), so x_ref = x_c + (Kd/Kp) ẋ_c gives ẋ_d = ẋ_c + (Kp/Kd)(x_c − x)
       // and the hand keeps up with the moving carrot instead of trailing it by (Kd/Kp) ẋ_c; the
       // same on the angular rows. ẋ_c, ω_c: the carrot pose's change since the last tick.
