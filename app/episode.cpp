@@ -796,8 +796,9 @@ struct Episode::State {
     } else {
       reference = trajectory->at(t);
     }
-    if (servoStep(servoModel, servo, q, v, reference, t) == ServoStatus::NonFinite)
-      ++nonFiniteTicks;
+    const ServoStatus status = servoStep(servoModel, servo, q, v, reference, t);
+    ++servoStatusTicks[static_cast<std::size_t>(status)];
+    if (status == ServoStatus::NonFinite) ++nonFiniteTicks;
 
     // Evaluation on the true state, with the proximity set: contacts, clearance, self distance.
     // Without sensor noise the step's proximities are the true state's (the plant's kinematics
@@ -948,6 +949,7 @@ struct Episode::State {
   double maxTrackingError = 0.0, sumSquaredError = 0.0;
   long trackingSamples = 0;
   long nonFiniteTicks = 0;
+  std::array<long, kServoStatusCount> servoStatusTicks{};
   bool diverged = false;
   bool finished = false;
 
@@ -1007,6 +1009,8 @@ EpisodeResult Episode::result() const {
   r.peakTorque = s.peakTorque;
   if (s.peakJoint >= 0) r.peakTorqueJoint = s.model.jointName[s.model.bodyOfDof[s.peakJoint]];
   r.saturations = s.plant.saturations();
+  r.jointStops = s.plant.limitStops();
+  r.servoStatusTicks = s.servoStatusTicks;
   r.stalls = s.stalls;
   r.plans = s.plans;
   r.replans = s.replans;

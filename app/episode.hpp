@@ -42,6 +42,7 @@
 // with more active pairs than that grows the pair buffer (amortised doubling).
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -54,6 +55,7 @@
 #include "core/simulator.hpp"
 #include "core/trajectory.hpp"
 #include "fields/fields.hpp"
+#include "fields/servo_step.hpp"
 
 namespace cosmos {
 
@@ -158,6 +160,9 @@ struct EpisodeResult {
   double peakTorque = 0.0;  ///< max |τ_i| applied [N·m]
   std::string peakTorqueJoint;
   long saturations = 0;  ///< joint-ticks clamped at the effort limit
+  long jointStops = 0;   ///< joint-steps held at a position limit by the plant's stops
+  /// Servo ticks by the status servoStep returned (fields/servo_step.hpp, ServoStatus order).
+  std::array<long, kServoStatusCount> servoStatusTicks{};
   int stalls = 0;
   std::vector<PlanRecord> plans;  ///< every planner call, in order
   int replans = 0;                ///< successful plans after a stall

@@ -98,6 +98,14 @@ json motionJson(const ObstacleMotion& m) {
   return nullptr;
 }
 
+// Servo ticks per ServoStatus, by name ("ok": 9152, "saturated": 0, …).
+json servoStatusJson(const EpisodeResult& r) {
+  json counts = json::object();
+  for (int k = 0; k < kServoStatusCount; ++k)
+    counts[servoStatusName(static_cast<ServoStatus>(k))] = r.servoStatusTicks[k];
+  return counts;
+}
+
 }  // namespace
 
 json errorSummary(const WorldSpec& world, std::uint64_t seed, const std::string& message) {
@@ -141,6 +149,8 @@ json summaryJson(const EpisodeResult& r) {
       {"peak_torque", r.peakTorque},
       {"peak_torque_joint", r.peakTorqueJoint},
       {"saturations", r.saturations},
+      {"joint_stops", r.jointStops},
+      {"servo_status", servoStatusJson(r)},
       {"stalls", r.stalls},
       {"plans", static_cast<int>(r.plans.size())},
       {"replans", r.replans},

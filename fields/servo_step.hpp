@@ -39,6 +39,7 @@ enum class ServoStatus {
   /// zero torque or the pair skipped; law: joint damping, ControlStatus::NonFinite).
   NonFinite,
 };
+inline constexpr int kServoStatusCount = 5;
 
 /// Short name of a status, e.g. "non_finite".
 const char* servoStatusName(ServoStatus status);

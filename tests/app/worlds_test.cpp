@@ -128,12 +128,18 @@ TEST(BundledWorlds, OscillatingBallsNeedTheStiffnessBoundAtTheCosmos1987Rates) {
     EXPECT_EQ(with.saturations, 0) << seed;
     EXPECT_EQ(with.collisions, 0) << seed;
     EXPECT_TRUE(with.success) << seed;
+    // Every servo tick is counted once, by its status (225 Hz over the simulated time).
+    long ticks = 0;
+    for (const long n : with.servoStatusTicks) ticks += n;
+    EXPECT_NEAR(static_cast<double>(ticks), 225.0 * with.simTime, 1.0) << seed;
+    EXPECT_EQ(with.servoStatusTicks[static_cast<int>(ServoStatus::Saturated)], 0) << seed;
   }
   world.fields.stiffnessBound = 0.0;
   for (const std::uint64_t seed : {1, 2}) {
     const EpisodeResult without = runEpisode(world, seed);
     EXPECT_FALSE(without.success) << seed;
     EXPECT_GT(without.saturations, 300) << seed;  // measured 675 and 655 joint-ticks
+    EXPECT_GT(without.servoStatusTicks[static_cast<int>(ServoStatus::Saturated)], 0) << seed;
   }
 }
 
