@@ -102,9 +102,9 @@ std::string worldYaml(const WorldSpec& w) {
   if (w.robot.v0.size() > 0) s << "  v0: " << list(w.robot.v0) << "\n";
   if (w.robot.modelError > 0.0) s << "  model_error: " << number(w.robot.modelError) << "\n";
   if (w.robot.payload)
-    s << "  payload: {mass: " << number(w.robot.payload->mass) << ", com: ["
-      << number(w.robot.payload->com.x()) << ", " << number(w.robot.payload->com.y()) << ", "
-      << number(w.robot.payload->com.z()) << "], known: " << flag(w.robot.payload->known) << "}\n";
+    s << "  payload: {mass: " << number(w.robot.payload->mass)
+      << ", com: " << list(w.robot.payload->com) << ", known: " << flag(w.robot.payload->known)
+      << "}\n";
 
   s << "simulation:\n  duration: " << number(w.simulation.duration)
     << "\n  dt: " << number(w.simulation.dt) << "\n  seed: " << w.simulation.seed << "\n";

@@ -151,6 +151,34 @@ double proximityRange(const FieldOptions& options) {
   return range;
 }
 
+namespace {
+
+const Barrier& jointBarrier(const Model& model, const FieldOptions& options, int body) {
+  return model.jointType[body] == JointType::Revolute ? options.jointRevolute
+                                                      : options.jointPrismatic;
+}
+
+double rangeOf(std::span<const double> ranges, int iq) {
+  return ranges.empty() ? kInfinity : ranges[iq];
+}
+
+// Whether some joint-limit barrier acts at q (compressed to range r, a barrier acts below
+// min(ρ0, r)): only then does the joint-limit field need M⁻¹ for the stiffness bound.
+bool jointLimitActive(const Model& model, const FieldOptions& options, const VectorX& q,
+                      std::span<const double> lowerRange, std::span<const double> upperRange) {
+  for (int i = 1; i < model.nbodies; ++i) {
+    if (model.jointType[i] == JointType::Floating) continue;
+    const double rho0 = jointBarrier(model, options, i).rho0();
+    const int iq = model.idxQ[i];
+    if (q[iq] - model.lowerPosition[iq] < std::min(rho0, rangeOf(lowerRange, iq)) ||
+        model.upperPosition[iq] - q[iq] < std::min(rho0, rangeOf(upperRange, iq)))
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 double addJointLimitField(const Model& model, const FieldOptions& options, const VectorX& q,
                           VectorX& tau, int& active, std::span<const double> lowerRange,
                           std::span<const double> upperRange, const MatrixX* Minv) {
@@ -160,12 +188,11 @@ double addJointLimitField(const Model& model, const FieldOptions& options, const
   const bool limit = Minv != nullptr && bounded(options);
   for (int i = 1; i < model.nbodies; ++i) {
     if (model.jointType[i] == JointType::Floating) continue;
-    const Barrier& barrier =
-        model.jointType[i] == JointType::Revolute ? options.jointRevolute : options.jointPrismatic;
+    const Barrier& barrier = jointBarrier(model, options, i);
     const int iq = model.idxQ[i];
     // ρ = q − q_lower pushes q up, ρ = q_upper − q pushes it down; an infinite limit gives ρ = ∞.
-    const double rLower = lowerRange.empty() ? kInfinity : lowerRange[iq];
-    const double rUpper = upperRange.empty() ? kInfinity : upperRange[iq];
+    const double rLower = rangeOf(lowerRange, iq);
+    const double rUpper = rangeOf(upperRange, iq);
     const int iv = model.idxV[i];
     // k_max = κ m_i / T² with m_i = 1 / (M⁻¹)_ii, the joint's effective inertia.
     const double kMax = limit ? options.stiffnessBound / (T * T * (*Minv)(iv, iv)) : kInfinity;
@@ -296,10 +323,15 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
     (self ? s.selfEnergy : s.obstacleEnergy) += b.potential;
   }
 
-  if (options.jointLimits)
+  if (options.jointLimits) {
+    // M⁻¹ only when a joint-limit barrier acts (computed otherwise at every tick between
+    // coefficient ticks for nothing).
+    const bool needMass =
+        limit && jointLimitActive(model, options, q, fd.lowerRange, fd.upperRange);
     s.jointLimitEnergy =
         addJointLimitField(model, options, q, fd.tau, s.activeJointLimits, fd.lowerRange,
-                           fd.upperRange, limit ? &inverseInertia() : nullptr);
+                           fd.upperRange, needMass ? &inverseInertia() : nullptr);
+  }
   s.energy = s.obstacleEnergy + s.selfEnergy + s.jointLimitEnergy;
 
   if (!fd.tau.allFinite()) {

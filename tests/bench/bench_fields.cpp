@@ -169,18 +169,25 @@ void BM_Fields_Nearby_Decoupled(benchmark::State& state) {
 void BM_AvoidanceStep_Scattered(benchmark::State& state) { avoidanceStep(state, false); }
 void BM_AvoidanceStep_Nearby(benchmark::State& state) { avoidanceStep(state, true); }
 
+/// The Khatib attractor on the PUMA's flange, reset at the first state of the world.
+std::unique_ptr<KhatibController> flangeAttractor(const World& w) {
+  ControllerConfig config;
+  config.frame = w.model.frameIndex("flange");
+  KhatibOptions attractor;
+  attractor.attractor = true;
+  auto law = std::make_unique<KhatibController>(w.model, config, attractor);
+  law->reset(w.q[0], w.v[0]);
+  return law;
+}
+
 /// The whole servo step (fields/servo_step.hpp) with the coefficients every tick: the Khatib
 /// attractor's coefficient pass (kinematics, Jacobians, M⁻¹, C q̇ + g, Λ, μ, p, N, J†), the
 /// proximity query on its Data, the fields with its M⁻¹, the law and saturation.
 void BM_ServoStep_PumaNearby10(benchmark::State& state) {
   const World& w = world(10, true);
   const ServoModel model(w.model, w.world, w.options, 1e-3);
-  ControllerConfig config;
-  config.frame = w.model.frameIndex("flange");
-  KhatibOptions attractor;
-  attractor.attractor = true;
-  KhatibController law(w.model, config, attractor);
-  law.reset(w.q[0], w.v[0]);
+  const std::unique_ptr<KhatibController> attractor = flangeAttractor(w);
+  KhatibController& law = *attractor;
   ServoData data(model, law);
   TaskReference reference;
   reference.p = Vector3(0.3, 0.4, 0.5);
@@ -203,12 +210,8 @@ void BM_ServoStep_PumaNearby10(benchmark::State& state) {
 /// ServoStep_PumaNearby10 subtracted from this is the double work the step removed.
 void BM_StagesByHand_PumaNearby10(benchmark::State& state) {
   const World& w = world(10, true);
-  ControllerConfig config;
-  config.frame = w.model.frameIndex("flange");
-  KhatibOptions attractor;
-  attractor.attractor = true;
-  KhatibController law(w.model, config, attractor);
-  law.reset(w.q[0], w.v[0]);
+  const std::unique_ptr<KhatibController> attractor = flangeAttractor(w);
+  KhatibController& law = *attractor;
   Step step(w);
   TaskReference reference;
   reference.p = Vector3(0.3, 0.4, 0.5);
