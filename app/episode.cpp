@@ -68,12 +68,14 @@ std::uint64_t streamSeed(std::uint64_t seed, const char (&tag)[5]) {
   return rng();
 }
 
-// The robot of the world; with its payload (robot.payload) unless withPayload is false: a point
-// mass at the payload's centre of mass added to the operational frame's body.
+// The robot of the world with its rotors (robot.armature); with its payload (robot.payload)
+// unless withPayload is false: a point mass at the payload's centre of mass added to the
+// operational frame's body.
 Model buildModel(const WorldSpec& w, bool withPayload = true) {
   Model model = loadUrdf(w.robot.urdf);
   placeRobotBase(model, w.robot.base);
   model.gravity = w.simulation.gravity;
+  if (w.robot.armature.size() > 0) model.armature = w.robot.armature;
   if (withPayload && w.robot.payload) {
     const int f = model.frameIndex(w.robot.frame);
     if (f < 0) throw LoadError(w.robot.urdf, 0, "robot.frame", "no frame '" + w.robot.frame + "'");

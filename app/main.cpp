@@ -17,6 +17,7 @@
 #include "app/run_command.hpp"
 #include "app/world.hpp"
 #include "core/error.hpp"
+#include "core/joint_drives.hpp"
 #include "core/urdf.hpp"
 
 namespace {
@@ -31,11 +32,38 @@ nlohmann::json readJsonFile(const std::string& path) {
   }
 }
 
+// --armature: a joint-drives preset name (core/joint_drives.hpp) or a JSON file holding a list of
+// one reflected rotor inertia per joint [kg·m²]; empty keeps the URDF's (none).
+void setArmature(cosmos::Model& model, const std::string& spec) {
+  if (spec.empty()) return;
+  cosmos::VectorX armature;
+  if (const auto drives = cosmos::jointDrivesPreset(spec)) {
+    armature = drives->armature;
+  } else {
+    const nlohmann::json list = readJsonFile(spec);
+    if (!list.is_array()) throw cosmos::LoadError(spec, 0, "", "expected a JSON list of numbers");
+    armature.resize(static_cast<int>(list.size()));
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      if (!list[k].is_number() || !(list[k].get<double>() >= 0.0))
+        throw cosmos::LoadError(spec, 0, "[" + std::to_string(k) + "]",
+                                "expected a number ≥ 0 [kg·m²]");
+      armature[static_cast<int>(k)] = list[k].get<double>();
+    }
+  }
+  if (armature.size() != model.nv) {
+    throw cosmos::LoadError(spec, 0, "--armature",
+                            "expected " + std::to_string(model.nv) +
+                                " values (one per joint), got " + std::to_string(armature.size()));
+  }
+  model.armature = armature;
+}
+
 int runDynamics(const std::string& urdf, const std::string& statesFile, const std::string& frame,
-                const std::string& out, bool floating) {
+                const std::string& out, bool floating, const std::string& armature) {
   cosmos::UrdfOptions options;
   options.floatingBase = floating;
-  const cosmos::Model model = cosmos::loadUrdf(urdf, options);
+  cosmos::Model model = cosmos::loadUrdf(urdf, options);
+  setArmature(model, armature);
   for (const std::string& w : model.warnings) std::cerr << "warning: " << w << "\n";
   const nlohmann::json report =
       cosmos::dynamicsReport(model, frame, readJsonFile(statesFile), statesFile);
@@ -48,8 +76,10 @@ int runDynamics(const std::string& urdf, const std::string& statesFile, const st
   return 0;
 }
 
-int runCompare(cosmos::CompareOptions options, const std::string& json) {
-  const cosmos::Model model = cosmos::loadUrdf(options.robot);
+int runCompare(cosmos::CompareOptions options, const std::string& json,
+               const std::string& armature) {
+  cosmos::Model model = cosmos::loadUrdf(options.robot);
+  setArmature(model, armature);
   if (model.frameIndex(options.frame) < 0) {
     throw cosmos::LoadError(options.robot, 0, "--frame", "no frame named '" + options.frame + "'");
   }
@@ -126,7 +156,7 @@ int main(int argc, char** argv) {
   app.option_defaults()->always_capture_default();  // every --help shows the defaults
   app.require_subcommand(1);
 
-  std::string urdf, states, frame, out;
+  std::string urdf, states, frame, out, armature;
   bool floating = false;
   CLI::App* dynamics = app.add_subcommand(
       "dynamics", "Joint- and operational-space dynamics of a robot at given states, as JSON");
@@ -136,6 +166,9 @@ int main(int argc, char** argv) {
   dynamics->add_option("--frame", frame, "Operational frame (default: the last link frame)");
   dynamics->add_option("--out", out, "Write the report here instead of standard output");
   dynamics->add_flag("--floating-base", floating, "Add a free-flying base at the root link");
+  const std::string armatureHelp =
+      "Reflected rotor inertia per joint: a preset (puma560) or a JSON list file [kg·m²]";
+  dynamics->add_option("--armature", armature, armatureHelp);
 
   cosmos::CompareOptions compareOptions;
   compareOptions.robot = std::string(COSMOS_WORLDS_DIR) + "/robots/panda.urdf";
@@ -157,6 +190,8 @@ int main(int argc, char** argv) {
   compare->add_option("--jobs", compareOptions.jobs, "Worker threads (default: all cores)")
       ->check(CLI::PositiveNumber);
   compare->add_flag("--cosmos1987", cosmos1987, "225 Hz servo, 100 Hz coefficients (khatib §7)");
+  std::string compareArmature;
+  compare->add_option("--armature", compareArmature, armatureHelp);
 
   cosmos::MbmBenchmarkOptions mbmOptions;
   mbmOptions.robot = std::string(COSMOS_WORLDS_DIR) + "/robots/panda_hand.urdf";
@@ -320,7 +355,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    if (*dynamics) return runDynamics(urdf, states, frame, out, floating);
+    if (*dynamics) return runDynamics(urdf, states, frame, out, floating, armature);
     if (*validate) return runValidate(validateFiles);
     if (*run) {
       if (*seedOption) runArgs.seed = runSeed;
@@ -332,7 +367,7 @@ int main(int argc, char** argv) {
     if (*replay) return cosmos::runReplay(replayRun, replayHtml);
     if (*compare) {
       if (cosmos1987) compareOptions.rates = cosmos::RateOptions::cosmos1987();
-      return runCompare(compareOptions, compareJson);
+      return runCompare(compareOptions, compareJson, compareArmature);
     }
     if (*mbm) {
       mbmOptions.closedLoop = !planOnly;

@@ -17,6 +17,7 @@
 #include "collision/occupancy_map.hpp"
 #include "core/controller_factory.hpp"
 #include "core/error.hpp"
+#include "core/joint_drives.hpp"
 #include "core/kinematics.hpp"
 #include "core/trajectory.hpp"
 #include "core/urdf.hpp"
@@ -213,6 +214,31 @@ class Parser {
     return jv;
   }
 
+  // A joint vector ≥ 0, or the name of a joint-drives preset (core/joint_drives.hpp) whose
+  // `field` it takes.
+  JointVector drivesVector(MapReader& r, const std::string& key, VectorX JointDrives::*field) {
+    const WorldNode* n = r.get(key);
+    if (n == nullptr || !n->isScalar() || n->scalar.empty() ||
+        (!n->quoted && std::isdigit(static_cast<unsigned char>(n->scalar.front())) != 0))
+      return jointVector(r, key, Bound::NonNegative);
+    JointVector jv;
+    jv.where = n->where;
+    const std::optional<JointDrives> drives = jointDrivesPreset(n->scalar);
+    if (!drives) {
+      std::string known;
+      for (const std::string& name : jointDrivesPresetNames())
+        known += (known.empty() ? "" : ", ") + name;
+      p_.add(n->where, r.path(key) + ": expected a list of numbers (one per joint) or a preset (" +
+                           known + "), got '" + n->scalar + "'");
+      return jv;
+    }
+    const VectorX& values = (*drives).*field;
+    jv.name = r.path(key) + " (preset " + n->scalar + ")";
+    jv.values.assign(values.data(), values.data() + values.size());
+    jv.given = true;
+    return jv;
+  }
+
   // The size-checked vector of a JointVector, or empty.
   VectorX resolve(const JointVector& jv, int size, const std::string& what) {
     if (!jv.given) return {};
@@ -240,6 +266,7 @@ class Parser {
 // Everything read before the model-dependent checks, with the locations they need.
 struct Pending {
   JointVector q0, v0, q0Range, friction, posture, postureWeight, jointDamping, jointStiffness;
+  JointVector armature, robotFriction;
   SourceLocation urdf, frame, law, task;
   std::vector<SourceLocation> pushLinks;
   std::vector<SourceLocation> disabledPairs;
@@ -287,6 +314,8 @@ void parseRobot(Parser& P, const WorldNode& node, RobotSpec& robot, Pending& pen
     P.boolean(pr, "known", payload.known);
     robot.payload = payload;
   }
+  pending.armature = P.drivesVector(r, "armature", &JointDrives::armature);
+  pending.robotFriction = P.drivesVector(r, "friction", &JointDrives::viscousFriction);
   if (const WorldNode* n = r.get("random")) {
     MapReader rr(*n, "robot.random", P.problems());
     pending.q0Range = P.jointVector(rr, "q0", Bound::NonNegative);
@@ -937,10 +966,12 @@ void checkWithModel(Parser& P, WorldSpec& w, const Pending& pending, const Model
       if (x < lo - 1e-9 || x > hi + 1e-9) {
         int body = 1;
         while (body + 1 < model.nbodies && model.idxQ[body + 1] <= k) ++body;
-        problems.add(pending.q0.where, "robot.q0[" + std::to_string(k) + "]: " + formatNumber(x) +
-                                           " is outside the limits [" + formatNumber(lo) + ", " +
-                                           formatNumber(hi) + "] of " + model.jointName[body] +
-                                           " (angles are in radians)");
+        // Not given: the neutral configuration, reported at the robot section.
+        problems.add(pending.q0.given ? pending.q0.where : w.robot.where,
+                     std::string(pending.q0.given ? "" : "robot.q0 not given: the default ") +
+                         "robot.q0[" + std::to_string(k) + "]: " + formatNumber(x) +
+                         " is outside the limits [" + formatNumber(lo) + ", " + formatNumber(hi) +
+                         "] of " + model.jointName[body] + " (angles are in radians)");
       }
     }
   }
@@ -950,7 +981,15 @@ void checkWithModel(Parser& P, WorldSpec& w, const Pending& pending, const Model
   if (!pending.q0Range.given) w.robot.q0Range = VectorX::Zero(model.nq);
   w.robot.qLower = model.lowerPosition;
   w.robot.qUpper = model.upperPosition;
+  w.robot.armature = P.resolve(pending.armature, model.nv, "one per joint");
   w.simulation.friction = P.resolve(pending.friction, model.nv, "one per joint");
+  if (pending.robotFriction.given && pending.friction.given) {
+    problems.add(pending.robotFriction.where,
+                 "robot.friction: simulation.friction is given too (at line " +
+                     std::to_string(pending.friction.where.line) + "): give one");
+  } else if (pending.robotFriction.given) {
+    w.simulation.friction = P.resolve(pending.robotFriction, model.nv, "one per joint");
+  }
   w.controller.posture = P.resolve(pending.posture, model.nv, "one per joint");
   w.controller.postureWeight = P.resolve(pending.postureWeight, model.nv, "one per joint");
   w.controller.jointDamping = P.resolve(pending.jointDamping, model.nv, "one per joint");

@@ -46,7 +46,10 @@ struct RobotSpec {
   VectorX qLower, qUpper;   ///< the URDF's position limits, size nq (filled by loadWorld)
   double modelError = 0.0;  ///< s of ModelErrorSpec for the controller's model (0 = exact)
   std::optional<PayloadSpec> payload;  ///< on the plant's model (and the controller's if known)
-  SourceLocation where;                ///< the robot section
+  /// Reflected rotor inertia per joint (Model::armature, core/joint_drives.hpp), size nv or empty;
+  /// on the plant's and the controller's model alike.
+  VectorX armature;
+  SourceLocation where;  ///< the robot section
 };
 
 struct PushSpec {
@@ -66,10 +69,11 @@ struct SimulationSpec {
   double duration = 0.0;                       ///< episode length [s] (required)
   Vector3 gravity = Vector3(0.0, 0.0, -9.81);  ///< [m/s²], world frame
   std::uint64_t seed = 0;                      ///< default seed (cosmos run --seed overrides)
-  VectorX friction;                            ///< viscous friction per joint, size nv or empty
-  bool limitEffort = true;                     ///< saturate torques at the URDF effort limits
-  double noiseQ = 0.0;                         ///< measured-configuration noise std-dev [rad], [m]
-  double noiseV = 0.0;                         ///< measured-velocity noise std-dev [rad/s], [m/s]
+  /// Viscous friction per joint, size nv or empty (robot.friction, or simulation.friction).
+  VectorX friction;
+  bool limitEffort = true;  ///< saturate torques at the URDF effort limits
+  double noiseQ = 0.0;      ///< measured-configuration noise std-dev [rad], [m]
+  double noiseV = 0.0;      ///< measured-velocity noise std-dev [rad/s], [m/s]
   std::vector<PushSpec> pushes;
   /// Stall (a local minimum of the field), goal not reached: for stallTime, the hand slower than
   /// stallSpeed or its distance to the goal never stallProgress below its best (planner/

@@ -60,6 +60,11 @@ Model perturbModel(const Model& model, const ModelErrorSpec& spec, std::mt19937&
     out.inertia[i] = Inertia::fromMassComInertia(fm * Y.m, fc.cwiseProduct(c),
                                                  scaleRotationalInertia(Ic, fsigma));
   }
+  // Rotors: one factor per joint that has one, after the bodies (a model without rotors draws
+  // the same factors as before rotors existed).
+  for (int k = 0; k < model.nv; ++k) {
+    if (model.armature[k] > 0.0) out.armature[k] = drawFactor(rng, s) * model.armature[k];
+  }
   return out;
 }
 

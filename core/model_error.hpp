@@ -23,7 +23,8 @@
 //   factor keeps it positive semi-definite without claiming more.
 //
 // Bodies with m = 0 (the published PUMA 560 link 1) have no centre of mass: their origin inertia Ī
-// is perturbed as I_c is above and h is kept (zero). Kinematics, limits, armature and gravity are
+// is perturbed as I_c is above and h is kept (zero). A joint's reflected rotor inertia (armature)
+// > 0 is scaled by one more factor, drawn after all bodies. Kinematics, limits and gravity are
 // copied unchanged. Factors come from the raw std::mt19937 output (1 − s + 2 s (k + ½) / 2³²), not
 // from a std distribution, so a seed gives the same model with every standard library.
 #pragma once
@@ -40,8 +41,8 @@ struct ModelErrorSpec {
 };
 
 /// A copy of `model` whose moving-body inertias (inertia[i], i ≥ 1) are scaled as described above,
-/// seven draws per body in body order (f_m, f_c ×3, f_σ ×3). s = 0 returns an exact copy and draws
-/// nothing. Throws std::invalid_argument unless 0 ≤ s < 1.
+/// seven draws per body in body order (f_m, f_c ×3, f_σ ×3), then one per joint with armature > 0.
+/// s = 0 returns an exact copy and draws nothing. Throws std::invalid_argument unless 0 ≤ s < 1.
 Model perturbModel(const Model& model, const ModelErrorSpec& spec, std::mt19937& rng);
 
 }  // namespace cosmos

@@ -31,7 +31,11 @@ TaskMatrixInverse::TaskMatrixInverse(int m, const OperationalSpaceOptions& optio
     : m_(m),
       options_(options),
       scale_(TaskVector::Zero(m)),
+      weight_(TaskVector::Zero(m)),
+      fill_(TaskVector::Zero(m)),
+      G_(TaskMatrix::Zero(m, m)),
       scaled_(TaskMatrix::Zero(m, m)),
+      inner_(TaskMatrix::Zero(m, m)),
       eigen_(m),
       llt_(m) {}
 
@@ -55,51 +59,64 @@ double directionWeight(double sigma, double lo, double hi) {
 
 }  // namespace
 
-int TaskMatrixInverse::compute(const TaskMatrix& A, TaskMatrix& inverse) {
+void TaskMatrixInverse::scale(const TaskMatrix& X, TaskMatrix& S) const {
+  S = scale_.asDiagonal() * X * scale_.asDiagonal();
+  for (int r = 0; r < m_; ++r) {
+    if (scale_[r] == 0.0) S(r, r) = 1.0;
+  }
+}
+
+int TaskMatrixInverse::compute(const Eigen::Ref<const MatrixX>& J, const TaskMatrix& A,
+                               TaskMatrix& inverse) {
   const int m = m_;
-  const double maxDiag = A.diagonal().maxCoeff();
-  const double tiny = 1e-12 * std::max(maxDiag, 1e-300);
+  const double lo = options_.singularLow, hi = options_.singularHigh;
+  G_.noalias() = J * J.transpose();
+  const double tiny = 1e-24 * std::max(G_.diagonal().maxCoeff(), 1e-300);
   int unmoved = 0;  // task directions no joint moves at all: singular by definition
   for (int r = 0; r < m; ++r) {
-    const double d = A(r, r);
+    const double d = G_(r, r);  // squared row norm of J
     scale_[r] = d > tiny ? 1.0 / std::sqrt(d) : 0.0;
     unmoved += d > tiny ? 0 : 1;
   }
-  // Â = D^-½ A D^-½; a zero-scale row gets a unit diagonal so Â stays factorable (the scale zeroes
-  // it again in the result).
-  auto scaleInto = [&](TaskMatrix& S) {
-    S = scale_.asDiagonal() * A * scale_.asDiagonal();
-    for (int r = 0; r < m; ++r) {
-      if (scale_[r] == 0.0) S(r, r) = 1.0;
-    }
-  };
-  TaskMatrix& S = scaled_;
-  scaleInto(S);
-  llt_.compute(S);
+  scale(G_, G_);  // Ĵ Ĵᵀ
+  llt_.compute(G_);
   if (llt_.info() == Eigen::Success) {
-    S = llt_.solve(TaskMatrix::Identity(m, m));
-    // λ_min(Â) ≥ 1 / trace(Â⁻¹): if that bound clears singularHigh, every w is 1.
-    const double lowerBound = 1.0 / S.trace();
-    if (lowerBound >= options_.singularHigh) {
-      minScaledEigenvalue_ = unmoved > 0 ? 0.0 : lowerBound;
-      inverse = scale_.asDiagonal() * S * scale_.asDiagonal();
-      return unmoved;
+    // σ_min² = λ_min(Ĵ Ĵᵀ) ≥ 1 / trace((Ĵ Ĵᵀ)⁻¹): if that bound clears σ_hi², every w is 1.
+    const double lowerBound = 1.0 / llt_.solve(TaskMatrix::Identity(m, m)).trace();
+    if (lowerBound >= hi * hi) {
+      scale(A, scaled_);
+      llt_.compute(scaled_);
+      if (llt_.info() == Eigen::Success) {
+        minSingularValue_ = unmoved > 0 ? 0.0 : std::sqrt(lowerBound);
+        inverse =
+            scale_.asDiagonal() * llt_.solve(TaskMatrix::Identity(m, m)) * scale_.asDiagonal();
+        return unmoved;
+      }
     }
-    scaleInto(S);
   }
-  eigen_.compute(S);
-  const auto& sigma = eigen_.eigenvalues();
-  const auto& V = eigen_.eigenvectors();
-  minScaledEigenvalue_ = unmoved > 0 ? 0.0 : sigma[0];
+  // Ĵ Ĵᵀ = U diag(σ²) Uᵀ; B = Uᵀ Â U; Λ̂ = U W (W B W + (I − W²) C)⁻¹ W Uᵀ (header).
+  eigen_.compute(G_);
+  const auto& sigma2 = eigen_.eigenvalues();
+  const auto& U = eigen_.eigenvectors();
+  minSingularValue_ = unmoved > 0 ? 0.0 : std::sqrt(std::max(sigma2[0], 0.0));
+  scale(A, scaled_);
+  inner_.noalias() = U.transpose() * scaled_ * U;  // B
   int singular = unmoved;
-  TaskVector wInv = TaskVector::Zero(m);
   for (int k = 0; k < m; ++k) {
-    const double w = directionWeight(sigma[k], options_.singularLow, options_.singularHigh);
+    const double s = std::sqrt(std::max(sigma2[k], 0.0));
+    const double w = directionWeight(s, lo, hi);
+    weight_[k] = w;
+    // σ > lo wherever 0 < w < 1, so the quotient is well defined where C matters.
+    fill_[k] =
+        w > 0.0 && w < 1.0 ? (1.0 - w * w) * hi * hi * inner_(k, k) / sigma2[k] : 1.0 - w * w;
     if (w < 1.0) ++singular;
-    wInv[k] = w > 0.0 ? w / sigma[k] : 0.0;
   }
-  S.noalias() = V * wInv.asDiagonal() * V.transpose();
-  inverse = scale_.asDiagonal() * S * scale_.asDiagonal();
+  inner_ = weight_.asDiagonal() * inner_ * weight_.asDiagonal();
+  inner_.diagonal() += fill_;
+  llt_.compute(inner_);
+  scaled_ = llt_.solve(TaskMatrix::Identity(m, m));
+  inner_.noalias() = U * weight_.asDiagonal() * scaled_ * weight_.asDiagonal() * U.transpose();
+  inverse = scale_.asDiagonal() * inner_ * scale_.asDiagonal();
   return singular;
 }
 
@@ -112,7 +129,7 @@ bool computeOperationalSpace(const Model& model, const Data& data, OperationalSp
 
   os.MinvJt.noalias() = data.Minv * os.J.transpose();  // M⁻¹ Jᵀ
   os.LambdaInv.noalias() = os.J * os.MinvJt;           // J M⁻¹ Jᵀ (khatib (27))
-  os.singularDirections = os.inverse.compute(os.LambdaInv, os.Lambda);
+  os.singularDirections = os.inverse.compute(os.J, os.LambdaInv, os.Lambda);
 
   os.Jbar.noalias() = os.MinvJt * os.Lambda;  // J̄ = M⁻¹ Jᵀ Λ (khatib (28))
   // μ = J̄ᵀ b − Λ h with b = C q̇ = nle − g; p = J̄ᵀ g (khatib (27)).

@@ -2,15 +2,25 @@
 //   Λ = (J M⁻¹ Jᵀ)⁻¹,  J̄ = M⁻¹ Jᵀ Λ,  μ = J̄ᵀ b − Λ J̇ q̇,  p = J̄ᵀ g,  N = I − J̄ J,
 // so that Λ ẍ + μ + p = F for joint torques Γ = Jᵀ F, and Nᵀ Γ₀ produces no task acceleration.
 //
-// Singular configurations (khatib §5). Λ⁻¹ is first scaled by its diagonal, Â = D^-½ Λ⁻¹ D^-½, so
-// that its eigenvalues are dimensionless and the test does not depend on metres versus radians. A
-// direction whose eigenvalue σ of Â falls below `singularLow` is singular: the operational point is
-// treated as redundant in the subspace orthogonal to it, i.e. Λ is the inverse of Λ⁻¹ restricted to
-// the non-singular subspace and the singular direction gets no operational force (it is left to the
-// null space). Between `singularLow` and `singularHigh` the direction is faded out with a smooth
-// weight w(σ), so Λ stays continuous and bounded: |Λ| ≤ 1/singularLow in the scaled metric, never
-// infinite, never NaN. Far from singularities (the common case, detected cheaply) Λ is the exact
-// inverse from a Cholesky factorisation.
+// Singular configurations (khatib §5) are kinematic: a direction of the task is singular when the
+// Jacobian cannot move the point along it. The test uses the singular values σ of the row-scaled
+// Jacobian Ĵ = D⁻¹ J, D = diag of the row norms of J, so that σ is dimensionless (metres versus
+// radians do not matter) and σ ≤ √m. Where every σ ≥ `singularHigh` (J has full rank, detected
+// cheaply from a Cholesky factor of Ĵ Ĵᵀ) Λ is the exact inverse of Λ⁻¹ (a Cholesky solve of the
+// diagonally scaled Λ⁻¹: relative error ≈ 1e-16 × its condition number, whatever the mass ratio
+// of the links). A direction whose σ falls below `singularLow` is singular: the point is treated
+// as redundant in the subspace orthogonal to it, i.e. Λ is the inverse of Λ⁻¹ restricted to the
+// non-singular subspace and the singular direction gets no operational force (it is left to the
+// null space). In between the direction fades out with a smooth weight w(σ) (0 at singularLow, 1 at
+// singularHigh): in the basis U of the left singular vectors of Ĵ, with B = Uᵀ Λ̂⁻¹ U and
+// W = diag(w),
+//   Λ̂ = U W (W B W + (I − W²) C)⁻¹ W Uᵀ,  C = diag(σ_hi² B_kk / σ_k²),
+// which is B⁻¹ when W = I, the restricted inverse when a w is 0, continuous in between, and
+// bounded: a fading direction's inertia stays below what it was at σ = σ_hi (B_kk/σ_k² is the
+// joint-space inverse inertia along the direction's right singular vector, so C is B at σ_hi).
+// Inside the band N = I − J̄ J is not an exact projector (J J̄ ≠ I on the fading directions).
+// Defaults: the band σ ∈ [2e-3, 1e-2] is, on the PUMA wrist (σ ≈ 0.8 q5 at the test poses), q5
+// ≈ 2.5-12 mrad, and keeps ‖Λ‖ within 5× its value at q5 = 20 mrad all the way through q5 = 0.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -27,34 +37,38 @@ enum class TaskType {
 };
 
 struct OperationalSpaceOptions {
-  double singularLow = 1e-6;   ///< scaled eigenvalue below which a direction is dropped
-  double singularHigh = 1e-5;  ///< scaled eigenvalue above which a direction is fully kept
+  double singularLow = 2e-3;   ///< scaled singular value of J below which a direction is dropped
+  double singularHigh = 1e-2;  ///< scaled singular value of J above which a direction is kept
 };
 
 using TaskMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 
-/// Inverse of a symmetric positive semi-definite m×m task matrix (m ≤ 6) with the treatment of
-/// singular directions described above: used for Λ = (J M⁻¹ Jᵀ)⁻¹ and for (J Jᵀ)⁻¹ in
-/// pseudo-inverses. Scratch is sized once; compute() allocates nothing.
+/// Inverse of A = J W Jᵀ (m ≤ 6 rows, W symmetric positive definite) with the treatment of the
+/// kinematically singular directions of J described above: Λ = (J M⁻¹ Jᵀ)⁻¹ (W = M⁻¹) and
+/// (J Jᵀ)⁻¹ in pseudo-inverses (W = I). Scratch is sized once; compute() allocates nothing.
 class TaskMatrixInverse {
  public:
   explicit TaskMatrixInverse(int m, const OperationalSpaceOptions& options = {});
-  /// inverse = D^-½ Â⁺_w D^-½ with Â = D^-½ A D^-½. Returns the number of directions with w < 1
-  /// (including directions with a zero diagonal: nothing moves them).
-  int compute(const TaskMatrix& A, TaskMatrix& inverse);
-  /// Smallest eigenvalue of Â at the last compute() (a lower bound when nothing was singular).
-  double minScaledEigenvalue() const { return minScaledEigenvalue_; }
+  /// inverse = D⁻¹ Λ̂ D⁻¹ with Λ̂ the weighted inverse above of Â = D⁻¹ A D⁻¹. Returns the number
+  /// of directions with w < 1 (including rows of J that are zero: nothing moves them).
+  int compute(const Eigen::Ref<const MatrixX>& J, const TaskMatrix& A, TaskMatrix& inverse);
+  /// Smallest singular value of Ĵ at the last compute() (a lower bound when nothing was singular).
+  double minSingularValue() const { return minSingularValue_; }
   const OperationalSpaceOptions& options() const { return options_; }
 
  private:
+  /// S = D⁻¹ X D⁻¹, with a unit diagonal on the rows J does not move (so S stays factorable; the
+  /// scale zeroes them again in the result).
+  void scale(const TaskMatrix& X, TaskMatrix& S) const;
+
   int m_;
   OperationalSpaceOptions options_;
-  TaskVector scale_;
-  TaskMatrix scaled_;
+  TaskVector scale_, weight_, fill_;
+  TaskMatrix G_, scaled_, inner_;
   Eigen::SelfAdjointEigenSolver<TaskMatrix> eigen_;
   Eigen::LLT<TaskMatrix> llt_;
-  double minScaledEigenvalue_ = 0.0;
+  double minSingularValue_ = 0.0;
 };
 
 /// The task definition and every operational-space quantity of one operational point, sized once.
@@ -79,7 +93,7 @@ struct OperationalSpace {
   // Scratch, sized at construction.
   Matrix6X J6;
   MatrixX MinvJt;             ///< nv×m
-  TaskMatrixInverse inverse;  ///< Λ⁻¹ → Λ; its minScaledEigenvalue() tells how near a singularity
+  TaskMatrixInverse inverse;  ///< Λ⁻¹ → Λ; its minSingularValue() tells how near a singularity
 };
 
 /// The dynamic coefficients every operational point needs, evaluated once per coefficient tick:

@@ -1,8 +1,9 @@
 name: puma_oscillating
 description: >-
   PUMA 560 sweeping between two balls that oscillate across its path (0.18 m at 0.3 and 0.4 Hz)
-  at the COSMOS 1987 servo rate: the field pushes on the light wrist links near q5 = 0, where a
-  barrier stiffer than the 225 Hz servo can hold would throw the wrist against its limits.
+  at the COSMOS 1987 servo rate: the field pushes on the wrist links near q5 = 0, where a barrier
+  stiffer than the 225 Hz servo can hold would throw the wrist against its limits (the stiffness
+  bound keeps every barrier within it; it matters most for the arm without its rotors).
 include: common/puma560.yaml
 simulation:
   duration: 8

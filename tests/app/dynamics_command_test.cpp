@@ -68,6 +68,35 @@ TEST_F(DynamicsCommand, ReportsEveryQuantityAtFullPrecision) {
   EXPECT_EQ(res["c"][1].get<double>(), 0.0);
 }
 
+TEST_F(DynamicsCommand, ArmaturePresetReproducesCorkesInertiaWithRotors) {
+  // Corke's inertia(qn) with the Puma560 motors: diag 3.6594 4.4137 0.9378 0.1925 0.1713 0.1941.
+  const std::string states = write(
+      "s.json",
+      R"({"states": [{"q": [0, 0.7853981633974483, 3.141592653589793, 0, 0.7853981633974483, 0]}]})");
+  for (const std::string& armature :
+       {std::string("puma560"),
+        write("a.json", "[0.784018, 2.32484, 0.576859, 0.190791, 0.170707, 0.194062]")}) {
+    const std::string out = (dir / "out.json").string();
+    const Result r = run(puma + " --states " + states + " --frame flange --armature " + armature +
+                         " --out " + out);
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    std::ifstream in(out);
+    const nlohmann::json M = nlohmann::json::parse(in)["results"][0]["M"];
+    const double diag[6] = {3.6594, 4.4137, 0.9378, 0.1925, 0.1713, 0.1941};
+    for (int k = 0; k < 6; ++k) EXPECT_NEAR(M[k][k].get<double>(), diag[k], 1e-4) << armature;
+  }
+  const Result wrong =
+      run(puma + " --states " + states + " --armature " + write("b.json", "[0.1, 0.2]"));
+  EXPECT_EQ(wrong.exitCode, 2);
+  EXPECT_NE(wrong.out.find("expected 6 values (one per joint), got 2"), std::string::npos)
+      << wrong.out;
+  const Result negative = run(puma + " --states " + states + " --armature " +
+                              write("c.json", "[0.1, 0.2, -1, 0, 0, 0]"));
+  EXPECT_EQ(negative.exitCode, 2);
+  EXPECT_NE(negative.out.find("c.json: [2]: expected a number ≥ 0"), std::string::npos)
+      << negative.out;
+}
+
 TEST_F(DynamicsCommand, WrongVectorSizeExitsTwoNamingTheEntry) {
   const std::string states = write("s.json", R"({"states": [{"q": [0, 0, 0]}]})");
   const Result r = run(puma + " --states " + states);

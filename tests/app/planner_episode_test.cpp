@@ -42,11 +42,14 @@ TEST(PlannerEpisode, TrapIsFreedByThePlannerAndStallsWithoutIt) {
   EXPECT_EQ(countEvents(with, EventType::Plan), 1);
   EXPECT_GE(with.minClearance, 0.02);
 
+  // Without the planner the arm stalls in front of the wall; with the PUMA's rotors it later
+  // creeps round the wall's edge, past the 5 s of puma_trap.yaml.
   w.planner.mode = PlannerMode::Never;
   const EpisodeResult without = runEpisode(w, 0);
-  EXPECT_FALSE(without.success);
   EXPECT_GE(without.stalls, 1);
   EXPECT_TRUE(without.plans.empty());
+  EXPECT_TRUE(without.timeToGoal < 0.0 || without.timeToGoal > 5.0) << without.timeToGoal;
+  EXPECT_GT(without.timeToGoal < 0.0 ? 1e9 : without.timeToGoal, with.timeToGoal + 0.5);
 }
 
 // planner.waypoint_speed: the carrot slides along the same route; the trap is freed without

@@ -84,6 +84,48 @@ TEST_F(WorldFiles, MinimalWorldTakesTheDocumentedDefaults) {
   EXPECT_EQ(w.planner.mode, PlannerMode::Never);
 }
 
+TEST_F(WorldFiles, RotorsAndFrictionFromAPresetOrAList) {
+  const WorldSpec preset =
+      loadWorld(write("p.yaml", pumaWorld("", kBox, kGoal, kSimulation,
+                                          "  armature: puma560\n  friction: puma560\n")));
+  ASSERT_EQ(preset.robot.armature.size(), 6);
+  EXPECT_NEAR(preset.robot.armature[1], 2.3248, 1e-4);  // shared/robots/README.md §1.4
+  ASSERT_EQ(preset.simulation.friction.size(), 6);
+  EXPECT_NEAR(preset.simulation.friction[1], 9.497, 1e-3);
+  const WorldSpec list = loadWorld(
+      write("l.yaml", pumaWorld("", kBox, kGoal, kSimulation, "  armature: [1, 2, 3, 4, 5, 6]\n")));
+  EXPECT_EQ(list.robot.armature, (VectorX(6) << 1, 2, 3, 4, 5, 6).finished());
+  EXPECT_EQ(list.simulation.friction.size(), 0);
+  const std::string bad =
+      write("b.yaml", pumaWorld("", kBox, kGoal, "simulation:\n  duration: 2\n  friction: 0.1\n",
+                                "  armature: puma\n  friction: [0.1, 0.2]\n"));
+  const std::vector<std::string> p = problemsOf(bad);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0], bad +
+                      ":3:13: robot.armature: expected a list of numbers (one per joint) or a "
+                      "preset (puma560), got 'puma'");
+  EXPECT_EQ(p[1], bad +
+                      ":4:13: robot.friction: simulation.friction is given too (at line 7): "
+                      "give one");
+  const std::string panda = write(
+      "panda.yaml", "robot:\n  urdf: " + kRobots +
+                        "/panda.urdf\n  q0: [0, -0.3, 0, -2, 0, 2, 0.8]\n  armature: puma560\n" +
+                        kSimulation + kGoal);
+  EXPECT_EQ(problemsOf(panda),
+            std::vector<std::string>{panda + ":4:13: robot.armature (preset puma560): expected 7 "
+                                             "numbers (one per joint), got 6"});
+}
+
+TEST_F(WorldFiles, DefaultStartOutsideTheLimitsIsReportedAtTheRobotSection) {
+  // The Panda's neutral configuration (zeros) is outside joint 4's range [-3.07, -0.07].
+  const std::string w =
+      write("w.yaml", "robot:\n  urdf: " + kRobots + "/panda.urdf\n" + kSimulation + kGoal);
+  const std::vector<std::string> p = problemsOf(w);
+  ASSERT_FALSE(p.empty());
+  EXPECT_EQ(p[0], w + ":2:3: robot.q0 not given: the default robot.q0[3]: 0 is outside the limits "
+                      "[-3.0718, -0.0698] of panda_joint4 (angles are in radians)");
+}
+
 TEST_F(WorldFiles, EveryPrimitiveMotionAndOrientationForm) {
   const std::string obstacles =
       "obstacles:\n"

@@ -114,26 +114,34 @@ TEST(BundledWorlds, TrapStallsInFrontOfTheWallWithoutColliding) {
   EXPECT_EQ(stall->goal, 0);
 }
 
-TEST(BundledWorlds, OscillatingBallsNeedTheStiffnessBoundAtTheCosmos1987Rates) {
-  // puma_oscillating at 225 Hz: the balls throw the light wrist onto its limit, where barriers
-  // stiffer than the servo can hold (fields.hpp, the sampled loop's bound) made it chatter between
-  // its limits, saturate and diverge (4 of seeds 0-4). The plant's joint stops now keep it from
-  // diverging, but without the bound it still chatters: 640-680 saturated joint-ticks and the goal
-  // missed on seeds 1-4. With the bound: no saturation, the goal reached.
+TEST(BundledWorlds, OscillatingBallsNeedTheStiffnessBoundOnlyWithoutTheRotors) {
+  // puma_oscillating at 225 Hz: the balls throw the wrist onto its limit. Without its rotors the
+  // wrist is 110-4850× lighter, and barriers stiffer than the servo can hold (fields.hpp, the
+  // sampled loop's bound) made it chatter between its limits, saturate and diverge (4 of seeds
+  // 0-4); the plant's joint stops now keep it from diverging, but without the bound it still
+  // chatters: 640-680 saturated joint-ticks and the goal missed on seeds 1-4. With the bound: no
+  // saturation, the goal reached. With the rotors (the bundled world) it holds either way.
   WorldSpec world = loadWorld(pathOf("puma_oscillating"));
   ASSERT_EQ(world.simulation.rates.servoRate, 225.0);
-  for (const std::uint64_t seed : {1, 2}) {
-    const EpisodeResult with = runEpisode(world, seed);
-    EXPECT_FALSE(with.diverged) << seed;
-    EXPECT_EQ(with.saturations, 0) << seed;
-    EXPECT_EQ(with.collisions, 0) << seed;
-    EXPECT_TRUE(with.success) << seed;
+  ASSERT_GT(world.robot.armature.size(), 0);
+  auto holds = [](const EpisodeResult& r, std::uint64_t seed) {
+    EXPECT_FALSE(r.diverged) << seed;
+    EXPECT_EQ(r.saturations, 0) << seed;
+    EXPECT_EQ(r.collisions, 0) << seed;
+    EXPECT_TRUE(r.success) << seed;
     // Every servo tick is counted once, by its status (225 Hz over the simulated time).
     long ticks = 0;
-    for (const long n : with.servoStatusTicks) ticks += n;
-    EXPECT_NEAR(static_cast<double>(ticks), 225.0 * with.simTime, 1.0) << seed;
-    EXPECT_EQ(with.servoStatusTicks[static_cast<int>(ServoStatus::Saturated)], 0) << seed;
+    for (const long n : r.servoStatusTicks) ticks += n;
+    EXPECT_NEAR(static_cast<double>(ticks), 225.0 * r.simTime, 1.0) << seed;
+    EXPECT_EQ(r.servoStatusTicks[static_cast<int>(ServoStatus::Saturated)], 0) << seed;
+  };
+  for (const double bound : {1.0, 0.0}) {
+    world.fields.stiffnessBound = bound;
+    for (const std::uint64_t seed : {1, 2}) holds(runEpisode(world, seed), seed);
   }
+  world.robot.armature = VectorX();
+  world.fields.stiffnessBound = 1.0;
+  for (const std::uint64_t seed : {1, 2}) holds(runEpisode(world, seed), seed);
   world.fields.stiffnessBound = 0.0;
   for (const std::uint64_t seed : {1, 2}) {
     const EpisodeResult without = runEpisode(world, seed);

@@ -9,6 +9,7 @@
 #include "core/crba.hpp"
 #include "core/energy.hpp"
 #include "core/jacobian.hpp"
+#include "core/joint_drives.hpp"
 #include "core/kinematics.hpp"
 #include "core/minverse.hpp"
 #include "core/rnea.hpp"
@@ -230,15 +231,22 @@ TEST_F(Puma560Reference, GravityLoad) {
             5e-5);
 }
 
-TEST_F(Puma560Reference, InertiaWithRotors) {
-  // Reflected rotor inertia Jm·G² (shared/robots/README.md §1.4).
-  model.armature << 200e-6 * 62.6111 * 62.6111, 200e-6 * 107.815 * 107.815,
-      200e-6 * 53.7063 * 53.7063, 33e-6 * 76.0364 * 76.0364, 33e-6 * 71.923 * 71.923,
-      33e-6 * 76.686 * 76.686;
+TEST_F(Puma560Reference, InertiaWithRotorsOfThePreset) {
+  // The "puma560" drives reproduce the data sheet's reflected columns Jm·G² and B·G²
+  // (shared/robots/README.md §1.4, 4 printed decimals) and Corke's inertia(qn) with rotors.
+  const std::optional<JointDrives> drives = jointDrivesPreset("puma560");
+  ASSERT_TRUE(drives);
+  const VectorX reflected =
+      (VectorX(6) << 0.7840, 2.3248, 0.5769, 0.1908, 0.1707, 0.1941).finished();
+  EXPECT_LT((drives->armature - reflected).cwiseAbs().maxCoeff(), 5e-5);
+  const VectorX viscous = (VectorX(6) << 5.802, 9.497, 3.980, 0.412, 0.427, 0.216).finished();
+  EXPECT_LT((drives->viscousFriction - viscous).cwiseAbs().maxCoeff(), 5e-4);  // 3 decimals
+  model.armature = drives->armature;
   const MatrixX M = crba(model, data, qn);
   const VectorX diag = (VectorX(6) << 3.6594, 4.4137, 0.9378, 0.1925, 0.1713, 0.1941).finished();
-  EXPECT_LT((M.diagonal() - diag).cwiseAbs().maxCoeff(), 5e-5);  // 4 printed decimals
+  EXPECT_LT((M.diagonal() - diag).cwiseAbs().maxCoeff(), 1e-4);
   EXPECT_NEAR(M(0, 1), -0.4044, 5e-5);
+  EXPECT_FALSE(jointDrivesPreset("puma"));
 }
 
 TEST_F(Puma560Reference, RigidBodyInertiaDiagonal) {

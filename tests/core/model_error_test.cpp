@@ -186,6 +186,21 @@ TEST(ModelError, DeterministicPerSeed) {
   EXPECT_FALSE(sameInertias(pa, model));
 }
 
+TEST(ModelError, RotorsArePerturbedAfterTheBodiesWithinTheRange) {
+  Model model = test::loadRobot("puma560.urdf");
+  std::mt19937 a(5), b(5);
+  const Model bare = perturbModel(model, ModelErrorSpec{0.2}, a);
+  model.armature << 0.78, 2.32, 0.58, 0.19, 0.17, 0.19;
+  const Model rotors = perturbModel(model, ModelErrorSpec{0.2}, b);
+  EXPECT_TRUE(sameInertias(bare, rotors));  // the bodies' draws come first, unchanged
+  for (int k = 0; k < model.nv; ++k) {
+    EXPECT_NE(rotors.armature[k], model.armature[k]);
+    EXPECT_GE(rotors.armature[k], 0.8 * model.armature[k]);
+    EXPECT_LE(rotors.armature[k], 1.2 * model.armature[k]);
+  }
+  EXPECT_TRUE(bare.armature.isZero(0.0));  // no rotors, nothing drawn for them
+}
+
 TEST(ModelError, RejectsScalesOutsideTheUnitInterval) {
   const Model model = test::loadRobot("planar3.urdf");
   std::mt19937 rng(1);

@@ -4,6 +4,8 @@
 
 #include <random>
 
+#include <Eigen/SVD>
+
 #include "core/aba.hpp"
 #include "core/jacobian.hpp"
 #include "core/operational_space.hpp"
@@ -95,39 +97,87 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"space_robot.urdf", "left_hand", TaskType::Pose, "SpaceRobotPose"}),
     [](const auto& info) { return info.param.name; });
 
-TEST(OperationalSpaceSingular, PumaWristSingularityStaysFiniteAndDropsOneDirection) {
-  // q5 = 0 aligns joints 4 and 6: the 6-D task loses one rotational direction.
-  const Model model = test::loadRobot("puma560.urdf");
-  Data data(model);
-  OperationalSpace os(model, model.frameIndex("flange"), TaskType::Pose);
-  const VectorX v = VectorX::Constant(6, 0.3);
-  double previous = -1;
-  for (double q5 : {0.3, 0.1, 0.03, 0.01, 3e-3, 1e-3, 1e-4, 1e-6, 0.0}) {
-    const VectorX q = (VectorX(6) << 0.1, 0.7, 2.5, 0.4, q5, -0.2).finished();
-    computeDynamicCoefficients(model, data, q, v);
-    computeOperationalSpace(model, data, os);
-    ASSERT_TRUE(os.Lambda.allFinite() && os.mu.allFinite() && os.p.allFinite() &&
-                os.Jbar.allFinite() && os.N.allFinite())
-        << "q5 = " << q5;
-    EXPECT_LE(os.singularDirections, 1) << "q5 = " << q5;
-    // |Λ|₂ ≤ max(D⁻¹) / singularLow (header of operational_space.hpp); Frobenius ≤ √6 |Λ|₂.
-    const double norm = MatrixX(os.Lambda).norm();
-    const double bound =
-        std::sqrt(6.0) / os.LambdaInv.diagonal().minCoeff() / os.inverse.options().singularLow;
-    EXPECT_LT(norm, bound) << "q5 = " << q5;
-    // σ ≈ 1.4 q5² here: the direction fades out over q5 ≈ 3e-3 … 8e-4 and Λ then converges to
-    // the inverse restricted to the five remaining directions.
-    if (q5 <= 1e-3) {
-      EXPECT_EQ(os.singularDirections, 1) << "q5 = " << q5;
+/// Λ = (J M⁻¹ Jᵀ)⁻¹ in long double from M: a reference independent of the code under test.
+MatrixX referenceLambda(const MatrixX& J, const MatrixX& M) {
+  using MatrixL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  const MatrixL Jl = J.cast<long double>();
+  const MatrixL MinvJt = M.cast<long double>().ldlt().solve(MatrixL(Jl.transpose()));
+  return MatrixL(Jl * MinvJt).fullPivLu().inverse().cast<double>();
+}
+
+/// The PUMA 560 with its reflected rotor inertia Jm·G² (shared/robots/README.md §1.4).
+Model pumaWithRotors() {
+  Model model = test::loadRobot("puma560.urdf");
+  model.armature << 0.7840, 2.3248, 0.5769, 0.1908, 0.1707, 0.1941;
+  return model;
+}
+
+TEST(OperationalSpaceSingular, LambdaIsTheExactInverseWhereverTheJacobianHasFullRank) {
+  // The PUMA without rotors has a wrist ~10⁴ times lighter than its shoulder, so J M⁻¹ Jᵀ is badly
+  // conditioned at healthy poses; the kinematic test must not mistake that for a singularity.
+  for (const bool rotors : {false, true}) {
+    const Model model = rotors ? pumaWithRotors() : test::loadRobot("puma560.urdf");
+    Data data(model);
+    OperationalSpace os(model, model.frameIndex("flange"), TaskType::Pose);
+    std::mt19937 rng(3);
+    int fullRank = 0;
+    double worst = 0.0, worstCondition = 0.0;
+    for (int t = 0; t < 300; ++t) {
+      const VectorX q = test::randomConfiguration(model, rng);
+      computeDynamicCoefficients(model, data, q, VectorX::Zero(6));
+      const bool regular = computeOperationalSpace(model, data, os);
+      EXPECT_EQ(regular, os.inverse.minSingularValue() >= os.inverse.options().singularHigh);
+      if (!regular) continue;
+      ++fullRank;
+      const MatrixX M = data.Minv.inverse();
+      const MatrixX reference = referenceLambda(os.J, M);
+      worst = std::max(worst, (MatrixX(os.Lambda) - reference).norm() / reference.norm());
+      const Eigen::JacobiSVD<MatrixX> svd(MatrixX(os.LambdaInv));
+      worstCondition =
+          std::max(worstCondition, svd.singularValues()(0) / svd.singularValues()(os.m - 1));
     }
-    if (q5 <= 1e-6) {
-      EXPECT_LT(std::abs(norm - previous), 1e-4 * norm) << "Λ settles as q5 → 0";  // O(q5) change
-    }
-    previous = norm;
+    EXPECT_GT(fullRank, 280) << "rotors " << rotors;  // singular poses are rare
+    EXPECT_LT(worst, 1e-9) << "rotors " << rotors << ", cond(Λ⁻¹) up to " << worstCondition;
   }
-  // The torques of a bounded command are bounded at the singularity itself.
-  const VectorX F = os.Lambda * VectorX::Constant(6, 1.0) + os.mu + os.p;
-  EXPECT_TRUE((os.J.transpose() * F).allFinite());
+}
+
+TEST(OperationalSpaceSingular, PumaWristSingularityDropsOneDirectionWithABoundedLambda) {
+  // q5 = 0 aligns joints 4 and 6: the 6-D task loses one rotational direction. The scaled
+  // singular value is σ ≈ 0.8 q5 here, so the direction fades out over q5 ≈ 12 … 2.5 mrad; Λ's
+  // rotational block stays within 5× its value at q5 = 20 mrad (with or without rotors) and
+  // converges to the inverse restricted to the five remaining directions.
+  for (const bool rotors : {false, true}) {
+    const Model model = rotors ? pumaWithRotors() : test::loadRobot("puma560.urdf");
+    Data data(model);
+    OperationalSpace os(model, model.frameIndex("flange"), TaskType::Pose);
+    const VectorX v = VectorX::Constant(6, 0.3);
+    auto rotationalNorm = [&](double q5) {
+      const VectorX q = (VectorX(6) << 0.1, 0.7, 2.5, 0.4, q5, -0.2).finished();
+      computeDynamicCoefficients(model, data, q, v);
+      computeOperationalSpace(model, data, os);
+      return MatrixX(os.Lambda.bottomRightCorner(3, 3)).norm();
+    };
+    const double reference = rotationalNorm(0.02);
+    double previous = rotationalNorm(0.03);
+    for (double q5 = 0.03; q5 >= -0.03; q5 -= 1e-4) {
+      const double norm = rotationalNorm(q5);
+      ASSERT_TRUE(os.Lambda.allFinite() && os.mu.allFinite() && os.p.allFinite() &&
+                  os.Jbar.allFinite() && os.N.allFinite())
+          << "q5 = " << q5;
+      EXPECT_LE(os.singularDirections, 1) << "q5 = " << q5;
+      EXPECT_LE(norm, 5.0 * reference) << "q5 = " << q5 << ", rotors " << rotors;
+      if (std::abs(q5) < 2e-3) {
+        EXPECT_EQ(os.singularDirections, 1) << "q5 = " << q5;
+      }
+      // Continuous: a 0.1 mrad step changes ‖Λ_rot‖ by a fraction of the 20 mrad value.
+      EXPECT_LT(std::abs(norm - previous), 0.25 * reference) << "q5 = " << q5;
+      previous = norm;
+    }
+    // The torques of a bounded command are bounded at the singularity itself.
+    rotationalNorm(0.0);
+    const VectorX F = os.Lambda * VectorX::Constant(6, 1.0) + os.mu + os.p;
+    EXPECT_TRUE((os.J.transpose() * F).allFinite());
+  }
 }
 
 TEST(OperationalSpaceSingular, StretchedArmKeepsControlOfTheFreeDirection) {

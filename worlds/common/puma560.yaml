@@ -7,6 +7,9 @@ robot:
   frame: link6
   # Upper arm raised, forearm forward and down, wrist straight; the hand 0.9 m to the front right.
   q0: [-0.7, 0.5, -2.5, 0, 0, 0]
+  # The motors behind the gears, as the arm was built: reflected rotor inertia Jm·G² of Corke's
+  # Puma560 table (shared/robots/README.md §1.4, core/joint_drives.hpp), 0.17-2.3 kg·m² per joint.
+  armature: puma560
 simulation:
   duration: 6
   # The COSMOS 1987 servo (225 Hz) and dynamic-coefficient (100 Hz) rates, khatib §7.
