@@ -295,7 +295,7 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
       // Λ_p = (J_p M⁻¹ J_pᵀ)⁻¹ (khatib (27) for the point), singular directions dropped.
       fd.MinvJt.noalias() = inverseInertia() * fd.Jrel.transpose();
       fd.LambdaInv.noalias() = fd.Jrel * fd.MinvJt;
-      fd.lambdaInverse.compute(fd.LambdaInv, fd.Lambda);
+      fd.lambdaInverse.compute(fd.Jrel, fd.LambdaInv, fd.Lambda);
       force = fd.Lambda * force;
       const double norm = force.norm();
       if (norm > options.decoupledForceMax) force *= options.decoupledForceMax / norm;
