@@ -36,7 +36,8 @@ bool velocityLaw(const std::string& law) { return law.rfind("vel_", 0) == 0; }
 // without M pre-multiplication. With M pre-multiplication the paper's uniform 50 [1/s²] (and
 // critical damping 2√50): ω = √50 (app/posture_gains.hpp).
 ControllerConfig configFor(const std::string& law, const BenchmarkTask& task, const VectorX& Mdiag,
-                           const VectorX& home, int frame, double servoPeriod) {
+                           const VectorX& home, int frame, const RateOptions& rates,
+                           double servoPeriod) {
   ControllerConfig c;
   c.frame = frame;
   c.task = task.orientation ? TaskType::Pose : TaskType::Position;
@@ -49,6 +50,7 @@ ControllerConfig configFor(const std::string& law, const BenchmarkTask& task, co
   c.qRest = home;
   c.alpha = 1.0;
   c.servoPeriod = servoPeriod;
+  c.velocityProducts = rates.holdsCoefficients();
   setPostureGains(law, Mdiag, accelerationNullSpace(law) ? std::sqrt(50.0) : 9.0, c);
   return c;
 }
@@ -132,9 +134,9 @@ CompareReport runComparison(const Model& plantModel, const CompareOptions& optio
         const std::size_t ti = (job / nc) % tasks.size();
         const std::size_t ci = job % nc;
         const std::string& law = report.controllers[ci];
-        const auto controller =
-            makeController(law, controllerModels[seed],
-                           configFor(law, tasks[ti], Mdiag, home, frame, servoPeriod));
+        const auto controller = makeController(
+            law, controllerModels[seed],
+            configFor(law, tasks[ti], Mdiag, home, frame, options.rates, servoPeriod));
         Plant plant(plantModel, plantOptions);
         plant.reset(home, v0[ti]);
         results[job] = trackTrajectory(plant, *controller, tasks[ti].trajectory, options.rates);

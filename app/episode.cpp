@@ -167,6 +167,7 @@ ControllerConfig controllerConfig(const WorldSpec& w, const Model& model, const 
   if (c.jointStiffness.size() > 0) config.Kqp = c.jointStiffness;
   config.alpha = c.postureGain;
   config.servoPeriod = servoPeriod;
+  config.velocityProducts = w.simulation.rates.holdsCoefficients();
   return config;
 }
 

@@ -1,8 +1,11 @@
 #include "core/controller.hpp"
 
+#include <algorithm>
+
 #include "core/crba.hpp"
 #include "core/jacobian.hpp"
 #include "core/kinematics.hpp"
+#include "core/rnea.hpp"
 
 namespace cosmos {
 
@@ -35,6 +38,13 @@ Controller::Controller(const Model& model, const ControllerConfig& config)
   if (!restGiven_) config_.qRest = model.neutralConfiguration();
   Jpinv_ = MatrixX::Zero(model.nv, os_.m);
   nullPinv_ = MatrixX::Identity(model.nv, model.nv);
+  if (config_.velocityProducts) {
+    const int products = model.nv * (model.nv + 1) / 2;
+    coriolisProducts_ = MatrixX::Zero(model.nv, products);
+    hProducts_ = MatrixX::Zero(os_.m, products);
+    muProducts_ = MatrixX::Zero(os_.m, products);
+    products_ = VectorX::Zero(products);
+  }
 }
 
 void Controller::reset(const VectorX& q, const VectorX& v) {
@@ -47,9 +57,57 @@ void Controller::setRestPosture(const VectorX& qRest) {
   restGiven_ = true;
 }
 
+void Controller::computeVelocityProducts(const VectorX& q) {
+  const int n = model_.nv;
+  const int r0 = os_.type == TaskType::Orientation ? 3 : 0;
+  // Column c of f ∈ {C q̇, J̇ q̇} at the unit velocity u: f(u), with q̈ = 0 and b = nle − g.
+  auto evaluate = [&](int c) {
+    forwardKinematics(model_, data_, q, work_, work2_);
+    computeNonLinearEffectsAndGravity(model_, data_);
+    coriolisProducts_.col(c) = data_.nle - data_.g;
+    hProducts_.col(c) = frameClassicalAcceleration(model_, data_, os_.frame).segment(r0, os_.m);
+  };
+  work2_.setZero();
+  for (int i = 0; i < n; ++i) {  // [q̇²]: f(eᵢ)
+    work_.setZero();
+    work_[i] = 1.0;
+    evaluate(i);
+  }
+  int c = n;
+  for (int i = 0; i < n; ++i) {  // [q̇ᵢq̇ⱼ], i < j: f(eᵢ + eⱼ) − f(eᵢ) − f(eⱼ)
+    for (int j = i + 1; j < n; ++j, ++c) {
+      work_.setZero();
+      work_[i] = work_[j] = 1.0;
+      evaluate(c);
+      coriolisProducts_.col(c) -= coriolisProducts_.col(i) + coriolisProducts_.col(j);
+      hProducts_.col(c) -= hProducts_.col(i) + hProducts_.col(j);
+    }
+  }
+}
+
+void Controller::applyVelocityProducts(const VectorX& v) {
+  const int n = model_.nv;
+  int c = 0;
+  for (int i = 0; i < n; ++i) products_[c++] = v[i] * v[i];
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) products_[c++] = v[i] * v[j];
+  }
+  data_.nle.noalias() = coriolisProducts_ * products_;
+  data_.nle += data_.g;
+  os_.h.noalias() = hProducts_ * products_;
+  os_.mu.noalias() = muProducts_ * products_;
+}
+
 void Controller::updateCoefficients(const VectorX& q, const VectorX& v) {
+  if (config_.velocityProducts) computeVelocityProducts(q);
   computeDynamicCoefficients(model_, data_, q, v);
   computeOperationalSpace(model_, data_, os_);
+  if (config_.velocityProducts) {
+    // μ = J̄ᵀ C q̇ − Λ J̇ q̇ column by column: khatib (22-23) with Appendix I (A2), in operational
+    // space.
+    muProducts_.noalias() = os_.Jbar.transpose() * coriolisProducts_;
+    muProducts_.noalias() -= os_.Lambda * hProducts_;
+  }
   crba(model_, data_);  // at the placements of the coefficient pass
   // J† = Jᵀ (J Jᵀ)⁻¹ (nakanishi (5)), singular directions treated as for Λ.
   JJt_.noalias() = os_.J * os_.J.transpose();
@@ -88,9 +146,28 @@ void Controller::computeNullGradient(const VectorX& q) {
   }
 }
 
-void Controller::computeNullCommand(const VectorX& q, const VectorX& v) {
+void Controller::computeNullCommand(const VectorX& q, const VectorX& v, bool torque) {
   computeNullGradient(q);
-  nullCommand_ = -config_.Kqd.cwiseProduct(v) - config_.alpha * nullGradient_;
+  double damping = 1.0, stiffness = 1.0;
+  if (torque && config_.servoGainBound) {
+    // r = Σ K_ii (N M⁻¹)_ii with (N M⁻¹)_ii = M⁻¹_ii − J̄_i · (M⁻¹ Jᵀ)_i (header).
+    double rd = 0.0, rk = 0.0;
+    for (int i = 0; i < model_.nv; ++i) {
+      const double p = std::max(0.0, data_.Minv(i, i) - os_.Jbar.row(i).dot(os_.MinvJt.row(i)));
+      rd += config_.Kqd[i] * p;
+      rk += config_.alpha * config_.Kw[i] * p;
+    }
+    const double T = config_.servoPeriod;
+    if (rd * T > 1.0) damping = 1.0 / (rd * T);
+    if (rk * T * T > 1.0) stiffness = 1.0 / (rk * T * T);
+  }
+  nullCommand_ = -damping * config_.Kqd.cwiseProduct(v) - stiffness * config_.alpha * nullGradient_;
+}
+
+double Controller::jointDampingScale() const {
+  if (!config_.servoGainBound) return 1.0;
+  const double r = config_.Kqd.dot(data_.Minv.diagonal()) * config_.servoPeriod;
+  return r > 1.0 ? 1.0 / r : 1.0;
 }
 
 ControlStatus Controller::computeTorque(const VectorX& q, const VectorX& v,
@@ -99,6 +176,7 @@ ControlStatus Controller::computeTorque(const VectorX& q, const VectorX& v,
   // The coefficient or kinematics pass of this tick already placed the bodies at (q, v);
   // otherwise measure anew.
   if (!kinematicsAt(q, v)) forwardKinematics(model_, data_, q, v);
+  if (config_.velocityProducts) applyVelocityProducts(v);
   x_ = measureTask(model_, data_, config_.frame);
   control(q, v, reference, tau);
   kinematicsCurrent_ = false;  // laws may run RNEA at other states in data_

@@ -5,6 +5,16 @@
 // dynamic coefficients (M, M⁻¹, C q̇ + g, g, J, J̇ q̇, Λ, μ, p, J̄, N and the pseudo-inverse J†) at
 // the low rate; computeTorque() is the servo, which measures the operational point at the current
 // state and applies the law with the latest coefficients. By default both run every tick.
+//
+// The terms quadratic in q̇ — μ, C q̇ and J̇ q̇ — are not held between coefficient updates when
+// ControllerConfig::velocityProducts is set: the coefficient level evaluates their matrices of
+// velocity products at q_c, khatib (22-23) with Appendix I (A1, A3),
+//   C(q_c) q̇ q̇ = B(q_c) [q̇q̇] + C(q_c) [q̇²],  J̇ q̇ = H₁ [q̇q̇] + H₂ [q̇²],
+//   μ = J̄ᵀ C q̇ − Λ J̇ q̇ = B̃ [q̇q̇] + C̃ [q̇²]  (in operational space: Jᵀ μ is khatib's b̃),
+// [q̇²] = (q̇₁², …, q̇ₙ²), [q̇q̇] = (q̇₁q̇₂, q̇₁q̇₃, …, q̇ₙ₋₁q̇ₙ), and the servo multiplies them by the
+// products of the measured q̇ (khatib (24)): μ(q_c, q̇) exactly, whatever q̇ is now. The columns
+// come from n (n + 1) / 2 evaluations at unit velocities (polarisation: the [q̇ᵢq̇ⱼ] column is
+// f(eᵢ + eⱼ) − f(eᵢ) − f(eⱼ)), so a coefficient update costs that many RNEA passes more.
 #pragma once
 
 #include <string>
@@ -30,6 +40,13 @@ struct ControllerConfig {
   VectorX Kqp;  ///< joint stiffness K_q,p of the velocity-based law (14) [N·m/rad]; default 0
   double servoPeriod = 1e-3;  ///< Δt of nakanishi (12-13), numerical derivative and integral [s]
   OperationalSpaceOptions singular;  ///< singular-direction thresholds (khatib §5)
+  /// μ, C q̇ and J̇ q̇ at the servo from the coefficient level's velocity-product matrices
+  /// (khatib (22-24), top of this file) instead of held values: for coefficients slower than the
+  /// servo (RateOptions::holdsCoefficients).
+  bool velocityProducts = false;
+  /// Scale the joint and null-space torque gains to what one held servo step takes
+  /// (computeNullCommand, jointDampingScale); false applies the laws' gains as written.
+  bool servoGainBound = true;
 };
 
 enum class ControlStatus {
@@ -84,11 +101,26 @@ class Controller {
   virtual void control(const VectorX& q, const VectorX& v, const TaskReference& reference,
                        VectorX& tau) = 0;
 
+  /// The velocity-product matrices of C q̇, J̇ q̇ and μ at q (top of this file); clobbers data_'s
+  /// kinematics and nle.
+  void computeVelocityProducts(const VectorX& q);
+  /// data_.nle, os_.h and os_.mu at the measured q̇ from those matrices (khatib (24)).
+  void applyVelocityProducts(const VectorX& v);
+
   /// ∇g = K_w (q − q_rest) of the null-space cost (nakanishi (9)), into nullGradient_.
   void computeNullGradient(const VectorX& q);
-  /// The posture command −K_q,d q̇ − α ∇g of nakanishi (46, 60, 66) (a torque or an
-  /// acceleration depending on the law), into nullCommand_; updates nullGradient_.
-  void computeNullCommand(const VectorX& q, const VectorX& v);
+  /// The posture command −K_q,d q̇ − α ∇g of nakanishi (46, 60, 66), into nullCommand_; updates
+  /// nullGradient_. An acceleration command is used as is. A torque command (`torque`) through the
+  /// null space is held over the servo period T, where a self-motion of small inertia sees far
+  /// larger gains than K_ii / M_ii suggest (the Panda's joints 1 and 3 near q2 = 0): the motion it
+  /// produces, N M⁻¹ τ₀ (N M⁻¹ = M⁻¹ Nᵀ, symmetric), has the rates of N M⁻¹ K, real, ≥ 0 and at
+  /// most r = Σ K_ii (N M⁻¹)_ii. The damping is scaled by min(1, 1 / (r_d T)) and the stiffness
+  /// α K_w by min(1, 1 / (r_k T²)), so that each stays within what one held step can take
+  /// (r T ≤ 1, ω T ≤ 1 for the mode); at 1 kHz neither scale acts on the bundled arms.
+  void computeNullCommand(const VectorX& q, const VectorX& v, bool torque);
+  /// min(1, 1 / (r T)) for a joint damping torque K_q,d (q̇_r − q̇) in every joint: the rates of
+  /// M⁻¹ K_q,d are at most r = Σ K_ii M⁻¹_ii (as computeNullCommand, without the projector).
+  double jointDampingScale() const;
 
   const Model& model_;
   ControllerConfig config_;
@@ -104,6 +136,11 @@ class Controller {
   TaskVector xr_;                  ///< reference acceleration or velocity, scratch
   TaskVector force_;               ///< operational force, scratch
   VectorX work_, work2_;           ///< nv scratch
+  // Velocity products (config_.velocityProducts): columns [q̇²] then [q̇q̇], n (n + 1) / 2 of them.
+  MatrixX coriolisProducts_;  ///< nv × P: C q̇ = coriolisProducts_ z(q̇)
+  MatrixX hProducts_;         ///< m × P: J̇ q̇
+  MatrixX muProducts_;        ///< m × P: μ
+  VectorX products_;          ///< z(q̇), size P
 
  private:
   /// Whether data_ holds forwardKinematics at (q, v) from a pass since the last computeTorque.

@@ -18,7 +18,7 @@ void AccSimplified::control(const VectorX& q, const VectorX& v, const TaskRefere
   xr_ -= os_.h;
   qddr_.noalias() = Jpinv_ * xr_;
   // ξ₂ = −K_q,d q̇ − α ∇g (46).
-  computeNullCommand(q, v);
+  computeNullCommand(q, v, true);
   // τ = M q̈_r + C + g + (I − J† J) ξ₂ (43-44): RNEA, then the projected torque.
   tau = rnea(model_, data_, q, v, qddr_);
   tau.noalias() += nullPinv_ * nullCommand_;

@@ -15,7 +15,7 @@ void AccSimplifiedM::control(const VectorX& q, const VectorX& v, const TaskRefer
   // ẍ_r = ẍ_d + K_d ė + K_p e, orientation rows (78) (77-79).
   referenceAcceleration(reference, x_, config_.gains, config_.task, xr_);
   // ξ₂ = −K_q,d q̇ − α ∇g (40).
-  computeNullCommand(q, v);
+  computeNullCommand(q, v, false);
   // q̈_r = J† (ẍ_r − J̇ q̇) + (I − J† J) ξ₂ (39).
   xr_ -= os_.h;
   qddr_.noalias() = Jpinv_ * xr_;

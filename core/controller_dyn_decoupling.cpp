@@ -18,7 +18,7 @@ void DynDecoupling::control(const VectorX& q, const VectorX& v, const TaskRefere
   xr_ -= os_.h;
   force_.noalias() = os_.Lambda * xr_;
   // τ_null = −K_q,d q̇ − α ∇g (60).
-  computeNullCommand(q, v);
+  computeNullCommand(q, v, true);
   // τ = C + g + Jᵀ F + (I − Jᵀ J̄ᵀ) τ_null (58).
   tau = data_.nle;
   tau.noalias() += os_.J.transpose() * force_;

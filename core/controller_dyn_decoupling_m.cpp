@@ -16,7 +16,7 @@ void DynDecouplingM::control(const VectorX& q, const VectorX& v, const TaskRefer
   xr_ -= os_.h;
   force_.noalias() = os_.Lambda * xr_;
   // q̈₀ = −K_q,d q̇ − α ∇g (66).
-  computeNullCommand(q, v);
+  computeNullCommand(q, v, false);
   // τ = C + g + Jᵀ F + M (I − J̄ J) q̈₀ (64).
   work2_.noalias() = os_.N * nullCommand_;
   tau = data_.nle;

@@ -16,7 +16,7 @@ void Gauss::control(const VectorX& q, const VectorX& v, const TaskReference& ref
   force_.noalias() = os_.Lambda * xr_;
   force_ += os_.mu + os_.p;
   // τ_null = −K_q,d q̇ − α ∇g (§3.3.1).
-  computeNullCommand(q, v);
+  computeNullCommand(q, v, true);
   // τ = Jᵀ F + (I − Jᵀ J̄ᵀ) τ_null (55).
   tau.noalias() = os_.J.transpose() * force_;
   tau.noalias() += os_.N.transpose() * nullCommand_;

@@ -46,7 +46,7 @@ void VelIntegration::control(const VectorX& q, const VectorX& v, const TaskRefer
   // τ = M(q_r) q̈_r + C(q_r, q̇_r) + g(q_r) + K_q,d (q̇_r − q̇) + K_q,p (q_r − q) (14). RNEA at the
   // reference state overwrites data_'s kinematics, no longer needed once x_ is measured.
   tau = rnea(model_, data_, qr_, qdr_, qddr_);
-  tau += config_.Kqd.cwiseProduct(qdr_ - v);
+  tau += jointDampingScale() * config_.Kqd.cwiseProduct(qdr_ - v);
   // q_r − q joint by joint; a floating base gets no joint stiffness.
   for (int i = 1; i < model_.nbodies; ++i) {
     if (model_.jointType[i] == JointType::Floating) continue;

@@ -36,7 +36,7 @@ void VelNoIntegration::control(const VectorX& q, const VectorX& v, const TaskRef
   qdrPrev_ = qdr_;
   // τ = M(q) q̈_r + C(q, q̇) + g(q) + K_q,d (q̇_r − q̇) (23), the first three terms by one RNEA.
   tau = rnea(model_, data_, q, v, qddr_);
-  tau += config_.Kqd.cwiseProduct(qdr_ - v);
+  tau += jointDampingScale() * config_.Kqd.cwiseProduct(qdr_ - v);
 }
 
 }  // namespace cosmos

@@ -95,6 +95,10 @@ struct RateOptions {
   double coefficientRate = 0.0;  ///< [Hz], 0 = every physics tick
   /// The COSMOS 1987 implementation: 225 Hz servo, 100 Hz dynamic coefficients (khatib §7).
   static RateOptions cosmos1987() { return {225.0, 100.0}; }
+  /// The coefficients update less often than the servo runs, which holds them in between.
+  bool holdsCoefficients() const {
+    return coefficientRate > 0.0 && (servoRate <= 0.0 || coefficientRate < servoRate);
+  }
 };
 
 /// Decides, physics tick by physics tick, when the servo and the coefficient update are due.

@@ -55,6 +55,37 @@ TEST_F(Comparison, EveryLawTracksWithAPerfectModel) {
   }
 }
 
+TEST(Comparison1987, EveryLawTracksAtTheCosmosRatesWithoutSaturating) {
+  // 225 Hz servo, 100 Hz coefficients (khatib §7): μ, C q̇ and J̇ q̇ from the coefficient level's
+  // velocity products at the measured q̇ (khatib (22-24)), and the joint and null-space torque
+  // gains within what one held servo step takes (Controller::computeNullCommand). Before, laws
+  // 1, 2, 5, 6, 7 chattered on the Panda's joints 1 and 3 near q2 = 0: up to 7100 saturated
+  // joint-ticks per task and 2-25 mm RMS.
+  const Model model = loadUrdf(std::string(COSMOS_ROBOTS_DIR) + "/panda.urdf");
+  CompareOptions options;
+  options.jobs = 2;
+  options.rates = RateOptions::cosmos1987();
+  const CompareReport r = runComparison(model, options);
+  for (std::size_t t = 0; t < r.tasks.size(); ++t) {
+    for (std::size_t c = 0; c < r.controllers.size(); ++c) {
+      const std::string where = r.tasks[t] + " / " + r.controllers[c];
+      EXPECT_EQ(r.diverged[t][c], 0) << where;
+      if (r.tasks[t] == "step") {
+        EXPECT_LT(r.rmsPosition[t][c], 0.015) << where;  // the transient's RMS, as at 1 kHz
+        continue;
+      }
+      EXPECT_EQ(r.saturations[t][c], 0) << where;
+      if (r.controllers[c] != "acc_simplified") {
+        EXPECT_LT(r.rmsPosition[t][c], 3e-3) << where;  // laws 6 and 7: ≤ 0.9 mm
+        EXPECT_LT(r.rmsOrientation[t][c], 5e-3) << where;
+      }
+      if (r.controllers[c] == "gauss" || r.controllers[c] == "dyn_decoupling") {
+        EXPECT_LT(r.rmsPosition[t][c], 2e-3) << where;
+      }
+    }
+  }
+}
+
 TEST_F(Comparison, ReportDoesNotDependOnTheNumberOfJobs) {
   CompareOptions serial = options_;
   serial.jobs = 1;

@@ -112,10 +112,12 @@ TEST(NoAllocationControllers, EveryLawServoAndCoefficientUpdate) {
   VectorX tau(model.nv);
   const VectorX extra = VectorX::Constant(model.nv, 0.1);
   for (const std::string& name : controllerNames()) {
-    for (TaskType type : {TaskType::Pose, TaskType::Position}) {
+    for (const auto& [type, products] :
+         {std::pair{TaskType::Pose, false}, {TaskType::Position, false}, {TaskType::Pose, true}}) {
       ControllerConfig config;
       config.frame = model.frameIndex("panda_link8");
       config.task = type;
+      config.velocityProducts = products;  // khatib (22-24) at the servo
       const auto controller = makeController(name, model, config);
       for (const VectorX& q :
            {test::randomConfiguration(model, rng), VectorX(VectorX::Zero(model.nv))}) {

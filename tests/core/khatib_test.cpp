@@ -10,6 +10,7 @@
 #include "core/crba.hpp"
 #include "core/jacobian.hpp"
 #include "core/kinematics.hpp"
+#include "core/operational_space.hpp"
 #include "test_models.hpp"
 
 namespace cosmos {
@@ -194,6 +195,38 @@ TEST(Khatib, SingularPoseGivesFiniteTorques) {
   EXPECT_EQ(c.computeTorque(q, v, ref, VectorX(), tau), ControlStatus::Singular);
   EXPECT_TRUE(tau.allFinite());
   EXPECT_LT(tau.norm(), 1e4);
+}
+
+TEST(Khatib, ServoMuFromVelocityProductsIsTheExactMuAtTheMeasuredVelocity) {
+  // khatib (22-24): the coefficient level at (q_c, q̇_c) evaluates B̃, C̃; the servo at a new q̇
+  // gives μ(q_c, q̇), C(q_c, q̇) q̇ + g and J̇ q̇ as if the coefficients were evaluated there.
+  for (const char* robot : {"panda.urdf", "puma560.urdf", "space_robot.urdf"}) {
+    const Model model = test::loadRobot(robot);
+    ControllerConfig config;
+    config.frame = static_cast<int>(model.frames.size()) - 1;
+    config.task = TaskType::Pose;
+    config.velocityProducts = true;
+    KhatibController controller(model, config);
+    Data reference(model);
+    OperationalSpace os(model, config.frame, TaskType::Pose);
+    std::mt19937 rng(11);
+    VectorX tau(model.nv);
+    for (int t = 0; t < 10; ++t) {
+      const VectorX q = test::randomConfiguration(model, rng);
+      controller.reset(q, test::randomVector(model.nv, rng));
+      const VectorX v = test::randomVector(model.nv, rng, 2.0);
+      controller.computeTorque(q, v, TaskReference{}, VectorX(), tau);
+      computeDynamicCoefficients(model, reference, q, v);
+      computeOperationalSpace(model, reference, os);
+      const auto& servo = controller.operationalSpace();
+      const double scale = 1.0 + VectorX(os.mu).norm();
+      EXPECT_LT((VectorX(servo.mu) - VectorX(os.mu)).norm(), 1e-12 * scale) << robot;
+      EXPECT_LT((VectorX(servo.h) - VectorX(os.h)).norm(), 1e-12 * (1.0 + VectorX(os.h).norm()))
+          << robot;
+      EXPECT_LT((controller.data().nle - reference.nle).norm(), 1e-12 * reference.nle.norm())
+          << robot;
+    }
+  }
 }
 
 TEST(JointSpaceBaselines, ComputedTorqueAndPdGravityConverge) {

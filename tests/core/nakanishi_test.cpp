@@ -79,6 +79,7 @@ ControllerConfig paperConfig(const Law& law, int frame, TaskType task, int nv) {
   ControllerConfig c;
   c.frame = frame;
   c.task = task;
+  c.servoGainBound = false;  // the laws as the paper writes them
   if (law.level == Level::Velocity) {
     c.gains.Kp = Vector3::Constant(10.0);
     c.gains.Ko = Vector3::Constant(50.0);
