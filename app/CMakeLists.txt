@@ -10,6 +10,8 @@ add_library(cosmos_app
   compare_command.cpp
   dynamics_command.cpp
   episode.cpp
+  identify_command.cpp
+  identify_log.cpp
   parallel.cpp
   posture_gains.cpp
   run_command.cpp

@@ -14,6 +14,7 @@
 #include "app/compare_command.hpp"
 #include "app/dynamics_command.hpp"
 #include "app/format.hpp"
+#include "app/identify_command.hpp"
 #include "app/run_command.hpp"
 #include "app/world.hpp"
 #include "core/error.hpp"
@@ -313,6 +314,36 @@ int main(int argc, char** argv) {
   merge->add_option("--report", mergeOut, "Write the merged report here");
   merge->add_option("--junit", mergeJunit, "Write the merged JUnit XML here");
 
+  cosmos::IdentifyOptions identifyOptions;
+  std::string identifyOut, identifyReport;
+  CLI::App* identify =
+      app.add_subcommand("identify",
+                         "Physically consistent inertial and friction parameters from a log or a "
+                         "simulated excitation (nakanishi Appendix B), written as a URDF");
+  identify->add_option("robot", identifyOptions.robot, "Robot URDF (the prior)")->required();
+  CLI::Option* identifyData = identify->add_option(
+      "--data", identifyOptions.data, "LOG.csv: t, q, [qd,] tau per row (doc/IDENTIFY.md)");
+  identify
+      ->add_option("--excite", identifyOptions.excite,
+                   "Instead of a log: SECONDS of simulated Fourier excitation of the URDF")
+      ->check(CLI::PositiveNumber)
+      ->excludes(identifyData);
+  identify->add_option("--noise", identifyOptions.noise, "Simulated torque noise sigma [N·m]")
+      ->check(CLI::NonNegativeNumber);
+  identify->add_option("--rate", identifyOptions.rate, "Simulated sampling rate [Hz]")
+      ->check(CLI::PositiveNumber);
+  identify->add_option("--cutoff", identifyOptions.cutoff, "Log low-pass cutoff [Hz], 0 = none")
+      ->check(CLI::NonNegativeNumber);
+  identify
+      ->add_option("--prior-error", identifyOptions.priorError,
+                   "s: with --excite, start from the URDF's inertias scaled in [1-s, 1+s]")
+      ->check(CLI::Range(0.0, 0.99));
+  identify->add_option("--seed", identifyOptions.seed, "Excitation, noise and prior draws");
+  identify->add_flag("--coulomb", identifyOptions.columns.coulomb, "Identify Coulomb friction");
+  identify->add_flag("--armature", identifyOptions.columns.armature, "Identify rotor inertias");
+  identify->add_option("--out", identifyOut, "MODEL.urdf: the identified model")->required();
+  identify->add_option("--report", identifyReport, "R.json: OLS against projected");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -321,6 +352,12 @@ int main(int argc, char** argv) {
   }
   try {
     if (*dynamics) return runDynamics(urdf, states, frame, out, floating);
+    if (*identify) {
+      if (identifyOptions.data.empty() && identifyOptions.excite <= 0.0) {
+        throw cosmos::LoadError("", 0, "identify", "give --data LOG.csv or --excite SECONDS");
+      }
+      return cosmos::runIdentifyCommand(identifyOptions, identifyOut, identifyReport);
+    }
     if (*validate) return runValidate(validateFiles);
     if (*run) {
       if (*seedOption) runArgs.seed = runSeed;
