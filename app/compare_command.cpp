@@ -14,6 +14,7 @@
 #include "app/tracking.hpp"
 #include "core/controller_factory.hpp"
 #include "core/crba.hpp"
+#include "core/error.hpp"
 #include "core/jacobian.hpp"
 #include "core/kinematics.hpp"
 #include "core/model_error.hpp"
@@ -108,9 +109,20 @@ CompareReport runComparison(const Model& plantModel, const CompareOptions& optio
   plantOptions.dt = options.dt;
   const int seeds = options.modelError > 0.0 ? std::max(1, options.seeds) : 1;
   std::vector<Model> controllerModels;
-  for (int seed = 0; seed < seeds; ++seed) {
+  for (int seed = 0; seed < seeds && !options.controlModel; ++seed) {
     std::mt19937 rng(static_cast<unsigned>(seed));
     controllerModels.push_back(perturbModel(plantModel, {options.modelError}, rng));
+  }
+  if (options.controlModel) {
+    const Model& m = *options.controlModel;
+    if (m.jointName != plantModel.jointName || options.modelError > 0.0) {
+      throw LoadError(m.sourceFile, 0, "--model",
+                      options.modelError > 0.0
+                          ? "a control model and --model-error exclude each other"
+                          : "its joints differ from the plant's (" + plantModel.sourceFile + ")",
+                      "identify the control model from the same URDF");
+    }
+    controllerModels.push_back(m);
   }
   // Start on the reference: at the home posture moving with ẋ_d(0) (the figure 8 starts at
   // speed), q̇₀ = J⁺ ẋ_d(0), with ω_d(0) = 0 for the orientation tasks.
@@ -185,9 +197,13 @@ std::string formatComparison(const CompareReport& report, const CompareOptions& 
     s << "(" << c + 1 << ") " << report.controllers[c]
       << (c + 1 < report.controllers.size() ? ", " : "\n");
   }
-  s << "Model error s = " << options.modelError
-    << " (seeds: " << (options.modelError > 0 ? std::max(1, options.seeds) : 1)
-    << "); * best, + second best\n\n";
+  if (options.controlModel) {
+    s << "Control model " << options.controlModel->sourceFile << "; * best, + second best\n\n";
+  } else {
+    s << "Model error s = " << options.modelError
+      << " (seeds: " << (options.modelError > 0 ? std::max(1, options.seeds) : 1)
+      << "); * best, + second best\n\n";
+  }
   table("Table 1. RMS position error [m]", report.rmsPosition, false);
   table("Table 2. RMS orientation error ‖e_o‖", report.rmsOrientation, true);
   header("Torque saturations (joint-ticks)");
@@ -221,6 +237,8 @@ nlohmann::json comparisonJson(const CompareReport& report, const CompareOptions&
       {"low", "high / 2 (K_d = sqrt(K_p), K_a = sqrt(K_o))"},
   };
   return {{"model_error", options.modelError},
+          {"control_model", options.controlModel ? nlohmann::json(options.controlModel->sourceFile)
+                                                 : nlohmann::json(nullptr)},
           {"seeds", options.modelError > 0 ? std::max(1, options.seeds) : 1},
           {"gains", gains},
           {"tasks", report.tasks},

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,9 @@ struct CompareOptions {
   double dt = 1e-3;                   ///< plant step [s]
   RateOptions rates;                  ///< servo / coefficient rates (default: every tick)
   int jobs = 1;                       ///< worker threads; the report does not depend on it
+  /// The controllers' model (e.g. identified, `--model FILE`) instead of the plant's; the plant
+  /// keeps the true one. Must have the plant's joints; excludes modelError.
+  std::optional<Model> controlModel;
 };
 
 struct CompareReport {

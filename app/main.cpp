@@ -158,6 +158,9 @@ int main(int argc, char** argv) {
   compare->add_option("--jobs", compareOptions.jobs, "Worker threads (default: all cores)")
       ->check(CLI::PositiveNumber);
   compare->add_flag("--cosmos1987", cosmos1987, "225 Hz servo, 100 Hz coefficients (khatib §7)");
+  std::string compareModel;
+  compare->add_option("--model", compareModel,
+                      "The controllers' URDF (e.g. from cosmos identify); the plant keeps --robot");
 
   cosmos::MbmBenchmarkOptions mbmOptions;
   mbmOptions.robot = std::string(COSMOS_WORLDS_DIR) + "/robots/panda_hand.urdf";
@@ -369,6 +372,7 @@ int main(int argc, char** argv) {
     if (*replay) return cosmos::runReplay(replayRun, replayHtml);
     if (*compare) {
       if (cosmos1987) compareOptions.rates = cosmos::RateOptions::cosmos1987();
+      if (!compareModel.empty()) compareOptions.controlModel = cosmos::loadUrdf(compareModel);
       return runCompare(compareOptions, compareJson);
     }
     if (*mbm) {

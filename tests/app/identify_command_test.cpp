@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "app/compare_command.hpp"
 #include "app/identify_command.hpp"
 #include "core/excitation.hpp"
 #include "core/urdf.hpp"
@@ -158,6 +159,93 @@ TEST(IdentifyCommand, BadLogsAreNamedErrorsWithExitTwo) {
   const test::CommandResult neither = test::runCosmos("identify " + kPanda + " --out x.urdf");
   EXPECT_EQ(neither.exitCode, 2);
   EXPECT_NE(neither.out.find("give --data LOG.csv or --excite SECONDS"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cosmos
+
+namespace cosmos {
+namespace {
+
+// The Table 1 protocol (cosmos compare) with identified control models, the plant the true Panda:
+// 10 s of excitation at 100 Hz identified from a prior 30 % off.
+class IdentifyCompare : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    truth_ = new Model(loadUrdf(kPanda));
+    options_.jobs = 2;
+    baseline_ = new CompareReport(runComparison(*truth_, options_));
+  }
+  static void TearDownTestSuite() {
+    delete baseline_;
+    delete truth_;
+  }
+  static IdentifyReport identified(double noise) {
+    IdentifyOptions o;
+    o.robot = kPanda;
+    o.excite = 10;
+    o.rate = 100;
+    o.noise = noise;
+    o.priorError = 0.3;
+    return identifyRobot(o);
+  }
+  static CompareReport compareWith(const IdentifyReport& r, const VectorX& theta) {
+    CompareOptions o = options_;
+    o.controlModel = modelWithParameters(r.model, r.layout, theta);
+    return runComparison(*truth_, o);
+  }
+  static inline Model* truth_ = nullptr;
+  static inline CompareOptions options_;
+  static inline CompareReport* baseline_ = nullptr;
+};
+
+TEST_F(IdentifyCompare, OlsModelSaturatesTheLawsWhereTheProjectedModelTracks) {
+  // σ = 1 N·m: the OLS M(q) has a negative eigenvalue (−0.071 kg·m² on 2026-12-21); laws 3-8
+  // invert it and saturate for tens of thousands of joint-ticks, losing the task (RMS ≈ 0.5 m).
+  // The projected model from the same data never saturates; its errors (2-4 cm) are the
+  // parameters' noise, not the true model's 0.1 mm.
+  const IdentifyReport r = identified(1.0);
+  ASSERT_LT(r.ols.minEigenvalueM, 0.0);
+  const CompareReport ols = compareWith(r, r.ols.theta);
+  const CompareReport projected = compareWith(r, r.projected.theta);
+  long olsSaturations = 0;
+  for (std::size_t t = 0; t < ols.tasks.size(); ++t) {
+    for (std::size_t c = 2; c < 8; ++c) {
+      olsSaturations += ols.saturations[t][c];
+      const std::string where = ols.tasks[t] + " / " + ols.controllers[c];
+      EXPECT_EQ(projected.saturations[t][c], 0) << where;
+      EXPECT_EQ(projected.diverged[t][c], 0) << where;
+      EXPECT_LT(projected.rmsPosition[t][c], 0.05) << where;
+    }
+  }
+  EXPECT_GT(olsSaturations, 100000);
+}
+
+TEST_F(IdentifyCompare, ProjectedModelOfNoiseFreeDataTracksLikeTheTrueModel) {
+  const IdentifyReport r = identified(0.0);
+  const CompareReport projected = compareWith(r, r.projected.theta);
+  for (std::size_t t = 0; t < projected.tasks.size(); ++t) {
+    for (std::size_t c = 2; c < 8; ++c) {
+      EXPECT_LT(std::abs(projected.rmsPosition[t][c] - baseline_->rmsPosition[t][c]),
+                0.1 * baseline_->rmsPosition[t][c])
+          << projected.tasks[t] << " / " << projected.controllers[c];
+    }
+  }
+}
+
+}  // namespace
+}  // namespace cosmos
+
+namespace cosmos {
+namespace {
+
+TEST(CompareModel, JointsMustMatchThePlant) {
+  const test::CommandResult r = test::runCosmos("compare --jobs 1 --model " +
+                                                std::string(COSMOS_ROBOTS_DIR) + "/puma560.urdf");
+  EXPECT_EQ(r.exitCode, 2) << r.out;
+  EXPECT_NE(r.out.find("puma560.urdf: --model: its joints differ from the plant's"),
+            std::string::npos)
+      << r.out;
 }
 
 }  // namespace
