@@ -15,6 +15,7 @@
 #include "core/controller_factory.hpp"
 #include "core/crba.hpp"
 #include "core/error.hpp"
+#include "core/identification.hpp"
 #include "core/jacobian.hpp"
 #include "core/kinematics.hpp"
 #include "core/model_error.hpp"
@@ -115,7 +116,7 @@ CompareReport runComparison(const Model& plantModel, const CompareOptions& optio
   }
   if (options.controlModel) {
     const Model& m = *options.controlModel;
-    if (m.jointName != plantModel.jointName || options.modelError > 0.0) {
+    if (!sameKinematics(plantModel, m) || options.modelError > 0.0) {
       throw LoadError(m.sourceFile, 0, "--model",
                       options.modelError > 0.0
                           ? "a control model and --model-error exclude each other"

@@ -68,10 +68,11 @@ std::uint64_t streamSeed(std::uint64_t seed, const char (&tag)[5]) {
   return rng();
 }
 
-// The robot of the world; with its payload (robot.payload) unless withPayload is false: a point
-// mass at the payload's centre of mass added to the operational frame's body.
-Model buildModel(const WorldSpec& w, bool withPayload = true) {
-  Model model = loadUrdf(w.robot.urdf);
+// The robot of the world (or, given `urdf`, the robot of another URDF placed the same way); with
+// its payload (robot.payload) unless withPayload is false: a point mass at the payload's centre of
+// mass added to the operational frame's body.
+Model buildModel(const WorldSpec& w, bool withPayload = true, const std::string& urdf = {}) {
+  Model model = loadUrdf(urdf.empty() ? w.robot.urdf : urdf);
   placeRobotBase(model, w.robot.base);
   model.gravity = w.simulation.gravity;
   if (withPayload && w.robot.payload) {
@@ -86,11 +87,13 @@ Model buildModel(const WorldSpec& w, bool withPayload = true) {
   return model;
 }
 
-// The controller's model: the plant's, without a payload it does not know of, perturbed by
-// robot.model_error.
+// The controller's model: the plant's, or robot.control_model's URDF, without a payload it does
+// not know of, perturbed by robot.model_error.
 Model buildControlModel(const WorldSpec& w, const Model& plantModel) {
   const bool unknownPayload = w.robot.payload && !w.robot.payload->known;
-  const Model model = unknownPayload ? buildModel(w, false) : plantModel;
+  const Model model = !w.robot.controlModel.empty()
+                          ? buildModel(w, !unknownPayload, w.robot.controlModel)
+                          : (unknownPayload ? buildModel(w, false) : plantModel);
   if (w.robot.modelError <= 0.0) return model;
   const std::uint64_t s = streamSeed(w.simulation.seed, "merr");
   std::seed_seq sequence{static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(s >> 32)};

@@ -17,6 +17,7 @@
 #include "collision/occupancy_map.hpp"
 #include "core/controller_factory.hpp"
 #include "core/error.hpp"
+#include "core/identification.hpp"
 #include "core/kinematics.hpp"
 #include "core/trajectory.hpp"
 #include "core/urdf.hpp"
@@ -240,7 +241,7 @@ class Parser {
 // Everything read before the model-dependent checks, with the locations they need.
 struct Pending {
   JointVector q0, v0, q0Range, friction, posture, postureWeight, jointDamping, jointStiffness;
-  SourceLocation urdf, frame, law, task;
+  SourceLocation urdf, frame, law, task, controlModel;
   std::vector<SourceLocation> pushLinks;
   std::vector<SourceLocation> disabledPairs;
   std::vector<JointVector> goalJoints;  ///< per goal (not given: a task-space goal)
@@ -276,6 +277,13 @@ void parseRobot(Parser& P, const WorldNode& node, RobotSpec& robot, Pending& pen
           "robot.model_error: must be in [0, 1) (a relative scale), got " + formatNumber(s));
     } else {
       robot.modelError = s;
+    }
+  }
+  if (const WorldNode* n = r.get("control_model")) {
+    std::string relative;
+    if (readString(*n, "robot.control_model", P.problems(), relative)) {
+      robot.controlModel = P.resolvePath(*n, relative);
+      pending.controlModel = n->where;
     }
   }
   if (const WorldNode* n = r.get("payload")) {
@@ -1020,6 +1028,23 @@ void checkWithModel(Parser& P, WorldSpec& w, const Pending& pending, const Model
   }
 }
 
+/// robot.control_model must load and have robot.urdf's kinematics: it may differ in its inertias
+/// only (an identified model, app/identify_command.hpp).
+void checkControlModel(Problems& problems, const WorldSpec& w, const Pending& pending,
+                       const Model& plant) {
+  try {
+    Model control = loadUrdf(w.robot.controlModel);
+    placeRobotBase(control, w.robot.base);
+    if (!sameKinematics(plant, control)) {
+      problems.add(pending.controlModel, "robot.control_model: " + w.robot.controlModel +
+                                             " has other joints than robot.urdf (it may differ "
+                                             "in its inertias only)");
+    }
+  } catch (const LoadError& e) {
+    problems.add(pending.controlModel, std::string("robot.control_model: ") + e.what());
+  }
+}
+
 /// The start configuration (robot.q0, the base placed) against the obstacles whose shape and
 /// motion were read without a problem (`valid`) and the self pairs the episode checks: a pair
 /// inside another there is a problem, the deepest one per obstacle (at the obstacle) and per pair
@@ -1248,6 +1273,7 @@ WorldSpec loadWorld(const std::string& path) {
         problems.add(pending.urdf, std::string("robot.urdf: collision geometry: ") + e.what());
       }
       checkWithModel(P, w, pending, model);
+      if (!w.robot.controlModel.empty()) checkControlModel(problems, w, pending, model);
       if (links) {
         checkStart(problems, w, obstacleRead, pending, model, std::move(*links), meshLinks);
       }

@@ -47,6 +47,8 @@ struct RobotSpec {
   double modelError = 0.0;  ///< s of ModelErrorSpec for the controller's model (0 = exact)
   std::optional<PayloadSpec> payload;  ///< on the plant's model (and the controller's if known)
   SourceLocation where;                ///< the robot section
+  /// robot.control_model: the controller's URDF (resolved); empty = the plant's `urdf`
+  std::string controlModel;
 };
 
 struct PushSpec {

@@ -101,6 +101,10 @@ std::string worldYaml(const WorldSpec& w) {
   if (w.robot.q0.size() > 0) s << "  q0: " << list(w.robot.q0) << "\n";
   if (w.robot.v0.size() > 0) s << "  v0: " << list(w.robot.v0) << "\n";
   if (w.robot.modelError > 0.0) s << "  model_error: " << number(w.robot.modelError) << "\n";
+  if (!w.robot.controlModel.empty()) {
+    s << "  control_model: " << quoted(std::filesystem::absolute(w.robot.controlModel).string())
+      << "\n";
+  }
   if (w.robot.payload)
     s << "  payload: {mass: " << number(w.robot.payload->mass)
       << ", com: " << list(w.robot.payload->com) << ", known: " << flag(w.robot.payload->known)

@@ -260,7 +260,8 @@ ProjectionResult projectConsistent(const NormalEquations& normal, const Regresso
       // Jacobi-equilibrated Cholesky: the Hessian's diagonal spans many decades.
       const VectorX d = hess.diagonal().cwiseSqrt().cwiseInverse();
       const VectorX step =
-          -(d.asDiagonal() * (d.asDiagonal() * hess * d.asDiagonal()).llt().solve(d.cwiseProduct(grad)));
+          -(d.asDiagonal() *
+            (d.asDiagonal() * hess * d.asDiagonal()).llt().solve(d.cwiseProduct(grad)));
       const double decrement = -grad.dot(step);  // λ², the Newton decrement squared
       if (decrement <= 1e-3 * options.tolerance) break;
       if (newton == 100) {
@@ -277,6 +278,19 @@ ProjectionResult projectConsistent(const NormalEquations& normal, const Regresso
   const VectorX e = theta - ols;
   result.costIncrease = unit * e.dot(H * e);
   return result;
+}
+
+bool sameKinematics(const Model& a, const Model& b) {
+  if (a.jointName != b.jointName || a.parent != b.parent || a.jointType != b.jointType)
+    return false;
+  for (int i = 1; i < a.nbodies; ++i) {
+    if (!a.axis[i].isApprox(b.axis[i], 1e-9) ||
+        (a.jointPlacement[i].R - b.jointPlacement[i].R).cwiseAbs().maxCoeff() > 1e-9 ||
+        (a.jointPlacement[i].p - b.jointPlacement[i].p).cwiseAbs().maxCoeff() > 1e-9) {
+      return false;
+    }
+  }
+  return true;
 }
 
 double minInertiaEigenvalue(const Model& model, int count, std::mt19937& rng) {

@@ -105,6 +105,10 @@ ProjectionResult projectConsistent(const NormalEquations& normal, const Regresso
                                    const VectorX& ols, const VectorX& prior,
                                    const IdentificationOptions& options);
 
+/// True when b has a's tree: the same joints (names, types, parents, axes and placements within
+/// 1e-9) — as an identified model of a has, whatever its inertias.
+bool sameKinematics(const Model& a, const Model& b);
+
 /// min over `count` configurations drawn uniformly within the joint limits (±π where a limit is
 /// infinite; a floating base at its neutral pose) of the smallest eigenvalue of M(q) [kg·m²].
 double minInertiaEigenvalue(const Model& model, int count, std::mt19937& rng);

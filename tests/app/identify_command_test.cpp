@@ -250,3 +250,37 @@ TEST(CompareModel, JointsMustMatchThePlant) {
 
 }  // namespace
 }  // namespace cosmos
+
+namespace cosmos {
+namespace {
+
+// panda_figure8 with robot.urdf absolute and robot.control_model given, in the folder of `tmp`.
+std::string figure8WithControlModel(const test::TempDir& tmp, const std::string& controlModel) {
+  std::string world = test::readText(std::string(COSMOS_WORLDS_DIR) + "/panda_figure8.yaml");
+  world.replace(world.find("robots/panda.urdf"), 17, kPanda + "\n  control_model: " + controlModel);
+  return tmp.write("figure8.yaml", world);
+}
+
+TEST(ControlModelWorld, IdentifiedControlModelRunsTheWorld) {
+  const test::TempDir tmp;
+  const std::string model = tmp.file("panda_id.urdf");
+  ASSERT_EQ(test::runCosmos("identify " + kPanda +
+                            " --excite 10 --rate 100 --prior-error 0.3 --out " + model)
+                .exitCode,
+            0);
+  const test::CommandResult r = test::runCosmos("run " + figure8WithControlModel(tmp, model));
+  EXPECT_EQ(r.exitCode, 0) << r.out;  // noise-free identification: the world's criteria hold
+}
+
+TEST(ControlModelWorld, ControlModelOfAnotherRobotIsAProblemAtItsLine) {
+  const test::TempDir tmp;
+  const std::string world =
+      figure8WithControlModel(tmp, std::string(COSMOS_ROBOTS_DIR) + "/puma560.urdf");
+  const test::CommandResult r = test::runCosmos("validate " + world);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.out.find("figure8.yaml:8:18: robot.control_model: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("has other joints than robot.urdf"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace cosmos
