@@ -74,6 +74,11 @@ std::string flags(const BodyConsistency& b) {
 IdentifyReport identifyRobot(const IdentifyOptions& options) {
   IdentifyReport r;
   r.model = loadUrdf(options.robot);
+  if (r.model.hasFloatingBase()) {
+    throw LoadError(options.robot, 0, "",
+                    "identify needs a fixed-base arm; this URDF has a floating base",
+                    "identify the arm with its base fixed (a URDF without the floating joint)");
+  }
   r.layout = makeRegressorLayout(r.model, options.columns);
   IdentificationSamples samples;
   Model prior = r.model;

@@ -159,6 +159,12 @@ TEST(IdentifyCommand, BadLogsAreNamedErrorsWithExitTwo) {
   const test::CommandResult neither = test::runCosmos("identify " + kPanda + " --out x.urdf");
   EXPECT_EQ(neither.exitCode, 2);
   EXPECT_NE(neither.out.find("give --data LOG.csv or --excite SECONDS"), std::string::npos);
+  const test::CommandResult floating = test::runCosmos(
+      "identify " + std::string(COSMOS_ROBOTS_DIR) + "/space_robot.urdf --excite 1 --out x.urdf");
+  EXPECT_EQ(floating.exitCode, 2);
+  EXPECT_NE(floating.out.find("space_robot.urdf: identify needs a fixed-base arm"),
+            std::string::npos)
+      << floating.out;
 }
 
 }  // namespace
