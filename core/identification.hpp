@@ -14,14 +14,14 @@
 //    (Wensing, Kim & Slotine, IEEE RA-L 3(1), 2018: J ≻ 0 ⟺ m > 0 and a mass distribution with
 //    I_c ≻ 0 and strict triangle inequalities exists; the virtual parameters of (81-88) are a
 //    Cholesky factor of I_c and give the same set without the triangle inequalities), friction and
-//    armature ≥ 0 as (89). The projection minimises the torque-fit increase
-//    ½ (θ − θ_ols)ᵀ H (θ − θ_ols) + ½ μ Σ_j H̄_jj (θ_j − θ_0,j)² (μ small: it only fixes the
-//    directions the data does not see) subject to J_i − margin·E ≻ 0 and the joint entries > 0,
-//    by the barrier method (Boyd & Vandenberghe, Convex Optimization, §11.3): Newton steps on
-//    F + t φ, φ = −Σ log det(J_i − margin E) − Σ log x_j, for t = 1, 0.1, … until the duality-gap
-//    bound m t (m = 4 per body + 1 per joint entry) is below `tolerance`, F measured in units of
-//    H's mean diagonal. Every iterate is strictly feasible, so the result is consistent whatever
-//    the tolerance.
+//    armature > 0 as (89). The projection minimises the torque-fit increase
+//    ½ (θ − θ_ols)ᵀ H (θ − θ_ols) + ½ μ Σ_j max(H_jj, h̄) (θ_j − θ_0,j)², h̄ the mean of H's
+//    diagonal (μ small: it only fixes the directions the data does not see), subject to J_i −
+//    margin·E ≻ 0 and the joint entries > 0, by the barrier method (Boyd & Vandenberghe, Convex
+//    Optimization, §11.3): Newton steps on F + t φ, φ = −Σ log det(J_i − margin E) − Σ log x_j, for
+//    t = 1, 0.1, … until the duality-gap bound m t (m = 4 per body + 1 per joint entry) is below
+//    `tolerance`, F measured in units of H's mean diagonal. Every iterate is strictly feasible, so
+//    the result is consistent whatever the tolerance.
 #pragma once
 
 #include <random>
@@ -37,7 +37,7 @@ struct NormalEquations {
   explicit NormalEquations(int columns);
   /// Adds rows Y (k × columns) with their measured torques τ (k).
   void add(const MatrixX& Y, const VectorX& tau);
-  MatrixX WtW;         ///< Σ Yᵀ Y (lower triangle filled; symmetric on read through full())
+  MatrixX WtW;         ///< Σ Yᵀ Y, lower triangle only (normalMatrix() fills both)
   VectorX Wttau;       ///< Σ Yᵀ τ
   long long rows = 0;  ///< rows added
   /// H = WᵀW / rows, both triangles.
@@ -81,7 +81,6 @@ BodyConsistency checkConsistency(const Inertia& Y);
 Eigen::Matrix4d pseudoInertia(const Inertia& Y);
 
 struct IdentificationOptions {
-  RegressorOptions regressor;    ///< the columns identified
   double rankTolerance = 1e-10;  ///< on the eigenvalues of the scaled normal matrix
   double priorWeight = 1e-6;     ///< μ: pull of the prior on what the data does not fix
   double margin = 1e-6;      ///< λ_min(J_i) ≥ margin [kg, kg·m, kg·m²]: strictly consistent
