@@ -38,18 +38,19 @@ void addPumaRotors(Model& model) {
       33e-6 * 76.686 * 76.686;
 }
 
-// 10 s at 100 Hz of the best of 20 excitations (seed 1) with torque noise σ, identified from a
-// prior whose inertias are the truth's scaled by up to ±30 % (seed 2): the prior is not the truth.
+// 10 s at 100 Hz of the best of 20 excitations (seed 1 unless given) with torque noise σ,
+// identified from a prior whose inertias are the truth's scaled by up to ±30 % (seed 2): the prior
+// is not the truth.
 struct Case {
   Model truth;
   RegressorLayout layout;
   IdentificationSamples samples;
   Fit fit;
 };
-Case simulate(Model truth, const RegressorOptions& columns, double sigma) {
+Case simulate(Model truth, const RegressorOptions& columns, double sigma, unsigned seed = 1) {
   Case c{std::move(truth), {}, {}, {}};
   c.layout = makeRegressorLayout(c.truth, columns);
-  std::mt19937 rng(1);
+  std::mt19937 rng(seed);
   const FourierTrajectory f = makeExcitation(c.truth, c.layout, {}, rng);
   c.samples = simulateExcitation(c.truth, f, 10.0, 100.0, sigma, {}, rng);
   std::mt19937 priorRng(2);
@@ -132,15 +133,14 @@ TEST(Identification, ProjectionRepairsTheNoisyPuma) {
   expectProjectionRepairs(simulate(test::loadRobot("puma560.urdf"), {}, 0.5), 0.5);
 }
 
-TEST(Identification, PumaWithRotorsProjectedConsistent) {
-  // With its rotors (reflected inertias 0.19-2.3 kg·m²) the PUMA's OLS model stayed positive
-  // definite at σ = 0.5, 1 and 2 N·m (min eigenvalue 0.17, 0.16, 0.13 kg·m²): the armature
-  // dominates M(q). The projection must still make every body consistent.
+TEST(Identification, ProjectionRepairsTheNoisyPumaWithRotors) {
+  // With its rotors (reflected inertias 0.19-2.3 kg·m²) the PUMA's OLS model stays positive
+  // definite at σ = 0.5, 1 and 2 N·m over 10 s (min eigenvalue 0.17, 0.16, 0.13 kg·m² with seed 1):
+  // the armature dominates M(q). At σ = 5 N·m, excitation seed 3, it is not (−0.014 kg·m²).
   Model puma = test::loadRobot("puma560.urdf");
   addPumaRotors(puma);
-  const Case c = simulate(puma, {true, false, true}, 1.0);
-  EXPECT_TRUE(everyBodyConsistent(c, c.fit.projected.theta));
-  EXPECT_GT(minEigenvalue(c, c.fit.projected.theta), 0.0);
+  const Case c = simulate(puma, {true, false, true}, 5.0, 3);
+  expectProjectionRepairs(c, 5.0);
   for (const int k : c.layout.jointDofs)
     EXPECT_GT(c.fit.projected.theta[c.layout.armature(k)], 0.0);
 }
