@@ -2,6 +2,7 @@
 #include "core/excitation.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "core/rnea.hpp"
@@ -33,16 +34,18 @@ FourierTrajectory makeExcitation(const Model& model, const RegressorLayout& layo
   std::normal_distribution<double> normal;
   FourierTrajectory best;
   VectorX q(n), v(n), a(n);
+  bool found = false;
   for (int candidate = 0; candidate < options.candidates; ++candidate) {
-    FourierTrajectory f;
-    f.omega = 2.0 * M_PI / options.period;
-    f.offset = VectorX::Zero(n);
-    f.sine = MatrixX::NullaryExpr(n, L, [&] { return normal(rng); });
-    f.cosine = MatrixX::NullaryExpr(n, L, [&] { return normal(rng); });
+    FourierTrajectory unit;
+    unit.omega = 2.0 * M_PI / options.period;
+    unit.offset = VectorX::Zero(n);
+    unit.sine = MatrixX::NullaryExpr(n, L, [&] { return normal(rng); });
+    unit.cosine = MatrixX::NullaryExpr(n, L, [&] { return normal(rng); });
     // The unscaled series' range and peak speed over one period, on the grid.
-    VectorX lo = VectorX::Constant(n, INFINITY), hi = -lo, speed = VectorX::Zero(n);
+    VectorX lo = VectorX::Constant(n, std::numeric_limits<double>::infinity()), hi = -lo;
+    VectorX speed = VectorX::Zero(n), alpha(n), middle(n);
     for (int k = 0; k < grid; ++k) {
-      f.evaluate(options.period * k / grid, q, v, a);
+      unit.evaluate(options.period * k / grid, q, v, a);
       lo = lo.cwiseMin(q);
       hi = hi.cwiseMax(q);
       speed = speed.cwiseMax(v.cwiseAbs());
@@ -55,23 +58,41 @@ FourierTrajectory makeExcitation(const Model& model, const RegressorLayout& layo
       const double room = (upper - lower) * (1.0 - 2.0 * options.margin);
       const double vmax = options.velocityFraction *
                           (std::isfinite(model.velocityLimit[j]) ? model.velocityLimit[j] : 1.0);
-      const double alpha = std::min(room / (hi[j] - lo[j]), vmax / speed[j]);
-      f.sine.row(j) *= alpha;
-      f.cosine.row(j) *= alpha;
-      f.offset[j] = 0.5 * (lower + upper) - alpha * 0.5 * (lo[j] + hi[j]);
+      alpha[j] = std::min(room / (hi[j] - lo[j]), vmax / speed[j]);
+      middle[j] = 0.5 * (lower + upper);
     }
-    // The condition number of the regressor stacked over one period.
-    Data data(model);
-    MatrixX Y(n, layout.columns);
-    NormalEquations normal(layout.columns);
-    for (int k = 0; k < options.conditionSamples; ++k) {
-      f.evaluate(options.period * k / options.conditionSamples, q, v, a);
-      computeRegressor(model, data, layout, q, v, a, Y);
-      normal.add(Y, VectorX::Zero(n));
+    // Amplitudes shrunk by 0.8 at a time (at most 10 times) until the inverse-dynamics torque at
+    // the conditionSamples states of one period is within the effort limits; then the condition
+    // number of the regressor stacked over those states.
+    for (int shrink = 0; shrink < 10; ++shrink) {
+      const VectorX scale = alpha * std::pow(0.8, shrink);
+      FourierTrajectory f = unit;
+      f.sine = scale.asDiagonal() * unit.sine;
+      f.cosine = scale.asDiagonal() * unit.cosine;
+      f.offset = middle - scale.cwiseProduct(0.5 * (lo + hi));
+      Data data(model);
+      MatrixX Y(n, layout.columns);
+      NormalEquations normal(layout.columns);
+      double effort = 0.0;  // max_j |τ_j| / effort limit_j
+      for (int k = 0; k < options.conditionSamples; ++k) {
+        f.evaluate(options.period * k / options.conditionSamples, q, v, a);
+        computeRegressor(model, data, layout, q, v, a, Y);
+        normal.add(Y, VectorX::Zero(n));
+        effort = std::max(
+            effort,
+            rnea(model, data, q, v, a).cwiseQuotient(model.effortLimit).cwiseAbs().maxCoeff());
+      }
+      if (effort > 1.0) continue;
+      f.conditionNumber =
+          identifiableSubspace(normal, IdentificationOptions{}.rankTolerance).conditionNumber;
+      if (!found || f.conditionNumber < best.conditionNumber) best = f;
+      found = true;
+      break;
     }
-    f.conditionNumber =
-        identifiableSubspace(normal, IdentificationOptions{}.rankTolerance).conditionNumber;
-    if (candidate == 0 || f.conditionNumber < best.conditionNumber) best = f;
+  }
+  if (!found) {
+    throw std::invalid_argument("makeExcitation: no excitation of '" + model.name +
+                                "' stays within its effort limits (gravity alone may exceed them)");
   }
   return best;
 }

@@ -5,8 +5,10 @@
 // periodic, so the data can be averaged over periods. Coefficients a, b are drawn from N(0, 1); α_j
 // and c_j then fit the joint's motion over one period (sampled 200 times per harmonic) inside
 // [lower + margin·range, upper − margin·range] and |q̇_j| ≤ velocityFraction · velocity limit (1
-// rad/s, or m/s, where the URDF gives none; ±π where a position limit is infinite). Of `candidates`
-// such draws the one whose stacked regressor over one period has the smallest condition number
+// rad/s, or m/s, where the URDF gives none; ±π where a position limit is infinite), the
+// amplitudes then shrunk by 0.8 at a time until the inverse-dynamics torque stays within the
+// effort limits at `conditionSamples` states of one period. Of `candidates` such draws the one
+// whose stacked regressor over those states has the smallest condition number
 // (core/identification.hpp) is kept: a random search for the best excitation.
 #pragma once
 
@@ -37,7 +39,7 @@ struct FourierTrajectory {
 };
 
 /// The best of options.candidates random trajectories for `layout`. Throws std::invalid_argument
-/// for a floating-base model.
+/// for a floating-base model, or when no draw fits the effort limits.
 FourierTrajectory makeExcitation(const Model& model, const RegressorLayout& layout,
                                  const ExcitationOptions& options, std::mt19937& rng);
 

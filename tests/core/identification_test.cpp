@@ -8,6 +8,7 @@
 #include "core/crba.hpp"
 #include "core/excitation.hpp"
 #include "core/model_error.hpp"
+#include "core/rnea.hpp"
 #include "test_models.hpp"
 
 namespace cosmos {
@@ -73,7 +74,7 @@ bool everyBodyConsistent(const Case& c, const VectorX& theta) {
   return all;
 }
 
-TEST(Excitation, StaysWithinTheJointLimitsAndKeepsTheBestConditionedDraw) {
+TEST(Excitation, StaysWithinPositionVelocityAndEffortLimitsAndKeepsTheBestConditionedDraw) {
   const Model panda = test::loadRobot("panda.urdf");
   const RegressorLayout layout = makeRegressorLayout(panda, {});
   std::mt19937 rng(1);
@@ -85,6 +86,7 @@ TEST(Excitation, StaysWithinTheJointLimitsAndKeepsTheBestConditionedDraw) {
   EXPECT_LE(best.conditionNumber, first.conditionNumber);
   EXPECT_GT(best.conditionNumber, 1.0);
   VectorX q(7), v(7), a(7);
+  Data data(panda);
   for (int k = 0; k <= 10000; ++k) {
     best.evaluate(1e-3 * k, q, v, a);
     for (int j = 0; j < 7; ++j) {
@@ -92,6 +94,35 @@ TEST(Excitation, StaysWithinTheJointLimitsAndKeepsTheBestConditionedDraw) {
       ASSERT_LE(q[j], panda.upperPosition[j]) << "joint " << j << " at " << 1e-3 * k << " s";
       ASSERT_LE(std::abs(v[j]), panda.velocityLimit[j]) << "joint " << j;
     }
+    // Checked at 200 states per period; between them the torque may pass the limit by a little.
+    const VectorX tau = rnea(panda, data, q, v, a);
+    for (int j = 0; j < 7; ++j) ASSERT_LE(std::abs(tau[j]), 1.02 * panda.effortLimit[j]);
+  }
+}
+
+TEST(Excitation, ShrinksIntoLowerEffortLimitsOrSaysItCannot) {
+  Model panda = test::loadRobot("panda.urdf");
+  const RegressorLayout layout = makeRegressorLayout(panda, {});
+  panda.effortLimit *= 0.5;
+  std::mt19937 rng(1);
+  const FourierTrajectory f = makeExcitation(panda, layout, {}, rng);
+  Data data(panda);
+  VectorX q(7), v(7), a(7);
+  double peak = 0.0;  // max |τ_j| / effort_j
+  for (int k = 0; k <= 10000; ++k) {
+    f.evaluate(1e-3 * k, q, v, a);
+    peak = std::max(
+        peak, rnea(panda, data, q, v, a).cwiseQuotient(panda.effortLimit).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LE(peak, 1.02);      // between the 200 checked states per period, by a little
+  panda.effortLimit *= 0.01;  // below the holding torque against gravity
+  try {
+    makeExcitation(panda, layout, {}, rng);
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "makeExcitation: no excitation of 'panda' stays within its effort limits (gravity "
+              "alone may exceed them)");
   }
 }
 
