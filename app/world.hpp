@@ -50,6 +50,8 @@ struct RobotSpec {
   /// on the plant's and the controller's model alike.
   VectorX armature;
   SourceLocation where;  ///< the robot section
+  /// robot.control_model: the controller's URDF (resolved); empty = the plant's `urdf`
+  std::string controlModel;
 };
 
 struct PushSpec {
