@@ -27,11 +27,14 @@ OperationalSpace::OperationalSpace(const Model& model, int frameIndex, TaskType 
       MinvJt(MatrixX::Zero(model.nv, m)),
       inverse(m, opts) {}
 
-TaskMatrixInverse::TaskMatrixInverse(int m, const OperationalSpaceOptions& options)
+template <typename Mat>
+BasicTaskMatrixInverse<Mat>::BasicTaskMatrixInverse(int m, const OperationalSpaceOptions& options)
     : m_(m),
       options_(options),
-      scale_(TaskVector::Zero(m)),
-      scaled_(TaskMatrix::Zero(m, m)),
+      scale_(Vec::Zero(m)),
+      weights_(Vec::Zero(m)),
+      scaled_(Mat::Zero(m, m)),
+      weighted_(Mat::Zero(m, m)),
       eigen_(m),
       llt_(m) {}
 
@@ -55,7 +58,8 @@ double directionWeight(double sigma, double lo, double hi) {
 
 }  // namespace
 
-int TaskMatrixInverse::compute(const TaskMatrix& A, TaskMatrix& inverse) {
+template <typename Mat>
+int BasicTaskMatrixInverse<Mat>::compute(const Mat& A, Mat& inverse) {
   const int m = m_;
   const double maxDiag = A.diagonal().maxCoeff();
   const double tiny = 1e-12 * std::max(maxDiag, 1e-300);
@@ -67,17 +71,17 @@ int TaskMatrixInverse::compute(const TaskMatrix& A, TaskMatrix& inverse) {
   }
   // Â = D^-½ A D^-½; a zero-scale row gets a unit diagonal so Â stays factorable (the scale zeroes
   // it again in the result).
-  auto scaleInto = [&](TaskMatrix& S) {
+  auto scaleInto = [&](Mat& S) {
     S = scale_.asDiagonal() * A * scale_.asDiagonal();
     for (int r = 0; r < m; ++r) {
       if (scale_[r] == 0.0) S(r, r) = 1.0;
     }
   };
-  TaskMatrix& S = scaled_;
+  Mat& S = scaled_;
   scaleInto(S);
   llt_.compute(S);
   if (llt_.info() == Eigen::Success) {
-    S = llt_.solve(TaskMatrix::Identity(m, m));
+    S = llt_.solve(Mat::Identity(m, m));
     // λ_min(Â) ≥ 1 / trace(Â⁻¹): if that bound clears singularHigh, every w is 1.
     const double lowerBound = 1.0 / S.trace();
     if (lowerBound >= options_.singularHigh) {
@@ -92,16 +96,20 @@ int TaskMatrixInverse::compute(const TaskMatrix& A, TaskMatrix& inverse) {
   const auto& V = eigen_.eigenvectors();
   minScaledEigenvalue_ = unmoved > 0 ? 0.0 : sigma[0];
   int singular = unmoved;
-  TaskVector wInv = TaskVector::Zero(m);
   for (int k = 0; k < m; ++k) {
     const double w = directionWeight(sigma[k], options_.singularLow, options_.singularHigh);
     if (w < 1.0) ++singular;
-    wInv[k] = w > 0.0 ? w / sigma[k] : 0.0;
+    weights_[k] = w > 0.0 ? w / sigma[k] : 0.0;
   }
-  S.noalias() = V * wInv.asDiagonal() * V.transpose();
+  // V diag(w/σ) Vᵀ, the product in two steps so that no temporary is allocated.
+  weighted_.noalias() = V * weights_.asDiagonal();
+  S.noalias() = weighted_ * V.transpose();
   inverse = scale_.asDiagonal() * S * scale_.asDiagonal();
   return singular;
 }
+
+template class BasicTaskMatrixInverse<TaskMatrix>;
+template class BasicTaskMatrixInverse<StackedTaskMatrix>;
 
 bool computeOperationalSpace(const Model& model, const Data& data, OperationalSpace& os) {
   frameJacobian(model, data, os.frame, os.J6);

@@ -33,16 +33,26 @@ struct OperationalSpaceOptions {
 
 using TaskMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+/// Several operational points stacked (core/operational_points.hpp): at most 36 rows, six poses.
+/// A bounded size keeps every temporary, the eigen-solver's included, off the heap.
+constexpr int kMaxStackedTaskRows = 36;
+using StackedTaskMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0,
+                                        kMaxStackedTaskRows, kMaxStackedTaskRows>;
+using StackedTaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStackedTaskRows, 1>;
 
-/// Inverse of a symmetric positive semi-definite m×m task matrix (m ≤ 6) with the treatment of
-/// singular directions described above: used for Λ = (J M⁻¹ Jᵀ)⁻¹ and for (J Jᵀ)⁻¹ in
-/// pseudo-inverses. Scratch is sized once; compute() allocates nothing.
-class TaskMatrixInverse {
+/// Inverse of a symmetric positive semi-definite m×m task matrix with the treatment of singular
+/// directions described above: used for Λ = (J M⁻¹ Jᵀ)⁻¹ and for (J Jᵀ)⁻¹ in pseudo-inverses. Mat
+/// is TaskMatrix (one operational point) or StackedTaskMatrix (several). Scratch is sized once;
+/// compute() allocates nothing.
+template <typename Mat>
+class BasicTaskMatrixInverse {
  public:
-  explicit TaskMatrixInverse(int m, const OperationalSpaceOptions& options = {});
+  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, Mat::MaxRowsAtCompileTime, 1>;
+
+  explicit BasicTaskMatrixInverse(int m, const OperationalSpaceOptions& options = {});
   /// inverse = D^-½ Â⁺_w D^-½ with Â = D^-½ A D^-½. Returns the number of directions with w < 1
   /// (including directions with a zero diagonal: nothing moves them).
-  int compute(const TaskMatrix& A, TaskMatrix& inverse);
+  int compute(const Mat& A, Mat& inverse);
   /// Smallest eigenvalue of Â at the last compute() (a lower bound when nothing was singular).
   double minScaledEigenvalue() const { return minScaledEigenvalue_; }
   const OperationalSpaceOptions& options() const { return options_; }
@@ -50,12 +60,16 @@ class TaskMatrixInverse {
  private:
   int m_;
   OperationalSpaceOptions options_;
-  TaskVector scale_;
-  TaskMatrix scaled_;
-  Eigen::SelfAdjointEigenSolver<TaskMatrix> eigen_;
-  Eigen::LLT<TaskMatrix> llt_;
+  Vec scale_, weights_;
+  Mat scaled_, weighted_;
+  Eigen::SelfAdjointEigenSolver<Mat> eigen_;
+  Eigen::LLT<Mat> llt_;
   double minScaledEigenvalue_ = 0.0;
 };
+
+using TaskMatrixInverse = BasicTaskMatrixInverse<TaskMatrix>;
+extern template class BasicTaskMatrixInverse<TaskMatrix>;
+extern template class BasicTaskMatrixInverse<StackedTaskMatrix>;
 
 /// The task definition and every operational-space quantity of one operational point, sized once.
 struct OperationalSpace {
