@@ -46,6 +46,26 @@ Inertia randomInertia(std::mt19937& rng) {
 }
 }  // namespace
 
+namespace {
+// A random revolute (or, one time in four, prismatic) joint and body on `parent`.
+void addRandomBody(Model& model, std::mt19937& rng, int parent) {
+  const SE3 X{randomRotation(rng),
+              Vector3(uniform(rng, -0.5, 0.5), uniform(rng, -0.5, 0.5), uniform(rng, -0.5, 0.5))};
+  const bool prismatic = uniform(rng, 0, 1) < 0.25;
+  JointLimits limits;
+  limits.lower = prismatic ? -0.5 : -2.5;
+  limits.upper = prismatic ? 0.5 : 2.5;
+  const std::string n = std::to_string(model.nbodies);
+  model.addBody(parent, prismatic ? JointType::Prismatic : JointType::Revolute, randomUnit(rng), X,
+                randomInertia(rng), "link" + n, "joint" + n, limits);
+}
+
+void addFrames(Model& model, std::mt19937& rng) {
+  for (int i = 0; i < model.nbodies; ++i) model.addFrame(model.bodyName[i], i, SE3{});
+  model.addFrame("tool", model.nbodies - 1, SE3{randomRotation(rng), Vector3(0.1, -0.05, 0.2)});
+}
+}  // namespace
+
 Model randomTree(std::mt19937& rng, int bodies, bool floatingBase) {
   Model model;
   model.name = "random_tree";
@@ -61,19 +81,25 @@ Model randomTree(std::mt19937& rng, int bodies, bool floatingBase) {
     // Mostly the last body or its parent or grandparent: deep trees with some branches.
     const std::size_t pick = std::uniform_int_distribution<std::size_t>(
         0, std::min<std::size_t>(path.size(), 3) - 1)(rng);
-    const int parent = path[pick];
-    const SE3 X{randomRotation(rng),
-                Vector3(uniform(rng, -0.5, 0.5), uniform(rng, -0.5, 0.5), uniform(rng, -0.5, 0.5))};
-    const bool prismatic = uniform(rng, 0, 1) < 0.25;
-    JointLimits limits;
-    limits.lower = prismatic ? -0.5 : -2.5;
-    limits.upper = prismatic ? 0.5 : 2.5;
-    const std::string n = std::to_string(model.nbodies);
-    model.addBody(parent, prismatic ? JointType::Prismatic : JointType::Revolute, randomUnit(rng),
-                  X, randomInertia(rng), "link" + n, "joint" + n, limits);
+    addRandomBody(model, rng, path[pick]);
   }
-  for (int i = 0; i < model.nbodies; ++i) model.addFrame(model.bodyName[i], i, SE3{});
-  model.addFrame("tool", model.nbodies - 1, SE3{randomRotation(rng), Vector3(0.1, -0.05, 0.2)});
+  addFrames(model, rng);
+  return model;
+}
+
+Model randomArms(std::mt19937& rng, int arms, int bodiesPerArm, bool floatingBase) {
+  Model model;
+  model.name = "random_arms";
+  const int root = floatingBase ? 1 : 0;
+  if (floatingBase) {
+    model.addBody(0, JointType::Floating, Vector3::Zero(), SE3{}, randomInertia(rng), "base",
+                  "root_joint");
+  }
+  for (int a = 0; a < arms; ++a) {
+    for (int k = 0; k < bodiesPerArm; ++k)
+      addRandomBody(model, rng, k == 0 ? root : model.nbodies - 1);
+  }
+  addFrames(model, rng);
   return model;
 }
 

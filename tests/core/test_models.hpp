@@ -25,6 +25,11 @@ std::vector<NamedModel> bundledRobots();
 /// random placements, random physically consistent inertias), optionally on a floating base.
 Model randomTree(std::mt19937& rng, int bodies, bool floatingBase);
 
+/// `arms` random serial arms of `bodiesPerArm` bodies each (joints and inertias as randomTree), all
+/// hanging from the root or from the floating base: one arm is a chain, two a branching tree.
+/// Frames as randomTree: one per body, named by body, and "tool" on the last body.
+Model randomArms(std::mt19937& rng, int arms, int bodiesPerArm, bool floatingBase);
+
 /// q within the joint limits (finite ones; ±π otherwise), a random unit quaternion for a floating
 /// base.
 VectorX randomConfiguration(const Model& model, std::mt19937& rng);
