@@ -1,9 +1,12 @@
 #include "app/dynamics_command.hpp"
 
+#include <optional>
+
 #include "core/aba.hpp"
 #include "core/crba.hpp"
 #include "core/data.hpp"
 #include "core/error.hpp"
+#include "core/floating_base.hpp"
 #include "core/jacobian.hpp"
 #include "core/kinematics.hpp"
 #include "core/operational_space.hpp"
@@ -52,7 +55,7 @@ json toJson(const MatrixX& m) {
 }  // namespace
 
 json dynamicsReport(const Model& model, const std::string& frameName, const json& states,
-                    const std::string& statesFile) {
+                    const std::string& statesFile, bool generalized) {
   const int frame =
       frameName.empty() ? static_cast<int>(model.frames.size()) - 1 : model.frameIndex(frameName);
   if (frame < 0) {
@@ -64,6 +67,14 @@ json dynamicsReport(const Model& model, const std::string& frameName, const json
   if (!states.is_object() || !states.contains("states") || !states.at("states").is_array()) {
     throw LoadError(statesFile, 0, "", "expected an object {\"states\": [...]}");
   }
+  if (generalized && !model.hasFloatingBase()) {
+    throw LoadError(model.sourceFile, 0, "--generalized",
+                    "the generalized Jacobian needs a floating base, and the robot has none",
+                    "add --floating-base, or use a URDF whose root joint is floating");
+  }
+  std::optional<FloatingBase> floating;
+  if (generalized) floating.emplace(model);
+  Matrix6X Jstar(6, generalized ? model.nv - 6 : 0);
   Data data(model);
   OperationalSpace pose(model, frame, TaskType::Pose);
   OperationalSpace position(model, frame, TaskType::Position);
@@ -95,6 +106,13 @@ json dynamicsReport(const Model& model, const std::string& frameName, const json
     r["Lambda3"] = toJson(position.Lambda);
     r["singular_directions6"] = pose.singularDirections;
     r["singular_directions3"] = position.singularDirections;
+    if (generalized) {
+      // data.M is crba's at this q: J*_m = J_m − J_b H_b⁻¹ H_bm, H* (abiko (5, 7)).
+      computeGeneralizedBaseJacobian(model, data, *floating);
+      computeGeneralizedFrameJacobian(model, data, *floating, frame, Jstar);
+      r["Jstar"] = toJson(Jstar);
+      r["Hstar"] = toJson(computeGeneralizedInertia(model, data, *floating));
+    }
     results.push_back(std::move(r));
   }
   return {{"robot", model.name}, {"frame", model.frames[frame].name}, {"results", results}};

@@ -32,13 +32,13 @@ nlohmann::json readJsonFile(const std::string& path) {
 }
 
 int runDynamics(const std::string& urdf, const std::string& statesFile, const std::string& frame,
-                const std::string& out, bool floating) {
+                const std::string& out, bool floating, bool generalized) {
   cosmos::UrdfOptions options;
   options.floatingBase = floating;
   const cosmos::Model model = cosmos::loadUrdf(urdf, options);
   for (const std::string& w : model.warnings) std::cerr << "warning: " << w << "\n";
   const nlohmann::json report =
-      cosmos::dynamicsReport(model, frame, readJsonFile(statesFile), statesFile);
+      cosmos::dynamicsReport(model, frame, readJsonFile(statesFile), statesFile, generalized);
   const std::string text = cosmos::jsonText(report, 2) + "\n";
   if (out.empty()) {
     std::cout << text;
@@ -136,6 +136,9 @@ int main(int argc, char** argv) {
   dynamics->add_option("--frame", frame, "Operational frame (default: the last link frame)");
   dynamics->add_option("--out", out, "Write the report here instead of standard output");
   dynamics->add_flag("--floating-base", floating, "Add a free-flying base at the root link");
+  bool generalized = false;
+  dynamics->add_flag("--generalized", generalized,
+                     "Add the generalized Jacobian Jstar and inertia Hstar (floating base)");
 
   cosmos::CompareOptions compareOptions;
   compareOptions.robot = std::string(COSMOS_WORLDS_DIR) + "/robots/panda.urdf";
@@ -320,7 +323,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    if (*dynamics) return runDynamics(urdf, states, frame, out, floating);
+    if (*dynamics) return runDynamics(urdf, states, frame, out, floating, generalized);
     if (*validate) return runValidate(validateFiles);
     if (*run) {
       if (*seedOption) runArgs.seed = runSeed;

@@ -1,6 +1,7 @@
 // `cosmos dynamics` end to end: the executable run on files, as a user would.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -112,6 +113,57 @@ TEST_F(DynamicsCommand, FloatingBaseRobot) {
   ASSERT_EQ(r.exitCode, 0) << r.out;
   const nlohmann::json report = nlohmann::json::parse(r.out);
   EXPECT_EQ(report["results"][0]["M"].size(), 24u);
+}
+
+Eigen::MatrixXd matrixOf(const nlohmann::json& rows) {
+  Eigen::MatrixXd m(rows.size(), rows[0].size());
+  for (Eigen::Index r = 0; r < m.rows(); ++r)
+    for (Eigen::Index c = 0; c < m.cols(); ++c) m(r, c) = rows[r][c].get<double>();
+  return m;
+}
+
+TEST_F(DynamicsCommand, GeneralizedJacobianAndInertiaOfAFloatingBase) {
+  // Jstar = J_m − J_b H_b⁻¹ H_bm and Hstar = H_m − H_bmᵀ H_b⁻¹ H_bm from the file's own J and M
+  // (abiko (5, 7)), to the printed round-trip precision.
+  std::string q = "[0.1, 0.2, 0.3, 0.9, 0.1, -0.3, 0.2";
+  for (int k = 0; k < 18; ++k) q += ", " + std::to_string(0.05 * k - 0.4);
+  const std::string states = write("s.json", R"({"states": [{"q": )" + q + "]}]}");
+  const Result r = run(std::string(COSMOS_ROBOTS_DIR) + "/space_robot.urdf --states " + states +
+                       " --frame right_hand --generalized");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  const nlohmann::json report = nlohmann::json::parse(r.out);
+  const nlohmann::json& res = report["results"][0];
+  const Eigen::MatrixXd J = matrixOf(res["J"]), M = matrixOf(res["M"]);
+  const Eigen::MatrixXd Jstar = matrixOf(res["Jstar"]), Hstar = matrixOf(res["Hstar"]);
+  ASSERT_EQ(Jstar.rows(), 6);
+  ASSERT_EQ(Jstar.cols(), 18);
+  ASSERT_EQ(Hstar.rows(), 18);
+  ASSERT_EQ(Hstar.cols(), 18);
+  const Eigen::MatrixXd HbInvHbm = M.topLeftCorner(6, 6).llt().solve(M.topRightCorner(6, 18));
+  EXPECT_LT((Jstar - (J.rightCols(18) - J.leftCols(6) * HbInvHbm)).cwiseAbs().maxCoeff(), 1e-12);
+  const Eigen::MatrixXd expected =
+      M.bottomRightCorner(18, 18) - M.topRightCorner(6, 18).transpose() * HbInvHbm;
+  EXPECT_LT((Hstar - expected).norm(), 1e-12 * expected.norm());
+}
+
+TEST_F(DynamicsCommand, GeneralizedNeedsAFloatingBase) {
+  const std::string states = write("s.json", R"({"states": [{"q": [0, 0, 0, 0, 0, 0]}]})");
+  const Result r = run(puma + " --states " + states + " --generalized");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.out.find("puma560.urdf: --generalized: the generalized Jacobian needs a floating "
+                       "base, and the robot has none (hint: add --floating-base"),
+            std::string::npos)
+      << r.out;
+  // The Panda with an added free-flying base: 6 × 7 and 7 × 7.
+  const std::string panda = std::string(COSMOS_ROBOTS_DIR) + "/panda.urdf";
+  const std::string floating =
+      write("f.json", R"({"states": [{"q": [0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}]})");
+  const Result ok = run(panda + " --states " + floating + " --floating-base --generalized");
+  ASSERT_EQ(ok.exitCode, 0) << ok.out;
+  const nlohmann::json report = nlohmann::json::parse(ok.out);
+  EXPECT_EQ(report["results"][0]["Jstar"].size(), 6u);
+  EXPECT_EQ(report["results"][0]["Jstar"][0].size(), 7u);
+  EXPECT_EQ(report["results"][0]["Hstar"].size(), 7u);
 }
 
 }  // namespace

@@ -4,7 +4,9 @@
 // - "chain": one serial arm of n bodies on a fixed base;
 // - "two_arms": two arms of n/2 bodies on a free-floating base (the space robot's shape).
 // and p = 1, 2, 3 points: the last body's tool pose; the other arm's (or the chain's middle) last
-// body position; a body half-way up the first arm (the chain's quarter) position.
+// body position; a body half-way up the first arm (the chain's quarter) position. And the 24-DOF
+// space robot (worlds/robots/space_robot.urdf, zero gravity, free-floating) with the three points
+// of abiko §VII: right hand pose, head orientation, base orientation.
 // Paths, each from (q, v) to Λ, μ, p of the stack:
 // - recursive: computeOperationalPointsRecursive;
 // - direct: computeDynamicCoefficients (kinematics, Jacobians, M⁻¹, C q̇ + g) then
@@ -20,6 +22,7 @@
 #include <vector>
 
 #include "core/operational_points_recursive.hpp"
+#include "core/urdf.hpp"
 #include "test_models.hpp"
 
 namespace {
@@ -28,7 +31,7 @@ using namespace cosmos;
 
 constexpr int kStates = 64;  // a power of two: the state index wraps with a mask
 
-enum class Shape { Chain, TwoArms };
+enum class Shape { Chain, TwoArms, SpaceRobot };
 enum class Path { Recursive, Direct, Minv };
 
 struct Setup {
@@ -45,12 +48,22 @@ struct Setup {
     }
   }
   static Model make(Shape shape, int n) {
+    if (shape == Shape::SpaceRobot) {
+      Model model = loadUrdf(std::string(COSMOS_ROBOTS_DIR) + "/space_robot.urdf");
+      model.gravity.setZero();
+      return model;
+    }
     std::mt19937 rng(17);
     return shape == Shape::Chain ? test::randomArms(rng, 1, n, false)
                                  : test::randomArms(rng, 2, n / 2, true);
   }
   // Frames are named by body ("link<index>"); the floating base is body 1.
   std::vector<OperationalPoint> points(Shape shape, int n, int p) const {
+    if (shape == Shape::SpaceRobot) {
+      return {{model.frameIndex("right_hand"), TaskType::Pose},
+              {model.frameIndex("head"), TaskType::Orientation},
+              {model.frameIndex("base"), TaskType::Orientation}};
+    }
     const auto body = [&](int index) { return model.frameIndex("link" + std::to_string(index)); };
     const int root = shape == Shape::Chain ? 0 : 1;
     const int arm = n / 2;  // the last body of arm 1, or the middle of the chain
