@@ -7,9 +7,9 @@ namespace cosmos {
 
 OperationalPointsRecursion::OperationalPointsRecursion(const Model& model,
                                                        const OperationalPoints& ops)
-    : P(model.nbodies, Matrix6::Zero()),
-      Omega(model.nbodies, Matrix6::Zero()),
+    : Omega(model.nbodies, Matrix6::Zero()),
       G(ops.points.size(), Matrix6::Zero()),
+      aGravity(model.nbodies, Motion::Zero()),
       zero(VectorX::Zero(model.nv)),
       Jb(ops.m, 6),
       HbInvJbt(6, ops.m) {}
@@ -18,19 +18,50 @@ namespace {
 int taskRows(TaskType type) { return type == TaskType::Pose ? 6 : 3; }
 int firstTaskRow(TaskType type) { return type == TaskType::Orientation ? 3 : 0; }
 
-// Step 2 at body i (abiko (36)): P_i and Λ_i,i from the articulated-body terms the ABA left in
-// data.
+// [[A, B], [C, D]] → [[D, C], [B, A]]: a motion transform is the force transform of the other
+// order, so the congruence X Λ Xᵀ of a motion-space matrix is expressInertiaMatrixIn's, swapped.
+Matrix6 swapLinearAngular(const Matrix6& M) {
+  Matrix6 out;
+  out << M.bottomRightCorner<3, 3>(), M.bottomLeftCorner<3, 3>(), M.topRightCorner<3, 3>(),
+      M.topLeftCorner<3, 3>();
+  return out;
+}
+
+// Step 2 at body i (abiko (36)): Λ_i,i = S D⁻¹ Sᵀ + L Y Lᵀ with Y = X_i,λ Λ_λ,λ X_i,λᵀ and
+// L = E − S D⁻¹ Uᵀ, from the articulated-body terms the ABA left in data. For one DOF, with
+// w = Y U: L Y Lᵀ = Y − D⁻¹ (S wᵀ + w Sᵀ) + D⁻² (Uᵀ w) S Sᵀ.
 template <int NV>
 void outwardStep(const Model& model, const Data& data, OperationalPointsRecursion& rec, int i) {
   const int iv = model.idxV[i];
   const Eigen::Matrix<double, 6, NV> S = motionSubspace<NV>(model, i);
+  const Eigen::Matrix<double, 6, NV> U = data.U.middleCols<NV>(iv);
   const Eigen::Matrix<double, NV, NV> Dinv = data.Dinv.block<NV, NV>(iv, iv);
-  const Eigen::Matrix<double, 6, NV> SDinv = S * Dinv;
-  Matrix6 Lt = Matrix6::Identity();
-  Lt.noalias() -= SDinv * data.U.middleCols<NV>(iv).transpose();
-  rec.P[i].noalias() = Lt * data.liMi[i].inverse().motionMatrix();
-  rec.Omega[i].noalias() = SDinv * S.transpose();
-  rec.Omega[i].noalias() += rec.P[i] * rec.Omega[model.parent[i]] * rec.P[i].transpose();
+  const Matrix6 Y = swapLinearAngular(expressInertiaMatrixIn(
+      data.liMi[i].inverse(), swapLinearAngular(rec.Omega[model.parent[i]])));
+  Matrix6& Omega = rec.Omega[i];
+  if constexpr (NV == 1) {
+    const double d = Dinv(0, 0);
+    const Motion w = Y * U;
+    Omega = Y;
+    Omega.noalias() -= d * (S * w.transpose() + w * S.transpose());
+    Omega.noalias() += (d * d * U.col(0).dot(w) + d) * (S * S.transpose());
+  } else {
+    Matrix6 L = Matrix6::Identity();
+    L.noalias() -= S * Dinv * U.transpose();
+    Omega.noalias() = S * Dinv * S.transpose();
+    Omega.noalias() += L * Y * L.transpose();
+  }
+}
+
+// T ← T L_k X_k,λ(k), one step of T_i = P_i P_λ(i) ⋯ (abiko (37)): T L = T − (T S) D⁻¹ Uᵀ, and
+// the rows of (T L) X are those of T L moved as forces by X_k,λᵀ = X*_λ,k.
+template <int NV>
+void propagateUp(const Model& model, const Data& data, int k, Matrix6& T) {
+  const int iv = model.idxV[k];
+  const Eigen::Matrix<double, 6, NV> S = motionSubspace<NV>(model, k);
+  const Eigen::Matrix<double, 6, NV> TSDinv = T * S * data.Dinv.block<NV, NV>(iv, iv);
+  T.noalias() -= TSDinv * data.U.middleCols<NV>(iv).transpose();
+  for (int r = 0; r < 6; ++r) T.row(r) = data.liMi[k].actForce(T.row(r).transpose()).transpose();
 }
 
 // The world-aligned classical acceleration of a frame origin from its body's spatial velocity v
@@ -44,41 +75,55 @@ Motion frameAcceleration(const SE3& oMi, const Vector3& r, const Motion& v, cons
   return out;
 }
 
-// The points' accelerations from data.v and data.aGravity (ABA with zero torque), gravity added
-// back: aGravity holds a − X a_g with a_g = [g; 0], which is −g at every point.
+// The points' accelerations from body velocities v (nullptr: at rest) and accelerations aGravity
+// with gravity folded in (a − X a_g, a_g = [g; 0], as the ABA leaves them), gravity added back:
+// the folded-in term is −g at every point.
 template <typename Out>
 void pointAccelerations(const Model& model, const Data& data, const OperationalPoints& ops,
+                        const std::vector<Motion>* v, const std::vector<Motion>& aGravity,
                         Out& out) {
   for (std::size_t k = 0; k < ops.points.size(); ++k) {
     const Frame& F = model.frames[ops.points[k].frame];
-    Motion acc =
-        frameAcceleration(data.oMi[F.body], F.placement.p, data.v[F.body], data.aGravity[F.body]);
+    const Motion vBody = v != nullptr ? (*v)[F.body] : Motion::Zero();
+    Motion acc = frameAcceleration(data.oMi[F.body], F.placement.p, vBody, aGravity[F.body]);
     acc.head<3>() += model.gravity;
     const TaskType type = ops.points[k].type;
     out.segment(ops.firstRow[k], taskRows(type)) = acc.segment(firstTaskRow(type), taskRows(type));
   }
+}
+
+// The ABA's outward pass at rest under zero torque, a_0 = −[g; 0]: u = 0, so
+// a_i = a' − S D⁻¹ Uᵀ a' with a' = X_i,λ a_λ (abiko (40) with c_i = 0 and p^A = 0). It reuses the
+// articulated-body terms in data instead of a second full ABA.
+template <int NV>
+void gravityStep(const Model& model, const Data& data, std::vector<Motion>& a, int i) {
+  const int iv = model.idxV[i];
+  const Motion ai = data.liMi[i].actInvMotion(a[model.parent[i]]);
+  const Eigen::Matrix<double, NV, 1> qdd =
+      -(data.Dinv.block<NV, NV>(iv, iv) * (data.U.middleCols<NV>(iv).transpose() * ai));
+  a[i] = ai + motionSubspace<NV>(model, i) * qdd;
 }
 }  // namespace
 
 bool computeOperationalPointsRecursive(const Model& model, Data& data, const VectorX& q,
                                        const VectorX& v, OperationalPoints& ops,
                                        OperationalPointsRecursion& rec) {
-  // Steps 1 and 5: zero-torque articulated-body passes, gravity alone then velocity and gravity.
-  // Both leave the same articulated-body inertias (they do not depend on velocity).
-  const bool gravity = !model.gravity.isZero(0.0);
-  data.oMi[0] = SE3{};
-  if (gravity) {
-    aba(model, data, q, rec.zero, rec.zero);
-    for (int i = 1; i < model.nbodies; ++i) data.oMi[i] = data.oMi[model.parent[i]] * data.liMi[i];
-    pointAccelerations(model, data, ops, ops.biasGravity);
-  } else {
-    ops.biasGravity.setZero();
-  }
+  // Steps 1 and 5: the zero-torque articulated-body algorithm (velocity and gravity), then its
+  // outward pass alone at rest for the gravity part (the articulated-body terms do not depend on
+  // velocity or gravity).
   aba(model, data, q, v, rec.zero);
-  if (!gravity) {
-    for (int i = 1; i < model.nbodies; ++i) data.oMi[i] = data.oMi[model.parent[i]] * data.liMi[i];
+  data.oMi[0] = SE3{};
+  for (int i = 1; i < model.nbodies; ++i) data.oMi[i] = data.oMi[model.parent[i]] * data.liMi[i];
+  pointAccelerations(model, data, ops, &data.v, data.aGravity, ops.biasVelocity);
+  rec.aGravity[0] << -model.gravity, Vector3::Zero();
+  for (int i = 1; i < model.nbodies; ++i) {
+    if (model.nvJoint[i] == 1) {
+      gravityStep<1>(model, data, rec.aGravity, i);
+    } else {
+      gravityStep<6>(model, data, rec.aGravity, i);
+    }
   }
-  pointAccelerations(model, data, ops, ops.biasVelocity);
+  pointAccelerations(model, data, ops, nullptr, rec.aGravity, ops.biasGravity);
   ops.biasVelocity -= ops.biasGravity;
 
   // Step 2: Λ_i,i outward from Λ_0,0 = 0.
@@ -111,10 +156,18 @@ bool computeOperationalPointsRecursive(const Model& model, Data& data, const Vec
       // Up to the deepest common ancestor: a parent's index is below its children's.
       while (i != j) {
         if (i > j) {
-          Ti = Ti * rec.P[i];
+          if (model.nvJoint[i] == 1) {
+            propagateUp<1>(model, data, i, Ti);
+          } else {
+            propagateUp<6>(model, data, i, Ti);
+          }
           i = model.parent[i];
         } else {
-          Tj = Tj * rec.P[j];
+          if (model.nvJoint[j] == 1) {
+            propagateUp<1>(model, data, j, Tj);
+          } else {
+            propagateUp<6>(model, data, j, Tj);
+          }
           j = model.parent[j];
         }
       }

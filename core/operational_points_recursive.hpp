@@ -8,15 +8,16 @@
 // 2. Outward (abiko (36)): the inverse inertia a body sees for a force applied to it,
 //    Λ_i,i = S_i D_i⁻¹ S_iᵀ + P_i Λ_h,h P_iᵀ with P_i = (E − S_i D_i⁻¹ U_iᵀ) X_i,h = ^hLᵀ of the
 //    paper, h = λ(i); Λ_0,0 = 0 at the fixed root, so that a floating base (S = E) starts at
-//    Λ_1,1 = (I^A_1)⁻¹ as in the paper.
+//    Λ_1,1 = (I^A_1)⁻¹ as in the paper. P_i is never formed: the congruence and the rank-NV
+//    projection are applied in turn.
 // 3. Cross-coupling (abiko (37)): for points on bodies i and j with deepest common ancestor c,
 //    Λ_i,j = T_i Λ_c,c T_jᵀ with T_i = P_i P_λ(i) ⋯ (the product down from c to i).
 // 4. (abiko (38)) Γ_e⁻¹ blocks G_i Λ_i,j G_jᵀ, with G the map from a body's spatial acceleration
 //    to the world-aligned acceleration of the point's frame origin.
 // 5. Bias (abiko (40-42)): the outward pass of the articulated-body algorithm under zero torque
 //    gives every body's spatial acceleration a_i; the point's classical acceleration is
-//    G a_i + [ω × v; 0], split into its gravity part (a pass at zero velocity, skipped in zero
-//    gravity) and its velocity part.
+//    G a_i + [ω × v; 0], split into its gravity part (the outward pass alone, at rest) and its
+//    velocity part.
 // A free-floating base subtracts J_b H_b⁻¹ J_bᵀ (abiko §VI.C, with H_b = I^C_0 from
 // core/floating_base.hpp); Λ, μ, p follow as in core/operational_points.hpp. Serial arms are the
 // special case of one branch; the inverted-chain recursion of abiko §VI.A for a single serial arm
@@ -33,10 +34,10 @@ namespace cosmos {
 struct OperationalPointsRecursion {
   OperationalPointsRecursion(const Model& model, const OperationalPoints& ops);
 
-  std::vector<Matrix6> P;      ///< per body: P_i = (E − S D⁻¹ Uᵀ) X_i,λ(i)
   std::vector<Matrix6> Omega;  ///< per body: Λ_i,i, body frame [1/kg, 1/(kg·m²)]
   std::vector<Matrix6> G;  ///< per point: body spatial acceleration → frame-origin acceleration
-  VectorX zero;            ///< size nv: zero torque and zero velocity
+  std::vector<Motion> aGravity;  ///< per body: acceleration at rest, gravity folded in
+  VectorX zero;                  ///< size nv: zero torque
   Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxStackedTaskRows, 6> Jb;  ///< m×6: J_b stacked
   Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxStackedTaskRows> HbInvJbt;  ///< H_b⁻¹ J_bᵀ
 };

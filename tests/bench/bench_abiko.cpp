@@ -114,12 +114,15 @@ void sizes(benchmark::internal::Benchmark* b) {
   }
 }
 
-BENCHMARK_CAPTURE(run, chain / recursive, Shape::Chain, Path::Recursive)->Apply(sizes);
-BENCHMARK_CAPTURE(run, chain / direct, Shape::Chain, Path::Direct)->Apply(sizes);
-BENCHMARK_CAPTURE(run, chain / minv, Shape::Chain, Path::Minv)->Apply(sizes);
-BENCHMARK_CAPTURE(run, two_arms / recursive, Shape::TwoArms, Path::Recursive)->Apply(sizes);
-BENCHMARK_CAPTURE(run, two_arms / direct, Shape::TwoArms, Path::Direct)->Apply(sizes);
-BENCHMARK_CAPTURE(run, two_arms / minv, Shape::TwoArms, Path::Minv)->Apply(sizes);
+BENCHMARK_CAPTURE(run, chain_recursive, Shape::Chain, Path::Recursive)->Apply(sizes);
+BENCHMARK_CAPTURE(run, chain_direct, Shape::Chain, Path::Direct)->Apply(sizes);
+BENCHMARK_CAPTURE(run, chain_minv, Shape::Chain, Path::Minv)->Apply(sizes);
+BENCHMARK_CAPTURE(run, two_arms_recursive, Shape::TwoArms, Path::Recursive)->Apply(sizes);
+BENCHMARK_CAPTURE(run, two_arms_direct, Shape::TwoArms, Path::Direct)->Apply(sizes);
+BENCHMARK_CAPTURE(run, two_arms_minv, Shape::TwoArms, Path::Minv)->Apply(sizes);
+BENCHMARK_CAPTURE(run, space_robot_recursive, Shape::SpaceRobot, Path::Recursive)->Args({18, 3});
+BENCHMARK_CAPTURE(run, space_robot_direct, Shape::SpaceRobot, Path::Direct)->Args({18, 3});
+BENCHMARK_CAPTURE(run, space_robot_minv, Shape::SpaceRobot, Path::Minv)->Args({18, 3});
 
 }  // namespace
 
