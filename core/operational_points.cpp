@@ -9,8 +9,6 @@
 namespace cosmos {
 
 namespace {
-int taskRows(TaskType type) { return type == TaskType::Pose ? 6 : 3; }
-int firstTaskRow(TaskType type) { return type == TaskType::Orientation ? 3 : 0; }
 
 int stackedRows(const Model& model, const std::vector<OperationalPoint>& points, BaseMode base) {
   if (points.empty()) throw std::invalid_argument("OperationalPoints: no operational point");

@@ -32,6 +32,11 @@ enum class BaseMode {
   FreeFloating,  ///< floating joint unactuated: torques on the n = nv − 6 joints only
 };
 
+/// Rows of a task type: 6 for a pose, 3 otherwise.
+inline int taskRows(TaskType type) { return type == TaskType::Pose ? 6 : 3; }
+/// Its first row in a frame's [linear; angular] rows: 3 for an orientation, 0 otherwise.
+inline int firstTaskRow(TaskType type) { return type == TaskType::Orientation ? 3 : 0; }
+
 /// One operational point: a frame's origin and which of its rows are commanded.
 struct OperationalPoint {
   int frame = 0;

@@ -15,8 +15,6 @@ OperationalPointsRecursion::OperationalPointsRecursion(const Model& model,
       HbInvJbt(6, ops.m) {}
 
 namespace {
-int taskRows(TaskType type) { return type == TaskType::Pose ? 6 : 3; }
-int firstTaskRow(TaskType type) { return type == TaskType::Orientation ? 3 : 0; }
 
 // [[A, B], [C, D]] → [[D, C], [B, A]]: a motion transform is the force transform of the other
 // order, so the congruence X Λ Xᵀ of a motion-space matrix is expressInertiaMatrixIn's, swapped.
