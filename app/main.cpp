@@ -60,14 +60,15 @@ void setArmature(cosmos::Model& model, const std::string& spec) {
 }
 
 int runDynamics(const std::string& urdf, const std::string& statesFile, const std::string& frame,
-                const std::string& out, bool floating, const std::string& armature) {
+                const std::string& out, bool floating, bool generalized,
+                const std::string& armature) {
   cosmos::UrdfOptions options;
   options.floatingBase = floating;
   cosmos::Model model = cosmos::loadUrdf(urdf, options);
   setArmature(model, armature);
   for (const std::string& w : model.warnings) std::cerr << "warning: " << w << "\n";
   const nlohmann::json report =
-      cosmos::dynamicsReport(model, frame, readJsonFile(statesFile), statesFile);
+      cosmos::dynamicsReport(model, frame, readJsonFile(statesFile), statesFile, generalized);
   const std::string text = cosmos::jsonText(report, 2) + "\n";
   if (out.empty()) {
     std::cout << text;
@@ -168,6 +169,9 @@ int main(int argc, char** argv) {
   dynamics->add_option("--frame", frame, "Operational frame (default: the last link frame)");
   dynamics->add_option("--out", out, "Write the report here instead of standard output");
   dynamics->add_flag("--floating-base", floating, "Add a free-flying base at the root link");
+  bool generalized = false;
+  dynamics->add_flag("--generalized", generalized,
+                     "Add the generalized Jacobian Jstar and inertia Hstar (floating base)");
   const std::string armatureHelp =
       "Reflected rotor inertia per joint: a preset (puma560) or a JSON list file [kg·m²]";
   dynamics->add_option("--armature", armature, armatureHelp);
@@ -390,7 +394,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    if (*dynamics) return runDynamics(urdf, states, frame, out, floating, armature);
+    if (*dynamics) return runDynamics(urdf, states, frame, out, floating, generalized, armature);
     if (*identify) {
       if (identifyOptions.data.empty() && identifyOptions.excite <= 0.0) {
         throw cosmos::LoadError("", 0, "identify", "give --data LOG.csv or --excite SECONDS");

@@ -27,15 +27,17 @@ OperationalSpace::OperationalSpace(const Model& model, int frameIndex, TaskType 
       MinvJt(MatrixX::Zero(model.nv, m)),
       inverse(m, opts) {}
 
-TaskMatrixInverse::TaskMatrixInverse(int m, const OperationalSpaceOptions& options)
+template <typename Mat>
+BasicTaskMatrixInverse<Mat>::BasicTaskMatrixInverse(int m, const OperationalSpaceOptions& options)
     : m_(m),
       options_(options),
-      scale_(TaskVector::Zero(m)),
-      weight_(TaskVector::Zero(m)),
-      fill_(TaskVector::Zero(m)),
-      G_(TaskMatrix::Zero(m, m)),
-      scaled_(TaskMatrix::Zero(m, m)),
-      inner_(TaskMatrix::Zero(m, m)),
+      scale_(Vec::Zero(m)),
+      weight_(Vec::Zero(m)),
+      fill_(Vec::Zero(m)),
+      G_(Mat::Zero(m, m)),
+      scaled_(Mat::Zero(m, m)),
+      inner_(Mat::Zero(m, m)),
+      product_(Mat::Zero(m, m)),
       eigen_(m),
       llt_(m) {}
 
@@ -59,15 +61,17 @@ double directionWeight(double sigma, double lo, double hi) {
 
 }  // namespace
 
-void TaskMatrixInverse::scale(const TaskMatrix& X, TaskMatrix& S) const {
+template <typename Mat>
+void BasicTaskMatrixInverse<Mat>::scale(const Mat& X, Mat& S) const {
   S = scale_.asDiagonal() * X * scale_.asDiagonal();
   for (int r = 0; r < m_; ++r) {
     if (scale_[r] == 0.0) S(r, r) = 1.0;
   }
 }
 
-int TaskMatrixInverse::compute(const Eigen::Ref<const MatrixX>& J, const TaskMatrix& A,
-                               TaskMatrix& inverse) {
+template <typename Mat>
+int BasicTaskMatrixInverse<Mat>::compute(const Eigen::Ref<const MatrixX>& J, const Mat& A,
+                                         Mat& inverse) {
   const int m = m_;
   const double lo = options_.singularLow, hi = options_.singularHigh;
   G_.noalias() = J * J.transpose();
@@ -82,14 +86,13 @@ int TaskMatrixInverse::compute(const Eigen::Ref<const MatrixX>& J, const TaskMat
   llt_.compute(G_);
   if (llt_.info() == Eigen::Success) {
     // σ_min² = λ_min(Ĵ Ĵᵀ) ≥ 1 / trace((Ĵ Ĵᵀ)⁻¹): if that bound clears σ_hi², every w is 1.
-    const double lowerBound = 1.0 / llt_.solve(TaskMatrix::Identity(m, m)).trace();
+    const double lowerBound = 1.0 / llt_.solve(Mat::Identity(m, m)).trace();
     if (lowerBound >= hi * hi) {
       scale(A, scaled_);
       llt_.compute(scaled_);
       if (llt_.info() == Eigen::Success) {
         minSingularValue_ = unmoved > 0 ? 0.0 : std::sqrt(lowerBound);
-        inverse =
-            scale_.asDiagonal() * llt_.solve(TaskMatrix::Identity(m, m)) * scale_.asDiagonal();
+        inverse = scale_.asDiagonal() * llt_.solve(Mat::Identity(m, m)) * scale_.asDiagonal();
         return unmoved;
       }
     }
@@ -100,7 +103,8 @@ int TaskMatrixInverse::compute(const Eigen::Ref<const MatrixX>& J, const TaskMat
   const auto& U = eigen_.eigenvectors();
   minSingularValue_ = unmoved > 0 ? 0.0 : std::sqrt(std::max(sigma2[0], 0.0));
   scale(A, scaled_);
-  inner_.noalias() = U.transpose() * scaled_ * U;  // B
+  product_.noalias() = U.transpose() * scaled_;
+  inner_.noalias() = product_ * U;  // B
   int singular = unmoved;
   for (int k = 0; k < m; ++k) {
     const double s = std::sqrt(std::max(sigma2[k], 0.0));
@@ -114,11 +118,18 @@ int TaskMatrixInverse::compute(const Eigen::Ref<const MatrixX>& J, const TaskMat
   inner_ = weight_.asDiagonal() * inner_ * weight_.asDiagonal();
   inner_.diagonal() += fill_;
   llt_.compute(inner_);
-  scaled_ = llt_.solve(TaskMatrix::Identity(m, m));
-  inner_.noalias() = U * weight_.asDiagonal() * scaled_ * weight_.asDiagonal() * U.transpose();
+  scaled_ = llt_.solve(Mat::Identity(m, m));
+  // U W (…)⁻¹ W Uᵀ, one product at a time so that no temporary is allocated.
+  product_.noalias() = U * weight_.asDiagonal();
+  inner_.noalias() = product_ * scaled_;
+  product_.noalias() = inner_ * weight_.asDiagonal();
+  inner_.noalias() = product_ * U.transpose();
   inverse = scale_.asDiagonal() * inner_ * scale_.asDiagonal();
   return singular;
 }
+
+template class BasicTaskMatrixInverse<TaskMatrix>;
+template class BasicTaskMatrixInverse<StackedTaskMatrix>;
 
 bool computeOperationalSpace(const Model& model, const Data& data, OperationalSpace& os) {
   frameJacobian(model, data, os.frame, os.J6);

@@ -43,16 +43,26 @@ struct OperationalSpaceOptions {
 
 using TaskMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+/// Several operational points stacked (core/operational_points.hpp): at most 36 rows, six poses.
+/// A bounded size keeps every temporary, the eigen-solver's included, off the heap.
+constexpr int kMaxStackedTaskRows = 36;
+using StackedTaskMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0,
+                                        kMaxStackedTaskRows, kMaxStackedTaskRows>;
+using StackedTaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStackedTaskRows, 1>;
 
-/// Inverse of A = J W Jᵀ (m ≤ 6 rows, W symmetric positive definite) with the treatment of the
-/// kinematically singular directions of J described above: Λ = (J M⁻¹ Jᵀ)⁻¹ (W = M⁻¹) and
-/// (J Jᵀ)⁻¹ in pseudo-inverses (W = I). Scratch is sized once; compute() allocates nothing.
-class TaskMatrixInverse {
+/// Inverse of A = J W Jᵀ (W symmetric positive definite) with the treatment of the kinematically
+/// singular directions of J described above: Λ = (J M⁻¹ Jᵀ)⁻¹ (W = M⁻¹) and (J Jᵀ)⁻¹ in
+/// pseudo-inverses (W = I). Mat is TaskMatrix (one operational point, m ≤ 6) or StackedTaskMatrix
+/// (several). Scratch is sized once; compute() allocates nothing.
+template <typename Mat>
+class BasicTaskMatrixInverse {
  public:
-  explicit TaskMatrixInverse(int m, const OperationalSpaceOptions& options = {});
+  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, Mat::MaxRowsAtCompileTime, 1>;
+
+  explicit BasicTaskMatrixInverse(int m, const OperationalSpaceOptions& options = {});
   /// inverse = D⁻¹ Λ̂ D⁻¹ with Λ̂ the weighted inverse above of Â = D⁻¹ A D⁻¹. Returns the number
   /// of directions with w < 1 (including rows of J that are zero: nothing moves them).
-  int compute(const Eigen::Ref<const MatrixX>& J, const TaskMatrix& A, TaskMatrix& inverse);
+  int compute(const Eigen::Ref<const MatrixX>& J, const Mat& A, Mat& inverse);
   /// Smallest singular value of Ĵ at the last compute() (a lower bound when nothing was singular).
   double minSingularValue() const { return minSingularValue_; }
   const OperationalSpaceOptions& options() const { return options_; }
@@ -60,16 +70,20 @@ class TaskMatrixInverse {
  private:
   /// S = D⁻¹ X D⁻¹, with a unit diagonal on the rows J does not move (so S stays factorable; the
   /// scale zeroes them again in the result).
-  void scale(const TaskMatrix& X, TaskMatrix& S) const;
+  void scale(const Mat& X, Mat& S) const;
 
   int m_;
   OperationalSpaceOptions options_;
-  TaskVector scale_, weight_, fill_;
-  TaskMatrix G_, scaled_, inner_;
-  Eigen::SelfAdjointEigenSolver<TaskMatrix> eigen_;
-  Eigen::LLT<TaskMatrix> llt_;
+  Vec scale_, weight_, fill_;
+  Mat G_, scaled_, inner_, product_;
+  Eigen::SelfAdjointEigenSolver<Mat> eigen_;
+  Eigen::LLT<Mat> llt_;
   double minSingularValue_ = 0.0;
 };
+
+using TaskMatrixInverse = BasicTaskMatrixInverse<TaskMatrix>;
+extern template class BasicTaskMatrixInverse<TaskMatrix>;
+extern template class BasicTaskMatrixInverse<StackedTaskMatrix>;
 
 /// The task definition and every operational-space quantity of one operational point, sized once.
 struct OperationalSpace {

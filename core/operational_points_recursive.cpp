@@ -1,0 +1,206 @@
+#include "core/operational_points_recursive.hpp"
+
+#include "core/aba.hpp"
+#include "core/jacobian.hpp"
+#include "core/joint.hpp"
+
+namespace cosmos {
+
+OperationalPointsRecursion::OperationalPointsRecursion(const Model& model,
+                                                       const OperationalPoints& ops)
+    : Omega(model.nbodies, Matrix6::Zero()),
+      G(ops.points.size(), Matrix6::Zero()),
+      aGravity(model.nbodies, Motion::Zero()),
+      zero(VectorX::Zero(model.nv)),
+      Jb(ops.m, 6),
+      HbInvJbt(6, ops.m) {}
+
+namespace {
+
+// [[A, B], [C, D]] → [[D, C], [B, A]]: a motion transform is the force transform of the other
+// order, so the congruence X Λ Xᵀ of a motion-space matrix is expressInertiaMatrixIn's, swapped.
+Matrix6 swapLinearAngular(const Matrix6& M) {
+  Matrix6 out;
+  out << M.bottomRightCorner<3, 3>(), M.bottomLeftCorner<3, 3>(), M.topRightCorner<3, 3>(),
+      M.topLeftCorner<3, 3>();
+  return out;
+}
+
+// Step 2 at body i (abiko (36)): Λ_i,i = S D⁻¹ Sᵀ + L Y Lᵀ with Y = X_i,λ Λ_λ,λ X_i,λᵀ and
+// L = E − S D⁻¹ Uᵀ, from the articulated-body terms the ABA left in data. For one DOF, with
+// w = Y U: L Y Lᵀ = Y − D⁻¹ (S wᵀ + w Sᵀ) + D⁻² (Uᵀ w) S Sᵀ.
+template <int NV>
+void outwardStep(const Model& model, const Data& data, OperationalPointsRecursion& rec, int i) {
+  const int iv = model.idxV[i];
+  const Eigen::Matrix<double, 6, NV> S = motionSubspace<NV>(model, i);
+  const Eigen::Matrix<double, 6, NV> U = data.U.middleCols<NV>(iv);
+  const Eigen::Matrix<double, NV, NV> Dinv = data.Dinv.block<NV, NV>(iv, iv);
+  const Matrix6 Y = swapLinearAngular(expressInertiaMatrixIn(
+      data.liMi[i].inverse(), swapLinearAngular(rec.Omega[model.parent[i]])));
+  Matrix6& Omega = rec.Omega[i];
+  if constexpr (NV == 1) {
+    const double d = Dinv(0, 0);
+    const Motion w = Y * U;
+    Omega = Y;
+    Omega.noalias() -= d * (S * w.transpose() + w * S.transpose());
+    Omega.noalias() += (d * d * U.col(0).dot(w) + d) * (S * S.transpose());
+  } else {
+    Matrix6 L = Matrix6::Identity();
+    L.noalias() -= S * Dinv * U.transpose();
+    Omega.noalias() = S * Dinv * S.transpose();
+    Omega.noalias() += L * Y * L.transpose();
+  }
+}
+
+// T ← T L_k X_k,λ(k), one step of T_i = P_i P_λ(i) ⋯ (abiko (37)): T L = T − (T S) D⁻¹ Uᵀ, and
+// the rows of (T L) X are those of T L moved as forces by X_k,λᵀ = X*_λ,k.
+template <int NV>
+void propagateUp(const Model& model, const Data& data, int k, Matrix6& T) {
+  const int iv = model.idxV[k];
+  const Eigen::Matrix<double, 6, NV> S = motionSubspace<NV>(model, k);
+  const Eigen::Matrix<double, 6, NV> TSDinv = T * S * data.Dinv.block<NV, NV>(iv, iv);
+  T.noalias() -= TSDinv * data.U.middleCols<NV>(iv).transpose();
+  for (int r = 0; r < 6; ++r) T.row(r) = data.liMi[k].actForce(T.row(r).transpose()).transpose();
+}
+
+// The world-aligned classical acceleration of a frame origin from its body's spatial velocity v
+// and acceleration a (body frame): [R (a_v + α × r + ω × (v_v + ω × r)); R α] (abiko (41-42)).
+Motion frameAcceleration(const SE3& oMi, const Vector3& r, const Motion& v, const Motion& a) {
+  const Vector3 w = v.tail<3>();
+  const Vector3 vPoint = v.head<3>() + w.cross(r);
+  Motion out;
+  out.head<3>() = oMi.R * (a.head<3>() + a.tail<3>().cross(r) + w.cross(vPoint));
+  out.tail<3>() = oMi.R * a.tail<3>();
+  return out;
+}
+
+// The points' accelerations from body velocities v (nullptr: at rest) and accelerations aGravity
+// with gravity folded in (a − X a_g, a_g = [g; 0], as the ABA leaves them), gravity added back:
+// the folded-in term is −g at every point.
+template <typename Out>
+void pointAccelerations(const Model& model, const Data& data, const OperationalPoints& ops,
+                        const std::vector<Motion>* v, const std::vector<Motion>& aGravity,
+                        Out& out) {
+  for (std::size_t k = 0; k < ops.points.size(); ++k) {
+    const Frame& F = model.frames[ops.points[k].frame];
+    const Motion vBody = v != nullptr ? (*v)[F.body] : Motion::Zero();
+    Motion acc = frameAcceleration(data.oMi[F.body], F.placement.p, vBody, aGravity[F.body]);
+    acc.head<3>() += model.gravity;
+    const TaskType type = ops.points[k].type;
+    out.segment(ops.firstRow[k], taskRows(type)) = acc.segment(firstTaskRow(type), taskRows(type));
+  }
+}
+
+// The ABA's outward pass at rest under zero torque, a_0 = −[g; 0]: u = 0, so
+// a_i = a' − S D⁻¹ Uᵀ a' with a' = X_i,λ a_λ (abiko (40) with c_i = 0 and p^A = 0). It reuses the
+// articulated-body terms in data instead of a second full ABA.
+template <int NV>
+void gravityStep(const Model& model, const Data& data, std::vector<Motion>& a, int i) {
+  const int iv = model.idxV[i];
+  const Motion ai = data.liMi[i].actInvMotion(a[model.parent[i]]);
+  const Eigen::Matrix<double, NV, 1> qdd =
+      -(data.Dinv.block<NV, NV>(iv, iv) * (data.U.middleCols<NV>(iv).transpose() * ai));
+  a[i] = ai + motionSubspace<NV>(model, i) * qdd;
+}
+}  // namespace
+
+bool computeOperationalPointsRecursive(const Model& model, Data& data, const VectorX& q,
+                                       const VectorX& v, OperationalPoints& ops,
+                                       OperationalPointsRecursion& rec) {
+  // Steps 1 and 5: the zero-torque articulated-body algorithm (velocity and gravity), then its
+  // outward pass alone at rest for the gravity part (the articulated-body terms do not depend on
+  // velocity or gravity).
+  aba(model, data, q, v, rec.zero);
+  data.oMi[0] = SE3{};
+  for (int i = 1; i < model.nbodies; ++i) data.oMi[i] = data.oMi[model.parent[i]] * data.liMi[i];
+  pointAccelerations(model, data, ops, &data.v, data.aGravity, ops.biasVelocity);
+  rec.aGravity[0] << -model.gravity, Vector3::Zero();
+  for (int i = 1; i < model.nbodies; ++i) {
+    if (model.nvJoint[i] == 1) {
+      gravityStep<1>(model, data, rec.aGravity, i);
+    } else {
+      gravityStep<6>(model, data, rec.aGravity, i);
+    }
+  }
+  pointAccelerations(model, data, ops, nullptr, rec.aGravity, ops.biasGravity);
+  ops.biasVelocity -= ops.biasGravity;
+
+  // Step 2: Λ_i,i outward from Λ_0,0 = 0.
+  rec.Omega[0].setZero();
+  for (int i = 1; i < model.nbodies; ++i) {
+    if (model.nvJoint[i] == 1) {
+      outwardStep<1>(model, data, rec, i);
+    } else {
+      outwardStep<6>(model, data, rec, i);
+    }
+  }
+
+  // Step 4's maps G = [R, −R [r]×; 0, R] (abiko (38)).
+  for (std::size_t k = 0; k < ops.points.size(); ++k) {
+    const Frame& F = model.frames[ops.points[k].frame];
+    const Matrix3& R = data.oMi[F.body].R;
+    Matrix6& G = rec.G[k];
+    G.setZero();
+    G.topLeftCorner<3, 3>() = R;
+    G.topRightCorner<3, 3>().noalias() = -R * skew(F.placement.p);
+    G.bottomRightCorner<3, 3>() = R;
+  }
+
+  // Step 3 and 4: Γ_e⁻¹ block by block (abiko (37-38)).
+  for (std::size_t r = 0; r < ops.points.size(); ++r) {
+    for (std::size_t s = r; s < ops.points.size(); ++s) {
+      int i = model.frames[ops.points[r].frame].body;
+      int j = model.frames[ops.points[s].frame].body;
+      Matrix6 Ti = rec.G[r], Tj = rec.G[s];  // G_i T_i, G_j T_j as they grow
+      // Up to the deepest common ancestor: a parent's index is below its children's.
+      while (i != j) {
+        if (i > j) {
+          if (model.nvJoint[i] == 1) {
+            propagateUp<1>(model, data, i, Ti);
+          } else {
+            propagateUp<6>(model, data, i, Ti);
+          }
+          i = model.parent[i];
+        } else {
+          if (model.nvJoint[j] == 1) {
+            propagateUp<1>(model, data, j, Tj);
+          } else {
+            propagateUp<6>(model, data, j, Tj);
+          }
+          j = model.parent[j];
+        }
+      }
+      const Matrix6 block = Ti * rec.Omega[i] * Tj.transpose();
+      const TaskType tr = ops.points[r].type, ts = ops.points[s].type;
+      ops.LambdaInv.block(ops.firstRow[r], ops.firstRow[s], taskRows(tr), taskRows(ts)) =
+          block.block(firstTaskRow(tr), firstTaskRow(ts), taskRows(tr), taskRows(ts));
+      ops.LambdaInv.block(ops.firstRow[s], ops.firstRow[r], taskRows(ts), taskRows(tr)) =
+          block.block(firstTaskRow(tr), firstTaskRow(ts), taskRows(tr), taskRows(ts)).transpose();
+    }
+  }
+
+  // The stacked Jacobians (J*_m of a free-floating base, abiko (23-29)) for the kinematic
+  // singularity test of computeOperationalPointForces: O(n) per point, like the recursions.
+  computeJointJacobians(model, data);
+  computeOperationalPointJacobians(model, data, ops);
+  if (ops.base == BaseMode::FreeFloating) {
+    // Λ⁻¹ = Γ_e⁻¹ − J_b H_b⁻¹ J_bᵀ (abiko §VI.C); J_b of a point = [E, −[p]×; 0, E] X_W,base.
+    FloatingBase& fb = *ops.floating;
+    const Matrix6 Xbase = data.oMi[1].motionMatrix();
+    for (std::size_t k = 0; k < ops.points.size(); ++k) {
+      const Frame& F = model.frames[ops.points[k].frame];
+      Matrix6 shift = Matrix6::Identity();
+      shift.topRightCorner<3, 3>() = -skew(data.oMi[F.body].actPoint(F.placement.p));
+      const Matrix6 JbPoint = shift * Xbase;
+      const TaskType type = ops.points[k].type;
+      rec.Jb.middleRows(ops.firstRow[k], taskRows(type)) =
+          JbPoint.middleRows(firstTaskRow(type), taskRows(type));
+    }
+    rec.HbInvJbt = rec.Jb.transpose();
+    fb.HbLlt.solveInPlace(rec.HbInvJbt);
+    ops.LambdaInv.noalias() -= rec.Jb * rec.HbInvJbt;
+  }
+  return computeOperationalPointForces(ops);
+}
+
+}  // namespace cosmos
