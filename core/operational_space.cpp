@@ -44,16 +44,12 @@ void computeDynamicCoefficients(const Model& model, Data& data, const VectorX& q
   computeNonLinearEffectsAndGravity(model, data);
 }
 
-namespace {
-// w(σ): 0 below lo, 1 above hi, a C¹ smoothstep in between.
-double directionWeight(double sigma, double lo, double hi) {
+double singularDirectionWeight(double sigma, double lo, double hi) {
   if (sigma <= lo) return 0.0;
   if (sigma >= hi) return 1.0;
   const double t = (sigma - lo) / (hi - lo);
   return t * t * (3.0 - 2.0 * t);
 }
-
-}  // namespace
 
 int TaskMatrixInverse::compute(const TaskMatrix& A, TaskMatrix& inverse) {
   const int m = m_;
@@ -94,7 +90,7 @@ int TaskMatrixInverse::compute(const TaskMatrix& A, TaskMatrix& inverse) {
   int singular = unmoved;
   TaskVector wInv = TaskVector::Zero(m);
   for (int k = 0; k < m; ++k) {
-    const double w = directionWeight(sigma[k], options_.singularLow, options_.singularHigh);
+    const double w = singularDirectionWeight(sigma[k], options_.singularLow, options_.singularHigh);
     if (w < 1.0) ++singular;
     wInv[k] = w > 0.0 ? w / sigma[k] : 0.0;
   }

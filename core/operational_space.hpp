@@ -31,6 +31,9 @@ struct OperationalSpaceOptions {
   double singularHigh = 1e-5;  ///< scaled eigenvalue above which a direction is fully kept
 };
 
+/// w(σ) of the fade described above: 0 for σ ≤ lo, 1 for σ ≥ hi, a C¹ smoothstep in between.
+double singularDirectionWeight(double sigma, double lo, double hi);
+
 using TaskMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 

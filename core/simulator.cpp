@@ -7,6 +7,7 @@
 
 #include "core/aba.hpp"
 #include "core/jacobian.hpp"
+#include "core/operational_space.hpp"
 
 namespace cosmos {
 
@@ -60,6 +61,13 @@ Plant::Plant(const Model& model, const PlantOptions& options)
       tauApplied_(VectorX::Zero(model_.nv)),
       tau_(VectorX::Zero(model_.nv)),
       acceleration_(VectorX::Zero(model_.nv)),
+      constraints_(model_, options.constraints),
+      constrained_(model_.nv, constraints_.rows()),
+      lambda_(VectorX::Zero(constraints_.rows())),
+      violation_(VectorX::Zero(constraints_.rows())),
+      lambdaStage_(VectorX::Zero(constraints_.rows())),
+      violationStage_(VectorX::Zero(constraints_.rows())),
+      passive_(model_.nv, 0),
       pushActive_(options.pushes.size(), 0),
       Jpoint_(Matrix6X::Zero(6, model_.nv)),
       qNext_(VectorX::Zero(model_.nq)),
@@ -89,6 +97,14 @@ Plant::Plant(const Model& model, const PlantOptions& options)
     demand(std::isfinite(p.start) && std::isfinite(p.end) && p.start <= p.end,
            name + "the window needs finite start <= end [s]");
   }
+  demand(options.constraintOmega >= 0.0 && std::isfinite(options.constraintOmega),
+         "constraintOmega must be finite and >= 0 [1/s]");
+  for (int j : options.passiveJoints) {
+    demand(j >= 0 && j < model_.nv, "passive joint index " + std::to_string(j) +
+                                        " is not a joint (0.." + std::to_string(model_.nv - 1) +
+                                        ")");
+    passive_[j] = 1;
+  }
   for (auto& k : kq_) k = VectorX::Zero(model_.nv);
   for (auto& k : kv_) k = VectorX::Zero(model_.nv);
 }
@@ -103,6 +119,10 @@ void Plant::reset(const VectorX& q, const VectorX& v, double t) {
   steps_ = 0;
   saturations_ = 0;
   limitStops_ = 0;
+  passiveCommands_ = 0;
+  maxPassiveCommand_ = 0.0;
+  lambda_.setZero();
+  violation_.setZero();
   tauApplied_.setZero();
   acceleration_.setZero();
   rng_.seed(options_.seed);
@@ -111,9 +131,16 @@ void Plant::reset(const VectorX& q, const VectorX& v, double t) {
 
 long Plant::saturateCommand(const VectorX& tauCommand) {
   long n = 0;
+  passiveStage_ = 0;
+  maxPassiveStage_ = maxPassiveCommand_;
   for (int k = 0; k < model_.nv; ++k) {
     double tk = tauCommand[k];
-    if (options_.limitEffort) {
+    if (passive_[k]) {
+      // No actuator (mistry (15)): the command is reported, not applied.
+      passiveStage_ += std::abs(tk) > kPassiveTolerance ? 1 : 0;
+      maxPassiveStage_ = std::max(maxPassiveStage_, std::abs(tk));
+      tk = 0.0;
+    } else if (options_.limitEffort) {
       const double limit = model_.effortLimit[k];
       if (tk > limit) {
         tk = limit;
@@ -164,13 +191,26 @@ bool Plant::computeAcceleration(const VectorX& q, const VectorX& v, VectorX& a) 
       tau_.noalias() += Jpoint_.topRows<3>().transpose() * p.force;
     }
   }
-  a = aba(model_, data_, q, v, tau_);
-  return a.allFinite();
+  if (constraints_.rows() == 0) {
+    a = aba(model_, data_, q, v, tau_);
+    return a.allFinite();
+  }
+  computeDynamicCoefficients(model_, data_, q, v);  // M⁻¹, h, and the kinematics J_c needs
+  constraints_.compute(model_, data_);
+  return constrainedForwardDynamics(data_, v, tau_, constraints_, options_.constraintOmega,
+                                    constrained_, a);
+}
+
+void Plant::keepConstraintStage() {
+  if (constraints_.rows() == 0) return;
+  lambdaStage_ = constrained_.lambda;
+  violationStage_ = constraints_.violation;
 }
 
 bool Plant::stepSemiImplicitEuler() {
   const double h = options_.dt;
   if (!computeAcceleration(q_, v_, kv_[0])) return false;
+  keepConstraintStage();
   vNext_ = v_ + h * kv_[0];
   theta_ = h * vNext_;
   integrate(model_, q_, theta_, qNext_);
@@ -196,6 +236,7 @@ bool Plant::stepRungeKutta4() {
   const double h = options_.dt;
   // Stage 1 at (q, q̇), Θ₁ = 0.
   if (!computeAcceleration(q_, v_, kv_[0])) return false;
+  keepConstraintStage();
   kq_[0] = v_;
   // Stages 2-4: Θ_j = c_j h k_{j−1}, with c = (½, ½, 1).
   constexpr std::array<double, 3> c{0.5, 0.5, 1.0};
@@ -232,6 +273,10 @@ StepStatus Plant::step(const VectorX& tauCommand) {
   v_.swap(vNext_);
   ++steps_;
   saturations_ += saturated;
+  passiveCommands_ += passiveStage_;
+  maxPassiveCommand_ = maxPassiveStage_;
+  lambda_.swap(lambdaStage_);
+  violation_.swap(violationStage_);
   return StepStatus::Ok;
 }
 

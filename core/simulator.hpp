@@ -44,9 +44,12 @@
 // the servo and the dynamic coefficients are due — the COSMOS two-level architecture ran the servo
 // at 225 Hz and the coefficients at 100 Hz.
 //
-// Holonomic constraints on the plant are future work; the step computes q̈ in one place
-// (Plant::computeAcceleration), which a constrained plant replaces with the constrained forward
-// dynamics.
+// Holonomic constraints (core/constraint.hpp): with any in PlantOptions::constraints, q̈ is the
+// constrained forward dynamics of mistry (1) (Schur complement, Baumgarte rate constraintOmega) in
+// the one place the step computes it (Plant::computeAcceleration), and the plant reports λ. Passive
+// joints (mistry (2, 15), the selection B): their actuator is off, so the applied torque is zero
+// whatever the command; the plant counts the joint-ticks whose command exceeded kPassiveTolerance
+// and keeps the largest |command| there.
 #pragma once
 
 #include <array>
@@ -54,6 +57,7 @@
 #include <random>
 #include <vector>
 
+#include "core/constraint.hpp"
 #include "core/data.hpp"
 
 namespace cosmos {
@@ -81,6 +85,9 @@ struct PlantOptions {
   double noiseV = 0.0;      ///< std-dev of the measured velocity's noise [rad/s], [m/s]
   std::uint64_t seed = 0;   ///< seed of the sensor-noise generator
   std::vector<Push> pushes;
+  std::vector<PointConstraint> constraints;  ///< holonomic constraints of the plant
+  double constraintOmega = 50.0;   ///< Baumgarte rate ω [1/s] of the constraint drift, ≥ 0
+  std::vector<int> passiveJoints;  ///< velocity indices of joints without actuator
 };
 
 enum class StepStatus {
@@ -161,6 +168,16 @@ class Plant {
   long saturations() const { return saturations_; }
   /// Joint-steps on which a joint stop acted (a joint put back on its limit) since the last reset.
   long limitStops() const { return limitStops_; }
+  /// Constraint forces λ (size k, core/constraint.hpp) [N, N·m] and the violation φ [m, rad] at the
+  /// state the last accepted step started from.
+  const VectorX& constraintForces() const { return lambda_; }
+  const VectorX& constraintViolation() const { return violation_; }
+  /// |command| above which a passive joint's command counts [N·m], [N].
+  static constexpr double kPassiveTolerance = 1e-9;
+  /// Joint-ticks since the last reset whose command on a passive joint exceeded kPassiveTolerance,
+  /// and the largest |command| a passive joint received [N·m], [N].
+  long passiveCommands() const { return passiveCommands_; }
+  double maxPassiveCommand() const { return maxPassiveCommand_; }
   const Model& model() const { return model_; }
   const PlantOptions& options() const { return options_; }
   /// The plant's workspace: after step() it holds the last dynamics evaluation (not necessarily at
@@ -171,9 +188,12 @@ class Plant {
   /// q̈ at (q, v) under tauApplied_, friction and the pushes active this step, into a. The one
   /// place the dynamics are evaluated. Returns false when q̈ is not finite.
   bool computeAcceleration(const VectorX& q, const VectorX& v, VectorX& a);
+  /// λ and φ of the first stage, kept for the step's report.
+  void keepConstraintStage();
   bool stepSemiImplicitEuler();
   bool stepRungeKutta4();
-  /// Saturates tauCommand into tauApplied_; returns the number of joints that saturated.
+  /// Saturates tauCommand into tauApplied_ (zero on passive joints, whose command is recorded);
+  /// returns the number of joints that saturated.
   long saturateCommand(const VectorX& tauCommand);
   /// The joint stops on (qNext_, vNext_); returns the number of joints put back on a limit.
   long applyJointStops();
@@ -187,6 +207,13 @@ class Plant {
   long saturations_ = 0;
   long limitStops_ = 0;
   VectorX tauApplied_, tau_, acceleration_;
+  ConstraintSet constraints_;
+  ConstrainedDynamics constrained_;
+  VectorX lambda_, violation_;  ///< λ and φ of the last accepted step's first stage
+  VectorX lambdaStage_, violationStage_;
+  std::vector<char> passive_;  ///< per joint: no actuator
+  long passiveCommands_ = 0, passiveStage_ = 0;
+  double maxPassiveCommand_ = 0.0, maxPassiveStage_ = 0.0;
   std::vector<char> pushActive_;  ///< per push: acts during the current step
   bool anyPushActive_ = false;
   Matrix6X Jpoint_;  ///< 6×nv push-point Jacobian

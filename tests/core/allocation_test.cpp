@@ -102,6 +102,26 @@ TEST_P(NoAllocation, PlantStepAndMeasure) {
   }
 }
 
+TEST_P(NoAllocation, ConstrainedPlantStep) {
+  // A 3-D point constraint on the last frame and a passive last joint: the constrained dynamics.
+  const Model model = test::loadRobot(GetParam());
+  PlantOptions options;
+  PointConstraint c;
+  c.frame = static_cast<int>(model.frames.size()) - 1;
+  options.constraints = {c};
+  options.passiveJoints = {model.nv - 1};
+  std::mt19937 rng(5);
+  const VectorX q = test::randomConfiguration(model, rng);
+  const VectorX v = test::randomVector(model.nv, rng);
+  const VectorX tau = test::randomVector(model.nv, rng, 10.0);
+  for (Integrator integrator : {Integrator::SemiImplicitEuler, Integrator::RungeKutta4}) {
+    options.integrator = integrator;
+    Plant plant(model, options);
+    plant.reset(q, v);
+    EXPECT_EQ(allocationsDuring([&] { plant.step(tau); }), 0);
+  }
+}
+
 TEST(NoAllocationControllers, EveryLawServoAndCoefficientUpdate) {
   // Pose and position tasks on the Panda, away from and at a singular posture.
   const Model model = test::loadRobot("panda.urdf");

@@ -1,0 +1,87 @@
+#include "core/constraint.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "core/jacobian.hpp"
+#include "core/kinematics.hpp"
+
+namespace cosmos {
+
+namespace {
+int countRows(const Model& model, const std::vector<PointConstraint>& constraints) {
+  int k = 0;
+  for (std::size_t c = 0; c < constraints.size(); ++c) {
+    const PointConstraint& pc = constraints[c];
+    if (pc.frame < 0 || pc.frame >= static_cast<int>(model.frames.size())) {
+      throw std::invalid_argument("constraint " + std::to_string(c) + ": frame " +
+                                  std::to_string(pc.frame) + " does not exist in model '" +
+                                  model.name + "'");
+    }
+    int axes = 0;
+    for (bool a : pc.axes) axes += a ? 1 : 0;
+    if (axes == 0) {
+      throw std::invalid_argument("constraint " + std::to_string(c) + " on frame '" +
+                                  model.frames[pc.frame].name + "' holds no direction");
+    }
+    k += axes;
+  }
+  return k;
+}
+}  // namespace
+
+ConstraintSet::ConstraintSet(const Model& model, std::vector<PointConstraint> constraints)
+    : constraints_(std::move(constraints)), J6_(Matrix6X::Zero(6, model.nv)) {
+  const int k = countRows(model, constraints_);
+  Jc = MatrixX::Zero(k, model.nv);
+  JcDotV = VectorX::Zero(k);
+  violation = VectorX::Zero(k);
+}
+
+void ConstraintSet::compute(const Model& model, const Data& data) {
+  int row = 0;
+  for (const PointConstraint& c : constraints_) {
+    frameJacobian(model, data, c.frame, J6_);
+    const Motion a = frameClassicalAcceleration(model, data, c.frame);  // J̇ q̇ at q̈ = 0
+    const SE3 X = framePlacement(model, data, c.frame);
+    const Eigen::AngleAxisd rotation(X.R * c.orientation.toRotationMatrix().transpose());
+    for (int r = 0; r < 6; ++r) {
+      if (!c.axes[r]) continue;
+      Jc.row(row) = J6_.row(r);
+      JcDotV[row] = a[r];
+      violation[row] = r < 3 ? X.p[r] - c.position[r] : rotation.angle() * rotation.axis()[r - 3];
+      ++row;
+    }
+  }
+}
+
+ConstrainedDynamics::ConstrainedDynamics(int nv, int k)
+    : lambda(VectorX::Zero(k)),
+      MinvJct(MatrixX::Zero(nv, k)),
+      A(MatrixX::Zero(k, k)),
+      Apinv(MatrixX::Zero(k, k)),
+      qddFree(VectorX::Zero(nv)),
+      work(VectorX::Zero(nv)),
+      gamma(VectorX::Zero(k)),
+      pinv(k) {}
+
+bool constrainedForwardDynamics(const Data& data, const VectorX& v, const VectorX& tau,
+                                const ConstraintSet& constraints, double omega,
+                                ConstrainedDynamics& cd, VectorX& qdd) {
+  const MatrixX& Jc = constraints.Jc;
+  cd.work = tau - data.nle;
+  cd.qddFree.noalias() = data.Minv * cd.work;  // M⁻¹ (τ − h)
+  cd.MinvJct.noalias() = data.Minv * Jc.transpose();
+  cd.A.noalias() = Jc * cd.MinvJct;  // the Schur complement J_c M⁻¹ J_cᵀ
+  cd.rank = cd.pinv.computeSymmetric(cd.A, cd.Apinv);
+  // γ = −J̇_c q̇ − 2 ω J_c q̇ − ω² φ (Baumgarte), then λ = A⁺ (γ − J_c q̈_free).
+  cd.gamma = -constraints.JcDotV - omega * omega * constraints.violation;
+  cd.gamma.noalias() -= (2.0 * omega) * Jc * v;
+  cd.gamma.noalias() -= Jc * cd.qddFree;
+  cd.lambda.noalias() = cd.Apinv * cd.gamma;
+  qdd = cd.qddFree;
+  qdd.noalias() += cd.MinvJct * cd.lambda;
+  return qdd.allFinite() && cd.lambda.allFinite();
+}
+
+}  // namespace cosmos

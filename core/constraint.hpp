@@ -1,0 +1,77 @@
+// Holonomic constraints on operational points and the constrained forward dynamics of the plant
+// (mistry (1)): M q̈ + h = B τ + J_cᵀ λ with J_c q̈ + J̇_c q̇ = 0 at the constrained points.
+//
+// A constraint holds selected world-aligned directions of a frame: any of x, y, z of its origin and
+// any of the rotations about x, y, z (e.g. a hand's x on a wall line; a point in 3-D; a 6-D weld).
+// Its rows of J_c are the selected rows of the frame Jacobian (core/jacobian.hpp), λ the force
+// [N] and moment [N·m] the constraint applies to the robot along them. The violation φ is the
+// selected rows of p − p_held and of the rotation vector of R R_heldᵀ [m, rad].
+//
+// Forward dynamics by the Schur complement of the KKT system [M −J_cᵀ; J_c 0] [q̈; λ] = [τ − h; γ]:
+//   q̈_free = M⁻¹ (τ − h),   A = J_c M⁻¹ J_cᵀ,   λ = A⁺ (γ − J_c q̈_free),   q̈ = q̈_free + M⁻¹ J_cᵀ λ,
+// with Baumgarte stabilisation γ = −J̇_c q̇ − 2 ω J_c q̇ − ω² φ (J. Baumgarte, "Stabilization of
+// constraints and integrals of motion in dynamical systems", Comput. Methods Appl. Mech. Eng. 1,
+// 1972), so that a drift φ decays as a critically damped e^{−ωt} instead of growing. A⁺ is the
+// truncated pseudo-inverse of core/pseudo_inverse.hpp: redundant constraints (rank-deficient J_c)
+// give the minimum-norm λ and the same q̈, never a NaN.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/data.hpp"
+#include "core/pseudo_inverse.hpp"
+
+namespace cosmos {
+
+/// One constraint on an operational frame.
+struct PointConstraint {
+  int frame = -1;  ///< Model::frameIndex
+  /// Held world-aligned rows: x, y, z of the frame origin, then rotations about x, y, z.
+  std::array<bool, 6> axes{true, true, true, false, false, false};
+  Vector3 position = Vector3::Zero();  ///< where the origin is held, world [m] (selected rows)
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< held orientation
+};
+
+/// J_c, J̇_c q̇ and φ of a list of constraints, sized once.
+class ConstraintSet {
+ public:
+  /// Throws std::invalid_argument for a frame that does not exist or a constraint without axes.
+  ConstraintSet(const Model& model, std::vector<PointConstraint> constraints);
+  /// k, the number of constraint rows.
+  int rows() const { return static_cast<int>(Jc.rows()); }
+  const std::vector<PointConstraint>& constraints() const { return constraints_; }
+  /// J_c (k×nv), J̇_c q̇ and φ from data after forwardKinematics(q, v, 0) and
+  /// computeJointJacobians. Allocates nothing.
+  void compute(const Model& model, const Data& data);
+
+  MatrixX Jc;         ///< k×nv constraint Jacobian
+  VectorX JcDotV;     ///< J̇_c q̇ [m/s², rad/s²]
+  VectorX violation;  ///< φ [m, rad]
+
+ private:
+  std::vector<PointConstraint> constraints_;
+  Matrix6X J6_;
+};
+
+/// Workspace and results of constrainedForwardDynamics, sized once.
+struct ConstrainedDynamics {
+  ConstrainedDynamics(int nv, int k);
+  VectorX lambda;  ///< λ, size k [N, N·m]
+  int rank = 0;    ///< rank of A = J_c M⁻¹ J_cᵀ: k unless constraints are redundant
+  MatrixX MinvJct, A, Apinv;
+  VectorX qddFree, work, gamma;
+  PseudoInverse pinv;
+};
+
+/// q̈ of the constrained dynamics above, from data.Minv and data.nle at (q, q̇) (the dynamic
+/// coefficients of core/operational_space.hpp) and constraints computed at the same state; tau
+/// is every applied joint torque. omega: the Baumgarte rate ω [1/s] (0 = none). Returns false
+/// when q̈ or λ is not finite. Allocates nothing.
+bool constrainedForwardDynamics(const Data& data, const VectorX& v, const VectorX& tau,
+                                const ConstraintSet& constraints, double omega,
+                                ConstrainedDynamics& cd, VectorX& qdd);
+
+}  // namespace cosmos
