@@ -35,6 +35,16 @@ struct PointConstraint {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< held orientation
 };
 
+/// What the constrained and underactuated laws (core/mistry_controllers.hpp) know beyond the task.
+struct ConstrainedControl {
+  std::vector<PointConstraint> constraints;  ///< the controller's model of the constraints
+  std::vector<int> passiveJoints;            ///< velocity indices of joints without actuator
+  /// Controlled rows of the task (Position: x, y, z; Pose: then the rotations).
+  std::array<bool, 6> taskAxes{true, true, true, true, true, true};
+  /// Rows of the same frame forming a secondary task (mistry (21-22)); none = one task.
+  std::array<bool, 6> secondaryAxes{};
+};
+
 /// J_c, J̇_c q̇ and φ of a list of constraints, sized once.
 class ConstraintSet {
  public:

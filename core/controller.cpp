@@ -57,6 +57,7 @@ void Controller::updateCoefficients(const VectorX& q, const VectorX& v) {
   Jpinv_.noalias() = os_.J.transpose() * JJtInv_;
   nullPinv_.setIdentity();
   nullPinv_.noalias() -= Jpinv_ * os_.J;
+  updateLawCoefficients();
   ++coefficientUpdates_;
   qKinematics_ = q;
   vKinematics_ = v;

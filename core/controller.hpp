@@ -9,6 +9,7 @@
 
 #include <string>
 
+#include "core/constraint.hpp"
 #include "core/operational_space.hpp"
 #include "core/task.hpp"
 
@@ -30,6 +31,7 @@ struct ControllerConfig {
   VectorX Kqp;  ///< joint stiffness K_q,p of the velocity-based law (14) [N·m/rad]; default 0
   double servoPeriod = 1e-3;  ///< Δt of nakanishi (12-13), numerical derivative and integral [s]
   OperationalSpaceOptions singular;  ///< singular-direction thresholds (khatib §5)
+  ConstrainedControl constrained;    ///< constraints, passive joints, task rows (mistry laws)
 };
 
 enum class ControlStatus {
@@ -80,6 +82,8 @@ class Controller {
   const Data& data() const { return data_; }
 
  protected:
+  /// Coefficients of the law itself, at the end of updateCoefficients (data_ and os_ at (q, v)).
+  virtual void updateLawCoefficients() {}
   /// The control law proper; data_ holds forwardKinematics(q, v) and x_ the measured task.
   virtual void control(const VectorX& q, const VectorX& v, const TaskReference& reference,
                        VectorX& tau) = 0;

@@ -5,6 +5,7 @@
 
 #include "core/controller_joint.hpp"
 #include "core/controller_khatib.hpp"
+#include "core/mistry_controllers.hpp"
 #include "core/nakanishi_controllers.hpp"
 
 namespace cosmos {
@@ -30,6 +31,11 @@ const std::vector<std::pair<std::string, Maker>>& registry() {
       {"dyn_decoupling_m", maker<DynDecouplingM>()},
       {"computed_torque", maker<ComputedTorqueController>()},
       {"pd_gravity", maker<PdGravityController>()},
+      {"fa", maker<FullyActuated>()},
+      {"far", maker<FullyActuatedReduced>()},
+      {"uan", maker<UnderactuatedNullSpace>()},
+      {"uacf", maker<UnderactuatedConstraintForce>()},
+      {"uapn", maker<UnderactuatedNullMotion>()},
   };
   return makers;
 }
@@ -41,6 +47,11 @@ const std::vector<std::string>& controllerNames() {
     for (const auto& [name, make] : registry()) n.push_back(name);
     return n;
   }();
+  return names;
+}
+
+const std::vector<std::string>& mistryControllerNames() {
+  static const std::vector<std::string> names = {"fa", "far", "uan", "uacf", "uapn"};
   return names;
 }
 

@@ -152,6 +152,36 @@ TEST(NoAllocationControllers, EveryLawServoAndCoefficientUpdate) {
   }
 }
 
+TEST(NoAllocationControllers, ConstrainedUnderactuatedLaws) {
+  // The Panda's hand held in a plane (z, two tilts), task x, y and yaw, joint 7 passive.
+  const Model model = test::loadRobot("panda.urdf");
+  std::mt19937 rng(8);
+  const VectorX q = test::randomConfiguration(model, rng);
+  const VectorX v = test::randomVector(model.nv, rng, 0.5);
+  ControllerConfig config;
+  config.frame = model.frameIndex("panda_link8");
+  PointConstraint c;
+  c.frame = config.frame;
+  c.axes = {false, false, true, true, true, false};
+  config.constrained.constraints = {c};
+  config.constrained.passiveJoints = {6};
+  config.constrained.taskAxes = {true, true, false, false, false, true};
+  TaskReference ref;
+  ref.p = Vector3(0.4, 0.1, 0.5);
+  VectorX tau(model.nv);
+  for (const std::string& name : mistryControllerNames()) {
+    const auto controller = makeController(name, model, config);
+    controller->reset(q, v);
+    controller->computeTorque(q, v, ref, VectorX(), tau);
+    EXPECT_EQ(allocationsDuring([&] {
+                controller->updateCoefficients(q, v);
+                controller->computeTorque(q, v, ref, VectorX(), tau);
+              }),
+              0)
+        << name;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Robots, NoAllocation,
                          ::testing::Values("puma560.urdf", "panda.urdf", "planar3.urdf",
                                            "space_robot.urdf"),
