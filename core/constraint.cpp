@@ -5,6 +5,7 @@
 
 #include "core/jacobian.hpp"
 #include "core/kinematics.hpp"
+#include "core/operational_space.hpp"
 
 namespace cosmos {
 
@@ -55,14 +56,16 @@ void ConstraintSet::compute(const Model& model, const Data& data) {
   }
 }
 
-ConstrainedDynamics::ConstrainedDynamics(int nv, int k)
+ConstrainedDynamics::ConstrainedDynamics(const Model& model, int k)
     : lambda(VectorX::Zero(k)),
-      MinvJct(MatrixX::Zero(nv, k)),
+      MinvJct(MatrixX::Zero(model.nv, k)),
       A(MatrixX::Zero(k, k)),
       Apinv(MatrixX::Zero(k, k)),
-      qddFree(VectorX::Zero(nv)),
-      work(VectorX::Zero(nv)),
+      qddFree(VectorX::Zero(model.nv)),
+      work(VectorX::Zero(model.nv)),
       gamma(VectorX::Zero(k)),
+      impulse(VectorX::Zero(k)),
+      q(VectorX::Zero(model.nq)),
       pinv(k) {}
 
 bool constrainedForwardDynamics(const Data& data, const VectorX& v, const VectorX& tau,
@@ -82,6 +85,25 @@ bool constrainedForwardDynamics(const Data& data, const VectorX& v, const Vector
   qdd = cd.qddFree;
   qdd.noalias() += cd.MinvJct * cd.lambda;
   return qdd.allFinite() && cd.lambda.allFinite();
+}
+
+void projectOnConstraints(const Model& model, Data& data, ConstraintSet& constraints,
+                          ConstrainedDynamics& cd, VectorX& q, VectorX& v) {
+  computeDynamicCoefficients(model, data, q, v);
+  constraints.compute(model, data);
+  const MatrixX& Jc = constraints.Jc;
+  cd.MinvJct.noalias() = data.Minv * Jc.transpose();
+  cd.A.noalias() = Jc * cd.MinvJct;
+  cd.rank = cd.pinv.computeSymmetric(cd.A, cd.Apinv);
+  // δq = −M⁻¹ J_cᵀ A⁺ φ, so that J_c δq = −φ; q ← q ⊕ δq.
+  cd.impulse.noalias() = cd.Apinv * constraints.violation;
+  cd.work.noalias() = -cd.MinvJct * cd.impulse;
+  cd.q = q;
+  integrate(model, cd.q, cd.work, q);
+  // q̇ ← q̇ − M⁻¹ J_cᵀ A⁺ J_c q̇.
+  cd.gamma.noalias() = Jc * v;
+  cd.impulse.noalias() = cd.Apinv * cd.gamma;
+  v.noalias() -= cd.MinvJct * cd.impulse;
 }
 
 }  // namespace cosmos

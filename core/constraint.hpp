@@ -14,6 +14,13 @@
 // 1972), so that a drift φ decays as a critically damped e^{−ωt} instead of growing. A⁺ is the
 // truncated pseudo-inverse of core/pseudo_inverse.hpp: redundant constraints (rank-deficient J_c)
 // give the minimum-norm λ and the same q̈, never a NaN.
+//
+// Projection after each step (projectOnConstraints) bounds the drift of any integrator: one
+// Gauss-Newton step q ← q ⊕ (−M⁻¹ J_cᵀ A⁺ φ) and the impulse q̇ ← q̇ − M⁻¹ J_cᵀ A⁺ J_c q̇ (the
+// velocity change of least kinetic energy that makes J_c q̇ = 0). Both depend on the state only, not
+// on the torque, so two torques differing by J_cᵀ μ (pure constraint load, mistry (14)) still give
+// the same motion; with a zero-order-hold torque that holds only for a single-stage integrator
+// (semi-implicit Euler): RK4's later stages see J_c at other configurations.
 #pragma once
 
 #include <array>
@@ -68,11 +75,12 @@ class ConstraintSet {
 
 /// Workspace and results of constrainedForwardDynamics, sized once.
 struct ConstrainedDynamics {
-  ConstrainedDynamics(int nv, int k);
+  ConstrainedDynamics(const Model& model, int k);
   VectorX lambda;  ///< λ, size k [N, N·m]
   int rank = 0;    ///< rank of A = J_c M⁻¹ J_cᵀ: k unless constraints are redundant
   MatrixX MinvJct, A, Apinv;
-  VectorX qddFree, work, gamma;
+  VectorX qddFree, work, gamma, impulse;
+  VectorX q;  ///< configuration scratch, size nq
   PseudoInverse pinv;
 };
 
@@ -83,5 +91,10 @@ struct ConstrainedDynamics {
 bool constrainedForwardDynamics(const Data& data, const VectorX& v, const VectorX& tau,
                                 const ConstraintSet& constraints, double omega,
                                 ConstrainedDynamics& cd, VectorX& qdd);
+
+/// The projection above on (q, v) after a step, at the configuration q: data gets the dynamic
+/// coefficients at (q, v). Allocates nothing.
+void projectOnConstraints(const Model& model, Data& data, ConstraintSet& constraints,
+                          ConstrainedDynamics& cd, VectorX& q, VectorX& v);
 
 }  // namespace cosmos

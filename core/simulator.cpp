@@ -62,7 +62,7 @@ Plant::Plant(const Model& model, const PlantOptions& options)
       tau_(VectorX::Zero(model_.nv)),
       acceleration_(VectorX::Zero(model_.nv)),
       constraints_(model_, options.constraints),
-      constrained_(model_.nv, constraints_.rows()),
+      constrained_(model_, constraints_.rows()),
       lambda_(VectorX::Zero(constraints_.rows())),
       violation_(VectorX::Zero(constraints_.rows())),
       lambdaStage_(VectorX::Zero(constraints_.rows())),
@@ -265,6 +265,10 @@ StepStatus Plant::step(const VectorX& tauCommand) {
   const bool ok =
       options_.integrator == Integrator::RungeKutta4 ? stepRungeKutta4() : stepSemiImplicitEuler();
   if (!ok || !qNext_.allFinite() || !vNext_.allFinite()) return StepStatus::NonFinite;
+  if (constraints_.rows() > 0) {
+    projectOnConstraints(model_, data_, constraints_, constrained_, qNext_, vNext_);
+    if (!qNext_.allFinite() || !vNext_.allFinite()) return StepStatus::NonFinite;
+  }
   // Checked before the stops, so that a joint slamming into one is reported too.
   if ((vNext_.array().abs() > kDivergenceSpeed).any()) return StepStatus::Diverged;
   limitStops_ += applyJointStops();

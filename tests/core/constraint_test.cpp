@@ -66,7 +66,7 @@ TEST_P(ConstrainedDynamicsTest, SchurComplementEqualsDirectKktSolve) {
     Data data(model);
     computeDynamicCoefficients(model, data, q, v);
     set.compute(model, data);
-    ConstrainedDynamics cd(model.nv, set.rows());
+    ConstrainedDynamics cd(model, set.rows());
     VectorX qdd(model.nv);
     ASSERT_TRUE(constrainedForwardDynamics(data, v, tau, set, 0.0, cd, qdd));
     // [M −J_cᵀ; J_c 0] [q̈; λ] = [τ − h; −J̇_c q̇] (mistry (1) with B = I).
@@ -130,10 +130,11 @@ Run runPlanar(Integrator integrator, double amplitude) {
 }
 
 TEST(ConstrainedPlant, DriftStaysBelowAMicrometreOverTwoSeconds) {
-  // RK4 (the §IV study's integrator): < 1 µm. Semi-implicit Euler is first order: each step leaves
-  // the constraint curve by O(dt² ‖q̇‖²), which Baumgarte (ω = 50/s) holds at tens of µm.
-  EXPECT_LT(runPlanar(Integrator::RungeKutta4, 1.0).maxViolation, 1e-6);
-  EXPECT_LT(runPlanar(Integrator::SemiImplicitEuler, 1.0).maxViolation, 1e-4);
+  // Baumgarte (ω = 50/s) and the projection after each step: below 1 µm whatever the integrator.
+  for (Integrator integrator : {Integrator::SemiImplicitEuler, Integrator::RungeKutta4}) {
+    EXPECT_LT(runPlanar(integrator, 1.0).maxViolation, 1e-6)
+        << (integrator == Integrator::RungeKutta4 ? "RK4" : "Euler");
+  }
 }
 
 TEST(ConstrainedPlant, ConstraintDoesNoWork) {
@@ -151,7 +152,7 @@ TEST(ConstrainedPlant, RedundantConstraintsGiveTheSameMotionAndFiniteForces) {
   auto solve = [&](const std::vector<PointConstraint>& list, VectorX& qdd, VectorX& force) {
     ConstraintSet set(model, list);
     set.compute(model, data);
-    ConstrainedDynamics cd(model.nv, set.rows());
+    ConstrainedDynamics cd(model, set.rows());
     qdd.resize(model.nv);
     EXPECT_TRUE(constrainedForwardDynamics(data, v, tau, set, 0.0, cd, qdd));
     force = set.Jc.transpose() * cd.lambda;  // the joint torque of the constraint, J_cᵀ λ

@@ -55,7 +55,7 @@ Response respond(const Model& model, const ControllerConfig& config, const Vecto
   computeDynamicCoefficients(model, data, q, v);
   ConstraintSet set(model, config.constrained.constraints);
   set.compute(model, data);
-  ConstrainedDynamics cd(model.nv, set.rows());
+  ConstrainedDynamics cd(model, set.rows());
   Response r{VectorX(model.nv), Vector3::Zero()};
   EXPECT_TRUE(constrainedForwardDynamics(data, v, tau, set, 0.0, cd, r.qdd));
   Matrix6X J(6, model.nv);
