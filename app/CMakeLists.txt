@@ -8,6 +8,7 @@ add_library(cosmos_app
   batch_command.cpp
   benchmark_command.cpp
   compare_command.cpp
+  constrained_command.cpp
   dynamics_command.cpp
   episode.cpp
   parallel.cpp

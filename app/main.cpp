@@ -12,6 +12,7 @@
 #include "app/batch_command.hpp"
 #include "app/benchmark_command.hpp"
 #include "app/compare_command.hpp"
+#include "app/constrained_command.hpp"
 #include "app/dynamics_command.hpp"
 #include "app/format.hpp"
 #include "app/run_command.hpp"
@@ -90,6 +91,17 @@ int runBenchmarkMbm(const cosmos::MbmBenchmarkOptions& options, const std::strin
   if (!report.empty())
     cosmos::writeFileAtomically(report,
                                 cosmos::jsonText(cosmos::mbmReportJson(result, options), 2) + "\n");
+  return 0;
+}
+
+int runConstrained(const cosmos::ConstrainedStudyOptions& options, const std::string& json) {
+  const cosmos::ConstrainedStudy study =
+      cosmos::runConstrainedStudy(cosmos::loadUrdf(options.robot), options);
+  std::cout << cosmos::formatConstrainedStudy(study);
+  if (!json.empty()) {
+    cosmos::writeFileAtomically(
+        json, cosmos::jsonText(cosmos::constrainedStudyJson(study, options), 2) + "\n");
+  }
   return 0;
 }
 
@@ -313,6 +325,14 @@ int main(int argc, char** argv) {
   merge->add_option("--report", mergeOut, "Write the merged report here");
   merge->add_option("--junit", mergeJunit, "Write the merged JUnit XML here");
 
+  cosmos::ConstrainedStudyOptions constrainedOptions;
+  constrainedOptions.robot = std::string(COSMOS_WORLDS_DIR) + "/robots/planar3.urdf";
+  std::string constrainedJson;
+  CLI::App* constrained = app.add_subcommand(
+      "constrained", "The constrained, underactuated 3-DOF arm study of mistry §IV (5 laws)");
+  constrained->add_option("--robot", constrainedOptions.robot, "URDF of the planar 3-DOF arm");
+  constrained->add_option("--json", constrainedJson, "Write the results here (JSON)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -334,6 +354,7 @@ int main(int argc, char** argv) {
       if (cosmos1987) compareOptions.rates = cosmos::RateOptions::cosmos1987();
       return runCompare(compareOptions, compareJson);
     }
+    if (*constrained) return runConstrained(constrainedOptions, constrainedJson);
     if (*mbm) {
       mbmOptions.closedLoop = !planOnly;
       mbmOptions.closedLoopPlanner =
