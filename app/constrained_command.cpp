@@ -100,9 +100,8 @@ ConstrainedRun runLaw(const Model& model, const ConstrainedStudyOptions& o, cons
     run.sumTorqueNorm += tau.norm() * o.dt;
     if (s.passive) run.maxPassiveTorque = std::max(run.maxPassiveTorque, std::abs(tau[2]));
     if (plant.step(tau) != StepStatus::Ok) {
-      throw LoadError("", 0, "constrained " + s.label,
-                      "the plant diverged at t = " + formatNumber(plant.time()) + " s",
-                      "lower the gains or the step");
+      run.divergedAt = plant.time();  // the run ends here; the study goes on
+      break;
     }
     if (s.constrained) {
       const double lambda = std::abs(plant.constraintForces()[0]);
@@ -120,12 +119,17 @@ ConstrainedRun runLaw(const Model& model, const ConstrainedStudyOptions& o, cons
   return run;
 }
 
+std::string diverged(const ConstrainedRun& r) {
+  return r.divergedAt >= 0.0 ? "  DIVERGED at t = " + formatNumber(r.divergedAt) + " s" : "";
+}
+
 json runJson(const ConstrainedRun& r, bool twoTasks) {
   json j = {{"sum_torque_norm", r.sumTorqueNorm},
             {"final_task_error", r.finalTaskError},
             {"peak_kinetic_energy", r.peakKineticEnergy},
             {"max_passive_torque", r.maxPassiveTorque},
             {"singular_ticks", r.singularTicks},
+            {"diverged_at", r.divergedAt >= 0.0 ? json(r.divergedAt) : json(nullptr)},
             {"limit_stops", r.limitStops},
             {"series",
              {{"t", r.t},
@@ -209,14 +213,15 @@ std::string formatConstrainedStudy(const ConstrainedStudy& study) {
                      r.maxJointDifferenceFromFA}) {
       cell(formatNumber(x));
     }
-    out << r.singularTicks << "\n";
+    out << r.singularTicks << diverged(r) << "\n";
   }
   out << "FAR reduces Σ‖τ‖Δt by " << fixed(100.0 * study.farTorqueReduction, 1)
       << " % (mistry §IV: 30.0 %)\n";
   for (const ConstrainedRun& r : study.twoTasks) {
     out << r.name << ": primary error " << formatNumber(r.finalTaskError) << " m, secondary "
         << formatNumber(r.finalSecondaryError) << " m, peak T " << formatNumber(r.peakKineticEnergy)
-        << " J, singular ticks " << r.singularTicks << ", joint stops " << r.limitStops << "\n";
+        << " J, singular ticks " << r.singularTicks << ", joint stops " << r.limitStops
+        << diverged(r) << "\n";
   }
   out << "Fig. 8 posture:";
   for (const auto& [law, status] : study.figure8) out << " " << law << " " << status;

@@ -43,8 +43,9 @@ struct ConstrainedRun {
   double finalSecondaryError = 0;       ///< two-task example: final |x − x_target| [m]
   double maxConstraintForce = 0;        ///< max |λ| [N]
   double meanConstraintForce = 0;       ///< mean |λ| over the run [N]
-  long singularTicks = 0;               ///< servo ticks with status Singular
-  long limitStops = 0;                  ///< joint-steps on a joint stop (core/simulator.hpp)
+  double divergedAt = -1.0;  ///< time the plant diverged and the run ended [s], −1 = never
+  long singularTicks = 0;    ///< servo ticks with status Singular
+  long limitStops = 0;       ///< joint-steps on a joint stop (core/simulator.hpp)
   /// Time series at the samples: t [s], |y − y_target| [m], λ [N], T_c [J], τ₃ [N·m].
   std::vector<double> t, taskError, lambda, kineticEnergy, passiveTorque;
   std::vector<Vector3> trajectory;  ///< q at every step [rad]

@@ -71,6 +71,7 @@ TEST_F(ConstrainedStudyTest, ConstraintDriftStaysBelowAMicrometre) {
   for (const ConstrainedRun& r : study_->runs) {
     EXPECT_LT(r.maxConstraintDrift, 1e-6) << r.name;
     EXPECT_EQ(r.limitStops, 0) << r.name;
+    EXPECT_EQ(r.divergedAt, -1.0) << r.name;
   }
 }
 
@@ -80,6 +81,7 @@ TEST_F(ConstrainedStudyTest, TwoTasksReachBothTargets) {
     EXPECT_LT(run(name).finalTaskError, 0.01) << name;
     EXPECT_LT(run(name).finalSecondaryError, 0.01) << name;
     EXPECT_EQ(run(name).limitStops, 0) << name;
+    EXPECT_EQ(run(name).divergedAt, -1.0) << name;
   }
   EXPECT_LE(run("UANuc").maxPassiveTorque, 1e-9);
   EXPECT_GT(run("UANuc").peakKineticEnergy, run("FAuc").peakKineticEnergy);
