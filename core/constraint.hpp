@@ -46,7 +46,8 @@ struct PointConstraint {
 struct ConstrainedControl {
   std::vector<PointConstraint> constraints;  ///< the controller's model of the constraints
   std::vector<int> passiveJoints;            ///< velocity indices of joints without actuator
-  /// Controlled rows of the task (Position: x, y, z; Pose: then the rotations).
+  /// Controlled rows of the task, i.e. of OperationalSpace::J (Position: x, y, z; Pose: then the
+  /// rotations about x, y, z; Orientation: the rotations).
   std::array<bool, 6> taskAxes{true, true, true, true, true, true};
   /// Rows of the same frame forming a secondary task (mistry (21-22)); none = one task.
   std::array<bool, 6> secondaryAxes{};

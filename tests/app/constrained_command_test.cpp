@@ -128,5 +128,15 @@ TEST(ConstrainedCommand, WritesTheDocumentedJson) {
   EXPECT_NEAR(j.at("far_torque_reduction").get<double>(), 0.30, 0.05);
 }
 
+TEST(ConstrainedCommand, RefusesAnotherArmNamingTheFile) {
+  const std::string urdf = std::string(COSMOS_ROBOTS_DIR) + "/panda.urdf";
+  const test::CommandResult r = test::runCosmos("constrained --robot " + urdf);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.out.find(urdf + ": robot: the study needs a 3-joint planar arm with a frame 'tip' "
+                              "(hint: use worlds/robots/planar3.urdf)"),
+            std::string::npos)
+      << r.out;
+}
+
 }  // namespace
 }  // namespace cosmos
