@@ -12,6 +12,7 @@
 #include "app/batch_command.hpp"
 #include "app/benchmark_command.hpp"
 #include "app/compare_command.hpp"
+#include "app/constrained_command.hpp"
 #include "app/dynamics_command.hpp"
 #include "app/format.hpp"
 #include "app/identify_command.hpp"
@@ -123,6 +124,17 @@ int runBenchmarkMbm(const cosmos::MbmBenchmarkOptions& options, const std::strin
   if (!report.empty())
     cosmos::writeFileAtomically(report,
                                 cosmos::jsonText(cosmos::mbmReportJson(result, options), 2) + "\n");
+  return 0;
+}
+
+int runConstrained(const cosmos::ConstrainedStudyOptions& options, const std::string& json) {
+  const cosmos::ConstrainedStudy study =
+      cosmos::runConstrainedStudy(cosmos::loadUrdf(options.robot), options);
+  std::cout << cosmos::formatConstrainedStudy(study);
+  if (!json.empty()) {
+    cosmos::writeFileAtomically(
+        json, cosmos::jsonText(cosmos::constrainedStudyJson(study, options), 2) + "\n");
+  }
   return 0;
 }
 
@@ -387,6 +399,14 @@ int main(int argc, char** argv) {
   identify->add_option("--out", identifyOut, "MODEL.urdf: the identified model")->required();
   identify->add_option("--report", identifyReport, "R.json: OLS against projected");
 
+  cosmos::ConstrainedStudyOptions constrainedOptions;
+  constrainedOptions.robot = std::string(COSMOS_WORLDS_DIR) + "/robots/planar3.urdf";
+  std::string constrainedJson;
+  CLI::App* constrained = app.add_subcommand(
+      "constrained", "The constrained, underactuated 3-DOF arm study of mistry §IV (5 laws)");
+  constrained->add_option("--robot", constrainedOptions.robot, "URDF of the planar 3-DOF arm");
+  constrained->add_option("--json", constrainedJson, "Write the results here (JSON)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -415,6 +435,7 @@ int main(int argc, char** argv) {
       if (!compareModel.empty()) compareOptions.controlModel = cosmos::loadUrdf(compareModel);
       return runCompare(compareOptions, compareJson, compareArmature);
     }
+    if (*constrained) return runConstrained(constrainedOptions, constrainedJson);
     if (*mbm) {
       mbmOptions.closedLoop = !planOnly;
       mbmOptions.closedLoopPlanner =

@@ -19,6 +19,7 @@
 
 #include <string>
 
+#include "core/constraint.hpp"
 #include "core/operational_space.hpp"
 #include "core/task.hpp"
 
@@ -47,6 +48,7 @@ struct ControllerConfig {
   /// Scale the joint and null-space torque gains to what one held servo step takes
   /// (computeNullCommand, jointDampingScale); false applies the laws' gains as written.
   bool servoGainBound = true;
+  ConstrainedControl constrained;  ///< constraints, passive joints, task rows (mistry laws)
 };
 
 enum class ControlStatus {
@@ -97,6 +99,8 @@ class Controller {
   const Data& data() const { return data_; }
 
  protected:
+  /// Coefficients of the law itself, at the end of updateCoefficients (data_ and os_ at (q, v)).
+  virtual void updateLawCoefficients() {}
   /// The control law proper; data_ holds forwardKinematics(q, v) and x_ the measured task.
   virtual void control(const VectorX& q, const VectorX& v, const TaskReference& reference,
                        VectorX& tau) = 0;

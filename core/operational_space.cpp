@@ -50,16 +50,12 @@ void computeDynamicCoefficients(const Model& model, Data& data, const VectorX& q
   computeNonLinearEffectsAndGravity(model, data);
 }
 
-namespace {
-// w(σ): 0 below lo, 1 above hi, a C¹ smoothstep in between.
-double directionWeight(double sigma, double lo, double hi) {
+double singularDirectionWeight(double sigma, double lo, double hi) {
   if (sigma <= lo) return 0.0;
   if (sigma >= hi) return 1.0;
   const double t = (sigma - lo) / (hi - lo);
   return t * t * (3.0 - 2.0 * t);
 }
-
-}  // namespace
 
 template <typename Mat>
 void BasicTaskMatrixInverse<Mat>::scale(const Mat& X, Mat& S) const {
@@ -108,7 +104,7 @@ int BasicTaskMatrixInverse<Mat>::compute(const Eigen::Ref<const MatrixX>& J, con
   int singular = unmoved;
   for (int k = 0; k < m; ++k) {
     const double s = std::sqrt(std::max(sigma2[k], 0.0));
-    const double w = directionWeight(s, lo, hi);
+    const double w = singularDirectionWeight(s, lo, hi);
     weight_[k] = w;
     // σ > lo wherever 0 < w < 1, so the quotient is well defined where C matters.
     fill_[k] =

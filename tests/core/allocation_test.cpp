@@ -102,6 +102,26 @@ TEST_P(NoAllocation, PlantStepAndMeasure) {
   }
 }
 
+TEST_P(NoAllocation, ConstrainedPlantStep) {
+  // A 3-D point constraint on the last frame and a passive last joint: the constrained dynamics.
+  const Model model = test::loadRobot(GetParam());
+  PlantOptions options;
+  PointConstraint c;
+  c.frame = static_cast<int>(model.frames.size()) - 1;
+  options.constraints = {c};
+  options.passiveJoints = {model.nv - 1};
+  std::mt19937 rng(5);
+  const VectorX q = test::randomConfiguration(model, rng);
+  const VectorX v = test::randomVector(model.nv, rng);
+  const VectorX tau = test::randomVector(model.nv, rng, 10.0);
+  for (Integrator integrator : {Integrator::SemiImplicitEuler, Integrator::RungeKutta4}) {
+    options.integrator = integrator;
+    Plant plant(model, options);
+    plant.reset(q, v);
+    EXPECT_EQ(allocationsDuring([&] { plant.step(tau); }), 0);
+  }
+}
+
 TEST(NoAllocationControllers, EveryLawServoAndCoefficientUpdate) {
   // Pose and position tasks on the Panda, away from and at a singular posture.
   const Model model = test::loadRobot("panda.urdf");
@@ -131,6 +151,36 @@ TEST(NoAllocationControllers, EveryLawServoAndCoefficientUpdate) {
             << name;
       }
     }
+  }
+}
+
+TEST(NoAllocationControllers, ConstrainedUnderactuatedLaws) {
+  // The Panda's hand held in a plane (z, two tilts), task x, y and yaw, joint 7 passive.
+  const Model model = test::loadRobot("panda.urdf");
+  std::mt19937 rng(8);
+  const VectorX q = test::randomConfiguration(model, rng);
+  const VectorX v = test::randomVector(model.nv, rng, 0.5);
+  ControllerConfig config;
+  config.frame = model.frameIndex("panda_link8");
+  PointConstraint c;
+  c.frame = config.frame;
+  c.axes = {false, false, true, true, true, false};
+  config.constrained.constraints = {c};
+  config.constrained.passiveJoints = {6};
+  config.constrained.taskAxes = {true, true, false, false, false, true};
+  TaskReference ref;
+  ref.p = Vector3(0.4, 0.1, 0.5);
+  VectorX tau(model.nv);
+  for (const std::string& name : mistryControllerNames()) {
+    const auto controller = makeController(name, model, config);
+    controller->reset(q, v);
+    controller->computeTorque(q, v, ref, VectorX(), tau);
+    EXPECT_EQ(allocationsDuring([&] {
+                controller->updateCoefficients(q, v);
+                controller->computeTorque(q, v, ref, VectorX(), tau);
+              }),
+              0)
+        << name;
   }
 }
 
