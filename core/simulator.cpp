@@ -164,6 +164,23 @@ bool Plant::computeAcceleration(const VectorX& q, const VectorX& v, VectorX& a) 
       tau_.noalias() += Jpoint_.topRows<3>().transpose() * p.force;
     }
   }
+  if (!contacts_.empty()) {
+    // τ_c = Σ J_Pᵀ f at this stage's (q, q̇) (core/contact.hpp).
+    if (!anyPushActive_) computeJointJacobians(model_, data_, q);
+    for (ContactPoint& c : contacts_) {
+      const Vector3 p = data_.oMi[c.body].actPoint(c.point);
+      bodyPointJacobian(model_, data_, c.body, p, Jpoint_);
+      double depth = 0.0;
+      const Vector3 f = contactForce(c, p, Jpoint_.topRows<3>() * v, depth);
+      tau_.noalias() += Jpoint_.topRows<3>().transpose() * f;
+      if (writeContacts_) {
+        c.position = p;
+        c.force = f;
+        c.depth = depth;
+      }
+    }
+  }
+  writeContacts_ = false;
   a = aba(model_, data_, q, v, tau_);
   return a.allFinite();
 }
@@ -221,6 +238,7 @@ StepStatus Plant::step(const VectorX& tauCommand) {
     pushActive_[k] = p.start <= midpoint && midpoint < p.end;
     anyPushActive_ = anyPushActive_ || pushActive_[k];
   }
+  writeContacts_ = true;
   const bool ok =
       options_.integrator == Integrator::RungeKutta4 ? stepRungeKutta4() : stepSemiImplicitEuler();
   if (!ok || !qNext_.allFinite() || !vNext_.allFinite()) return StepStatus::NonFinite;

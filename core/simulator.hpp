@@ -2,11 +2,12 @@
 // and Data so that the controller's model may differ (core/model_error.hpp).
 //
 // One step of dt holds the commanded torque τ_c (zero-order hold) and computes
-//   τ = sat(τ_c) − B q̇ + Σ_pushes J_p(q)ᵀ F,   q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q)),
+//   τ = sat(τ_c) − B q̇ + Σ_pushes J_p(q)ᵀ F + τ_c(q, q̇),   q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q)),
 // with sat the clamp to ±effortLimit, B = diag(viscousFriction), J_p the linear rows of the push
 // point's Jacobian, and q̈ by the articulated-body algorithm (Featherstone 2008, Table 7.1). A push
 // acts on every step whose midpoint t + dt/2 lies in [start, end), so a window whose ends are
-// multiples of dt delivers exactly the impulse F (end − start).
+// multiples of dt delivers exactly the impulse F (end − start). τ_c is the compliant contact of
+// core/contact.hpp, at the candidates of the last setContacts(), evaluated at every stage.
 //
 // Integrators on the state (q, q̇), with q ⊕ w = cosmos::integrate (the floating base moves on
 // SE(3), X ← X exp(w), w a body-frame twist):
@@ -54,6 +55,7 @@
 #include <random>
 #include <vector>
 
+#include "core/contact.hpp"
 #include "core/data.hpp"
 
 namespace cosmos {
@@ -145,6 +147,11 @@ class Plant {
   /// stops. On NonFinite or Diverged the state, the time and the counts are unchanged.
   StepStatus step(const VectorX& tauCommand);
 
+  /// The contact candidates of the following steps, until the next call (core/contact.hpp): each
+  /// step applies their forces at every stage and writes their outputs (position, force, depth at
+  /// the state it starts from). The storage must outlive those steps; an empty span: no contact.
+  void setContacts(std::span<ContactPoint> contacts) { contacts_ = contacts; }
+
   /// The state as the sensors see it: q ⊕ n_q (n_q ∈ ℝ^nv, so a floating base's quaternion stays
   /// unit) and q̇ + n_v with n_q ~ N(0, noiseQ² E), n_v ~ N(0, noiseV² E); exact when the noise is
   /// 0. Allocates nothing when q and v already have sizes nq and nv.
@@ -189,7 +196,9 @@ class Plant {
   VectorX tauApplied_, tau_, acceleration_;
   std::vector<char> pushActive_;  ///< per push: acts during the current step
   bool anyPushActive_ = false;
-  Matrix6X Jpoint_;  ///< 6×nv push-point Jacobian
+  Matrix6X Jpoint_;  ///< 6×nv push- or contact-point Jacobian
+  std::span<ContactPoint> contacts_;
+  bool writeContacts_ = false;  ///< the next dynamics evaluation is the step's first stage
   // Integrator scratch: next state, stage state, Lie-algebra increment, RK4 stage derivatives.
   VectorX qNext_, vNext_, qStage_, vStage_, theta_;
   std::array<VectorX, 4> kq_, kv_;
