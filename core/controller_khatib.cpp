@@ -15,6 +15,32 @@ KhatibController::KhatibController(const Model& model, const ControllerConfig& c
     throw std::invalid_argument(
         "KhatibOptions: selection and forceTarget need one entry per task row");
   }
+  sensed_ = options_.forceTarget;
+  updateSelection();
+}
+
+void KhatibController::updateSelection() {
+  omega_ = options_.selection.asDiagonal();
+  if (config_.task != TaskType::Orientation) {
+    // Ω = Sᵀ Σ S on the position rows.
+    const Matrix3& S = options_.taskFrame;
+    omega_.topLeftCorner<3, 3>() = S.transpose() * options_.selection.head<3>().asDiagonal() * S;
+  }
+  omegaBar_ = TaskMatrix::Identity(os_.m, os_.m) - omega_;
+}
+
+void KhatibController::setForceTask(const TaskVector& selection, const Matrix3& taskFrame,
+                                    double gain, double damping) {
+  options_.selection = selection;
+  options_.taskFrame = taskFrame;
+  options_.forceGain = gain;
+  options_.forceDamping = damping;
+  updateSelection();
+}
+
+void KhatibController::setForce(const TaskVector& target, const TaskVector& sensed) {
+  options_.forceTarget = target;
+  sensed_ = sensed;
 }
 
 void KhatibController::control(const VectorX& q, const VectorX& v, const TaskReference& reference,
@@ -46,13 +72,13 @@ void KhatibController::control(const VectorX& q, const VectorX& v, const TaskRef
   } else {
     xdot_ << x_.pd, x_.w;
   }
-  // F = Λ (Ω F*_m − Ω̄ k_vf ẋ) + Ω̄ F_d + μ + p (khatib (17-19), Fig. 2).
-  const auto& omega = options_.selection;
-  force_ = omega.cwiseProduct(xr_) -
-           (TaskVector::Ones(os_.m) - omega).cwiseProduct(options_.forceDamping * xdot_);
+  // F = Λ (Ω F*_m − Ω̄ k_vf ẋ) + Ω̄ (F_d + K_f (F_d − F_s)) + μ + p (khatib (17-19), Fig. 2).
+  force_.noalias() = omega_ * xr_;
+  force_.noalias() -= options_.forceDamping * (omegaBar_ * xdot_);
   xr_.noalias() = os_.Lambda * force_;
-  force_ =
-      xr_ + (TaskVector::Ones(os_.m) - omega).cwiseProduct(options_.forceTarget) + os_.mu + os_.p;
+  force_ = xr_ + os_.mu + os_.p;
+  xr_ = options_.forceTarget + options_.forceGain * (options_.forceTarget - sensed_);
+  force_.noalias() += omegaBar_ * xr_;
   // Γ₀ = −ξ_q M q̇ − α ∇g (+ g), applied through Nᵀ (khatib (34-38)).
   computeNullGradient(q);
   work_.noalias() = data_.M * v;

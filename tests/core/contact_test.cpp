@@ -131,6 +131,7 @@ Bounce dropBall(double damping, Integrator integrator) {
                 Inertia::fromMassComInertia(1.0, Vector3::Zero(), Matrix3::Identity() * 1e-3),
                 "ball", "free");
   ContactMaterial m;
+  m.stiffness = 1e5;
   m.damping = damping;
   std::vector<ContactPoint> contact{floorContact(1, Vector3(0, 0, -0.05), m)};
   PlantOptions options;
