@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 #include <random>
+#include <span>
 #include <sstream>
 
 #include "app/format.hpp"
@@ -53,6 +54,10 @@ constexpr double kMaxRecordedSamples = 1e7;
 constexpr std::size_t kReservedSamples = std::size_t{1} << 16;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kSelfContactRange = 1e-3;  // [m], self pairs without the self field
+// [m] Range of the contact query of solid obstacles: pairs this close are the plant's contact
+// candidates for the next step, whose depth it evaluates at every stage; 5 steps of travel at
+// 1 m/s and the default dt, so a contact that begins within a step is not missed.
+constexpr double kContactRange = 5e-3;
 
 // One seed for each random stream of an episode, from the episode seed ("nois", "merr"), so
 // that the streams are independent of each other and of the world randomisation ("worl").
@@ -176,6 +181,24 @@ CollisionModel buildCollision(const WorldSpec& w, const Model& model) {
     cmodel.addObstacle(o.name, o.shape, o.pose, o.motion);
   }
   return cmodel;
+}
+
+// The plant's contact world (worlds/SCHEMA.md "Contact and force control"): the link geometry on
+// the plant's model and the solid obstacles, without self pairs; empty without solid obstacles.
+// obstacleOf: each of its obstacles' index in the world.
+CollisionModel buildContactModel(const WorldSpec& w, const Model& model,
+                                 std::vector<int>& obstacleOf) {
+  const auto solid = [](const ObstacleSpec& o) { return o.solid; };
+  if (std::none_of(w.obstacles.begin(), w.obstacles.end(), solid)) return {};
+  CollisionModel c = loadCollisionModel(model, w.robot.urdf);
+  c.selfPairs.clear();
+  for (std::size_t k = 0; k < w.obstacles.size(); ++k) {
+    const ObstacleSpec& o = w.obstacles[k];
+    if (!o.solid) continue;
+    c.addObstacle(o.name, o.shape, o.pose, o.motion);
+    obstacleOf.push_back(static_cast<int>(k));
+  }
+  return c;
 }
 
 // Without the self-collision field, self pairs are only checked for contact: they move to a model
@@ -332,6 +355,7 @@ struct Episode::State {
     events.reserve(kEventCapacity);
 
     plant.reset(w.robot.q0, w.robot.v0, 0.0);
+    buildContact(w);
     plant.measure(q, v);
     controller->reset(q, v);
     restPosture = controller->config().qRest;
@@ -374,6 +398,115 @@ struct Episode::State {
       r.pairBegin.reserve(n + 1);
       r.pairBegin.push_back(0);
       r.pairs.reserve(n * kPairsPerSample);
+      r.sensors = static_cast<int>(w.sensors.size());
+      r.wrench.reserve(n * 6 * w.sensors.size());
+      r.forceTarget.reserve(n * 3);
+    }
+  }
+
+  // The contact candidates, sensors and force rows of worlds/SCHEMA.md "Contact and force
+  // control", allocated once.
+  void buildContact(const WorldSpec& w) {
+    contactModel = buildContactModel(w, model, contactObstacle);
+    contactData = std::make_unique<CollisionData>(contactModel);
+    contacts.resize(contactData->proximities.size());
+    for (const int o : contactObstacle)
+      contactMaterial.push_back(w.obstacles[static_cast<std::size_t>(o)].contact);
+    for (const ObstacleSpec& o : w.obstacles) solidObstacle.push_back(o.solid ? 1 : 0);
+    sensors.reserve(w.sensors.size());
+    for (std::size_t k = 0; k < w.sensors.size(); ++k) {
+      const SensorSpec& spec = w.sensors[k];
+      const int f = model.frameIndex(spec.frame);
+      if (f < 0) throw LoadError(w.file, 0, "sensors", "no frame '" + spec.frame + "'");
+      sensors.emplace_back(model, f, spec.noise, spec.bandwidth, w.simulation.dt,
+                           streamSeed(w.simulation.seed, "ftse") + k);
+    }
+    sensorOrigins.assign(sensors.size(), Vector3::Zero());
+    forceGoals = std::any_of(w.goals.begin(), w.goals.end(),
+                             [](const GoalSpec& g) { return g.force.has_value(); });
+    khatib = dynamic_cast<KhatibController*>(controller.get());
+    if (forceGoals && khatib == nullptr) {
+      throw LoadError(w.file, 0, "--controller",
+                      "'" + law + "' has no force rows for the force goals",
+                      "run the world with the khatib law");
+    }
+    const int m = controller->operationalSpace().m;
+    forceSelection = TaskVector::Ones(m);
+    forceReferenceRows = TaskVector::Zero(m);
+    forceSensedRows = TaskVector::Zero(m);
+    handBegin = model.frames[static_cast<std::size_t>(frame)].body;
+    handEnd = model.subtreeEnd[static_cast<std::size_t>(handBegin)];
+  }
+
+  // The contact candidates of the next plant step from the true state (truthData at plant.q()):
+  // every link–solid-obstacle pair within kContactRange, its point on the link in the body frame,
+  // and the sensor frames' origins there. Allocates nothing.
+  void updateContacts(double t) {
+    computeProximity(contactModel, *contactData, truthData, kContactRange, t);
+    contactCount = contactData->count;
+    for (int k = 0; k < contactCount; ++k) {
+      const Proximity& p = contactData->proximities[static_cast<std::size_t>(k)];
+      ContactPoint& c = contacts[static_cast<std::size_t>(k)];
+      c.body = p.body;
+      c.point = truthData.oMi[static_cast<std::size_t>(p.body)].actInvPoint(p.pointOnLink);
+      c.surfacePoint = p.pointOnOther;
+      c.normal = p.normal;
+      c.surfaceVelocity = p.otherVelocity;
+      c.material = contactMaterial[static_cast<std::size_t>(p.obstacle)];
+    }
+    plant.setContacts(
+        std::span<ContactPoint>(contacts.data(), static_cast<std::size_t>(contactCount)));
+    for (std::size_t k = 0; k < sensors.size(); ++k)
+      sensorOrigins[k] = framePlacement(model, truthData, sensors[k].frame()).p;
+  }
+
+  // Whether proximity p is the intended contact of a force goal: the hand (the operational frame's
+  // body and those below it) on a solid obstacle while a force goal is active, or until the hand
+  // has left the surface after one. It is neither a collision nor a clearance.
+  bool intendedContact(const Proximity& p) const {
+    return (forceActive != nullptr || touching) && p.obstacle >= 0 &&
+           solidObstacle[static_cast<std::size_t>(p.obstacle)] != 0 && p.body >= handBegin &&
+           p.body < handEnd;
+  }
+
+  // The force rows at a servo tick (khatib (17-19)): on a new goal the selection and gains of its
+  // force reference (or none), then F_d from its profile and F_s from the first sensor; the force
+  // error (noise-free force, from `settle` after the first touch) and the contact losses.
+  void updateForce(double t, bool goalMode) {
+    const bool goalActive = goalMode && activeGoal < static_cast<int>(goals.size());
+    const ForceGoalSpec* f = goalActive && currentGoal().force ? &*currentGoal().force : nullptr;
+    if (f != forceActive) {
+      forceActive = f;
+      forceSelection.setOnes();
+      if (f != nullptr) forceSelection.head<3>() = Vector3::Ones() - f->axes;
+      khatib->setForceTask(forceSelection, Matrix3::Identity(), f != nullptr ? f->gain : 0.0,
+                           f != nullptr ? f->damping : KhatibOptions{}.forceDamping);
+      forceStart = t;
+      touched = false;
+      forceReferenceRows.setZero();
+      forceSensedRows.setZero();
+      forceTarget.setZero();
+    }
+    const bool now = sensors.front().trueWrench().head<3>().squaredNorm() > 0.0;
+    if (f == nullptr) {
+      khatib->setForce(forceReferenceRows, forceSensedRows);
+      touching = touching && now;  // lifting off after a force goal
+      return;
+    }
+    forceTarget = forceReference(*f, t - forceStart);
+    forceReferenceRows.head<3>() = forceTarget;
+    forceSensedRows.head<3>() = sensors.front().wrench().head<3>();
+    khatib->setForce(forceReferenceRows, forceSensedRows);
+    const Vector3 sensed = sensors.front().trueWrench().head<3>();
+    if (now && !touched) {
+      touched = true;
+      touchTime = t;
+    }
+    if (touched && touching && !now) ++contactLost;
+    touching = now;
+    if (touched && t >= touchTime + f->settle - 1e-12) {
+      forceSquaredError += f->axes.cwiseProduct(forceTarget - sensed).squaredNorm();
+      ++forceSamples;
     }
   }
 
@@ -448,9 +581,12 @@ struct Episode::State {
   void updateGoals(double t, const SE3& hand) {
     if (activeGoal >= static_cast<int>(goals.size())) return;
     const GoalSpec& g = goals[static_cast<std::size_t>(activeGoal)];
-    bool inside = g.joints.size() > 0
-                      ? (plant.q() - g.joints).cwiseAbs().maxCoeff() <= g.jointTolerance
-                      : (hand.p - g.position).norm() <= g.tolerance;
+    bool inside =
+        g.joints.size() > 0
+            ? (plant.q() - g.joints).cwiseAbs().maxCoeff() <= g.jointTolerance
+            : (g.force ? (hand.p - g.position).cwiseProduct(Vector3::Ones() - g.force->axes)
+                       : Vector3(hand.p - g.position))
+                      .norm() <= g.tolerance;
     if (inside && g.joints.size() == 0 && g.orientation &&
         controller->config().task == TaskType::Pose) {
       inside = Eigen::Quaterniond(hand.R).angularDistance(*g.orientation) <= g.orientationTolerance;
@@ -540,6 +676,18 @@ struct Episode::State {
     if (target != nullptr && plannerSpec.goalRangeFraction > 0.0) {
       addRangesAt(q, t);
       addRangesAt(*target, t);
+    }
+    // A force goal's contact is intended: the hand's pairs with the solid obstacles lose their
+    // FIRAS barrier (it would push the hand off the surface it is to press on); every other link
+    // keeps its barrier, and the hand keeps those of the field-only obstacles.
+    if (currentGoal().force) {
+      const std::size_t nobstacles = cmodel.obstacles.size();
+      for (std::size_t g = 0; g < cmodel.geometries.size(); ++g) {
+        const int body = cmodel.geometries[g].body;
+        if (body < handBegin || body >= handEnd) continue;
+        for (std::size_t o = 0; o < nobstacles; ++o)
+          if (solidObstacle[o] != 0) fieldData.pairRange[g * nobstacles + o] = 0.0;
+      }
     }
     // An occupancy map is one obstacle for a whole room: its distance at a task-space goal (the
     // table under the hand) says nothing of the parts passed on the way (a pillar), which must
@@ -715,6 +863,7 @@ struct Episode::State {
         const Proximity& p = set->proximities[static_cast<std::size_t>(k)];
         bodyDistance[static_cast<std::size_t>(p.body)] =
             std::min(bodyDistance[static_cast<std::size_t>(p.body)], p.distance);
+        if (intendedContact(p)) continue;
         if (p.obstacle < 0) {
           const int other = cmodel.geometries[static_cast<std::size_t>(p.otherGeometry)].body;
           bodyDistance[static_cast<std::size_t>(other)] =
@@ -763,6 +912,9 @@ struct Episode::State {
     r.waypoint.push_back(
         goalActive && following && !straight ? followedFirst + sequencer.currentIndex() : -1);
     for (const double d : bodyDistance) r.bodyDistance.push_back(d);
+    for (const ForceTorqueSensor& sensor : sensors)
+      for (int k = 0; k < 6; ++k) r.wrench.push_back(sensor.wrench()[k]);
+    for (int k = 0; k < 3; ++k) r.forceTarget.push_back(forceTarget[k]);
     for (int k = 0; k < fieldData.status.activePairs; ++k) {
       const PairField& f = fieldData.forces[static_cast<std::size_t>(k)];
       RecordedPair p;
@@ -784,7 +936,6 @@ struct Episode::State {
   // reads the proximities of the true state.
   void servoTick(double t) {
     plant.measure(q, v);
-    forwardKinematics(model, truthData, plant.q());
     const SE3 hand = framePlacement(model, truthData, frame);
     const bool goalMode = !trajectory.has_value();
     if (goalMode) {
@@ -796,6 +947,7 @@ struct Episode::State {
     } else {
       reference = trajectory->at(t);
     }
+    if (forceGoals) updateForce(t, goalMode);
     const ServoStatus status = servoStep(servoModel, servo, q, v, reference, t);
     ++servoStatusTicks[static_cast<std::size_t>(status)];
     if (status == ServoStatus::NonFinite) ++nonFiniteTicks;
@@ -831,7 +983,12 @@ struct Episode::State {
       return false;
     }
     const double t = plant.time();
-    if (servo.schedule.servoDue(t)) {
+    const bool servoDue = servo.schedule.servoDue(t);
+    const bool contactTick = !contacts.empty() || !sensors.empty();
+    // The true state's kinematics, once for the contacts and the servo tick's evaluation.
+    if (servoDue || contactTick) forwardKinematics(model, truthData, plant.q());
+    if (contactTick) updateContacts(t);
+    if (servoDue) {
       servoTick(t);
       if (finished) return false;
     }
@@ -845,6 +1002,9 @@ struct Episode::State {
       return false;
     }
     ++steps;
+    const std::span<const ContactPoint> touching(contacts.data(),
+                                                 static_cast<std::size_t>(contactCount));
+    for (std::size_t k = 0; k < sensors.size(); ++k) sensors[k].update(touching, sensorOrigins[k]);
     const VectorX& a = plant.appliedTorque();
     for (int k = 0; k < model.nv; ++k) {
       const double m = std::abs(a[k]);
@@ -958,6 +1118,28 @@ struct Episode::State {
   Recording recording;
   double nextRecord = 0.0;
   double wallTime = 0.0;
+
+  // Contact in the plant, sensors and force goals (worlds/SCHEMA.md "Contact and force control").
+  std::vector<int> contactObstacle;              ///< contactModel's obstacle → world obstacle
+  std::vector<ContactMaterial> contactMaterial;  ///< per contactModel obstacle
+  CollisionModel contactModel;  ///< plant-model link geometry and the solid obstacles
+  std::unique_ptr<CollisionData> contactData;
+  std::vector<ContactPoint> contacts;  ///< capacity: every contact pair; the first contactCount
+  int contactCount = 0;
+  std::vector<char> solidObstacle;  ///< per world obstacle
+  std::vector<ForceTorqueSensor> sensors;
+  std::vector<Vector3> sensorOrigins;  ///< each sensor frame's origin at the step's start [m]
+  KhatibController* khatib = nullptr;  ///< the law, when it is the khatib law
+  int handBegin = 0, handEnd = 0;      ///< the operational frame's body subtree [begin, end)
+  bool forceGoals = false;
+  const ForceGoalSpec* forceActive = nullptr;  ///< the active goal's force reference
+  TaskVector forceSelection, forceReferenceRows, forceSensedRows;
+  Vector3 forceTarget = Vector3::Zero();  ///< F_d now [N]
+  double forceStart = 0.0, touchTime = 0.0;
+  bool touched = false, touching = false;
+  double forceSquaredError = 0.0;
+  long forceSamples = 0;
+  int contactLost = 0;
 };
 
 Episode::Episode(const WorldSpec& world, const EpisodeOptions& options)
@@ -1018,6 +1200,9 @@ EpisodeResult Episode::result() const {
   r.maxTrackingError = s.maxTrackingError;
   r.rmsTrackingError =
       s.trackingSamples > 0 ? std::sqrt(s.sumSquaredError / s.trackingSamples) : 0.0;
+  r.forceGoals = s.forceGoals;
+  r.forceRmsError = s.forceSamples > 0 ? std::sqrt(s.forceSquaredError / s.forceSamples) : 0.0;
+  r.contactLost = s.contactLost;
   r.diverged = s.diverged || s.nonFiniteTicks > 0;
   r.simTime = s.plant.time();
   r.wallTime = s.wallTime;
@@ -1058,6 +1243,10 @@ EpisodeResult Episode::result() const {
   if (c.rmsTrackingError && r.rmsTrackingError > *c.rmsTrackingError) {
     r.failures.push_back("RMS tracking error " + fixed(r.rmsTrackingError, 4) + " m > " +
                          fixed(*c.rmsTrackingError, 4) + " m");
+  }
+  if (c.maxForceRmsError && r.forceRmsError > *c.maxForceRmsError) {
+    r.failures.push_back("force RMS error " + fixed(r.forceRmsError, 3) + " N > " +
+                         fixed(*c.maxForceRmsError, 3) + " N");
   }
   r.success = r.failures.empty();
   return r;

@@ -117,6 +117,11 @@ struct Recording {
   std::vector<double> bodyDistance;  ///< per body: smallest distance to anything, +∞ = none
   std::vector<int> pairBegin;        ///< pairs of sample k: [pairBegin[k], pairBegin[k + 1])
   std::vector<RecordedPair> pairs;
+  int sensors = 0;  ///< force/torque sensors of the world
+  /// Per sensor: the measured wrench [fx fy fz mx my mz] (world axes at the sensor frame, the
+  /// force the robot applies) [N], [N·m], 6 · sensors per sample.
+  std::vector<double> wrench;
+  std::vector<double> forceTarget;  ///< F_d of the active force goal [N], 3 per sample (0: none)
   int samples() const { return static_cast<int>(t.size()); }
 };
 
@@ -169,6 +174,11 @@ struct EpisodeResult {
   double planningTime = 0.0;      ///< [s] over every planner call
   double maxTrackingError = 0.0;  ///< max ‖p_d − p‖ at servo ticks [m]
   double rmsTrackingError = 0.0;  ///< [m]
+  bool forceGoals = false;        ///< the world has force goals (the two keys below count)
+  /// RMS over the servo ticks of force goals, from `settle` after their first touch, of
+  /// ‖Ω̄ (F_d − F_s)‖ with F_s the first sensor's noise-free force [N].
+  double forceRmsError = 0.0;
+  int contactLost = 0;  ///< force goals: the hand left the surface after its first touch
   bool diverged = false;
   double simTime = 0.0;         ///< simulated time [s]
   double wallTime = 0.0;        ///< time spent stepping [s]

@@ -157,6 +157,8 @@ json summaryJson(const EpisodeResult& r) {
       {"planning_time", r.planningTime},
       {"max_tracking_error", r.goals == 0 ? json(r.maxTrackingError) : json(nullptr)},
       {"rms_tracking_error", r.goals == 0 ? json(r.rmsTrackingError) : json(nullptr)},
+      {"force_rms_error", r.forceGoals ? json(r.forceRmsError) : json(nullptr)},
+      {"contact_lost", r.forceGoals ? json(r.contactLost) : json(nullptr)},
       {"diverged", r.diverged},
       {"sim_time", r.simTime},
       {"wall_time", r.wallTime},
@@ -181,6 +183,10 @@ std::string formatSummary(const EpisodeResult& r) {
   } else {
     s << "tracking    max " << fixed(r.maxTrackingError * 1e3, 2) << " mm, rms "
       << fixed(r.rmsTrackingError * 1e3, 2) << " mm\n";
+  }
+  if (r.forceGoals) {
+    s << "force       rms error " << fixed(r.forceRmsError, 3) << " N, contact lost "
+      << r.contactLost << " time" << (r.contactLost == 1 ? "" : "s") << "\n";
   }
   s << "collisions  " << r.collisions << "\n";
   s << "clearance   ";
@@ -333,7 +339,11 @@ json runDocument(const Episode& episode, const EpisodeResult& r) {
         "other_y", "other_z", "force_x", "force_y", "force_z"}},
       {"pairs", pairs},
   };
-  return {
+  if (rec.sensors > 0) {
+    samples["wrench"] = rows(rec.wrench, 6 * rec.sensors);
+    samples["force_target"] = rows(rec.forceTarget, 3);
+  }
+  json doc = {
       {"format", "cosmos-run"},
       {"version", kFormatVersion},
       {"world", {{"name", w.name}, {"file", w.file}, {"description", w.description}}},
@@ -364,6 +374,17 @@ json runDocument(const Episode& episode, const EpisodeResult& r) {
       {"plans", plans},
       {"samples", samples},
   };
+  if (!w.sensors.empty()) {
+    json sensors = json::array();
+    for (const SensorSpec& sensor : w.sensors) {
+      sensors.push_back({{"type", "force_torque"},
+                         {"frame", sensor.frame},
+                         {"noise", sensor.noise},
+                         {"bandwidth", sensor.bandwidth}});
+    }
+    doc["sensors"] = sensors;
+  }
+  return doc;
 }
 
 json readRunFile(const std::string& path) {

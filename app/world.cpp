@@ -695,6 +695,7 @@ void parseObstacle(Parser& P, const std::string& name, const WorldNode& node, Ob
     o.field.emplace();
     parseBarrier(P, f, *o.field, "[N·m³]", "[m]", "[N]");
   }
+  parseObstacleContact(r, o.solid, o.contact, P.problems());
   if (const WorldNode* n = r.get("random")) {
     MapReader rr(*n, r.path("random"), P.problems());
     P.vector3(rr, "position", o.positionRange, Bound::NonNegative);
@@ -729,6 +730,7 @@ void parseGoal(Parser& P, const WorldNode& node, const std::string& context, Goa
     MapReader rr(*n, r.path("random"), P.problems());
     P.vector3(rr, "position", g.positionRange, Bound::NonNegative);
   }
+  g.force = parseGoalForce(r, P.problems());
 }
 
 void parsePlanner(Parser& P, const WorldNode& node, PlannerSpec& s) {
@@ -867,6 +869,7 @@ void parseSuccess(Parser& P, const WorldNode& node, SuccessSpec& s) {
   P.boolean(r, "no_saturation", s.noSaturation);
   P.optionalNumber(r, "max_tracking_error", s.maxTrackingError, Bound::Positive, "[m]");
   P.optionalNumber(r, "rms_tracking_error", s.rmsTrackingError, Bound::Positive, "[m]");
+  P.optionalNumber(r, "max_force_rms_error", s.maxForceRmsError, Bound::Positive, "[N]");
   std::string expect;
   if (const WorldNode* n = r.get("expect");
       n != nullptr && readString(*n, "success.expect", P.problems(), expect)) {
@@ -969,6 +972,11 @@ void checkWithModel(Parser& P, WorldSpec& w, const Pending& pending, const Model
                        (f < 0 ? "no link '" + push.link + "' in the URDF"
                               : "'" + push.link + "' does not move (it is fixed to the base)") +
                        (f < 0 && !guess.empty() ? " (did you mean '" + guess + "'?)" : ""));
+    }
+  }
+  for (const SensorSpec& sensor : w.sensors) {
+    if (!sensor.frame.empty() && model.frameIndex(sensor.frame) < 0) {
+      problems.add(sensor.where, "sensors: the URDF has no frame '" + sensor.frame + "'");
     }
   }
   for (std::size_t k = 0; k < w.fields.disabledPairs.size(); ++k) {
@@ -1155,6 +1163,7 @@ WorldSpec loadWorld(const std::string& path) {
     }
     if (const WorldNode* n = top.get("planner")) parsePlanner(P, *n, w.planner);
     if (const WorldNode* n = top.get("success")) parseSuccess(P, *n, w.success);
+    if (const WorldNode* n = top.get("sensors")) w.sensors = parseSensors(*n, problems);
     top.finish();
 
     // Cross-section checks.
@@ -1186,6 +1195,17 @@ WorldSpec loadWorld(const std::string& path) {
       }
       if (w.trajectory && !w.trajectory->orientation) {
         problems.add(w.trajectory->where, "trajectory: the pose task needs an orientation");
+      }
+    }
+    for (std::size_t k = 0; k < w.goals.size(); ++k) {
+      const std::optional<ForceGoalSpec>& force = w.goals[k].force;
+      const std::string name = "goals[" + std::to_string(k) + "].force: ";
+      if (force && w.sensors.empty()) {
+        problems.add(force->where, name + "a force goal closes on a force/torque sensor (add "
+                                          "sensors: [{type: force_torque, frame: LINK}])");
+      }
+      if (force && w.controller.law != "khatib") {
+        problems.add(force->where, name + "only the khatib law has force rows (controller.law)");
       }
     }
     if (w.success.within && w.simulation.duration > 0.0 &&

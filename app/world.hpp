@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/world_contact.hpp"
 #include "app/world_node.hpp"
 #include "collision/geometry.hpp"
 #include "collision/obstacle_motion.hpp"
@@ -140,6 +141,8 @@ struct ObstacleSpec {
   Vector3 positionRange = Vector3::Zero();  ///< half-widths of a uniform position draw [m]
   Vector3 rpyRange = Vector3::Zero();       ///< half-widths of a uniform roll-pitch-yaw draw [rad]
   std::optional<BarrierSpec> field;         ///< this obstacle's own barrier (over `fields`)
+  bool solid = false;         ///< the plant's links touch it (core/contact.hpp), not only the field
+  ContactMaterial contact;    ///< its contact law (solid obstacles)
   SourceLocation where;
 };
 
@@ -155,6 +158,7 @@ struct GoalSpec {
   double orientationTolerance = 0.05;  ///< [rad]
   double dwell = 0.0;  ///< time to stay within tolerance before the goal counts as reached [s]
   Vector3 positionRange = Vector3::Zero();  ///< half-widths of a uniform draw [m]
+  std::optional<ForceGoalSpec> force;       ///< force rows of the khatib law (task-space goals)
   SourceLocation where;
 };
 
@@ -210,6 +214,7 @@ struct SuccessSpec {
   bool noSaturation = false;               ///< no torque ever clamped at the effort limit
   std::optional<double> maxTrackingError;  ///< trajectories: max ‖p_d − p‖ ≤ this [m]
   std::optional<double> rmsTrackingError;  ///< trajectories: RMS of ‖p_d − p‖ ≤ this [m]
+  std::optional<double> maxForceRmsError;  ///< force goals: RMS of ‖Ω̄ (F_d − F_s)‖ ≤ this [N]
   bool expectFailure = false;  ///< the criteria are expected to fail (e.g. a trap without planner)
   std::string expectReason;    ///< why, for reports
 };
@@ -227,6 +232,7 @@ struct WorldSpec {
   std::optional<TrajectorySpec> trajectory;
   PlannerSpec planner;
   SuccessSpec success;
+  std::vector<SensorSpec> sensors;  ///< force/torque sensors; force goals close on the first
 };
 
 /// Reads and checks a world file. Throws WorldError listing every problem.

@@ -8,6 +8,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/jacobian.hpp"
+#include "core/kinematics.hpp"
+#include "core/minverse.hpp"
+
 namespace cosmos {
 
 Vector3 contactForce(const ContactPoint& c, const Vector3& p_P, const Vector3& v_P, double& depth) {
@@ -19,9 +23,28 @@ Vector3 contactForce(const ContactPoint& c, const Vector3& p_P, const Vector3& v
   // f_n = max(0, k δ^(3/2) (1 + c δ̇)) (Hunt & Crossley 1975).
   const double fn = std::max(0.0, m.stiffness * depth * std::sqrt(depth) * (1.0 - m.damping * vn));
   const Vector3 vt = vRel - vn * c.normal;
-  // f_t = −μ f_n v_t / √(|v_t|² + v_s²).
-  const double scale = m.friction * fn / std::sqrt(vt.squaredNorm() + m.slipSpeed * m.slipSpeed);
+  // f_t = −μ f_n v_t / √(|v_t|² + v_s²), its viscosity capped at what the step resolves.
+  const double scale = std::min(
+      m.friction * fn / std::sqrt(vt.squaredNorm() + m.slipSpeed * m.slipSpeed), c.viscosityMax);
   return fn * c.normal - scale * vt;
+}
+
+void computeContactMobility(const Model& model, Data& data, const VectorX& q, double dt,
+                            std::span<ContactPoint> contacts, Matrix6X& J) {
+  computeMinverse(model, data, q);
+  computeJointJacobians(model, data, q);
+  for (ContactPoint& c : contacts) {
+    bodyPointJacobian(model, data, c.body, data.oMi[c.body].actPoint(c.point), J);
+    // tr(J_P M⁻¹ J_Pᵀ) = Σ_r Σ_ij J_ri M⁻¹_ij J_rj, without a temporary.
+    double trace = 0.0;
+    for (int r = 0; r < 3; ++r) {
+      for (int i = 0; i < model.nv; ++i) {
+        if (J(r, i) == 0.0) continue;
+        trace += J(r, i) * data.Minv.col(i).dot(J.row(r).transpose());
+      }
+    }
+    c.viscosityMax = trace > 0.0 ? 1.0 / (dt * trace) : std::numeric_limits<double>::infinity();
+  }
 }
 
 ForceTorqueSensor::ForceTorqueSensor(const Model& model, int frame, double noise, double bandwidth,

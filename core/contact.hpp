@@ -22,8 +22,11 @@
 // μ the Coulomb coefficient, v_s the regularisation speed [m/s]: full Coulomb f_t = μ f_n when
 // slipping at |v_t| ≫ v_s, a viscous stick with coefficient μ f_n / v_s below it. Its power is ≤ 0.
 // A tangential load F_t < μ f_n makes a "stuck" point creep at about v_s F_t / (μ f_n): v_s trades
-// that creep against the stiffness of the stick, which the explicit step resolves only while
-// μ f_n dt / (v_s m_eff) stays below 1 (m_eff the effective mass at P).
+// that creep against the viscosity of the stick, μ f_n / v_s, which an explicit step of dt
+// resolves only below 1 / (dt λ), λ the inverse mass of P (λ ≤ tr J_P M⁻¹ J_Pᵀ): beyond it the
+// tangential velocity flips sign every step (the PUMA's probe, 10 cm from its light wrist, buzzed
+// at ±1.5 N under a 10 N press). So the plant caps the stick viscosity at 1 / (dt tr J_P M⁻¹ J_Pᵀ)
+// (computeContactMobility, once per step): light points stick more softly, never unstably.
 //
 // The generalized force of the contacts is τ_c = Σ J_Pᵀ (f_n n + f_t), J_P the linear rows of
 // P's Jacobian. The plant (core/simulator.hpp) evaluates it at every stage of its integrator; core/
@@ -31,10 +34,11 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <span>
 
-#include "core/model.hpp"
+#include "core/data.hpp"
 
 namespace cosmos {
 
@@ -55,6 +59,8 @@ struct ContactPoint {
   Vector3 normal = Vector3::UnitZ();          ///< n, unit, world, out of the surface
   Vector3 surfaceVelocity = Vector3::Zero();  ///< v_S, world [m/s]
   ContactMaterial material;
+  /// Largest stick viscosity the step resolves [N·s/m] (computeContactMobility; ∞ = no cap).
+  double viscosityMax = std::numeric_limits<double>::infinity();
   // Outputs of Plant::step at the state the step started from.
   Vector3 position = Vector3::Zero();  ///< p_P, world [m]
   Vector3 force = Vector3::Zero();     ///< f_n n + f_t on the body, world [N]; zero when δ ≤ 0
@@ -65,6 +71,11 @@ struct ContactPoint {
 /// penetration δ (into `depth`): the laws at the top of this file. Zero when δ ≤ 0.
 Vector3 contactForce(const ContactPoint& contact, const Vector3& p_P, const Vector3& v_P,
                      double& depth);
+
+/// Sets each contact's viscosityMax = 1 / (dt tr(J_P M⁻¹ J_Pᵀ)) at configuration q: one M⁻¹ and
+/// one point Jacobian per contact (J: 6×nv scratch). Allocates nothing.
+void computeContactMobility(const Model& model, Data& data, const VectorX& q, double dt,
+                            std::span<ContactPoint> contacts, Matrix6X& J);
 
 /// A 6-axis force/torque sensor at a frame: the wrench the frame's body and the bodies below it
 /// exert on the environment through the contacts, −Σ [f; (p − o) × f] about the frame origin o,

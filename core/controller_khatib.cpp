@@ -15,7 +15,8 @@ KhatibController::KhatibController(const Model& model, const ControllerConfig& c
     throw std::invalid_argument(
         "KhatibOptions: selection and forceTarget need one entry per task row");
   }
-  sensed_ = options_.forceTarget;
+  sensed_ = TaskVector::Zero(os_.m);
+  active_ = TaskVector::Zero(os_.m);
   updateSelection();
 }
 
@@ -72,13 +73,18 @@ void KhatibController::control(const VectorX& q, const VectorX& v, const TaskRef
   } else {
     xdot_ << x_.pd, x_.w;
   }
-  // F = Λ (Ω F*_m − Ω̄ k_vf ẋ) + Ω̄ (F_d + K_f (F_d − F_s)) + μ + p (khatib (17-19), Fig. 2).
-  force_.noalias() = omega_ * xr_;
-  force_.noalias() -= options_.forceDamping * (omegaBar_ * xdot_);
-  xr_.noalias() = os_.Lambda * force_;
-  force_ = xr_ + os_.mu + os_.p;
-  xr_ = options_.forceTarget + options_.forceGain * (options_.forceTarget - sensed_);
-  force_.noalias() += omegaBar_ * xr_;
+  // F = Λ Ω (F*_m − Λ⁻¹ (F_a − Ω̄ F_s)) + F_a + μ + p with the active force
+  // F_a = Ω̄ (F_d + K_f (F_d − F_s)) − Λ Ω̄ k_vf ẋ (khatib (17-19), Fig. 2).
+  active_ = options_.forceTarget + options_.forceGain * (options_.forceTarget - sensed_);
+  force_.noalias() = omegaBar_ * active_;
+  active_.noalias() = omegaBar_ * xdot_;
+  force_.noalias() -= options_.forceDamping * (os_.Lambda * active_);  // F_a
+  active_ = force_;
+  active_.noalias() -= omegaBar_ * sensed_;
+  xr_.noalias() -= os_.LambdaInv * active_;  // F*_m − Λ⁻¹ (F_a − Ω̄ F_s)
+  active_.noalias() = omega_ * xr_;
+  force_.noalias() += os_.Lambda * active_;
+  force_ += os_.mu + os_.p;
   // Γ₀ = −ξ_q M q̇ − α ∇g (+ g), applied through Nᵀ (khatib (34-38)).
   computeNullGradient(q);
   work_.noalias() = data_.M * v;

@@ -14,12 +14,13 @@
 //   F_a = Ω̄ (F_d + K_f (F_d − F_s)) − Λ Ω̄ k_vf ẋ,
 // so that at rest against a surface F_s = F_d (the sensed force equals the command F_d + K_f (F_d
 // − F_s) transmitted to it), and a model error in p or μ leaves 1 / (1 + K_f) of its force error.
-// K_f = 0 (the default) is the open-loop F_d. The selection may be set in a rotated task frame S
-// (rows: the task axes in the world), Ω = Sᵀ Σ S on the position rows, Σ = diag(selection), e.g.
-// S from a contact normal.
-// The redundant arm is stabilised in the null space, Γ₀ = −ξ_q M q̇ − α ∇g (khatib (34-38) with the
-// posture cost of nakanishi (9)). Singular directions are dropped from Λ (khatib §5,
-// core/operational_space).
+// K_f = 0 (the default) is the open-loop F_d. The motion command is Λ Ω (F*_m − Λ⁻¹ F_a): the
+// force rows' command reaches the motion rows through the off-diagonal terms of Λ⁻¹, which this
+// removes, so that Ω ẍ = Ω F*_m in free space (controller_khatib.cpp). The
+// selection may be set in a rotated task frame S (rows: the task axes in the world), Ω = Sᵀ Σ S on
+// the position rows, Σ = diag(selection), e.g. S from a contact normal. The redundant arm is
+// stabilised in the null space, Γ₀ = −ξ_q M q̇ − α ∇g (khatib (34-38) with the posture cost of
+// nakanishi (9)). Singular directions are dropped from Λ (khatib §5, core/operational_space).
 #pragma once
 
 #include <limits>
@@ -74,7 +75,8 @@ class KhatibController : public Controller {
 
   KhatibOptions options_;
   TaskMatrix omega_, omegaBar_;  ///< Ω, Ω̄ (m × m)
-  TaskVector sensed_;            ///< F_s (F_d until setForce)
+  TaskVector sensed_;            ///< F_s (zero until setForce)
+  TaskVector active_;            ///< F_a and scratch
   TaskVector xdot_;              ///< ẋ of the task rows
   double nu_ = 1.0;
 };

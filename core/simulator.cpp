@@ -239,6 +239,8 @@ StepStatus Plant::step(const VectorX& tauCommand) {
     anyPushActive_ = anyPushActive_ || pushActive_[k];
   }
   writeContacts_ = true;
+  if (!contacts_.empty())
+    computeContactMobility(model_, data_, q_, options_.dt, contacts_, Jpoint_);
   const bool ok =
       options_.integrator == Integrator::RungeKutta4 ? stepRungeKutta4() : stepSemiImplicitEuler();
   if (!ok || !qNext_.allFinite() || !vNext_.allFinite()) return StepStatus::NonFinite;

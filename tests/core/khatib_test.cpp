@@ -73,7 +73,8 @@ TEST(Khatib, TrackingGivesTheReferenceAccelerationWhateverTheNullSpaceTerm) {
 
 TEST(Khatib, ForceRowsReceiveTheirForceAndMotionRowsTheirAcceleration) {
   // Ω = diag(1 1 0 1 1 1): z is force controlled with F_d = 10 N; task acceleration is then
-  // Ω F*_m − Ω̄ k_vf ẋ + Λ⁻¹ Ω̄ F_d (khatib (17-19)).
+  // Ω F*_m + Ω̄ Λ⁻¹ F_a with F_a = Ω̄ F_d − Λ Ω̄ k_vf ẋ (khatib (17-19)): the motion rows get their
+  // acceleration exactly, the force row −k_vf ẋ_z + (Λ⁻¹)_zz F_d.
   const Model model = test::loadRobot("panda.urdf");
   std::mt19937 rng(2);
   KhatibOptions o;
@@ -94,8 +95,7 @@ TEST(Khatib, ForceRowsReceiveTheirForceAndMotionRowsTheirAcceleration) {
   Vector6 xdot;
   xdot << c.taskState().pd, c.taskState().w;
   VectorX expected = xr;
-  expected[2] = -o.forceDamping * xdot[2];
-  expected += MatrixX(c.operationalSpace().LambdaInv).col(2) * 10.0;
+  expected[2] = -o.forceDamping * xdot[2] + c.operationalSpace().LambdaInv(2, 2) * 10.0;
   EXPECT_LT((taskAcceleration(model, c, q, v, tau) - expected).norm(), 1e-7);
 }
 
