@@ -481,6 +481,7 @@ struct Episode::State {
       if (f != nullptr) forceSelection.head<3>() = Vector3::Ones() - f->axes;
       khatib->setForceTask(forceSelection, Matrix3::Identity(), f != nullptr ? f->gain : 0.0,
                            f != nullptr ? f->damping : KhatibOptions{}.forceDamping);
+      khatib->setAttractor(f == nullptr);
       forceStart = t;
       touched = false;
       forceReferenceRows.setZero();
@@ -565,7 +566,10 @@ struct Episode::State {
                       : carrot  ? &carrotPose
                                : &waypointPoses[static_cast<std::size_t>(sequencer.currentIndex())];
     const Vector3& target = pose != nullptr ? pose->p : g.position;
-    if (law == "khatib") {
+    // A force goal's motion rows track the segment (khatib (19)), so that a stroke along a surface
+    // stays on its line against friction; the attractor re-aims at the goal from wherever a
+    // disturbance put the hand.
+    if (law == "khatib" && !g.force) {
       reference = TaskReference{};
       reference.p = target;
     } else {

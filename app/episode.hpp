@@ -5,7 +5,13 @@
 //     measure (q, q̇) → computeJointJacobians → computeProximity(t) → computeFields
 //     → [coefficient tick: controller.updateCoefficients] → goal sequencer → reference
 //     → controller.computeTorque(q, q̇, reference, extraTorque = field τ) → evaluation, recorder
-//   every tick: plant.step(τ) (zero-order hold between servo ticks)
+//   every tick: [solid obstacles: computeProximity(5 mm) on the true state → plant.setContacts]
+//     → plant.step(τ) (zero-order hold between servo ticks) → force/torque sensors
+//
+// Force goals (worlds/SCHEMA.md "Contact and force control"): the khatib law's force rows hold the
+// goal's F_d closed around the first sensor (khatib (17-19)), the motion rows track the segment to
+// the goal; the hand's FIRAS barrier against solid obstacles is off and its contact with them is
+// intended (no collision, no clearance) until it lifts off.
 //
 // The goal sequencer makes the active goal the reference: the khatib law pulls the hand toward it
 // with its velocity-limited attractor (khatib (20-21), speed ≤ V_max); every other law tracks a

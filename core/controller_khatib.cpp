@@ -73,15 +73,19 @@ void KhatibController::control(const VectorX& q, const VectorX& v, const TaskRef
   } else {
     xdot_ << x_.pd, x_.w;
   }
-  // F = Λ Ω (F*_m − Λ⁻¹ (F_a − Ω̄ F_s)) + F_a + μ + p with the active force
-  // F_a = Ω̄ (F_d + K_f (F_d − F_s)) − Λ Ω̄ k_vf ẋ (khatib (17-19), Fig. 2).
+  // F = Λ Ω (F*_m − Λ⁻¹ (F_a − F_s)) + F_a + μ + p with the active force
+  // F_a = Ω̄ (F_d + K_f (F_d − F_s)) − Λ Ω̄ k_vf ẋ (khatib (17-19), Fig. 2). With the contact force
+  // −F_s on the hand, Λ ẍ = F − μ − p − F_s gives ẍ = Ω F*_m + Ω̄ Λ⁻¹ (F_a − F_s): the motion rows
+  // follow F*_m alone. Without the Λ⁻¹ term they take Ω Λ⁻¹ (F_a − F_s) through the off-diagonal
+  // Λ⁻¹: the PUMA probe of worlds/puma_press.yaml slid 12 mm sideways while descending, and the
+  // friction of worlds/puma_wipe.yaml tilted its light wrist by 0.5 rad.
   active_ = options_.forceTarget + options_.forceGain * (options_.forceTarget - sensed_);
   force_.noalias() = omegaBar_ * active_;
   active_.noalias() = omegaBar_ * xdot_;
   force_.noalias() -= options_.forceDamping * (os_.Lambda * active_);  // F_a
   active_ = force_;
-  active_.noalias() -= omegaBar_ * sensed_;
-  xr_.noalias() -= os_.LambdaInv * active_;  // F*_m − Λ⁻¹ (F_a − Ω̄ F_s)
+  active_ -= sensed_;
+  xr_.noalias() -= os_.LambdaInv * active_;  // F*_m − Λ⁻¹ (F_a − F_s)
   active_.noalias() = omega_ * xr_;
   force_.noalias() += os_.Lambda * active_;
   force_ += os_.mu + os_.p;

@@ -14,9 +14,10 @@
 //   F_a = Ω̄ (F_d + K_f (F_d − F_s)) − Λ Ω̄ k_vf ẋ,
 // so that at rest against a surface F_s = F_d (the sensed force equals the command F_d + K_f (F_d
 // − F_s) transmitted to it), and a model error in p or μ leaves 1 / (1 + K_f) of its force error.
-// K_f = 0 (the default) is the open-loop F_d. The motion command is Λ Ω (F*_m − Λ⁻¹ F_a): the
-// force rows' command reaches the motion rows through the off-diagonal terms of Λ⁻¹, which this
-// removes, so that Ω ẍ = Ω F*_m in free space (controller_khatib.cpp). The
+// K_f = 0 (the default) is the open-loop F_d. The motion command is Λ Ω (F*_m − Λ⁻¹ (F_a − F_s)):
+// the force rows' command and the sensed contact force (friction included) reach the motion rows
+// through the off-diagonal terms of Λ⁻¹, which this removes, so that Ω ẍ = Ω F*_m
+// (controller_khatib.cpp). The
 // selection may be set in a rotated task frame S (rows: the task axes in the world), Ω = Sᵀ Σ S on
 // the position rows, Σ = diag(selection), e.g. S from a contact normal. The redundant arm is
 // stabilised in the null space, Γ₀ = −ξ_q M q̇ − α ∇g (khatib (34-38) with the posture cost of
@@ -61,6 +62,8 @@ class KhatibController : public Controller {
   /// nothing.
   void setForceTask(const TaskVector& selection, const Matrix3& taskFrame, double gain,
                     double damping);
+  /// Goal attractor (khatib (20-21)) or trajectory tracking (khatib (19)) from the next servo tick.
+  void setAttractor(bool attractor) { options_.attractor = attractor; }
   /// F_d and the sensed F_s of the task rows, world frame [N, N·m], the force the hand applies to
   /// the environment. Allocates nothing.
   void setForce(const TaskVector& target, const TaskVector& sensed);

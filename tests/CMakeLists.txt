@@ -64,7 +64,8 @@ if(COSMOS_BUILD_TESTS)
                           app/compare_command_test.cpp app/world_test.cpp app/episode_test.cpp
                           app/run_command_test.cpp app/batch_test.cpp app/worlds_test.cpp
                           app/planner_episode_test.cpp app/atomic_file_test.cpp
-                          app/world_yaml_test.cpp app/mbm_command_test.cpp)
+                          app/world_yaml_test.cpp app/mbm_command_test.cpp
+                          app/contact_world_test.cpp)
   target_link_libraries(test_app PRIVATE cosmos_app GTest::gtest_main)
   target_include_directories(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_app PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"

@@ -265,7 +265,7 @@ TEST_F(WorldFiles, AnchorsAliasesAndMergeKeys) {
   ASSERT_EQ(p.size(), 1u);
   EXPECT_EQ(p[0], path +
                       ":12:1: unknown key 'defaults' (known: controller, description, fields, "
-                      "goals, name, obstacles, planner, robot, simulation, success, "
+                      "goals, name, obstacles, planner, robot, sensors, simulation, success, "
                       "trajectory)");
 }
 

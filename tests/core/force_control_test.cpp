@@ -89,9 +89,9 @@ TEST(KhatibForce, PressHoldsTheCommandedForceAndTheGainDividesAModelError) {
   EXPECT_LT(exact.drift, 1e-3);  // the motion rows hold x, y against friction [m]
   EXPECT_EQ(exact.allocations, 0);
   // 0.5 kg unknown to the controller: open loop it adds about its weight, 4.9 N, to the pressing
-  // force (measured 4.40 N: the motion rows' decoupling term Λ Ω Λ⁻¹ (F_a − Ω̄ F_s) sees the
-  // unmodelled force too and takes a part of it; 15 % allowance); K_f = 4 leaves a fifth of the
-  // open-loop error (10 % allowance).
+  // force (the motion rows' decoupling term Λ Ω Λ⁻¹ (F_a − F_s) sees the unmodelled force too
+  // and takes a part of it; 15 % allowance); K_f = 4 leaves a fifth of the open-loop error (10 %
+  // allowance).
   const Press open = press(0.0, 0.5);
   const Press closed = press(4.0, 0.5);
   const double openError = open.sensed.z() + 10.0, closedError = closed.sensed.z() + 10.0;
