@@ -20,8 +20,10 @@ Vector3 contactForce(const ContactPoint& c, const Vector3& p_P, const Vector3& v
   const ContactMaterial& m = c.material;
   const Vector3 vRel = v_P - c.surfaceVelocity;
   const double vn = c.normal.dot(vRel);  // δ̇ = −vn
-  // f_n = max(0, k δ^(3/2) (1 + c δ̇)) (Hunt & Crossley 1975).
-  const double fn = std::max(0.0, m.stiffness * depth * std::sqrt(depth) * (1.0 - m.damping * vn));
+  // f_n = max(0, k δ^(3/2) (1 + c δ̇)) (Hunt & Crossley 1975), its viscosity k δ^(3/2) c capped
+  // at what the step resolves.
+  const double spring = m.stiffness * depth * std::sqrt(depth);
+  const double fn = std::max(0.0, spring - std::min(spring * m.damping, c.viscosityMax) * vn);
   const Vector3 vt = vRel - vn * c.normal;
   // f_t = −μ f_n v_t / √(|v_t|² + v_s²), its viscosity capped at what the step resolves.
   const double scale = std::min(

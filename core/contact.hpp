@@ -26,7 +26,9 @@
 // resolves only below 1 / (dt λ), λ the inverse mass of P (λ ≤ tr J_P M⁻¹ J_Pᵀ): beyond it the
 // tangential velocity flips sign every step (the PUMA's probe, 10 cm from its light wrist, buzzed
 // at ±1.5 N under a 10 N press). So the plant caps the stick viscosity at 1 / (dt tr J_P M⁻¹ J_Pᵀ)
-// (computeContactMobility, once per step): light points stick more softly, never unstably.
+// (computeContactMobility, once per step): light points stick more softly, never unstably. The
+// Hunt-Crossley damping's viscosity k δ^(3/2) c takes the same cap (100 N on 50 g with c = 10 s/m
+// diverged); both stay ≥ 0, so contact stays passive.
 //
 // The generalized force of the contacts is τ_c = Σ J_Pᵀ (f_n n + f_t), J_P the linear rows of
 // P's Jacobian. The plant (core/simulator.hpp) evaluates it at every stage of its integrator; core/
@@ -59,7 +61,8 @@ struct ContactPoint {
   Vector3 normal = Vector3::UnitZ();          ///< n, unit, world, out of the surface
   Vector3 surfaceVelocity = Vector3::Zero();  ///< v_S, world [m/s]
   ContactMaterial material;
-  /// Largest stick viscosity the step resolves [N·s/m] (computeContactMobility; ∞ = no cap).
+  /// Largest viscosity the step resolves [N·s/m], of the stick and of the normal damping
+  /// (computeContactMobility; ∞ = no cap).
   double viscosityMax = std::numeric_limits<double>::infinity();
   // Outputs of Plant::step at the state the step started from.
   Vector3 position = Vector3::Zero();  ///< p_P, world [m]

@@ -237,6 +237,41 @@ TEST(ForceTorqueSensor, NoiseSpreadAndFirstOrderBandwidth) {
   EXPECT_THROW(ForceTorqueSensor(model, frame, -1.0, 0.0, dt, 1), std::invalid_argument);
 }
 
+TEST(ContactPlant, StickViscosityIsCappedAtWhatTheStepResolves) {
+  // A 50 g ball pressed on the floor by 100 N and sliding at 0.1 m/s: the stick viscosity
+  // μ f_n / v_s = 5000 N·s/m is 100 times what a 1 ms explicit step resolves on 50 g
+  // (m / dt = 50 N·s/m), which made the tangential velocity flip sign every step (the PUMA probe
+  // buzzed at ±1.5 N), and so is the normal damping's 100 N · 10 s/m. Capped at
+  // 1 / (dt tr(J_P M⁻¹ J_Pᵀ)) = m / (3 dt) for a free point mass, the slide decays without
+  // changing direction and the press stays finite.
+  Model model;
+  model.gravity.setZero();
+  model.addBody(0, JointType::Floating, Vector3::Zero(), SE3{},
+                Inertia::fromMassComInertia(0.05, Vector3::Zero(), Matrix3::Identity() * 1e-5),
+                "ball", "free");
+  ContactMaterial m;
+  m.friction = 0.5;
+  std::vector<ContactPoint> contact{floorContact(1, Vector3::Zero(), m)};
+  for (const Integrator integrator : {Integrator::RungeKutta4, Integrator::SemiImplicitEuler}) {
+    PlantOptions options;
+    options.integrator = integrator;
+    options.pushes = {Push{1, Vector3::Zero(), Vector3(0, 0, -100), 0.0, 10.0}};
+    Plant plant(model, options);
+    plant.setContacts(contact);
+    VectorX q0 = model.neutralConfiguration();
+    q0[2] = -std::pow(100.0 / m.stiffness, 2.0 / 3.0);  // at its rest depth under the push
+    VectorX v0 = VectorX::Zero(6);
+    v0[0] = 0.1;
+    plant.reset(q0, v0);
+    for (int k = 0; k < 500; ++k) {
+      ASSERT_EQ(plant.step(VectorX::Zero(6)), StepStatus::Ok);
+      ASSERT_GE(plant.v()[0], -1e-12) << "step " << k;  // never reversed (to round-off)
+    }
+    EXPECT_NEAR(contact[0].viscosityMax, 0.05 / (3.0 * options.dt), 1e-9);
+    EXPECT_LT(plant.v()[0], 1e-3);  // the slide stopped [m/s]
+  }
+}
+
 TEST(ContactPlant, StepWithContactsAllocatesNothing) {
   const Model model = box();
   std::vector<ContactPoint> corners = boxCorners(ContactMaterial{});
