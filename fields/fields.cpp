@@ -247,12 +247,13 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
     } else {
       s.minDistance = std::min(s.minDistance, p.distance);
     }
-    if (p.distance <= 0.0) ++s.penetratingPairs;
     const Barrier& barrier = self ? options.self : obstacleBarrier(options, p.obstacle);
     const double range =
         self ? barrier.rho0()
              : fd.pairRange[static_cast<std::size_t>(p.geometry) * cmodel.obstacles.size() +
                             static_cast<std::size_t>(p.obstacle)];
+    // A pair whose barrier is off (range 0: a force goal's intended contact) is no penetration.
+    if (p.distance <= 0.0 && range > 0.0) ++s.penetratingPairs;
     if (!compressedBarrier(barrier, p.distance, range).active) continue;
 
     // J_rel: the linear Jacobian of the link point, minus the other link point's for a self pair.

@@ -146,7 +146,7 @@ struct FieldStatus {
   int activePairs = 0;           ///< valid entries of FieldData::forces
   int saturatedPairs = 0;        ///< active pairs at the barrier cap
   int limitedPairs = 0;          ///< active pairs whose slope is at the loop's bound
-  int penetratingPairs = 0;      ///< pairs with ρ ≤ 0
+  int penetratingPairs = 0;      ///< pairs with ρ ≤ 0 and a barrier (range > 0)
   int activeJointLimits = 0;     ///< joint-limit barriers with ρ < ρ0
   int nonFiniteProximities = 0;  ///< proximities skipped for a non-finite distance, point or normal
 };

@@ -6,6 +6,7 @@
 // allocation per tick.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -423,6 +424,24 @@ TEST(ObstacleField, BoundedAtContactAndInPenetration) {
       EXPECT_GE(step.fields.status.saturatedPairs, 1) << gap;
     }
   }
+}
+
+TEST(ObstacleField, PenetrationWithoutABarrierIsNoPenetration) {
+  // A force goal switches the hand's barrier against the surface it presses on off (range 0,
+  // app/episode.cpp): that pair 1 cm deep is then intended contact, not a field penetration (every
+  // servo tick of worlds/puma_press.yaml counted as one).
+  const VectorX q = test::pumaReady();
+  FieldWorld probe;
+  const SE3 wrist = probe.geometryPose("link4_collision_1", q);
+  FieldWorld w;
+  w.world.addObstacle("ball", Shape::sphere(0.05),
+                      translation(wrist.p + (0.045 + 0.05 - 0.01) * Vector3::UnitZ()));
+  FieldStep step(w);
+  ASSERT_EQ(step.run(obstaclesOnly(), q, VectorX::Zero(6)), FieldResult::Penetration);
+  std::fill(step.fields.pairRange.begin(), step.fields.pairRange.end(), 0.0);
+  EXPECT_NE(step.run(obstaclesOnly(), q, VectorX::Zero(6)), FieldResult::Penetration);
+  EXPECT_EQ(step.fields.status.penetratingPairs, 0);
+  EXPECT_LT(step.fields.status.minDistance, 0.0);  // still seen
 }
 
 /// The PUMA with only its wrist sphere (link4_collision_1) as geometry and a ball 4 cm above it:
