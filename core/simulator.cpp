@@ -165,7 +165,7 @@ bool Plant::computeAcceleration(const VectorX& q, const VectorX& v, VectorX& a) 
     }
   }
   if (!contacts_.empty()) {
-    // τ_c = Σ J_Pᵀ f at this stage's (q, q̇) (core/contact.hpp).
+    // τ_contact = Σ J_Pᵀ f at this stage's (q, q̇) (core/contact.hpp).
     if (!anyPushActive_) computeJointJacobians(model_, data_, q);
     for (ContactPoint& c : contacts_) {
       const Vector3 p = data_.oMi[c.body].actPoint(c.point);

@@ -2,12 +2,13 @@
 // and Data so that the controller's model may differ (core/model_error.hpp).
 //
 // One step of dt holds the commanded torque τ_c (zero-order hold) and computes
-//   τ = sat(τ_c) − B q̇ + Σ_pushes J_p(q)ᵀ F + τ_c(q, q̇),   q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q)),
+//   τ = sat(τ_c) − B q̇ + Σ_pushes J_p(q)ᵀ F + τ_contact,   q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q)),
 // with sat the clamp to ±effortLimit, B = diag(viscousFriction), J_p the linear rows of the push
 // point's Jacobian, and q̈ by the articulated-body algorithm (Featherstone 2008, Table 7.1). A push
 // acts on every step whose midpoint t + dt/2 lies in [start, end), so a window whose ends are
-// multiples of dt delivers exactly the impulse F (end − start). τ_c is the compliant contact of
-// core/contact.hpp, at the candidates of the last setContacts(), evaluated at every stage.
+// multiples of dt delivers exactly the impulse F (end − start). τ_contact = Σ J_Pᵀ f of the
+// compliant contact of core/contact.hpp at the candidates of the last setContacts(), at every
+// stage.
 //
 // Integrators on the state (q, q̇), with q ⊕ w = cosmos::integrate (the floating base moves on
 // SE(3), X ← X exp(w), w a body-frame twist):
@@ -53,6 +54,7 @@
 #include <array>
 #include <cstdint>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "core/contact.hpp"
