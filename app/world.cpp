@@ -1201,8 +1201,9 @@ WorldSpec loadWorld(const std::string& path) {
       const std::optional<ForceGoalSpec>& force = w.goals[k].force;
       const std::string name = "goals[" + std::to_string(k) + "].force: ";
       if (force && w.sensors.empty()) {
-        problems.add(force->where, name + "a force goal closes on a force/torque sensor (add "
-                                          "sensors: [{type: force_torque, frame: LINK}])");
+        problems.add(force->where, name +
+                                       "a force goal closes on a force/torque sensor (add "
+                                       "sensors: [{type: force_torque, frame: LINK}])");
       }
       if (force && w.controller.law != "khatib") {
         problems.add(force->where, name + "only the khatib law has force rows (controller.law)");

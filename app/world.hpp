@@ -141,8 +141,8 @@ struct ObstacleSpec {
   Vector3 positionRange = Vector3::Zero();  ///< half-widths of a uniform position draw [m]
   Vector3 rpyRange = Vector3::Zero();       ///< half-widths of a uniform roll-pitch-yaw draw [rad]
   std::optional<BarrierSpec> field;         ///< this obstacle's own barrier (over `fields`)
-  bool solid = false;         ///< the plant's links touch it (core/contact.hpp), not only the field
-  ContactMaterial contact;    ///< its contact law (solid obstacles)
+  bool solid = false;       ///< the plant's links touch it (core/contact.hpp), not only the field
+  ContactMaterial contact;  ///< its contact law (solid obstacles)
   SourceLocation where;
 };
 
