@@ -15,6 +15,33 @@ KhatibController::KhatibController(const Model& model, const ControllerConfig& c
     throw std::invalid_argument(
         "KhatibOptions: selection and forceTarget need one entry per task row");
   }
+  sensed_ = TaskVector::Zero(os_.m);
+  active_ = TaskVector::Zero(os_.m);
+  updateSelection();
+}
+
+void KhatibController::updateSelection() {
+  omega_ = options_.selection.asDiagonal();
+  if (config_.task != TaskType::Orientation) {
+    // Ω = Sᵀ Σ S on the position rows.
+    const Matrix3& S = options_.taskFrame;
+    omega_.topLeftCorner<3, 3>() = S.transpose() * options_.selection.head<3>().asDiagonal() * S;
+  }
+  omegaBar_ = TaskMatrix::Identity(os_.m, os_.m) - omega_;
+}
+
+void KhatibController::setForceTask(const TaskVector& selection, const Matrix3& taskFrame,
+                                    double gain, double damping) {
+  options_.selection = selection;
+  options_.taskFrame = taskFrame;
+  options_.forceGain = gain;
+  options_.forceDamping = damping;
+  updateSelection();
+}
+
+void KhatibController::setForce(const TaskVector& target, const TaskVector& sensed) {
+  options_.forceTarget = target;
+  sensed_ = sensed;
 }
 
 void KhatibController::control(const VectorX& q, const VectorX& v, const TaskReference& reference,
@@ -46,13 +73,22 @@ void KhatibController::control(const VectorX& q, const VectorX& v, const TaskRef
   } else {
     xdot_ << x_.pd, x_.w;
   }
-  // F = Λ (Ω F*_m − Ω̄ k_vf ẋ) + Ω̄ F_d + μ + p (khatib (17-19), Fig. 2).
-  const auto& omega = options_.selection;
-  force_ = omega.cwiseProduct(xr_) -
-           (TaskVector::Ones(os_.m) - omega).cwiseProduct(options_.forceDamping * xdot_);
-  xr_.noalias() = os_.Lambda * force_;
-  force_ =
-      xr_ + (TaskVector::Ones(os_.m) - omega).cwiseProduct(options_.forceTarget) + os_.mu + os_.p;
+  // F = Λ Ω (F*_m − Λ⁻¹ (F_a − F_s)) + F_a + μ + p with the active force
+  // F_a = Ω̄ (F_d + K_f (F_d − F_s)) − Λ Ω̄ k_vf ẋ (khatib (17-19), Fig. 2). With the contact force
+  // −F_s on the hand, Λ ẍ = F − μ − p − F_s gives ẍ = Ω F*_m + Ω̄ Λ⁻¹ (F_a − F_s): the motion rows
+  // follow F*_m alone. Without the Λ⁻¹ term they take Ω Λ⁻¹ (F_a − F_s) through the off-diagonal
+  // Λ⁻¹: the PUMA probe of worlds/puma_press.yaml slid 12 mm sideways while descending, and the
+  // friction of worlds/puma_wipe.yaml tilted its light wrist by 0.5 rad.
+  active_ = options_.forceTarget + options_.forceGain * (options_.forceTarget - sensed_);
+  force_.noalias() = omegaBar_ * active_;
+  active_.noalias() = omegaBar_ * xdot_;
+  force_.noalias() -= options_.forceDamping * (os_.Lambda * active_);  // F_a
+  active_ = force_;
+  active_ -= sensed_;
+  xr_.noalias() -= os_.LambdaInv * active_;  // F*_m − Λ⁻¹ (F_a − F_s)
+  active_.noalias() = omega_ * xr_;
+  force_.noalias() += os_.Lambda * active_;
+  force_ += os_.mu + os_.p;
   // Γ₀ = −ξ_q M q̇ − α ∇g (+ g), applied through Nᵀ (khatib (34-38)).
   computeNullGradient(q);
   work_.noalias() = data_.M * v;

@@ -66,7 +66,8 @@ if(COSMOS_BUILD_TESTS)
                           app/planner_episode_test.cpp app/atomic_file_test.cpp
                           app/world_yaml_test.cpp app/mbm_command_test.cpp
                           app/identify_command_test.cpp
-                          app/constrained_command_test.cpp)
+                          app/constrained_command_test.cpp
+                          app/contact_world_test.cpp)
   target_link_libraries(test_app PRIVATE cosmos_app GTest::gtest_main)
   target_include_directories(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_app PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
@@ -136,6 +137,9 @@ if(COSMOS_BUILD_BENCHMARKS)
   target_link_libraries(bench_abiko PRIVATE cosmos_core benchmark::benchmark)
   target_include_directories(bench_abiko PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
   target_compile_definitions(bench_abiko PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
+  add_executable(bench_contact bench/bench_contact.cpp)
+  target_link_libraries(bench_contact PRIVATE cosmos_core benchmark::benchmark)
+  target_compile_definitions(bench_contact PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}")
   add_executable(bench_worlds bench/bench_worlds.cpp)
   target_link_libraries(bench_worlds PRIVATE cosmos_app benchmark::benchmark)
   target_compile_definitions(bench_worlds PRIVATE COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
