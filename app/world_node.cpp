@@ -145,9 +145,42 @@ void checkUtf8(const std::string& text, const SourceLocation& at, Problems& prob
                        std::to_string(bad) + "); save the file as UTF-8");
 }
 
-WorldNode convert(const YAML::Node& node, const std::string& file, Problems& problems) {
+// Limits on one file's tree after its aliases are expanded: a recursive alias (an anchor used
+// inside its own node) would recurse forever, and nested aliases expand exponentially.
+constexpr int kMaxDepth = 64;
+constexpr long kMaxNodes = 1'000'000;
+
+struct ConversionBudget {
+  int depth = 0;
+  long nodes = 0;
+  bool exceeded = false;  ///< reported once; the rest of the tree is dropped
+};
+
+WorldNode convertNode(const YAML::Node& node, WorldNode w, const std::string& file,
+                      Problems& problems, ConversionBudget& budget);
+
+WorldNode convert(const YAML::Node& node, const std::string& file, Problems& problems,
+                  ConversionBudget& budget) {
   WorldNode w;
   w.where = locationOf(node.Mark(), file);
+  if (budget.exceeded) return w;
+  if (budget.depth >= kMaxDepth || ++budget.nodes > kMaxNodes) {
+    budget.exceeded = true;
+    problems.add(w.where, budget.depth >= kMaxDepth
+                              ? "nested deeper than " + std::to_string(kMaxDepth) +
+                                    " levels (an alias used inside its own anchor?)"
+                              : "more than " + std::to_string(kMaxNodes) +
+                                    " values once its aliases are expanded");
+    return w;
+  }
+  ++budget.depth;
+  w = convertNode(node, std::move(w), file, problems, budget);
+  --budget.depth;
+  return w;
+}
+
+WorldNode convertNode(const YAML::Node& node, WorldNode w, const std::string& file,
+                      Problems& problems, ConversionBudget& budget) {
   switch (node.Type()) {
     case YAML::NodeType::Undefined:
     case YAML::NodeType::Null:
@@ -161,7 +194,7 @@ WorldNode convert(const YAML::Node& node, const std::string& file, Problems& pro
       break;
     case YAML::NodeType::Sequence:
       w.kind = WorldNode::Kind::Sequence;
-      for (const YAML::Node& item : node) w.items.push_back(convert(item, file, problems));
+      for (const YAML::Node& item : node) w.items.push_back(convert(item, file, problems, budget));
       break;
     case YAML::NodeType::Map: {
       w.kind = WorldNode::Kind::Map;
@@ -175,7 +208,7 @@ WorldNode convert(const YAML::Node& node, const std::string& file, Problems& pro
         const std::string key = entry.first.Scalar();
         checkUtf8(key, at, problems);
         if (key == "<<" && entry.first.Tag() != "!") {
-          WorldNode value = convert(entry.second, file, problems);
+          WorldNode value = convert(entry.second, file, problems, budget);
           if (value.isMap()) {
             merged.push_back(std::move(value));
           } else if (value.isSequence() &&
@@ -199,7 +232,7 @@ WorldNode convert(const YAML::Node& node, const std::string& file, Problems& pro
         }
         w.keys.push_back(key);
         w.keyLocations.push_back(at);
-        w.items.push_back(convert(entry.second, file, problems));
+        w.items.push_back(convert(entry.second, file, problems, budget));
       }
       for (const WorldNode& m : merged) addMissingEntries(w, m);
       break;
@@ -240,7 +273,8 @@ void mergeOver(WorldNode& base, const WorldNode& over) {
 
 WorldNode parseText(const std::string& text, const std::string& file, Problems& problems) {
   try {
-    return convert(YAML::Load(text), file, problems);
+    ConversionBudget budget;
+    return convert(YAML::Load(text), file, problems, budget);
   } catch (const YAML::Exception& e) {
     problems.add(locationOf(e.mark, file), "YAML syntax: " + e.msg);
     return {};

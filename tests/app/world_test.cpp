@@ -116,6 +116,32 @@ TEST_F(WorldFiles, RotorsAndFrictionFromAPresetOrAList) {
                                              "numbers (one per joint), got 6"});
 }
 
+TEST_F(WorldFiles, RecursiveAndExponentialAliasesAreProblemsNotCrashes) {
+  // An anchor used inside its own node made the tree infinite (SIGSEGV by stack overflow); nested
+  // aliases expand exponentially.
+  const std::string recursive =
+      write("r.yaml",
+            "robot: &r\n"
+            "  urdf: " +
+                kRobots + "/puma560.urdf\n  self: *r\n" + kSimulation + kGoal);
+  const std::vector<std::string> p = problemsOf(recursive);
+  EXPECT_TRUE(std::find(p.begin(), p.end(),
+                        recursive + ":2:9: nested deeper than 64 levels (an alias used inside its "
+                                    "own anchor?)") != p.end())
+      << p.front();
+  std::string bomb = "a: &a [x, x, x, x, x, x, x, x, x, x]\n";
+  for (char c = 'b'; c <= 'g'; ++c) {
+    bomb += std::string(1, c) + ": &" + c + " [";
+    for (int k = 0; k < 10; ++k) bomb += std::string(k ? ", *" : "*") + static_cast<char>(c - 1);
+    bomb += "]\n";
+  }
+  const std::string exponential = write("e.yaml", bomb);
+  const std::vector<std::string> q = problemsOf(exponential);
+  EXPECT_TRUE(std::any_of(q.begin(), q.end(), [](const std::string& m) {
+    return m.find("more than 1000000 values once its aliases are expanded") != std::string::npos;
+  }));
+}
+
 TEST_F(WorldFiles, DefaultStartOutsideTheLimitsIsReportedAtTheRobotSection) {
   // The Panda's neutral configuration (zeros) is outside joint 4's range [-3.07, -0.07].
   const std::string w =
