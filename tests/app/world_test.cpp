@@ -2,6 +2,7 @@
 // file:line:column: message.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
