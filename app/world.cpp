@@ -633,6 +633,18 @@ const std::vector<std::string>& obstacleTypes() {
   return types;
 }
 
+// Primitive dimensions beyond 10 km: the distance computations (GJK, FCL) work in doubles on the
+// shapes' coordinates, and a 1e9 m box leaves millimetres below round-off.
+void checkObstacleScale(Parser& P, MapReader& r, const std::string& key, double value) {
+  constexpr double kMaxDimension = 1e4;  // [m]
+  if (value <= kMaxDimension) return;
+  P.problems().add(r.node().find(key)->where,
+                   r.path(key) + ": " + formatNumber(value) + " m is beyond the " +
+                       formatNumber(kMaxDimension) +
+                       " m an obstacle may measure (distances would lose their precision); a "
+                       "floor or a wall is type: plane");
+}
+
 void parseObstacle(Parser& P, const std::string& name, const WorldNode& node, ObstacleSpec& o) {
   const std::string context = "obstacles." + name;
   MapReader r(node, context, P.problems());
@@ -644,6 +656,7 @@ void parseObstacle(Parser& P, const std::string& name, const WorldNode& node, Ob
   if (type == "sphere") {
     if (r.require("radius") != nullptr) P.number(r, "radius", radius, Bound::Positive, "[m]");
     o.shape = Shape::sphere(radius);
+    checkObstacleScale(P, r, "radius", radius);
   } else if (type == "box") {
     Vector3 size = Vector3::Zero();
     if (r.require("size") != nullptr) P.vector3(r, "size", size);
@@ -652,6 +665,7 @@ void parseObstacle(Parser& P, const std::string& name, const WorldNode& node, Ob
                        r.path("size") + ": box edge lengths must be > 0 [m]");
     }
     o.shape = Shape::box(size.x() / 2, size.y() / 2, size.z() / 2);
+    checkObstacleScale(P, r, "size", size.maxCoeff());
   } else if (type == "cylinder" || type == "capsule" || type == "cone") {
     const std::string lengthKey = type == "cone" ? "height" : "length";
     if (r.require("radius") != nullptr) P.number(r, "radius", radius, Bound::Positive, "[m]");
@@ -659,6 +673,8 @@ void parseObstacle(Parser& P, const std::string& name, const WorldNode& node, Ob
     o.shape = type == "cylinder"  ? Shape::cylinder(radius, length)
               : type == "capsule" ? Shape::capsule(radius, length)
                                   : Shape::cone(radius, length);
+    checkObstacleScale(P, r, "radius", radius);
+    checkObstacleScale(P, r, lengthKey, length);
   } else if (type == "plane" || type == "half_space") {
     o.shape = Shape::halfSpace();
   } else if (type == "mesh") {

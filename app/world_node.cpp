@@ -281,13 +281,36 @@ WorldNode parseText(const std::string& text, const std::string& file, Problems& 
   }
 }
 
+// Limits on a world's includes: every file may include several, so a chain of them can expand
+// exponentially (each including the next twice).
+constexpr std::size_t kMaxIncludeDepth = 16;
+constexpr int kMaxIncludedFiles = 256;
+
+struct IncludeBudget {
+  int files = 0;
+  bool exceeded = false;
+};
+
 WorldNode loadTree(const std::string& path, Problems& problems, std::vector<std::string>& stack,
-                   const SourceLocation& includedFrom) {
+                   IncludeBudget& budget, const SourceLocation& includedFrom) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const std::string canonical = fs::weakly_canonical(fs::path(path), ec).string();
   if (std::find(stack.begin(), stack.end(), canonical) != stack.end()) {
     problems.add(includedFrom, "include cycle: '" + path + "' is already being included");
+    return {};
+  }
+  if (!includedFrom.file.empty() &&
+      (budget.exceeded || stack.size() >= kMaxIncludeDepth || ++budget.files > kMaxIncludedFiles)) {
+    if (!budget.exceeded) {
+      problems.add(includedFrom, stack.size() >= kMaxIncludeDepth
+                                     ? "include: nested deeper than " +
+                                           std::to_string(kMaxIncludeDepth) + " files"
+                                     : "include: more than " + std::to_string(kMaxIncludedFiles) +
+                                           " files included in all (do includes include each "
+                                           "other several times?)");
+    }
+    budget.exceeded = true;  // one message; the rest of the includes are not read
     return {};
   }
   const SourceLocation place =
@@ -337,7 +360,8 @@ WorldNode loadTree(const std::string& path, Problems& problems, std::vector<std:
   WorldNode merged;
   for (const WorldNode* f : files) {
     const fs::path target = fs::path(path).parent_path() / f->scalar;
-    WorldNode included = loadTree(target.lexically_normal().string(), problems, stack, f->where);
+    WorldNode included =
+        loadTree(target.lexically_normal().string(), problems, stack, budget, f->where);
     if (merged.isNull()) {
       merged = std::move(included);
     } else if (included.isMap()) {
@@ -359,7 +383,8 @@ WorldNode loadTree(const std::string& path, Problems& problems, std::vector<std:
 
 WorldNode loadWorldTree(const std::string& path, Problems& problems) {
   std::vector<std::string> stack;
-  return loadTree(path, problems, stack, {});
+  IncludeBudget budget;
+  return loadTree(path, problems, stack, budget, {});
 }
 
 WorldNode parseWorldText(const std::string& text, const std::string& file, Problems& problems) {

@@ -143,6 +143,42 @@ TEST_F(WorldFiles, RecursiveAndExponentialAliasesAreProblemsNotCrashes) {
   }));
 }
 
+TEST_F(WorldFiles, IncludesThatExpandExponentiallyOrWideStopAtTheirLimits) {
+  // Each file includes the next twice: 2^30 reads before the limits (it hung).
+  for (int k = 0; k < 30; ++k) {
+    const std::string next = "chain" + std::to_string(k + 1) + ".yaml";
+    write("chain" + std::to_string(k) + ".yaml", "include: [" + next + ", " + next + "]\n");
+  }
+  write("chain30.yaml", kSimulation);
+  const std::string deep =
+      write("deep.yaml", "include: chain0.yaml\n" + pumaWorld("", kBox, kGoal, ""));
+  const std::vector<std::string> p = problemsOf(deep);
+  ASSERT_FALSE(p.empty());
+  EXPECT_EQ(p[0], (dir / "chain14.yaml").string() + ":1:11: include: nested deeper than 16 files");
+  // 300 distinct files from one list.
+  std::string list = "include: [";
+  for (int k = 0; k < 300; ++k) {
+    write("part" + std::to_string(k) + ".yaml", "name: part\n");
+    list += std::string(k ? ", " : "") + "part" + std::to_string(k) + ".yaml";
+  }
+  const std::string wide = write("wide.yaml", list + "]\n" + pumaWorld());
+  const std::vector<std::string> q = problemsOf(wide);
+  ASSERT_EQ(q.size(), 1u);
+  EXPECT_NE(q[0].find("include: more than 256 files included in all"), std::string::npos) << q[0];
+}
+
+TEST_F(WorldFiles, ObstaclesBeyondTenKilometresAreProblems) {
+  // A 1e9 m box made the distance computations report a collision that was round-off.
+  const std::string w = write(
+      "w.yaml",
+      pumaWorld("",
+                "obstacles:\n  big: {type: box, size: [1e9, 1e9, 1e9], position: [0, 0, -5e8]}\n"));
+  EXPECT_EQ(problemsOf(w),
+            std::vector<std::string>{w + ":6:26: obstacles.big.size: 1e+09 m is beyond the 10000 m "
+                                         "an obstacle may measure (distances would lose their "
+                                         "precision); a floor or a wall is type: plane"});
+}
+
 TEST_F(WorldFiles, DefaultStartOutsideTheLimitsIsReportedAtTheRobotSection) {
   // The Panda's neutral configuration (zeros) is outside joint 4's range [-3.07, -0.07].
   const std::string w =
