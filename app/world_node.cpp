@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <tuple>
+#include <unordered_map>
 
 namespace cosmos {
 
@@ -199,6 +200,7 @@ WorldNode convertNode(const YAML::Node& node, WorldNode w, const std::string& fi
     case YAML::NodeType::Map: {
       w.kind = WorldNode::Kind::Map;
       std::vector<WorldNode> merged;
+      std::unordered_map<std::string, std::size_t> firstIndex;
       for (const auto& entry : node) {
         const SourceLocation at = locationOf(entry.first.Mark(), file);
         if (!entry.first.IsScalar()) {
@@ -223,9 +225,10 @@ WorldNode convertNode(const YAML::Node& node, WorldNode w, const std::string& fi
           }
           continue;
         }
-        const auto seen = std::find(w.keys.begin(), w.keys.end(), key);
-        if (seen != w.keys.end()) {
-          const SourceLocation& first = w.keyLocations[seen - w.keys.begin()];
+        // A hash of the keys so far: a map of 10⁵ obstacles is not a quadratic search.
+        const auto [seen, added] = firstIndex.emplace(key, w.keys.size());
+        if (!added) {
+          const SourceLocation& first = w.keyLocations[seen->second];
           problems.add(at, "key '" + key + "' written twice in one map (first at line " +
                                std::to_string(first.line) + ")");
           continue;

@@ -244,6 +244,7 @@ CollisionData::CollisionData(const CollisionModel& model)
     impl->geometryCapsules.push_back(detail::boundingCapsule(g.shape));
   }
   impl->placedGeometry = impl->geometryCapsules;
+  std::vector<fcl::CollisionObjectd*> fixed;  // registered at once: a bulk tree build
   for (std::size_t o = 0; o < model.obstacles.size(); ++o) {
     const Obstacle& obstacle = model.obstacles[o];
     oMo[o] = obstacle.pose;
@@ -256,9 +257,10 @@ CollisionData::CollisionData(const CollisionModel& model)
     if (obstacle.motion.moving() || !treeCanHold(object->getAABB()))
       impl->listedObstacles.push_back(static_cast<int>(o));
     else
-      impl->fixedObstacles.registerObject(object.get());
+      fixed.push_back(object.get());
     impl->obstacleObjects.push_back(std::move(object));
   }
+  impl->fixedObstacles.registerObjects(fixed);
   impl->fixedObstacles.setup();
   impl->candidates.reserve(model.obstacles.size());
   for (int g = 0; g < static_cast<int>(model.geometries.size()); ++g)
