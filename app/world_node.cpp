@@ -80,7 +80,26 @@ WorldError::WorldError(std::vector<Problem> problems)
       text_(joinProblems(problems_)) {}
 
 void Problems::add(const SourceLocation& where, std::string message) {
-  list_.push_back({where, std::move(message)});
+  // Control characters from the file (a key holding a carriage return) would rewrite the
+  // terminal line the message is printed on: shown escaped, as C writes them.
+  std::string shown;
+  for (const char c : message) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x20 && byte != 0x7F) {
+      shown += c;
+    } else if (c == '\n') {
+      shown += "\\n";
+    } else if (c == '\r') {
+      shown += "\\r";
+    } else if (c == '\t') {
+      shown += "\\t";
+    } else {
+      char escaped[8];
+      std::snprintf(escaped, sizeof(escaped), "\\x%02X", byte);
+      shown += escaped;
+    }
+  }
+  list_.push_back({where, std::move(shown)});
 }
 
 void Problems::throwIfAny() const {

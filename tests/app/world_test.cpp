@@ -167,6 +167,16 @@ TEST_F(WorldFiles, IncludesThatExpandExponentiallyOrWideStopAtTheirLimits) {
   EXPECT_NE(q[0].find("include: more than 256 files included in all"), std::string::npos) << q[0];
 }
 
+TEST_F(WorldFiles, ControlCharactersInMessagesAreShownEscaped) {
+  // A key holding a carriage return rewrote the terminal line: "' in obstacles.box (did you …".
+  const std::string w = write("w.yaml", pumaWorld("",
+                                                  "obstacles:\n  box: {type: sphere, radius: 0.1, "
+                                                  "\"posit\\rion\": [1, 0, 0]}\n"));
+  EXPECT_EQ(problemsOf(w),
+            std::vector<std::string>{w + ":6:36: unknown key 'posit\\rion' in "
+                                         "obstacles.box (did you mean 'position'?)"});
+}
+
 TEST_F(WorldFiles, ObstaclesBeyondTenKilometresAreProblems) {
   // A 1e9 m box made the distance computations report a collision that was round-off.
   const std::string w = write(
