@@ -50,6 +50,9 @@ namespace {
 void demand(bool condition, const std::string& message) {
   if (!condition) throw std::invalid_argument("Plant: " + message);
 }
+// The torque noise's generator is seeded with seed ^ this ("torq"): a stream apart from the
+// sensors'.
+constexpr std::uint64_t kTorqueNoiseStream = 0x746f7271;
 }  // namespace
 
 Plant::Plant(const Model& model, const PlantOptions& options)
@@ -76,7 +79,10 @@ Plant::Plant(const Model& model, const PlantOptions& options)
       vStage_(VectorX::Zero(model_.nv)),
       theta_(VectorX::Zero(model_.nv)),
       rng_(options.seed),
-      noise_(VectorX::Zero(model_.nv)) {
+      noise_(VectorX::Zero(model_.nv)),
+      tauLag_(VectorX::Zero(model_.nv)),
+      tauLagNext_(VectorX::Zero(model_.nv)),
+      torqueRng_(options.seed ^ kTorqueNoiseStream) {
   demand(options.dt > 0.0 && std::isfinite(options.dt),
          "dt must be > 0 [s], got " + std::to_string(options.dt));
   const auto nFriction = options.viscousFriction.size();
@@ -107,6 +113,19 @@ Plant::Plant(const Model& model, const PlantOptions& options)
   }
   for (auto& k : kq_) k = VectorX::Zero(model_.nv);
   for (auto& k : kv_) k = VectorX::Zero(model_.nv);
+  demand(options.actuatorBandwidth >= 0.0 && std::isfinite(options.actuatorBandwidth),
+         "actuatorBandwidth must be finite and >= 0 [Hz] (0 = no lag)");
+  demand(options.torqueNoise >= 0.0 && std::isfinite(options.torqueNoise),
+         "torqueNoise must be finite and >= 0 [N·m]");
+  demand(options.delaySteps >= 0,
+         "delaySteps must be >= 0, got " + std::to_string(options.delaySteps));
+  if (options.actuatorBandwidth > 0.0) {
+    lagGain_ = -std::expm1(-2.0 * M_PI * options.actuatorBandwidth * options.dt);
+  }
+  if (options.delaySteps > 0) {
+    qDelayed_.assign(options.delaySteps + 1, q_);
+    vDelayed_.assign(options.delaySteps + 1, v_);
+  }
 }
 
 void Plant::reset(const VectorX& q, const VectorX& v, double t) {
@@ -127,6 +146,12 @@ void Plant::reset(const VectorX& q, const VectorX& v, double t) {
   acceleration_.setZero();
   rng_.seed(options_.seed);
   normal_.reset();
+  tauLag_.setZero();
+  torqueRng_.seed(options_.seed ^ kTorqueNoiseStream);
+  torqueNormal_.reset();
+  for (VectorX& qk : qDelayed_) qk = q;
+  for (VectorX& vk : vDelayed_) vk = v;
+  delayHead_ = 0;
 }
 
 long Plant::saturateCommand(const VectorX& tauCommand) {
@@ -153,6 +178,19 @@ long Plant::saturateCommand(const VectorX& tauCommand) {
     tauApplied_[k] = tk;
   }
   return n;
+}
+
+void Plant::applyActuator() {
+  if (options_.actuatorBandwidth > 0.0) {
+    // The exact discretisation of the first-order lag (simulator.hpp); committed by step().
+    tauLagNext_ = tauLag_ + lagGain_ * (tauApplied_ - tauLag_);
+    tauApplied_ = tauLagNext_;
+  }
+  if (options_.torqueNoise > 0.0) {
+    for (int k = 0; k < model_.nv; ++k) {
+      if (!passive_[k]) tauApplied_[k] += options_.torqueNoise * torqueNormal_(torqueRng_);
+    }
+  }
 }
 
 long Plant::applyJointStops() {
@@ -272,6 +310,7 @@ bool Plant::stepRungeKutta4() {
 
 StepStatus Plant::step(const VectorX& tauCommand) {
   const long saturated = saturateCommand(tauCommand);
+  applyActuator();
   const double midpoint = time() + 0.5 * options_.dt;
   anyPushActive_ = false;
   for (std::size_t k = 0; k < options_.pushes.size(); ++k) {
@@ -301,17 +340,27 @@ StepStatus Plant::step(const VectorX& tauCommand) {
   maxPassiveCommand_ = maxPassiveStage_;
   lambda_.swap(lambdaStage_);
   violation_.swap(violationStage_);
+  if (options_.actuatorBandwidth > 0.0) tauLag_.swap(tauLagNext_);
+  if (!qDelayed_.empty()) {
+    delayHead_ = (delayHead_ + 1) % qDelayed_.size();
+    qDelayed_[delayHead_] = q_;
+    vDelayed_[delayHead_] = v_;
+  }
   return StepStatus::Ok;
 }
 
 void Plant::measure(VectorX& q, VectorX& v) {
+  // With a delay, the oldest entry of the ring: the state delaySteps steps ago.
+  const std::size_t oldest = qDelayed_.empty() ? 0 : (delayHead_ + 1) % qDelayed_.size();
+  const VectorX& qSeen = qDelayed_.empty() ? q_ : qDelayed_[oldest];
+  const VectorX& vSeen = vDelayed_.empty() ? v_ : vDelayed_[oldest];
   if (options_.noiseQ > 0.0) {
     for (int k = 0; k < model_.nv; ++k) noise_[k] = options_.noiseQ * normal_(rng_);
-    integrate(model_, q_, noise_, q);
+    integrate(model_, qSeen, noise_, q);
   } else {
-    q = q_;
+    q = qSeen;
   }
-  v = v_;
+  v = vSeen;
   if (options_.noiseV > 0.0) {
     for (int k = 0; k < model_.nv; ++k) v[k] += options_.noiseV * normal_(rng_);
   }

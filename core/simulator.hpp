@@ -53,6 +53,15 @@
 // Passive joints (mistry (2, 15), the selection B): their actuator is off, so the applied torque is
 // zero whatever the command; the plant counts the joint-ticks whose command exceeded
 // kPassiveTolerance and keeps the largest |command| there.
+//
+// Plant imperfections (PlantOptions, all off by default, and then bit-identical to a plant without
+// them): an actuator of bandwidth f_c, the first-order lag τ̇_a = ω_c (sat(τ_c) − τ_a), ω_c = 2π
+// f_c, discretised exactly under the zero-order hold of the command, τ_a ← τ_a + (1 − e^{−ω_c dt})
+// (sat(τ_c) − τ_a), its value at the end of the step held over the step (a constant command gives
+// τ_a(k dt) = τ_c (1 − e^{−ω_c k dt}) from τ_a = 0 at reset); Gaussian torque noise added to τ_a
+// on the actuated joints (a generator of its own, so the sensor noise draws do not depend on it);
+// and a measurement delay: measure() sees the state of delaySteps physics steps ago (the state at
+// reset until that many steps have passed), from a ring buffer sized at construction.
 #pragma once
 
 #include <array>
@@ -93,6 +102,9 @@ struct PlantOptions {
   std::vector<PointConstraint> constraints;  ///< holonomic constraints of the plant
   double constraintOmega = 50.0;   ///< Baumgarte rate ω [1/s] of the constraint drift, ≥ 0
   std::vector<int> passiveJoints;  ///< velocity indices of joints without actuator
+  double actuatorBandwidth = 0.0;  ///< f_c of the first-order actuator lag [Hz], 0 = no lag
+  double torqueNoise = 0.0;        ///< std-dev of the noise on the applied torque [N·m], [N]
+  int delaySteps = 0;              ///< the sensors see the state this many physics steps late
 };
 
 enum class StepStatus {
@@ -149,11 +161,13 @@ class Plant {
 
   /// Copies the model. Starts at the neutral configuration at rest, t = 0. Throws
   /// std::invalid_argument for inconsistent options (dt ≤ 0, friction of the wrong size or
-  /// negative, negative noise, a push on a body that does not exist or with end < start).
+  /// negative, negative noise, a push on a body that does not exist or with end < start, a
+  /// negative bandwidth or delay).
   Plant(const Model& model, const PlantOptions& options);
 
   /// Restarts at (q, v) (sizes nq, nv) and time t [s]; the saturation and stop counts and the noise
-  /// generator restart too (reseeded with options.seed). Throws std::invalid_argument on sizes. A
+  /// generators restart too (reseeded with options.seed), the actuator lag at zero torque and the
+  /// delay line filled with (q, v). Throws std::invalid_argument on sizes. A
   /// joint outside its limits is put on them by the next step.
   void reset(const VectorX& q, const VectorX& v, double t = 0.0);
 
@@ -166,15 +180,16 @@ class Plant {
   /// the state it starts from). The storage must outlive those steps; an empty span: no contact.
   void setContacts(std::span<ContactPoint> contacts) { contacts_ = contacts; }
 
-  /// The state as the sensors see it: q ⊕ n_q (n_q ∈ ℝ^nv, so a floating base's quaternion stays
-  /// unit) and q̇ + n_v with n_q ~ N(0, noiseQ² E), n_v ~ N(0, noiseV² E); exact when the noise is
-  /// 0. Allocates nothing when q and v already have sizes nq and nv.
+  /// The state as the sensors see it, delaySteps steps late: q ⊕ n_q (n_q ∈ ℝ^nv, so a floating
+  /// base's quaternion stays unit) and q̇ + n_v with n_q ~ N(0, noiseQ² E), n_v ~ N(0, noiseV² E);
+  /// exact when the noise is 0. Allocates nothing when q and v already have sizes nq and nv.
   void measure(VectorX& q, VectorX& v);
 
   double time() const { return t0_ + static_cast<double>(steps_) * options_.dt; }  ///< [s]
   const VectorX& q() const { return q_; }                                          ///< size nq
   const VectorX& v() const { return v_; }                                          ///< size nv
-  /// The torque of the last step() call after saturation, before friction and pushes, size nv.
+  /// The torque of the last step() call after saturation, the actuator lag and the torque noise,
+  /// before friction and pushes, size nv.
   const VectorX& appliedTorque() const { return tauApplied_; }
   /// q̈ at the state the last accepted step started from, under its torques, size nv.
   const VectorX& acceleration() const { return acceleration_; }
@@ -209,6 +224,8 @@ class Plant {
   /// Saturates tauCommand into tauApplied_ (zero on passive joints, whose command is recorded);
   /// returns the number of joints that saturated.
   long saturateCommand(const VectorX& tauCommand);
+  /// The actuator lag and the torque noise on tauApplied_ (the lag's next state in tauLagNext_).
+  void applyActuator();
   /// The joint stops on (qNext_, vNext_); returns the number of joints put back on a limit.
   long applyJointStops();
 
@@ -240,6 +257,14 @@ class Plant {
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_;
   VectorX noise_;
+  // Actuator lag and torque noise: the lag's state τ_a, its value after this step, 1 − e^{−ω_c dt}.
+  VectorX tauLag_, tauLagNext_;
+  double lagGain_ = 1.0;
+  std::mt19937_64 torqueRng_;
+  std::normal_distribution<double> torqueNormal_;
+  // Measurement delay: the last delaySteps + 1 states, the newest at delayHead_ (empty: no delay).
+  std::vector<VectorX> qDelayed_, vDelayed_;
+  std::size_t delayHead_ = 0;
 };
 
 }  // namespace cosmos

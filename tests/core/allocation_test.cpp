@@ -81,12 +81,16 @@ TEST_P(NoAllocation, SingularOperationalSpace) {
 }
 
 TEST_P(NoAllocation, PlantStepAndMeasure) {
-  // Friction, an active push and sensor noise put every branch of step() and measure() on the path.
+  // Friction, an active push, sensor and torque noise, the actuator lag and the measurement delay
+  // put every branch of step() and measure() on the path.
   const Model model = test::loadRobot(GetParam());
   PlantOptions options;
   options.viscousFriction = VectorX::Constant(model.nv, 0.1);
   options.noiseQ = 1e-4;
   options.noiseV = 1e-3;
+  options.actuatorBandwidth = 50.0;
+  options.torqueNoise = 0.5;
+  options.delaySteps = 2;
   options.pushes = {Push{model.nbodies - 1, Vector3(0.01, 0.0, 0.0), Vector3(1, 2, 3), 0.0, 1.0}};
   std::mt19937 rng(5);
   const VectorX q = test::randomConfiguration(model, rng);

@@ -476,6 +476,106 @@ TEST(SimulatorNoise, NoiseHasTheRequestedSpreadAndKeepsTheQuaternionUnit) {
   EXPECT_TRUE(bitIdentical(plant.v(), v));
 }
 
+TEST(SimulatorActuator, LagStepResponseMatchesTheClosedForm) {
+  // A constant command below the limits from τ_a = 0: τ_a(k dt) = τ_c (1 − e^{−2π f_c k dt}).
+  const Model model = test::loadRobot("panda.urdf");
+  PlantOptions options;
+  options.actuatorBandwidth = 50.0;
+  Plant plant(model, options);
+  plant.reset(model.neutralConfiguration(), VectorX::Zero(model.nv));
+  const VectorX command = 0.1 * model.effortLimit;
+  for (int k = 1; k <= 50; ++k) {
+    ASSERT_EQ(plant.step(command), StepStatus::Ok);
+    const double response = 1.0 - std::exp(-2.0 * M_PI * 50.0 * k * options.dt);
+    // Round-off of k recursive updates against one exponential: 1e-13 of the command.
+    EXPECT_LT((plant.appliedTorque() - response * command).norm(), 1e-13 * command.norm()) << k;
+  }
+  plant.reset(model.neutralConfiguration(), VectorX::Zero(model.nv));  // the lag restarts at 0
+  ASSERT_EQ(plant.step(command), StepStatus::Ok);
+  EXPECT_NEAR(plant.appliedTorque()[0], (1.0 - std::exp(-2.0 * M_PI * 0.05)) * command[0], 1e-12);
+}
+
+TEST(SimulatorActuator, TorqueNoiseHasTheSpreadIsSeededAndLeavesTheSensorNoiseAlone) {
+  const Model model = test::loadRobot("panda.urdf");
+  const auto run = [&](double torqueNoise, std::uint64_t seed, VectorX& firstMeasurement) {
+    PlantOptions options;
+    options.torqueNoise = torqueNoise;
+    options.noiseV = 1e-3;
+    options.seed = seed;
+    options.passiveJoints = {6};
+    Plant plant(model, options);
+    plant.reset(model.neutralConfiguration(), VectorX::Zero(model.nv));
+    VectorX q(model.nq);
+    plant.measure(q, firstMeasurement);  // at rest: the sensor noise draw alone
+    std::vector<double> samples;
+    for (int k = 0; k < 400; ++k) {
+      EXPECT_EQ(plant.step(VectorX::Zero(model.nv)), StepStatus::Ok);
+      EXPECT_EQ(plant.appliedTorque()[6], 0.0);  // no actuator, no actuator noise
+      for (int j = 0; j < 6; ++j) samples.push_back(plant.appliedTorque()[j]);
+    }
+    return Eigen::Map<const VectorX>(samples.data(), static_cast<Eigen::Index>(samples.size()))
+        .eval();
+  };
+  VectorX v1, v2, v3, vQuiet;
+  const VectorX a = run(0.5, 7, v1), b = run(0.5, 7, v2), c = run(0.5, 8, v3);
+  run(0.0, 7, vQuiet);
+  EXPECT_TRUE(bitIdentical(a, b));
+  EXPECT_FALSE(bitIdentical(a, c));
+  EXPECT_TRUE(bitIdentical(v1, vQuiet));  // the sensor noise draws do not depend on torqueNoise
+  // 2400 samples: the relative standard error of the sample std-dev is 1/√(2N) ≈ 1.4 %, 6 % > 4σ.
+  EXPECT_NEAR(std::sqrt(a.squaredNorm() / static_cast<double>(a.size())) / 0.5, 1.0, 0.06);
+}
+
+TEST(SimulatorDelay, MeasureReturnsExactlyTheStateKStepsAgo) {
+  const Model model = test::loadRobot("panda.urdf");
+  const int k = 3;
+  PlantOptions delayed;
+  delayed.delaySteps = k;
+  Plant plant(model, delayed), reference(model, PlantOptions{});
+  std::mt19937 rng(9);
+  const VectorX q0 = test::randomConfiguration(model, rng);
+  const VectorX v0 = test::randomVector(model.nv, rng);
+  plant.reset(q0, v0);
+  reference.reset(q0, v0);
+  std::vector<VectorX> qTrue{q0}, vTrue{v0};
+  VectorX qm(model.nq), vm(model.nv);
+  for (int step = 0; step < 20; ++step) {
+    plant.measure(qm, vm);
+    // Before k steps have passed the sensors still see the state at reset.
+    const std::size_t seen = qTrue.size() > k ? qTrue.size() - 1 - k : 0;
+    ASSERT_TRUE(bitIdentical(qm, qTrue[seen])) << step;
+    ASSERT_TRUE(bitIdentical(vm, vTrue[seen])) << step;
+    const VectorX tau = test::randomVector(model.nv, rng, 5.0);
+    ASSERT_EQ(plant.step(tau), StepStatus::Ok);
+    ASSERT_EQ(reference.step(tau), StepStatus::Ok);
+    ASSERT_TRUE(bitIdentical(plant.q(), reference.q()));  // the delay changes only what is seen
+    qTrue.push_back(plant.q());
+    vTrue.push_back(plant.v());
+  }
+}
+
+TEST(SimulatorImperfections, ZeroSettingsAreTheIdealPlant) {
+  // Zero bandwidth, torque noise and delay: the applied torque is the saturated command and the
+  // sensors see the current state, bit for bit.
+  const Model model = test::loadRobot("panda.urdf");
+  PlantOptions options;
+  options.actuatorBandwidth = 0.0;
+  options.torqueNoise = 0.0;
+  options.delaySteps = 0;
+  Plant plant(model, options);
+  std::mt19937 rng(10);
+  plant.reset(test::randomConfiguration(model, rng), VectorX::Zero(model.nv));
+  VectorX qm(model.nq), vm(model.nv);
+  for (int step = 0; step < 5; ++step) {
+    const VectorX tau = test::randomVector(model.nv, rng, 5.0);
+    ASSERT_EQ(plant.step(tau), StepStatus::Ok);
+    EXPECT_TRUE(bitIdentical(plant.appliedTorque(), tau));
+    plant.measure(qm, vm);
+    EXPECT_TRUE(bitIdentical(qm, plant.q()));
+    EXPECT_TRUE(bitIdentical(vm, plant.v()));
+  }
+}
+
 TEST(SimulatorOptions, RejectsInconsistentOptions) {
   const Model model = test::loadRobot("planar3.urdf");
   const auto message = [&](const PlantOptions& options) {
@@ -505,6 +605,16 @@ TEST(SimulatorOptions, RejectsInconsistentOptions) {
   PlantOptions window;
   window.pushes = {Push{1, Vector3::Zero(), Vector3::UnitX(), 1.0, 0.5}};
   EXPECT_EQ(message(window), "Plant: push 0: the window needs finite start <= end [s]");
+  PlantOptions bandwidth;
+  bandwidth.actuatorBandwidth = -1.0;
+  EXPECT_EQ(message(bandwidth),
+            "Plant: actuatorBandwidth must be finite and >= 0 [Hz] (0 = no lag)");
+  PlantOptions torqueNoise;
+  torqueNoise.torqueNoise = -0.1;
+  EXPECT_EQ(message(torqueNoise), "Plant: torqueNoise must be finite and >= 0 [N·m]");
+  PlantOptions delay;
+  delay.delaySteps = -1;
+  EXPECT_EQ(message(delay), "Plant: delaySteps must be >= 0, got -1");
   Plant plant(model, PlantOptions{});
   EXPECT_THROW(plant.reset(VectorX::Zero(2), VectorX::Zero(3)), std::invalid_argument);
 }
