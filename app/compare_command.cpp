@@ -31,6 +31,12 @@ VectorX pandaHome() { return (VectorX(7) << 0.0, -0.3, 0.0, -2.0, 0.0, 1.7, 0.78
 
 bool velocityLaw(const std::string& law) { return law.rfind("vel_", 0) == 0; }
 
+// Seeds draw model errors and noise; without either every seed would give the same run.
+int seedCount(const CompareOptions& o) {
+  const bool random = o.modelError > 0.0 || o.torqueNoise > 0.0 || o.noiseQ > 0.0 || o.noiseV > 0.0;
+  return random ? std::max(1, o.seeds) : 1;
+}
+
 // Gains of nakanishi §6.1. Task space: the paper's high / low settings per family, with footnote 4
 // (controller 3's orientation gains K_o = 400, K_a = √400). Joint space: the paper's robot had PD
 // gains giving a ≈ 200 ms rise time; here ω = 9 rad/s per joint on the diagonal of M at the home
@@ -110,7 +116,12 @@ CompareReport runComparison(const Model& plantModel, const CompareOptions& optio
 
   PlantOptions plantOptions;
   plantOptions.dt = options.dt;
-  const int seeds = options.modelError > 0.0 ? std::max(1, options.seeds) : 1;
+  plantOptions.actuatorBandwidth = options.actuatorBandwidth;
+  plantOptions.torqueNoise = options.torqueNoise;
+  plantOptions.noiseQ = options.noiseQ;
+  plantOptions.noiseV = options.noiseV;
+  plantOptions.delaySteps = static_cast<int>(std::lround(options.delay / options.dt));
+  const int seeds = seedCount(options);
   std::vector<Model> controllerModels;
   for (int seed = 0; seed < seeds && !options.controlModel; ++seed) {
     std::mt19937 rng(static_cast<unsigned>(seed));
@@ -148,9 +159,11 @@ CompareReport runComparison(const Model& plantModel, const CompareOptions& optio
         const std::size_t ci = job % nc;
         const std::string& law = report.controllers[ci];
         const auto controller = makeController(
-            law, controllerModels[seed],
+            law, controllerModels[options.controlModel ? 0 : seed],
             configFor(law, tasks[ti], Mdiag, home, frame, options.rates, servoPeriod));
-        Plant plant(plantModel, plantOptions);
+        PlantOptions seeded = plantOptions;
+        seeded.seed = static_cast<std::uint64_t>(seed);
+        Plant plant(plantModel, seeded);
         plant.reset(home, v0[ti]);
         results[job] = trackTrajectory(plant, *controller, tasks[ti].trajectory, options.rates);
       },
@@ -201,12 +214,14 @@ std::string formatComparison(const CompareReport& report, const CompareOptions& 
       << (c + 1 < report.controllers.size() ? ", " : "\n");
   }
   if (options.controlModel) {
-    s << "Control model " << options.controlModel->sourceFile << "; * best, + second best\n\n";
+    s << "Control model " << options.controlModel->sourceFile << "; * best, + second best\n";
   } else {
-    s << "Model error s = " << options.modelError
-      << " (seeds: " << (options.modelError > 0 ? std::max(1, options.seeds) : 1)
-      << "); * best, + second best\n\n";
+    s << "Model error s = " << options.modelError << " (seeds: " << seedCount(options)
+      << "); * best, + second best\n";
   }
+  s << "Plant: actuator bandwidth " << options.actuatorBandwidth << " Hz (0 = ideal), torque noise "
+    << options.torqueNoise << " N·m, sensor noise " << options.noiseQ << " rad / " << options.noiseV
+    << " rad/s, delay " << options.delay << " s\n\n";
   table("Table 1. RMS position error [m]", report.rmsPosition, false);
   table("Table 2. RMS orientation error ‖e_o‖", report.rmsOrientation, true);
   header("Torque saturations (joint-ticks)");
@@ -242,7 +257,12 @@ nlohmann::json comparisonJson(const CompareReport& report, const CompareOptions&
   return {{"model_error", options.modelError},
           {"control_model", options.controlModel ? nlohmann::json(options.controlModel->sourceFile)
                                                  : nlohmann::json(nullptr)},
-          {"seeds", options.modelError > 0 ? std::max(1, options.seeds) : 1},
+          {"seeds", seedCount(options)},
+          {"plant",
+           {{"actuator_bandwidth", options.actuatorBandwidth},
+            {"torque_noise", options.torqueNoise},
+            {"sensor_noise", {options.noiseQ, options.noiseV}},
+            {"delay", options.delay}}},
           {"gains", gains},
           {"tasks", report.tasks},
           {"controllers", report.controllers},

@@ -19,13 +19,17 @@ struct CompareOptions {
   std::string frame = "panda_link8";  ///< operational frame
   VectorX home;                       ///< start posture (size nq); empty = a posture for the Panda
   double modelError = 0.0;            ///< s of ModelErrorSpec: controller-model errors per seed
-  int seeds = 1;                      ///< seeds 0 … seeds−1; RMS figures are means over them
-  double dt = 1e-3;                   ///< plant step [s]
-  RateOptions rates;                  ///< servo / coefficient rates (default: every tick)
-  int jobs = 1;                       ///< worker threads; the report does not depend on it
+  int seeds = 1;  ///< seeds 0 … seeds−1 of the model error and the noise; RMS = mean over them
+  double dt = 1e-3;   ///< plant step [s]
+  RateOptions rates;  ///< servo / coefficient rates (default: every tick)
+  int jobs = 1;       ///< worker threads; the report does not depend on it
   /// The controllers' model (e.g. identified, `--model FILE`) instead of the plant's; the plant
   /// keeps the true one. Must have the plant's joints; excludes modelError.
   std::optional<Model> controlModel;
+  /// Plant imperfections (core/simulator.hpp), 0 = none: actuator bandwidth [Hz], torque noise
+  /// [N·m], sensor noise [rad], [rad/s] and measurement delay [s] (rounded to physics steps). With
+  /// noisy or delayed sensors the errors are the true hand's (app/tracking.hpp).
+  double actuatorBandwidth = 0.0, torqueNoise = 0.0, noiseQ = 0.0, noiseV = 0.0, delay = 0.0;
 };
 
 struct CompareReport {

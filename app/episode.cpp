@@ -115,6 +115,9 @@ PlantOptions plantOptions(const WorldSpec& w, const Model& model) {
   o.limitEffort = w.simulation.limitEffort;
   o.noiseQ = w.simulation.noiseQ;
   o.noiseV = w.simulation.noiseV;
+  o.actuatorBandwidth = w.simulation.actuatorBandwidth;
+  o.torqueNoise = w.simulation.torqueNoise;
+  o.delaySteps = static_cast<int>(std::lround(w.simulation.delay / w.simulation.dt));
   o.seed = streamSeed(w.simulation.seed, "nois");
   for (const PushSpec& p : w.simulation.pushes) {
     const int f = model.frameIndex(p.link);
@@ -329,7 +332,8 @@ struct Episode::State {
         fieldData(servo.fields),
         targetData(controlModel),
         targetCdata(cmodel) {
-    separateTruth = w.simulation.noiseQ > 0.0 || w.simulation.noiseV > 0.0;
+    separateTruth =
+        w.simulation.noiseQ > 0.0 || w.simulation.noiseV > 0.0 || w.simulation.delay > 0.0;
     range = servoModel.range;
     separateSelf = !selfModel.selfPairs.empty();
     selfRange = separateSelf ? kSelfContactRange : range;

@@ -213,6 +213,26 @@ int main(int argc, char** argv) {
   std::string compareModel;
   compare->add_option("--model", compareModel,
                       "The controllers' URDF (e.g. from cosmos identify); the plant keeps --robot");
+  compare
+      ->add_option("--actuator-bandwidth", compareOptions.actuatorBandwidth,
+                   "HZ: first-order lag of the plant's actuators (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  compare
+      ->add_option("--torque-noise", compareOptions.torqueNoise,
+                   "NM: std-dev of the noise on the applied torque")
+      ->check(CLI::NonNegativeNumber);
+  compare
+      ->add_option("--sensor-noise", compareOptions.noiseQ,
+                   "RAD: std-dev of the measured joint angles")
+      ->check(CLI::NonNegativeNumber);
+  compare
+      ->add_option("--velocity-noise", compareOptions.noiseV,
+                   "RAD/S: std-dev of the measured joint velocities")
+      ->check(CLI::NonNegativeNumber);
+  compare
+      ->add_option("--delay", compareOptions.delay,
+                   "S: measurement delay, rounded to physics steps")
+      ->check(CLI::NonNegativeNumber);
 
   cosmos::MbmBenchmarkOptions mbmOptions;
   mbmOptions.robot = std::string(COSMOS_WORLDS_DIR) + "/robots/panda_hand.urdf";

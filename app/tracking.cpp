@@ -2,6 +2,9 @@
 
 #include <cmath>
 
+#include "core/kinematics.hpp"
+#include "core/task.hpp"
+
 namespace cosmos {
 
 TrackingResult trackTrajectory(Plant& plant, Controller& controller, const Trajectory& trajectory,
@@ -19,6 +22,12 @@ TrackingResult trackTrajectory(Plant& plant, Controller& controller, const Traje
   long samples = 0;
   const long steps = std::lround(trajectory.duration() / dt);
   const double t0 = plant.time();
+  // Noisy or delayed sensors: the error is the true hand's, from the plant's state.
+  const PlantOptions& po = plant.options();
+  const bool exactSensors = po.noiseQ == 0.0 && po.noiseV == 0.0 && po.delaySteps == 0;
+  Data truth(model);
+  const int frame = controller.config().frame;
+  TaskState hand;
   for (long k = 0; k < steps; ++k) {
     const double t = plant.time() - t0;
     const TaskReference reference = trajectory.at(t);
@@ -28,8 +37,13 @@ TrackingResult trackTrajectory(Plant& plant, Controller& controller, const Traje
       const ControlStatus status = controller.computeTorque(q, v, reference, none, tau);
       if (status == ControlStatus::NonFinite) r.diverged = true;
       if (status == ControlStatus::Singular) ++r.singularTicks;
-      // The error is sampled at the servo, from the controller's measurement of the hand.
-      const TaskState& x = controller.taskState();
+      // The error is sampled at the servo: with exact sensors from the controller's measurement
+      // of the hand, else from the true state.
+      if (!exactSensors) {
+        forwardKinematics(model, truth, plant.q(), plant.v());
+        hand = measureTask(model, truth, frame);
+      }
+      const TaskState& x = exactSensors ? controller.taskState() : hand;
       const double e = (reference.p - x.p).norm();
       sumP += e * e;
       r.maxPosition = std::max(r.maxPosition, e);

@@ -1,7 +1,7 @@
 // One closed-loop tracking run: a plant, a controller on its own (possibly perturbed) model, and a
 // task-space trajectory, stepped at the plant's dt with the servo and coefficient rates of khatib
 // §3, §7. Measures what nakanishi §6 reports: RMS position error [m] and RMS of ‖e_o‖,
-// nakanishi (72).
+// nakanishi (72), of the true hand (with noisy or delayed sensors not the measured one).
 #pragma once
 
 #include "core/controller.hpp"

@@ -408,6 +408,9 @@ void parseSimulation(Parser& P, const WorldNode& node, SimulationSpec& sim, Pend
     P.number(noise, "q", sim.noiseQ, Bound::NonNegative, "[rad]");
     P.number(noise, "v", sim.noiseV, Bound::NonNegative, "[rad/s]");
   }
+  P.number(r, "actuator_bandwidth", sim.actuatorBandwidth, Bound::NonNegative, "[Hz]");
+  P.number(r, "torque_noise", sim.torqueNoise, Bound::NonNegative, "[N·m]");
+  P.number(r, "delay", sim.delay, Bound::NonNegative, "[s]");
   if (const WorldNode* n = r.get("pushes")) {
     if (!n->isSequence()) {
       P.problems().add(n->where,

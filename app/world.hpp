@@ -77,6 +77,11 @@ struct SimulationSpec {
   bool limitEffort = true;  ///< saturate torques at the URDF effort limits
   double noiseQ = 0.0;      ///< measured-configuration noise std-dev [rad], [m]
   double noiseV = 0.0;      ///< measured-velocity noise std-dev [rad/s], [m/s]
+  /// Plant imperfections (core/simulator.hpp): actuator lag bandwidth [Hz] (0 = none),
+  /// applied-torque noise std-dev [N·m], [N], measurement delay [s] (rounded to physics steps).
+  double actuatorBandwidth = 0.0;
+  double torqueNoise = 0.0;
+  double delay = 0.0;
   std::vector<PushSpec> pushes;
   /// Stall (a local minimum of the field), goal not reached: for stallTime, the hand slower than
   /// stallSpeed or its distance to the goal never stallProgress below its best (planner/

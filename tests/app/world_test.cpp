@@ -289,6 +289,21 @@ TEST_F(WorldFiles, DurationsBeyondTheStepBoundAreAProblem) {
       loadWorld(write("ok.yaml", pumaWorld("", kBox, kGoal, "simulation:\n  duration: 1e5\n"))));
 }
 
+TEST_F(WorldFiles, PlantImperfectionKeys) {
+  const WorldSpec w = loadWorld(
+      write("imperfect.yaml",
+            pumaWorld("", kBox, kGoal,
+                      "simulation:\n  duration: 2\n  actuator_bandwidth: 50\n  torque_noise: 0.5\n"
+                      "  delay: 0.002\n")));
+  EXPECT_EQ(w.simulation.actuatorBandwidth, 50.0);
+  EXPECT_EQ(w.simulation.torqueNoise, 0.5);
+  EXPECT_EQ(w.simulation.delay, 0.002);
+  const std::string bad = write(
+      "bad.yaml", pumaWorld("", kBox, kGoal, "simulation:\n  duration: 2\n  delay: -0.001\n"));
+  EXPECT_EQ(problemsOf(bad),
+            std::vector<std::string>{bad + ":5:10: simulation.delay: must be ≥ 0 [s], got -0.001"});
+}
+
 TEST_F(WorldFiles, AnchorsAliasesAndMergeKeys) {
   const std::string obstacles =
       "obstacles:\n"
