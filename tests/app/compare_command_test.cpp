@@ -1,6 +1,9 @@
 // `cosmos compare`: the nakanishi §6 comparison end to end with a perfect controller model.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <utility>
+
 #include "app/compare_command.hpp"
 #include "app/tracking.hpp"
 #include "core/controller_factory.hpp"
@@ -107,6 +110,61 @@ TEST_F(Comparison, JsonHasTheDocumentedLayout) {
   const std::string text = formatComparison(*report_, options_);
   EXPECT_NE(text.find("Table 1. RMS position error [m]"), std::string::npos);
   EXPECT_NE(text.find("Table 2. RMS orientation error"), std::string::npos);
+}
+
+TEST(ComparisonRealistic, LawOneStillWinsOnAnImperfectPlant) {
+  // The realistic plant of doc/NAKANISHI.md (50 Hz actuators, 0.5 N·m torque noise, 1e-4 rad /
+  // 1e-3 rad/s sensor noise, 2 ms delay) with 10 % model error, seed 0: what the doc claims.
+  const Model model = loadUrdf(std::string(COSMOS_ROBOTS_DIR) + "/panda.urdf");
+  CompareOptions options;
+  options.jobs = 2;
+  options.modelError = 0.1;
+  options.actuatorBandwidth = 50.0;
+  options.torqueNoise = 0.5;
+  options.noiseQ = 1e-4;
+  options.noiseV = 1e-3;
+  options.delay = 2e-3;
+  const CompareReport r = runComparison(model, options);
+  const auto& rp = r.rmsPosition;
+  const auto column = [&](const std::string& law) {
+    return static_cast<std::size_t>(std::find(r.controllers.begin(), r.controllers.end(), law) -
+                                    r.controllers.begin());
+  };
+  const std::size_t hsu = column("acc_hsu"), law5 = column("acc_simplified");
+  for (std::size_t t = 0; t < r.tasks.size(); ++t) {
+    const std::string& task = r.tasks[t];
+    for (std::size_t c = 0; c < r.controllers.size(); ++c) EXPECT_EQ(r.diverged[t][c], 0) << task;
+    // The README's explanation (no actuator dynamics, noise or delay) does not hold: law 1 is
+    // still the best of all eight on every task.
+    EXPECT_EQ(std::min_element(rp[t].begin(), rp[t].end()) - rp[t].begin(), 0) << task;
+    // Where law 5 is the best of 3-8, its margin stays far below the paper's up to 2.3×.
+    std::vector<double> acc(rp[t].begin() + 2, rp[t].end());
+    std::sort(acc.begin(), acc.end());
+    if (acc[0] == rp[t][law5]) {
+      EXPECT_LT(acc[1] / acc[0], 1.5) << task;
+    }
+    if (task.find("orient") != std::string::npos) {
+      // Table 2: Hsu's law 3 has the largest orientation error, as in the paper.
+      const auto& ro = r.rmsOrientation[t];
+      EXPECT_EQ(static_cast<std::size_t>(std::max_element(ro.begin(), ro.end()) - ro.begin()), hsu)
+          << task;
+    }
+  }
+  // The laws using M explicitly (3, 4, 6, 7, 8) do not degrade on the fast tasks here: within
+  // 10 % of their slow counterpart (their error is the static Δg / K_p offset, not the speed).
+  const auto row = [&](const std::string& task) {
+    return static_cast<std::size_t>(std::find(r.tasks.begin(), r.tasks.end(), task) -
+                                    r.tasks.begin());
+  };
+  for (const char* law :
+       {"acc_hsu", "acc_simplified_m", "gauss", "dyn_decoupling", "dyn_decoupling_m"}) {
+    for (const auto& [slow, fast] : {std::pair{"figure8_slow", "figure8_fast"},
+                                     {"star_slow_high", "star_fast_high"},
+                                     {"star_slow_low", "star_fast_low"},
+                                     {"figure8_orient_slow", "figure8_orient_fast"}}) {
+      EXPECT_LT(rp[row(fast)][column(law)] / rp[row(slow)][column(law)], 1.1) << law << " " << fast;
+    }
+  }
 }
 
 TEST(Tracking, SameSeedSameTrajectoryBitForBit) {
