@@ -21,6 +21,7 @@ add_library(cosmos_app
   world.cpp
   world_contact.cpp
   world_node.cpp
+  world_tasks.cpp
   world_yaml.cpp
 )
 find_package(Threads REQUIRED)

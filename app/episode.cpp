@@ -14,6 +14,7 @@
 #include "core/controller_khatib.hpp"
 #include "core/crba.hpp"
 #include "core/error.hpp"
+#include "core/floating_base.hpp"
 #include "core/kinematics.hpp"
 #include "core/model_error.hpp"
 #include "core/urdf.hpp"
@@ -116,6 +117,8 @@ PlantOptions plantOptions(const WorldSpec& w, const Model& model) {
   o.noiseQ = w.simulation.noiseQ;
   o.noiseV = w.simulation.noiseV;
   o.seed = streamSeed(w.simulation.seed, "nois");
+  // A free-floating base has no actuator (abiko §II): its 6 DOF (velocity indices 0-5) are passive.
+  if (w.robot.baseMode == BaseMode::FreeFloating) o.passiveJoints = {0, 1, 2, 3, 4, 5};
   for (const PushSpec& p : w.simulation.pushes) {
     const int f = model.frameIndex(p.link);
     if (f < 0) throw LoadError(w.file, 0, "simulation.pushes", "no link '" + p.link + "'");
@@ -328,7 +331,8 @@ struct Episode::State {
         servo(servoModel, *controller),
         fieldData(servo.fields),
         targetData(controlModel),
-        targetCdata(cmodel) {
+        targetCdata(cmodel),
+        momentumData(model) {
     separateTruth = w.simulation.noiseQ > 0.0 || w.simulation.noiseV > 0.0;
     range = servoModel.range;
     separateSelf = !selfModel.selfPairs.empty();
@@ -366,6 +370,10 @@ struct Episode::State {
     restPosture = controller->config().qRest;
     forwardKinematics(model, truthData, plant.q());
     segmentStart = framePlacement(model, truthData, frame).p;
+    if (model.hasFloatingBase()) {
+      forwardKinematics(model, momentumData, plant.q(), plant.v());
+      momentum0 = spatialMomentum(model, momentumData);
+    }
     clearance.distance = range;
     selfDistance = selfRange;
 
@@ -985,6 +993,15 @@ struct Episode::State {
     if (goalMode && stopAtGoal && activeGoal >= static_cast<int>(goals.size())) finished = true;
   }
 
+  // The applied base wrench a[0..5] and the momentum at the state after the step.
+  void trackBase(const VectorX& a) {
+    maxBaseWrench = std::max(maxBaseWrench, a.head<6>().cwiseAbs().maxCoeff());
+    forwardKinematics(model, momentumData, plant.q(), plant.v());
+    const Force drift = spatialMomentum(model, momentumData) - momentum0;
+    linearMomentumDrift = std::max(linearMomentumDrift, drift.head<3>().norm());
+    angularMomentumDrift = std::max(angularMomentumDrift, drift.tail<3>().norm());
+  }
+
   bool step() {
     if (finished) return false;
     if (steps >= totalSteps) {
@@ -1022,6 +1039,7 @@ struct Episode::State {
         peakJoint = k;
       }
     }
+    if (model.hasFloatingBase()) trackBase(a);
     for (int k = 0; k < model.nv; ++k) {
       // The servo step's saturation (ServoData::applied), held until the next servo tick.
       const bool saturated = servo.applied[k] != servo.tau[k];
@@ -1114,6 +1132,11 @@ struct Episode::State {
   std::vector<double> bodyDistance;
   double peakTorque = 0.0;
   int peakJoint = -1;
+  // Floating base: the largest applied base wrench component and the momentum's drift from its
+  // start (conserved with zero gravity and no external force, abiko (1-2)), on momentumData.
+  Data momentumData;
+  Force momentum0 = Force::Zero();
+  double maxBaseWrench = 0.0, linearMomentumDrift = 0.0, angularMomentumDrift = 0.0;
   std::vector<char> saturatedLast;
   double maxTrackingError = 0.0, sumSquaredError = 0.0;
   long trackingSamples = 0;
@@ -1198,6 +1221,10 @@ EpisodeResult Episode::result() const {
   r.minSelfDistance = s.selfDistance;
   r.selfRange = s.selfRange;
   r.peakTorque = s.peakTorque;
+  r.baseMode = w.robot.baseMode;
+  r.maxBaseWrench = s.maxBaseWrench;
+  r.linearMomentumDrift = s.linearMomentumDrift;
+  r.angularMomentumDrift = s.angularMomentumDrift;
   if (s.peakJoint >= 0) r.peakTorqueJoint = s.model.jointName[s.model.bodyOfDof[s.peakJoint]];
   r.saturations = s.plant.saturations();
   r.jointStops = s.plant.limitStops();

@@ -170,6 +170,11 @@ struct EpisodeResult {
   double selfRange = 0.0;
   double peakTorque = 0.0;  ///< max |τ_i| applied [N·m]
   std::string peakTorqueJoint;
+  BaseMode baseMode = BaseMode::Fixed;  ///< robot.base (the three keys below: floating bases)
+  double maxBaseWrench = 0.0;  ///< largest |component| of the applied base wrench [N], [N·m]
+  /// Largest ‖h − h(0)‖ of the total momentum's linear [kg·m/s] and angular (about the world
+  /// origin) [kg·m²/s] parts along the run: round-off with zero gravity and no external force.
+  double linearMomentumDrift = 0.0, angularMomentumDrift = 0.0;
   long saturations = 0;  ///< joint-ticks clamped at the effort limit
   long jointStops = 0;   ///< joint-steps held at a position limit by the plant's stops
   /// Servo ticks by the status servoStep returned (fields/servo_step.hpp, ServoStatus order).

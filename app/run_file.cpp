@@ -148,6 +148,11 @@ json summaryJson(const EpisodeResult& r) {
       {"self_range", r.selfRange},
       {"peak_torque", r.peakTorque},
       {"peak_torque_joint", r.peakTorqueJoint},
+      {"base", baseModeName(r.baseMode)},
+      {"max_base_wrench", r.baseMode != BaseMode::Fixed ? json(r.maxBaseWrench) : json(nullptr)},
+      {"momentum_drift", r.baseMode != BaseMode::Fixed ? json{{"linear", r.linearMomentumDrift},
+                                                              {"angular", r.angularMomentumDrift}}
+                                                       : json(nullptr)},
       {"saturations", r.saturations},
       {"joint_stops", r.jointStops},
       {"servo_status", servoStatusJson(r)},
@@ -201,6 +206,11 @@ std::string formatSummary(const EpisodeResult& r) {
   s << "torque      peak " << fixed(r.peakTorque, 2) << " N·m"
     << (r.peakTorqueJoint.empty() ? "" : " (" + r.peakTorqueJoint + ")") << ", " << r.saturations
     << " saturated joint-ticks\n";
+  if (r.baseMode != BaseMode::Fixed) {
+    s << "base        " << baseModeName(r.baseMode) << ", wrench ≤ " << fixed(r.maxBaseWrench, 3)
+      << ", momentum drift " << formatNumber(r.linearMomentumDrift) << " kg·m/s, "
+      << formatNumber(r.angularMomentumDrift) << " kg·m²/s\n";
+  }
   if (r.stalls > 0) s << "stalls      " << r.stalls << "\n";
   if (!r.plans.empty()) {
     int failed = 0;

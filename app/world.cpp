@@ -272,6 +272,8 @@ struct Pending {
   std::vector<SourceLocation> pushLinks;
   std::vector<SourceLocation> disabledPairs;
   std::vector<JointVector> goalJoints;  ///< per goal (not given: a task-space goal)
+  std::optional<BaseMode> baseMode;     ///< robot.base type, when given
+  SourceLocation base;
   bool haveUrdf = false;
 };
 
@@ -291,8 +293,16 @@ void parseRobot(Parser& P, const WorldNode& node, RobotSpec& robot, Pending& pen
     pending.frame = n->where;
   }
   if (const WorldNode* n = r.get("base")) {
-    MapReader b(*n, "robot.base", P.problems());
-    robot.base = P.pose(b);
+    pending.base = n->where;
+    if (n->isScalar()) {
+      pending.baseMode = parseBaseMode(*n, "robot.base", P.problems());
+    } else {
+      MapReader b(*n, "robot.base", P.problems());
+      if (const WorldNode* type = b.get("type")) {
+        pending.baseMode = parseBaseMode(*type, "robot.base.type", P.problems());
+      }
+      robot.base = P.pose(b);
+    }
   }
   pending.q0 = P.jointVector(r, "q0");
   pending.v0 = P.jointVector(r, "v0");
@@ -1333,6 +1343,7 @@ WorldSpec loadWorld(const std::string& path) {
         problems.add(pending.urdf, std::string("robot.urdf: collision geometry: ") + e.what());
       }
       checkWithModel(P, w, pending, model);
+      w.robot.baseMode = resolveBaseMode(model, pending.baseMode, pending.base, problems);
       if (!w.robot.controlModel.empty()) checkControlModel(problems, w, pending, model);
       if (links) {
         checkStart(problems, w, obstacleRead, pending, model, std::move(*links), meshLinks);

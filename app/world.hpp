@@ -21,6 +21,7 @@
 
 #include "app/world_contact.hpp"
 #include "app/world_node.hpp"
+#include "app/world_tasks.hpp"
 #include "collision/geometry.hpp"
 #include "collision/obstacle_motion.hpp"
 #include "core/model.hpp"
@@ -53,6 +54,8 @@ struct RobotSpec {
   SourceLocation where;  ///< the robot section
   /// robot.control_model: the controller's URDF (resolved); empty = the plant's `urdf`
   std::string controlModel;
+  /// robot.base type (app/world_tasks.hpp; filled by loadWorld: by default from the URDF)
+  BaseMode baseMode = BaseMode::Fixed;
 };
 
 struct PushSpec {
