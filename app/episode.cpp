@@ -12,6 +12,7 @@
 #include "app/posture_gains.hpp"
 #include "core/controller_factory.hpp"
 #include "core/controller_khatib.hpp"
+#include "core/controller_multi_point.hpp"
 #include "core/crba.hpp"
 #include "core/error.hpp"
 #include "core/floating_base.hpp"
@@ -134,6 +135,15 @@ PlantOptions plantOptions(const WorldSpec& w, const Model& model) {
 }
 
 std::string lawOf(const WorldSpec& w, const EpisodeOptions& options) {
+  if (!w.tasks.empty()) {
+    if (!options.controller.empty()) {
+      throw LoadError(
+          w.file, 0, "--controller",
+          "the world's `tasks:` run the multi-point controller, not '" + options.controller + "'",
+          "drop --controller, or the tasks");
+    }
+    return "multi_point";
+  }
   const std::string law = options.controller.empty() ? w.controller.law : options.controller;
   const auto& names = controllerNames();
   if (std::find(names.begin(), names.end(), law) == names.end()) {
@@ -285,6 +295,19 @@ std::unique_ptr<Controller> buildController(const WorldSpec& w, const Model& con
   const double servoPeriod =
       w.simulation.rates.servoRate > 0.0 ? 1.0 / w.simulation.rates.servoRate : w.simulation.dt;
   const ControllerConfig config = controllerConfig(w, controlModel, law, frame, servoPeriod);
+  if (law == "multi_point") {
+    // The task that follows the goals (app/world_tasks.hpp), the others held; the posture loop
+    // critically damped at posture.omega (core/multi_point_controller.hpp).
+    std::vector<PointTask> tasks;
+    int follow = -1;
+    for (const TaskSpec& t : w.tasks) {
+      if (!t.hold) follow = static_cast<int>(tasks.size());
+      tasks.push_back({controlModel.frameIndex(t.frame), t.type, config.gains});
+    }
+    const double omega = w.controller.postureOmega;
+    return std::make_unique<MultiPointLaw>(controlModel, config, tasks, follow, w.robot.baseMode,
+                                           omega * omega, 2.0 * omega);
+  }
   if (law != "khatib") return makeController(law, controlModel, config);
   KhatibOptions k;
   k.attractor = !tracking;
@@ -438,6 +461,14 @@ struct Episode::State {
     forceGoals = std::any_of(w.goals.begin(), w.goals.end(),
                              [](const GoalSpec& g) { return g.force.has_value(); });
     khatib = dynamic_cast<KhatibController*>(controller.get());
+    multiPoint = dynamic_cast<const MultiPointLaw*>(controller.get());
+    for (std::size_t k = 0; k < w.tasks.size(); ++k) {
+      if (!w.tasks[k].hold) continue;
+      heldTasks.push_back({w.tasks[k].frame});
+      heldTaskIndex.push_back(static_cast<int>(k));
+      heldTaskFrame.push_back(model.frameIndex(w.tasks[k].frame));
+      heldTaskType.push_back(w.tasks[k].type);
+    }
     if (forceGoals && khatib == nullptr) {
       throw LoadError(w.file, 0, "--controller",
                       "'" + law + "' has no force rows for the force goals",
@@ -948,6 +979,21 @@ struct Episode::State {
     r.pairBegin.push_back(static_cast<int>(r.pairs.size()));
   }
 
+  // The held tasks' deviations on the true state (truthData at plant.q()).
+  void trackHeldTasks() {
+    for (std::size_t k = 0; k < heldTasks.size(); ++k) {
+      const TaskReference& held =
+          multiPoint->references()[static_cast<std::size_t>(heldTaskIndex[k])];
+      const SE3 X = framePlacement(model, truthData, heldTaskFrame[k]);
+      HeldTaskError& e = heldTasks[k];
+      if (heldTaskType[k] != TaskType::Orientation)
+        e.position = std::max(e.position, (X.p - held.p).norm());
+      if (heldTaskType[k] != TaskType::Position)
+        e.orientation =
+            std::max(e.orientation, Eigen::Quaterniond(X.R).angularDistance(held.orientation));
+    }
+  }
+
   // One servo tick: the goal driver sets the reference (and, on a new target, the posture and the
   // field ranges), the servo step computes the torque (fields/servo_step.hpp), the evaluation
   // reads the proximities of the true state.
@@ -967,6 +1013,7 @@ struct Episode::State {
     if (forceGoals) updateForce(t, goalMode);
     const ServoStatus status = servoStep(servoModel, servo, q, v, reference, t);
     ++servoStatusTicks[static_cast<std::size_t>(status)];
+    if (multiPoint != nullptr) trackHeldTasks();
     if (status == ServoStatus::NonFinite) ++nonFiniteTicks;
 
     // Evaluation on the true state, with the proximity set: contacts, clearance, self distance.
@@ -1162,7 +1209,11 @@ struct Episode::State {
   std::vector<ForceTorqueSensor> sensors;
   std::vector<Vector3> sensorOrigins;  ///< each sensor frame's origin at the step's start [m]
   KhatibController* khatib = nullptr;  ///< the law, when it is the khatib law
-  int handBegin = 0, handEnd = 0;      ///< the operational frame's body subtree [begin, end)
+  const MultiPointLaw* multiPoint = nullptr;  ///< the law, when the world has `tasks:`
+  std::vector<HeldTaskError> heldTasks;
+  std::vector<int> heldTaskIndex, heldTaskFrame;  ///< per held task: its task, its plant frame
+  std::vector<TaskType> heldTaskType;
+  int handBegin = 0, handEnd = 0;  ///< the operational frame's body subtree [begin, end)
   bool forceGoals = false;
   const ForceGoalSpec* forceActive = nullptr;  ///< the active goal's force reference
   TaskVector forceSelection, forceReferenceRows, forceSensedRows;
@@ -1225,6 +1276,7 @@ EpisodeResult Episode::result() const {
   r.maxBaseWrench = s.maxBaseWrench;
   r.linearMomentumDrift = s.linearMomentumDrift;
   r.angularMomentumDrift = s.angularMomentumDrift;
+  r.heldTasks = s.heldTasks;
   if (s.peakJoint >= 0) r.peakTorqueJoint = s.model.jointName[s.model.bodyOfDof[s.peakJoint]];
   r.saturations = s.plant.saturations();
   r.jointStops = s.plant.limitStops();

@@ -145,6 +145,14 @@ struct PlanRecord {
   std::vector<Vector3> positions;  ///< the operational frame at each waypoint, world [m]
 };
 
+/// A held operational point of the world's `tasks:` (app/world_tasks.hpp): its largest deviation
+/// from the value it holds, over the servo ticks, on the true state.
+struct HeldTaskError {
+  std::string frame;
+  double position = 0.0;     ///< ‖p − p_hold‖ [m] (position and pose tasks)
+  double orientation = 0.0;  ///< angle to the held orientation [rad] (orientation and pose tasks)
+};
+
 /// What a run reports (cosmos run's summary and its JSON; batch reports aggregate these).
 struct EpisodeResult {
   std::string world;       ///< world name
@@ -175,8 +183,9 @@ struct EpisodeResult {
   /// Largest ‖h − h(0)‖ of the total momentum's linear [kg·m/s] and angular (about the world
   /// origin) [kg·m²/s] parts along the run: round-off with zero gravity and no external force.
   double linearMomentumDrift = 0.0, angularMomentumDrift = 0.0;
-  long saturations = 0;  ///< joint-ticks clamped at the effort limit
-  long jointStops = 0;   ///< joint-steps held at a position limit by the plant's stops
+  std::vector<HeldTaskError> heldTasks;  ///< per held task of `tasks:`, in order
+  long saturations = 0;                  ///< joint-ticks clamped at the effort limit
+  long jointStops = 0;  ///< joint-steps held at a position limit by the plant's stops
   /// Servo ticks by the status servoStep returned (fields/servo_step.hpp, ServoStatus order).
   std::array<long, kServoStatusCount> servoStatusTicks{};
   int stalls = 0;

@@ -106,6 +106,17 @@ json servoStatusJson(const EpisodeResult& r) {
   return counts;
 }
 
+// The held tasks of `tasks:`: frame and largest deviations [m], [rad].
+json heldTasksJson(const EpisodeResult& r) {
+  json tasks = json::array();
+  for (const HeldTaskError& e : r.heldTasks) {
+    tasks.push_back({{"frame", e.frame},
+                     {"max_position_error", e.position},
+                     {"max_orientation_error", e.orientation}});
+  }
+  return tasks;
+}
+
 }  // namespace
 
 json errorSummary(const WorldSpec& world, std::uint64_t seed, const std::string& message) {
@@ -156,6 +167,7 @@ json summaryJson(const EpisodeResult& r) {
       {"saturations", r.saturations},
       {"joint_stops", r.jointStops},
       {"servo_status", servoStatusJson(r)},
+      {"held_tasks", heldTasksJson(r)},
       {"stalls", r.stalls},
       {"plans", static_cast<int>(r.plans.size())},
       {"replans", r.replans},

@@ -274,6 +274,7 @@ struct Pending {
   std::vector<JointVector> goalJoints;  ///< per goal (not given: a task-space goal)
   std::optional<BaseMode> baseMode;     ///< robot.base type, when given
   SourceLocation base;
+  SourceLocation tasks;
   bool haveUrdf = false;
 };
 
@@ -1238,6 +1239,10 @@ WorldSpec loadWorld(const std::string& path) {
     if (const WorldNode* n = top.get("planner")) parsePlanner(P, *n, w.planner);
     if (const WorldNode* n = top.get("success")) parseSuccess(P, *n, w.success);
     if (const WorldNode* n = top.get("sensors")) w.sensors = parseSensors(*n, problems);
+    if (const WorldNode* n = top.get("tasks")) {
+      w.tasks = parseTasks(*n, problems);
+      pending.tasks = n->where;
+    }
     top.finish();
 
     // Cross-section checks.
@@ -1344,6 +1349,14 @@ WorldSpec loadWorld(const std::string& path) {
       }
       checkWithModel(P, w, pending, model);
       w.robot.baseMode = resolveBaseMode(model, pending.baseMode, pending.base, problems);
+      if (!w.tasks.empty()) {
+        const bool oriented =
+            std::all_of(w.goals.begin(), w.goals.end(),
+                        [](const GoalSpec& g) { return g.orientation.has_value(); }) &&
+            (!w.trajectory || w.trajectory->orientation.has_value());
+        checkTasks(model, w.robot.baseMode, w.robot.frame, oriented, w.tasks, pending.tasks,
+                   problems);
+      }
       if (!w.robot.controlModel.empty()) checkControlModel(problems, w, pending, model);
       if (links) {
         checkStart(problems, w, obstacleRead, pending, model, std::move(*links), meshLinks);

@@ -242,6 +242,9 @@ struct WorldSpec {
   PlannerSpec planner;
   SuccessSpec success;
   std::vector<SensorSpec> sensors;  ///< force/torque sensors; force goals close on the first
+  /// Operational points of the multi-point controller (app/world_tasks.hpp); empty: the law's
+  /// single operational frame.
+  std::vector<TaskSpec> tasks;
 };
 
 /// Reads and checks a world file. Throws WorldError listing every problem.

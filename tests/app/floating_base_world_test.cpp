@@ -97,5 +97,78 @@ TEST(FloatingBaseWorld, FreeFloatingPlantAppliesNoBaseWrenchAndKeepsTheMomentum)
   EXPECT_GT(flying.maxBaseWrench, 0.0);
 }
 
+// The §VII tasks: the right hand follows the goals, the head and the base hold their orientations.
+const std::string kTasks =
+    "tasks:\n"
+    "  - {frame: right_hand, type: position}\n"
+    "  - {frame: head, type: orientation, hold: true}\n"
+    "  - {frame: base, type: orientation, hold: true}\n";
+
+TEST(FloatingBaseWorld, TasksAreReadInOrder) {
+  test::TempDir tmp;
+  const WorldSpec w = loadWorld(tmp.write("t.yaml", spaceWorld("") + kTasks));
+  ASSERT_EQ(w.tasks.size(), 3u);
+  EXPECT_EQ(w.tasks[0].frame, "right_hand");
+  EXPECT_EQ(w.tasks[0].type, TaskType::Position);
+  EXPECT_FALSE(w.tasks[0].hold);
+  EXPECT_EQ(w.tasks[1].type, TaskType::Orientation);
+  EXPECT_TRUE(w.tasks[2].hold);
+}
+
+TEST(FloatingBaseWorld, TaskErrorsNameTheFileLineAndColumn) {
+  test::TempDir tmp;
+  // Lines: robot (1-3), simulation (4-7), goals (8-9), tasks (10-).
+  const std::string frame =
+      tmp.write("frame.yaml", spaceWorld("") + "tasks:\n  - {frame: left_foot, hold: true}\n");
+  EXPECT_EQ(firstProblem(frame),
+            frame + ":11:13: tasks[0].frame: no link or frame 'left_foot' in the URDF");
+  // The PUMA's 6 DOF cannot take a pose and a position: 9 rows.
+  const std::string puma = "robot:\n  urdf: " + kRobots +
+                           "/puma560.urdf\nsimulation:\n  duration: 1\n"
+                           "goals:\n  - position: [0.5, 0.3, 0.6]\n"
+                           "tasks:\n"
+                           "  - {frame: flange, type: position}\n"
+                           "  - {frame: link3, type: pose, hold: true}\n"
+                           "  - {frame: link2, type: orientation, hold: true}\n";
+  const std::string rows = tmp.write("rows.yaml", puma);
+  EXPECT_EQ(firstProblem(rows),
+            rows + ":8:3: tasks: 12 task rows, more than the robot's 6 actuated DOF");
+  // Free-floating: the space robot's 18 joints, not its 24 DOF.
+  std::string many = "tasks:\n  - {frame: right_hand, type: position}\n";
+  for (const char* f : {"head", "base", "left_hand"}) {
+    many += std::string("  - {frame: ") + f + ", hold: true}\n";
+  }
+  const std::string floating = tmp.write("many.yaml", spaceWorld("") + many);
+  EXPECT_EQ(firstProblem(floating), floating +
+                                        ":11:3: tasks: 21 task rows, more than the robot's 18 "
+                                        "actuated DOF (the base is free-floating)");
+  const std::string follow =
+      tmp.write("follow.yaml", spaceWorld("") + "tasks:\n  - {frame: head, type: orientation}\n");
+  EXPECT_EQ(firstProblem(follow), follow +
+                                      ":11:5: tasks[0]: follows the goals, but its frame 'head' "
+                                      "is not robot.frame 'right_hand' (give it hold: true, or "
+                                      "make it robot.frame)");
+  const std::string oriented =
+      tmp.write("oriented.yaml", spaceWorld("") + "tasks:\n  - {frame: right_hand}\n");
+  EXPECT_EQ(firstProblem(oriented),
+            oriented + ":11:5: tasks[0]: has orientation rows, so every goal needs an orientation");
+}
+
+TEST(FloatingBaseWorld, HandFollowsItsGoalWhileHeadAndBaseHold) {
+  test::TempDir tmp;
+  WorldSpec w = loadWorld(tmp.write("t.yaml", spaceWorld("") + kTasks));
+  w.simulation.duration = 3.0;
+  const EpisodeResult r = runEpisode(w, 0);
+  EXPECT_FALSE(r.diverged);
+  EXPECT_EQ(r.controller, "multi_point");
+  EXPECT_EQ(r.reached, 1);
+  EXPECT_EQ(r.maxBaseWrench, 0.0);
+  ASSERT_EQ(r.heldTasks.size(), 2u);
+  EXPECT_EQ(r.heldTasks[0].frame, "head");
+  // Decoupled points: the held orientations see only the 1 ms servo's zero-order hold.
+  EXPECT_LT(r.heldTasks[0].orientation, 1e-3);
+  EXPECT_LT(r.heldTasks[1].orientation, 1e-3);
+}
+
 }  // namespace
 }  // namespace cosmos

@@ -308,7 +308,7 @@ TEST_F(WorldFiles, AnchorsAliasesAndMergeKeys) {
   EXPECT_EQ(p[0], path +
                       ":12:1: unknown key 'defaults' (known: controller, description, fields, "
                       "goals, name, obstacles, planner, robot, sensors, simulation, success, "
-                      "trajectory)");
+                      "tasks, trajectory)");
 }
 
 TEST_F(WorldFiles, EveryProblemIsListedWithItsPlace) {
