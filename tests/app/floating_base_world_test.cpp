@@ -170,5 +170,33 @@ TEST(FloatingBaseWorld, HandFollowsItsGoalWhileHeadAndBaseHold) {
   EXPECT_LT(r.heldTasks[1].orientation, 1e-3);
 }
 
+// worlds/space_grasp.yaml (abiko §VII): on three seeds the hand ends on its grasp pose beside the
+// target, the head and the base hold their orientations, the base gets no wrench, the field acts.
+TEST(FloatingBaseWorld, SpaceGraspHoldsHeadAndBaseWithoutBaseWrench) {
+  const WorldSpec world = loadWorld(std::string(COSMOS_WORLDS_DIR) + "/space_grasp.yaml");
+  const GoalSpec& goal = world.goals.front();
+  for (const std::uint64_t seed : {0, 1, 2}) {
+    EpisodeOptions options;
+    options.record = true;
+    const EpisodeResult r = runEpisode(world, seed, options);
+    EXPECT_TRUE(r.success) << "seed " << seed;
+    EXPECT_EQ(r.collisions, 0);
+    EXPECT_EQ(r.maxBaseWrench, 0.0);  // free-floating: the plant applies none
+    EXPECT_LT(r.minClearance, r.clearanceRange) << "FIRAS never acted";
+    ASSERT_EQ(r.heldTasks.size(), 2u);
+    EXPECT_LT(r.heldTasks[0].orientation, 1e-3);  // head
+    EXPECT_LT(r.heldTasks[1].orientation, 1e-3);  // base
+    // The hand at the end of the run (it stays after reaching: stop_at_goal false).
+    const Recording& rec = r.recording;
+    ASSERT_GT(rec.samples(), 0);
+    const std::size_t last = 7 * static_cast<std::size_t>(rec.samples() - 1);
+    const Vector3 p(rec.hand[last], rec.hand[last + 1], rec.hand[last + 2]);
+    const Eigen::Quaterniond o(rec.hand[last + 3], rec.hand[last + 4], rec.hand[last + 5],
+                               rec.hand[last + 6]);
+    EXPECT_LT((p - goal.position).norm(), 5e-3);
+    EXPECT_LT(o.angularDistance(*goal.orientation), 0.02);
+  }
+}
+
 }  // namespace
 }  // namespace cosmos
