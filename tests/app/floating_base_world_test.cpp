@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "allocation_counter.hpp"
 #include "app/episode.hpp"
 #include "app/world.hpp"
 #include "core/kinematics.hpp"
@@ -196,6 +197,19 @@ TEST(FloatingBaseWorld, SpaceGraspHoldsHeadAndBaseWithoutBaseWrench) {
     EXPECT_LT((p - goal.position).norm(), 5e-3);
     EXPECT_LT(o.angularDistance(*goal.orientation), 0.02);
   }
+}
+
+// The servo step of a floating-base world with tasks (the multi-point law, the base and held-task
+// tracking) allocates nothing.
+TEST(FloatingBaseWorld, SpaceGraspStepsAllocateNothing) {
+  const WorldSpec world = loadWorld(std::string(COSMOS_WORLDS_DIR) + "/space_grasp.yaml");
+  Episode episode(instantiateWorld(world, 0));
+  long steps = 0;
+  const long allocations = test::allocationsDuring([&] {
+    while (episode.step() && steps < 500) ++steps;
+  });
+  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(steps, 500);
 }
 
 }  // namespace
