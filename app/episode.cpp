@@ -12,8 +12,10 @@
 #include "app/posture_gains.hpp"
 #include "core/controller_factory.hpp"
 #include "core/controller_khatib.hpp"
+#include "core/controller_multi_point.hpp"
 #include "core/crba.hpp"
 #include "core/error.hpp"
+#include "core/floating_base.hpp"
 #include "core/kinematics.hpp"
 #include "core/model_error.hpp"
 #include "core/urdf.hpp"
@@ -119,6 +121,8 @@ PlantOptions plantOptions(const WorldSpec& w, const Model& model) {
   o.torqueNoise = w.simulation.torqueNoise;
   o.delaySteps = static_cast<int>(std::lround(w.simulation.delay / w.simulation.dt));
   o.seed = streamSeed(w.simulation.seed, "nois");
+  // A free-floating base has no actuator (abiko §II): its 6 DOF (velocity indices 0-5) are passive.
+  if (w.robot.baseMode == BaseMode::FreeFloating) o.passiveJoints = {0, 1, 2, 3, 4, 5};
   for (const PushSpec& p : w.simulation.pushes) {
     const int f = model.frameIndex(p.link);
     if (f < 0) throw LoadError(w.file, 0, "simulation.pushes", "no link '" + p.link + "'");
@@ -134,6 +138,15 @@ PlantOptions plantOptions(const WorldSpec& w, const Model& model) {
 }
 
 std::string lawOf(const WorldSpec& w, const EpisodeOptions& options) {
+  if (!w.tasks.empty()) {
+    if (!options.controller.empty()) {
+      throw LoadError(
+          w.file, 0, "--controller",
+          "the world's `tasks:` run the multi-point controller, not '" + options.controller + "'",
+          "drop --controller, or the tasks");
+    }
+    return "multi_point";
+  }
   const std::string law = options.controller.empty() ? w.controller.law : options.controller;
   const auto& names = controllerNames();
   if (std::find(names.begin(), names.end(), law) == names.end()) {
@@ -285,6 +298,19 @@ std::unique_ptr<Controller> buildController(const WorldSpec& w, const Model& con
   const double servoPeriod =
       w.simulation.rates.servoRate > 0.0 ? 1.0 / w.simulation.rates.servoRate : w.simulation.dt;
   const ControllerConfig config = controllerConfig(w, controlModel, law, frame, servoPeriod);
+  if (law == "multi_point") {
+    // The task that follows the goals (app/world_tasks.hpp), the others held; the posture loop
+    // critically damped at posture.omega (core/multi_point_controller.hpp).
+    std::vector<PointTask> tasks;
+    int follow = -1;
+    for (const TaskSpec& t : w.tasks) {
+      if (!t.hold) follow = static_cast<int>(tasks.size());
+      tasks.push_back({controlModel.frameIndex(t.frame), t.type, config.gains});
+    }
+    const double omega = w.controller.postureOmega;
+    return std::make_unique<MultiPointLaw>(controlModel, config, tasks, follow, w.robot.baseMode,
+                                           omega * omega, 2.0 * omega);
+  }
   if (law != "khatib") return makeController(law, controlModel, config);
   KhatibOptions k;
   k.attractor = !tracking;
@@ -331,7 +357,8 @@ struct Episode::State {
         servo(servoModel, *controller),
         fieldData(servo.fields),
         targetData(controlModel),
-        targetCdata(cmodel) {
+        targetCdata(cmodel),
+        momentumData(model) {
     separateTruth =
         w.simulation.noiseQ > 0.0 || w.simulation.noiseV > 0.0 || w.simulation.delay > 0.0;
     range = servoModel.range;
@@ -370,6 +397,10 @@ struct Episode::State {
     restPosture = controller->config().qRest;
     forwardKinematics(model, truthData, plant.q());
     segmentStart = framePlacement(model, truthData, frame).p;
+    if (model.hasFloatingBase()) {
+      forwardKinematics(model, momentumData, plant.q(), plant.v());
+      momentum0 = spatialMomentum(model, momentumData);
+    }
     clearance.distance = range;
     selfDistance = selfRange;
 
@@ -434,6 +465,14 @@ struct Episode::State {
     forceGoals = std::any_of(w.goals.begin(), w.goals.end(),
                              [](const GoalSpec& g) { return g.force.has_value(); });
     khatib = dynamic_cast<KhatibController*>(controller.get());
+    multiPoint = dynamic_cast<const MultiPointLaw*>(controller.get());
+    for (std::size_t k = 0; k < w.tasks.size(); ++k) {
+      if (!w.tasks[k].hold) continue;
+      heldTasks.push_back({w.tasks[k].frame});
+      heldTaskIndex.push_back(static_cast<int>(k));
+      heldTaskFrame.push_back(model.frameIndex(w.tasks[k].frame));
+      heldTaskType.push_back(w.tasks[k].type);
+    }
     if (forceGoals && khatib == nullptr) {
       throw LoadError(w.file, 0, "--controller",
                       "'" + law + "' has no force rows for the force goals",
@@ -944,6 +983,21 @@ struct Episode::State {
     r.pairBegin.push_back(static_cast<int>(r.pairs.size()));
   }
 
+  // The held tasks' deviations on the true state (truthData at plant.q()).
+  void trackHeldTasks() {
+    for (std::size_t k = 0; k < heldTasks.size(); ++k) {
+      const TaskReference& held =
+          multiPoint->references()[static_cast<std::size_t>(heldTaskIndex[k])];
+      const SE3 X = framePlacement(model, truthData, heldTaskFrame[k]);
+      HeldTaskError& e = heldTasks[k];
+      if (heldTaskType[k] != TaskType::Orientation)
+        e.position = std::max(e.position, (X.p - held.p).norm());
+      if (heldTaskType[k] != TaskType::Position)
+        e.orientation =
+            std::max(e.orientation, Eigen::Quaterniond(X.R).angularDistance(held.orientation));
+    }
+  }
+
   // One servo tick: the goal driver sets the reference (and, on a new target, the posture and the
   // field ranges), the servo step computes the torque (fields/servo_step.hpp), the evaluation
   // reads the proximities of the true state.
@@ -963,6 +1017,7 @@ struct Episode::State {
     if (forceGoals) updateForce(t, goalMode);
     const ServoStatus status = servoStep(servoModel, servo, q, v, reference, t);
     ++servoStatusTicks[static_cast<std::size_t>(status)];
+    if (multiPoint != nullptr) trackHeldTasks();
     if (status == ServoStatus::NonFinite) ++nonFiniteTicks;
 
     // Evaluation on the true state, with the proximity set: contacts, clearance, self distance.
@@ -987,6 +1042,15 @@ struct Episode::State {
       nextRecord += recording.period;
     }
     if (goalMode && stopAtGoal && activeGoal >= static_cast<int>(goals.size())) finished = true;
+  }
+
+  // The applied base wrench a[0..5] and the momentum at the state after the step.
+  void trackBase(const VectorX& a) {
+    maxBaseWrench = std::max(maxBaseWrench, a.head<6>().cwiseAbs().maxCoeff());
+    forwardKinematics(model, momentumData, plant.q(), plant.v());
+    const Force drift = spatialMomentum(model, momentumData) - momentum0;
+    linearMomentumDrift = std::max(linearMomentumDrift, drift.head<3>().norm());
+    angularMomentumDrift = std::max(angularMomentumDrift, drift.tail<3>().norm());
   }
 
   bool step() {
@@ -1026,6 +1090,7 @@ struct Episode::State {
         peakJoint = k;
       }
     }
+    if (model.hasFloatingBase()) trackBase(a);
     for (int k = 0; k < model.nv; ++k) {
       // The servo step's saturation (ServoData::applied), held until the next servo tick.
       const bool saturated = servo.applied[k] != servo.tau[k];
@@ -1118,6 +1183,11 @@ struct Episode::State {
   std::vector<double> bodyDistance;
   double peakTorque = 0.0;
   int peakJoint = -1;
+  // Floating base: the largest applied base wrench component and the momentum's drift from its
+  // start (conserved with zero gravity and no external force, abiko (1-2)), on momentumData.
+  Data momentumData;
+  Force momentum0 = Force::Zero();
+  double maxBaseWrench = 0.0, linearMomentumDrift = 0.0, angularMomentumDrift = 0.0;
   std::vector<char> saturatedLast;
   double maxTrackingError = 0.0, sumSquaredError = 0.0;
   long trackingSamples = 0;
@@ -1143,7 +1213,11 @@ struct Episode::State {
   std::vector<ForceTorqueSensor> sensors;
   std::vector<Vector3> sensorOrigins;  ///< each sensor frame's origin at the step's start [m]
   KhatibController* khatib = nullptr;  ///< the law, when it is the khatib law
-  int handBegin = 0, handEnd = 0;      ///< the operational frame's body subtree [begin, end)
+  const MultiPointLaw* multiPoint = nullptr;  ///< the law, when the world has `tasks:`
+  std::vector<HeldTaskError> heldTasks;
+  std::vector<int> heldTaskIndex, heldTaskFrame;  ///< per held task: its task, its plant frame
+  std::vector<TaskType> heldTaskType;
+  int handBegin = 0, handEnd = 0;  ///< the operational frame's body subtree [begin, end)
   bool forceGoals = false;
   const ForceGoalSpec* forceActive = nullptr;  ///< the active goal's force reference
   TaskVector forceSelection, forceReferenceRows, forceSensedRows;
@@ -1202,6 +1276,11 @@ EpisodeResult Episode::result() const {
   r.minSelfDistance = s.selfDistance;
   r.selfRange = s.selfRange;
   r.peakTorque = s.peakTorque;
+  r.baseMode = w.robot.baseMode;
+  r.maxBaseWrench = s.maxBaseWrench;
+  r.linearMomentumDrift = s.linearMomentumDrift;
+  r.angularMomentumDrift = s.angularMomentumDrift;
+  r.heldTasks = s.heldTasks;
   if (s.peakJoint >= 0) r.peakTorqueJoint = s.model.jointName[s.model.bodyOfDof[s.peakJoint]];
   r.saturations = s.plant.saturations();
   r.jointStops = s.plant.limitStops();
