@@ -19,6 +19,7 @@ add_library(cosmos_app
   run_file.cpp
   tracking.cpp
   world.cpp
+  world_constraints.cpp
   world_contact.cpp
   world_node.cpp
   world_yaml.cpp

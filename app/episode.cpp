@@ -10,6 +10,7 @@
 
 #include "app/format.hpp"
 #include "app/posture_gains.hpp"
+#include "app/world_constraints.hpp"
 #include "core/controller_factory.hpp"
 #include "core/controller_khatib.hpp"
 #include "core/crba.hpp"
@@ -127,7 +128,13 @@ PlantOptions plantOptions(const WorldSpec& w, const Model& model) {
     push.end = p.end;
     o.pushes.push_back(push);
   }
+  o.constraints = makeConstraints(model, w.constraints, w.robot.q0);
+  o.passiveJoints = passiveIndices(model, w.robot.passive.joints);
   return o;
+}
+
+bool constrainedWorld(const WorldSpec& w) {
+  return !w.constraints.empty() || !w.robot.passive.joints.empty();
 }
 
 std::string lawOf(const WorldSpec& w, const EpisodeOptions& options) {
@@ -141,6 +148,15 @@ std::string lawOf(const WorldSpec& w, const EpisodeOptions& options) {
     throw LoadError("", 0, "--controller",
                     "'" + law + "' is a joint-space baseline; worlds give task-space goals",
                     "use khatib or one of the nakanishi laws");
+  }
+  if (constrainedWorld(w)) {
+    const std::string constrained = constrainedLawFor(law);
+    if (constrained.empty()) {
+      throw LoadError("", 0, "--controller",
+                      "'" + law + "' does not know the world's constraints or passive joints",
+                      "use fa, far, uan, uacf or uapn (khatib and gauss run as fa)");
+    }
+    return constrained;
   }
   return law;
 }
@@ -175,6 +191,12 @@ ControllerConfig controllerConfig(const WorldSpec& w, const Model& model, const 
   config.alpha = c.postureGain;
   config.servoPeriod = servoPeriod;
   config.velocityProducts = w.simulation.rates.holdsCoefficients();
+  if (constrainedWorld(w)) {
+    ConstrainedControl& cc = config.constrained;
+    cc.constraints = makeConstraints(model, w.constraints, w.robot.q0);
+    cc.passiveJoints = passiveIndices(model, w.robot.passive.joints);
+    cc.taskAxes = freeTaskAxes(c.task, frame, cc.constraints);
+  }
   return config;
 }
 
@@ -1014,6 +1036,9 @@ struct Episode::State {
     const std::span<const ContactPoint> touching(contacts.data(),
                                                  static_cast<std::size_t>(contactCount));
     for (std::size_t k = 0; k < sensors.size(); ++k) sensors[k].update(touching, sensorOrigins[k]);
+    if (plant.constraintViolation().size() > 0) {
+      maxViolation = std::max(maxViolation, plant.constraintViolation().cwiseAbs().maxCoeff());
+    }
     const VectorX& a = plant.appliedTorque();
     for (int k = 0; k < model.nv; ++k) {
       const double m = std::abs(a[k]);
@@ -1113,6 +1138,7 @@ struct Episode::State {
   int collisions = 0;
   std::vector<double> bodyDistance;
   double peakTorque = 0.0;
+  double maxViolation = 0.0;  ///< max |φ| over the plant steps [m, rad]
   int peakJoint = -1;
   std::vector<char> saturatedLast;
   double maxTrackingError = 0.0, sumSquaredError = 0.0;
@@ -1198,6 +1224,10 @@ EpisodeResult Episode::result() const {
   r.minSelfDistance = s.selfDistance;
   r.selfRange = s.selfRange;
   r.peakTorque = s.peakTorque;
+  r.constrained = !w.constraints.empty();
+  r.maxConstraintViolation = s.maxViolation;
+  r.passive = !w.robot.passive.joints.empty();
+  r.maxPassiveTorque = s.plant.maxPassiveCommand();
   if (s.peakJoint >= 0) r.peakTorqueJoint = s.model.jointName[s.model.bodyOfDof[s.peakJoint]];
   r.saturations = s.plant.saturations();
   r.jointStops = s.plant.limitStops();

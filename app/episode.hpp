@@ -172,6 +172,12 @@ struct EpisodeResult {
   std::string peakTorqueJoint;
   long saturations = 0;  ///< joint-ticks clamped at the effort limit
   long jointStops = 0;   ///< joint-steps held at a position limit by the plant's stops
+  /// The world has constraints; then max |φ| of the plant's constraints over the steps [m, rad].
+  bool constrained = false;
+  double maxConstraintViolation = 0.0;
+  /// The world has passive joints; then the largest |command| a passive joint got [N·m], [N].
+  bool passive = false;
+  double maxPassiveTorque = 0.0;
   /// Servo ticks by the status servoStep returned (fields/servo_step.hpp, ServoStatus order).
   std::array<long, kServoStatusCount> servoStatusTicks{};
   int stalls = 0;

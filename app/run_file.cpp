@@ -150,6 +150,8 @@ json summaryJson(const EpisodeResult& r) {
       {"peak_torque_joint", r.peakTorqueJoint},
       {"saturations", r.saturations},
       {"joint_stops", r.jointStops},
+      {"max_constraint_violation", r.constrained ? json(r.maxConstraintViolation) : json(nullptr)},
+      {"max_passive_torque", r.passive ? json(r.maxPassiveTorque) : json(nullptr)},
       {"servo_status", servoStatusJson(r)},
       {"stalls", r.stalls},
       {"plans", static_cast<int>(r.plans.size())},
@@ -201,6 +203,11 @@ std::string formatSummary(const EpisodeResult& r) {
   s << "torque      peak " << fixed(r.peakTorque, 2) << " N·m"
     << (r.peakTorqueJoint.empty() ? "" : " (" + r.peakTorqueJoint + ")") << ", " << r.saturations
     << " saturated joint-ticks\n";
+  if (r.constrained || r.passive) {
+    s << "constraints max violation "
+      << (r.constrained ? formatNumber(r.maxConstraintViolation) : "-") << " m, max passive torque "
+      << (r.passive ? formatNumber(r.maxPassiveTorque) : "-") << " N·m\n";
+  }
   if (r.stalls > 0) s << "stalls      " << r.stalls << "\n";
   if (!r.plans.empty()) {
     int failed = 0;

@@ -328,6 +328,7 @@ void parseRobot(Parser& P, const WorldNode& node, RobotSpec& robot, Pending& pen
     MapReader rr(*n, "robot.random", P.problems());
     pending.q0Range = P.jointVector(rr, "q0", Bound::NonNegative);
   }
+  if (const WorldNode* n = r.get("passive")) robot.passive = parsePassive(*n, P.problems());
 }
 
 void parseSimulation(Parser& P, const WorldNode& node, SimulationSpec& sim, Pending& pending) {
@@ -1073,6 +1074,10 @@ void checkWithModel(Parser& P, WorldSpec& w, const Pending& pending, const Model
       }
     }
   }
+  if (!w.constraints.empty() || !w.robot.passive.joints.empty()) {
+    checkConstraints(model, frame, w.controller.task, w.robot.q0, w.constraints, w.robot.passive,
+                     w.robot.where, problems);
+  }
 }
 
 /// robot.control_model must load and have robot.urdf's kinematics: it may differ in its inertias
@@ -1228,6 +1233,7 @@ WorldSpec loadWorld(const std::string& path) {
     if (const WorldNode* n = top.get("planner")) parsePlanner(P, *n, w.planner);
     if (const WorldNode* n = top.get("success")) parseSuccess(P, *n, w.success);
     if (const WorldNode* n = top.get("sensors")) w.sensors = parseSensors(*n, problems);
+    if (const WorldNode* n = top.get("constraints")) w.constraints = parseConstraints(*n, problems);
     top.finish();
 
     // Cross-section checks.
@@ -1248,6 +1254,12 @@ WorldSpec loadWorld(const std::string& path) {
       problems.add(pending.law, "controller.law: '" + w.controller.law +
                                     "' is a joint-space baseline; worlds give task-space goals "
                                     "(use khatib or one of the nakanishi laws)");
+    }
+    if ((!w.constraints.empty() || !w.robot.passive.joints.empty()) &&
+        constrainedLawFor(w.controller.law).empty()) {
+      problems.add(pending.law, "controller.law: '" + w.controller.law +
+                                    "' does not know constraints or passive joints (use fa, far, "
+                                    "uan, uacf or uapn; khatib and gauss run as fa)");
     }
     if (w.controller.task == TaskType::Pose) {
       for (std::size_t k = 0; k < w.goals.size(); ++k) {

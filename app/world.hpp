@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/world_constraints.hpp"
 #include "app/world_contact.hpp"
 #include "app/world_node.hpp"
 #include "collision/geometry.hpp"
@@ -53,6 +54,7 @@ struct RobotSpec {
   SourceLocation where;  ///< the robot section
   /// robot.control_model: the controller's URDF (resolved); empty = the plant's `urdf`
   std::string controlModel;
+  PassiveSpec passive;  ///< robot.passive: joints without actuator
 };
 
 struct PushSpec {
@@ -239,6 +241,7 @@ struct WorldSpec {
   PlannerSpec planner;
   SuccessSpec success;
   std::vector<SensorSpec> sensors;  ///< force/torque sensors; force goals close on the first
+  std::vector<ConstraintSpec> constraints;  ///< holonomic constraints of the plant
 };
 
 /// Reads and checks a world file. Throws WorldError listing every problem.

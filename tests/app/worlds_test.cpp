@@ -188,5 +188,27 @@ TEST(BundledWorlds, SchemaExampleIsAValidWorld) {
   EXPECT_EQ(w.goals.size(), 1u);
 }
 
+TEST(BundledWorlds, PandaHandStaysOnTheTablePlaneWhileTheForearmIsHeldOffTheBall) {
+  const WorldSpec world = loadWorld(pathOf("panda_table_plane"));
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const EpisodeResult r = runEpisode(world, seed);
+    EXPECT_TRUE(r.success) << seed;
+    EXPECT_EQ(r.collisions, 0) << seed;
+    EXPECT_LT(r.maxConstraintViolation, 1e-6) << seed;    // the drift bound [m]
+    EXPECT_LT(r.minClearance, r.clearanceRange) << seed;  // the field acted on the ball
+    EXPECT_EQ(r.clearanceLink, "panda_link5") << seed;    // ... on the forearm
+  }
+}
+
+TEST(BundledWorlds, PumaWithAPassiveWristReachesItsGoalsWithoutCommandingJoint4) {
+  const WorldSpec world = loadWorld(pathOf("puma_passive_wrist"));
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const EpisodeResult r = runEpisode(world, seed);
+    EXPECT_TRUE(r.success) << seed;
+    EXPECT_EQ(r.controller, "uan") << seed;
+    EXPECT_LT(r.maxPassiveTorque, 1e-9) << seed;  // UAN's null-space torque, mistry (20)
+  }
+}
+
 }  // namespace
 }  // namespace cosmos
