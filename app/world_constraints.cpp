@@ -137,7 +137,12 @@ void checkConstraints(const Model& model, int frame, TaskType task, const Vector
   bool known = true;
   for (std::size_t k = 0; k < specs.size(); ++k) {
     const ConstraintSpec& s = specs[k];
-    if (s.frame.empty() || model.frameIndex(s.frame) >= 0) continue;
+    // Without a frame or a direction the problem is already reported; nothing to check at q0.
+    if (s.frame.empty() || std::none_of(s.axes.begin(), s.axes.end(), [](bool a) { return a; })) {
+      known = false;
+      continue;
+    }
+    if (model.frameIndex(s.frame) >= 0) continue;
     std::vector<std::string> names;
     for (const Frame& f : model.frames) names.push_back(f.name);
     const std::string guess = closestMatch(s.frame, names);

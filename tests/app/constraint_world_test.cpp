@@ -80,6 +80,20 @@ TEST(ConstraintWorld, ProblemsNameTheFileThePlaceAndTheReason) {
                 path + ":12:45: constraints[1].directions: 'z' is given twice"}));
 }
 
+TEST(ConstraintWorld, AConstraintWithoutFrameOrDirectionIsReportedOnly) {
+  test::TempDir tmp;
+  const std::string path = tmp.write("none.yaml", pandaWorld("",
+                                                             "constraints:\n"
+                                                             "  - {directions: [z]}\n"
+                                                             "  - {frame: panda_link8, "
+                                                             "directions: [w]}\n"));
+  EXPECT_EQ(problemsOf(path),
+            (std::vector<std::string>{
+                path + ":10:5: constraints[0]: missing required key 'frame'",
+                path + ":11:39: constraints[1].directions: unknown direction 'w' (known: x, y, z, "
+                       "rx, ry, rz)"}));
+}
+
 TEST(ConstraintWorld, AStartOffTheConstraintIsAProblemInMetres) {
   test::TempDir tmp;
   // The hand starts at z = 0.5846 m: 0.0846 m above a plane held at 0.5 m.

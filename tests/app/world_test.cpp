@@ -306,9 +306,9 @@ TEST_F(WorldFiles, AnchorsAliasesAndMergeKeys) {
   const std::vector<std::string> p = problemsOf(path);
   ASSERT_EQ(p.size(), 1u);
   EXPECT_EQ(p[0], path +
-                      ":12:1: unknown key 'defaults' (known: controller, description, fields, "
-                      "goals, name, obstacles, planner, robot, sensors, simulation, success, "
-                      "trajectory)");
+                      ":12:1: unknown key 'defaults' (known: constraints, controller, "
+                      "description, fields, goals, name, obstacles, planner, robot, sensors, "
+                      "simulation, success, trajectory)");
 }
 
 TEST_F(WorldFiles, EveryProblemIsListedWithItsPlace) {
