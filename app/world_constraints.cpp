@@ -85,7 +85,9 @@ PassiveSpec parsePassive(const WorldNode& node, Problems& problems) {
   }
   for (const WorldNode& item : node.items) {
     std::string name;
-    if (readString(item, "robot.passive", problems, name)) p.joints.push_back(name);
+    if (!readString(item, "robot.passive", problems, name)) continue;
+    p.joints.push_back(name);
+    p.at.push_back(item.where);
   }
   return p;
 }
@@ -158,7 +160,7 @@ void checkConstraints(const Model& model, int frame, TaskType task, const Vector
     if (it != model.jointName.end()) continue;
     const std::vector<std::string> names(model.jointName.begin() + 1, model.jointName.end());
     const std::string guess = closestMatch(passive.joints[k], names);
-    problems.add(passive.where, "robot.passive: the URDF has no joint '" + passive.joints[k] + "'" +
+    problems.add(passive.at[k], "robot.passive: the URDF has no joint '" + passive.joints[k] + "'" +
                                     (guess.empty() ? "" : " (did you mean '" + guess + "'?)"));
     known = false;
   }

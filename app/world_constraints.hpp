@@ -28,6 +28,7 @@ struct ConstraintSpec {
 /// The passive joints of `robot.passive`.
 struct PassiveSpec {
   std::vector<std::string> joints;  ///< URDF joint names
+  std::vector<SourceLocation> at;   ///< where each name was written
   SourceLocation where;
 };
 

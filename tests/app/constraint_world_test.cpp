@@ -71,7 +71,7 @@ TEST(ConstraintWorld, ProblemsNameTheFileThePlaceAndTheReason) {
                                        "  - {frame: panda_link8, directions: [z, w, z]}\n"));
   EXPECT_EQ(problemsOf(path),
             (std::vector<std::string>{
-                path + ":5:12: robot.passive: the URDF has no joint 'panda_joint9' (did you mean "
+                path + ":5:13: robot.passive: the URDF has no joint 'panda_joint9' (did you mean "
                        "'panda_joint1'?)",
                 path + ":11:13: constraints[0].frame: the URDF has no frame 'panda_link88' (did "
                        "you mean 'panda_link8'?)",
