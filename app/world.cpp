@@ -1075,8 +1075,8 @@ void checkWithModel(Parser& P, WorldSpec& w, const Pending& pending, const Model
     }
   }
   if (!w.constraints.empty() || !w.robot.passive.joints.empty()) {
-    checkConstraints(model, frame, w.controller.task, w.robot.q0, w.constraints, w.robot.passive,
-                     w.robot.where, problems);
+    checkConstraints(model, frame, w.controller.task, w.robot.q0, w.robot.q0Range, w.constraints,
+                     w.robot.passive, w.robot.where, problems);
   }
 }
 

@@ -134,8 +134,9 @@ std::array<bool, 6> freeTaskAxes(TaskType task, int frame,
 }
 
 void checkConstraints(const Model& model, int frame, TaskType task, const VectorX& q0,
-                      const std::vector<ConstraintSpec>& specs, const PassiveSpec& passive,
-                      const SourceLocation& robotAt, Problems& problems) {
+                      const VectorX& q0Range, const std::vector<ConstraintSpec>& specs,
+                      const PassiveSpec& passive, const SourceLocation& robotAt,
+                      Problems& problems) {
   bool known = true;
   for (std::size_t k = 0; k < specs.size(); ++k) {
     const ConstraintSpec& s = specs[k];
@@ -171,6 +172,11 @@ void checkConstraints(const Model& model, int frame, TaskType task, const Vector
   forwardKinematics(model, data, q0);
   for (std::size_t k = 0; k < specs.size(); ++k) {
     if (!specs[k].where) continue;
+    if (!q0Range.isZero()) {
+      problems.add(specs[k].whereAt, "constraints[" + std::to_string(k) +
+                                         "].where: robot.random.q0 draws starts off this place "
+                                         "(omit 'where' to hold each start's placement)");
+    }
     const Vector3 p = framePlacement(model, data, constraints[k].frame).p;
     double violation = 0.0;
     for (int r = 0; r < 3; ++r) {

@@ -57,11 +57,13 @@ std::vector<int> passiveIndices(const Model& model, const std::vector<std::strin
 std::array<bool, 6> freeTaskAxes(TaskType task, int frame,
                                  const std::vector<PointConstraint>& constraints);
 
-/// Frames and joints exist; the start q0 satisfies each constraint given a `where` (within 1 µm);
+/// Frames and joints exist; the start q0 satisfies each constraint given a `where` (within 1 µm),
+/// and no `where` meets a random start (q0Range, half-widths, not zero);
 /// the free task rows of `frame` can be accelerated by the actuated joints on the motions the
 /// constraints allow at q0: J M_c⁻¹ P B has full row rank, mistry (15-17). q0 of size nq.
 void checkConstraints(const Model& model, int frame, TaskType task, const VectorX& q0,
-                      const std::vector<ConstraintSpec>& specs, const PassiveSpec& passive,
-                      const SourceLocation& robotAt, Problems& problems);
+                      const VectorX& q0Range, const std::vector<ConstraintSpec>& specs,
+                      const PassiveSpec& passive, const SourceLocation& robotAt,
+                      Problems& problems);
 
 }  // namespace cosmos

@@ -111,6 +111,19 @@ TEST(ConstraintWorld, AStartOffTheConstraintIsAProblemInMetres) {
   EXPECT_NE(p[0].find(" m off the constraint"), std::string::npos) << p[0];
 }
 
+TEST(ConstraintWorld, AGivenPlaceWithARandomStartIsAProblem) {
+  test::TempDir tmp;
+  const std::string path = tmp.write(
+      "random.yaml",
+      pandaWorld("  random: {q0: [0.1, 0, 0, 0, 0, 0, 0]}\n",
+                 "constraints:\n"
+                 "  - {frame: panda_link8, directions: [z], where: [0, 0, 0.5846028]}\n"));
+  EXPECT_EQ(problemsOf(path),
+            std::vector<std::string>{path + ":11:50: constraints[0].where: robot.random.q0 draws "
+                                            "starts off this place (omit 'where' to hold each "
+                                            "start's placement)"});
+}
+
 TEST(ConstraintWorld, APassiveSetLeavingTheTaskUncontrollableIsAProblem) {
   test::TempDir tmp;
   // Only joint 7 (about the hand's axis) is actuated: one column of B for three task rows.
