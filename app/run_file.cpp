@@ -166,6 +166,8 @@ json summaryJson(const EpisodeResult& r) {
                                                        : json(nullptr)},
       {"saturations", r.saturations},
       {"joint_stops", r.jointStops},
+      {"max_constraint_violation", r.constrained ? json(r.maxConstraintViolation) : json(nullptr)},
+      {"max_passive_torque", r.passive ? json(r.maxPassiveTorque) : json(nullptr)},
       {"servo_status", servoStatusJson(r)},
       {"held_tasks", heldTasksJson(r)},
       {"stalls", r.stalls},
@@ -222,6 +224,11 @@ std::string formatSummary(const EpisodeResult& r) {
     s << "base        " << baseModeName(r.baseMode) << ", wrench ≤ " << fixed(r.maxBaseWrench, 3)
       << ", momentum drift " << formatNumber(r.linearMomentumDrift) << " kg·m/s, "
       << formatNumber(r.angularMomentumDrift) << " kg·m²/s\n";
+  }
+  if (r.constrained || r.passive) {
+    s << "constraints max violation "
+      << (r.constrained ? formatNumber(r.maxConstraintViolation) : "-") << " m, max passive torque "
+      << (r.passive ? formatNumber(r.maxPassiveTorque) : "-") << " N·m\n";
   }
   if (r.stalls > 0) s << "stalls      " << r.stalls << "\n";
   if (!r.plans.empty()) {

@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/world_constraints.hpp"
 #include "app/world_contact.hpp"
 #include "app/world_node.hpp"
 #include "app/world_tasks.hpp"
@@ -56,6 +57,7 @@ struct RobotSpec {
   std::string controlModel;
   /// robot.base type (app/world_tasks.hpp; filled by loadWorld: by default from the URDF)
   BaseMode baseMode = BaseMode::Fixed;
+  PassiveSpec passive;  ///< robot.passive: joints without actuator
 };
 
 struct PushSpec {
@@ -250,6 +252,7 @@ struct WorldSpec {
   /// Operational points of the multi-point controller (app/world_tasks.hpp); empty: the law's
   /// single operational frame.
   std::vector<TaskSpec> tasks;
+  std::vector<ConstraintSpec> constraints;  ///< holonomic constraints of the plant
 };
 
 /// Reads and checks a world file. Throws WorldError listing every problem.
