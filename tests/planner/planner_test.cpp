@@ -377,7 +377,11 @@ TEST(Planner, CoarseResolutionPlans) {
 }
 
 // A few planners of different families by name, on the wall problem: each finds a path that the
-// dense re-check accepts (asymptotically optimal ones stop at their first solution).
+// dense re-check accepts (asymptotically optimal ones stop at their first solution). Not
+// LBKPIECE1: with some draws of the space's random projection (made from OMPL's process-wide
+// seed generator when the space is built) it does not solve this problem in 5 s, and OMPL 1.5's
+// recursive removal of its lazy tree then overflows the stack (SIGSEGV in
+// LBKPIECE1::removeMotion); BKPIECE1 is the same family without the lazy tree.
 class NamedPlanner : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(NamedPlanner, SolvesTheWallProblem) {
@@ -393,7 +397,7 @@ TEST_P(NamedPlanner, SolvesTheWallProblem) {
 
 INSTANTIATE_TEST_SUITE_P(Planners, NamedPlanner,
                          ::testing::Values("RRTConnect", "RRTstar", "PRM", "BITstar", "KPIECE1",
-                                           "LBKPIECE1"));
+                                           "BKPIECE1"));
 
 TEST(Planner, InvalidStartOrGoalIsReportedWithoutSearching) {
   const CollisionModel world = test::wallWorld();
