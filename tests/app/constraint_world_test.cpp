@@ -11,6 +11,7 @@
 #include "app/run_file.hpp"
 #include "app/world.hpp"
 #include "temp_dir.hpp"
+#include "world_problems.hpp"
 
 namespace cosmos {
 namespace {
@@ -36,17 +37,7 @@ std::string pandaWorld(const std::string& robot, const std::string& extra,
          extra;
 }
 
-std::vector<std::string> problemsOf(const std::string& path) {
-  try {
-    loadWorld(path);
-  } catch (const WorldError& e) {
-    std::vector<std::string> out;
-    for (const Problem& p : e.problems()) out.push_back(p.format());
-    return out;
-  }
-  ADD_FAILURE() << path << " loaded without problems";
-  return {};
-}
+using test::problemsOf;
 
 TEST(ConstraintWorld, KeysAndTheirDefaults) {
   test::TempDir tmp;

@@ -12,6 +12,7 @@
 #include "app/run_file.hpp"
 #include "app/world.hpp"
 #include "temp_dir.hpp"
+#include "world_problems.hpp"
 
 namespace cosmos {
 namespace {
@@ -38,17 +39,7 @@ std::string pressWorld(const std::string& table, const std::string& goal,
          goal + extra;
 }
 
-std::vector<std::string> problemsOf(const std::string& path) {
-  try {
-    loadWorld(path);
-  } catch (const WorldError& e) {
-    std::vector<std::string> out;
-    for (const Problem& p : e.problems()) out.push_back(p.format());
-    return out;
-  }
-  ADD_FAILURE() << path << " loaded without problems";
-  return {};
-}
+using test::problemsOf;
 
 TEST(ContactWorld, KeysAndTheirDefaults) {
   test::TempDir tmp;

@@ -10,9 +10,12 @@
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"
 #include "temp_dir.hpp"
+#include "world_problems.hpp"
 
 namespace cosmos {
 namespace {
+
+using test::problemsOf;
 
 const std::string kRobots = COSMOS_ROBOTS_DIR;
 
@@ -20,19 +23,6 @@ class WorldFiles : public ::testing::Test {
  protected:
   std::string write(const std::string& name, const std::string& text) {
     return tmp.write(name, text);
-  }
-
-  // The problems of a world that must not load, formatted.
-  std::vector<std::string> problemsOf(const std::string& path) {
-    try {
-      loadWorld(path);
-    } catch (const WorldError& e) {
-      std::vector<std::string> out;
-      for (const Problem& p : e.problems()) out.push_back(p.format());
-      return out;
-    }
-    ADD_FAILURE() << path << " loaded without problems";
-    return {};
   }
 
   test::TempDir tmp;
