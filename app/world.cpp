@@ -1211,7 +1211,7 @@ std::pair<Vector3, double> reachBound(const Model& model, int frame) {
 }
 
 WorldSpec loadWorld(const std::string& path) {
-  Problems problems;
+  Problems problems(path);
   const WorldNode root = loadWorldTree(path, problems);
   WorldSpec w;
   w.file = path;

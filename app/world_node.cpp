@@ -99,7 +99,7 @@ void Problems::add(const SourceLocation& where, std::string message) {
       shown += escaped;
     }
   }
-  list_.push_back({where, std::move(shown)});
+  list_.push_back({where.file.empty() ? SourceLocation{file_, 0, 0} : where, std::move(shown)});
 }
 
 void Problems::throwIfAny() const {

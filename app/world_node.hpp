@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/error.hpp"
@@ -55,6 +56,9 @@ class WorldError : public LoadError {
 /// A collector of problems: loading goes on after a problem so that a user sees all of them.
 class Problems {
  public:
+  /// `file`: named by the problems found without a place of their own (e.g. after includes were
+  /// merged), instead of "<input>".
+  explicit Problems(std::string file = {}) : file_(std::move(file)) {}
   void add(const SourceLocation& where, std::string message);
   bool empty() const { return list_.empty(); }
   const std::vector<Problem>& list() const { return list_; }
@@ -62,6 +66,7 @@ class Problems {
   void throwIfAny() const;
 
  private:
+  std::string file_;
   std::vector<Problem> list_;
 };
 

@@ -179,6 +179,13 @@ TEST_F(WorldFiles, ObstaclesBeyondTenKilometresAreProblems) {
                                          "precision); a floor or a wall is type: plane"});
 }
 
+TEST(WorldProblems, AProblemWithoutAPlaceNamesTheWorldFile) {
+  Problems problems("worlds/w.yaml");
+  problems.add({}, "something found after the includes were merged");
+  EXPECT_EQ(problems.list().front().format(),
+            "worlds/w.yaml: something found after the includes were merged");
+}
+
 TEST_F(WorldFiles, DefaultStartOutsideTheLimitsIsReportedAtTheRobotSection) {
   // The Panda's neutral configuration (zeros) is outside joint 4's range [-3.07, -0.07].
   const std::string w =
