@@ -115,6 +115,7 @@ void Controller::updateCoefficients(const VectorX& q, const VectorX& v) {
   Jpinv_.noalias() = os_.J.transpose() * JJtInv_;
   nullPinv_.setIdentity();
   nullPinv_.noalias() -= Jpinv_ * os_.J;
+  updateGainScales();
   updateLawCoefficients();
   ++coefficientUpdates_;
   qKinematics_ = q;
@@ -147,28 +148,27 @@ void Controller::computeNullGradient(const VectorX& q) {
   }
 }
 
-void Controller::computeNullCommand(const VectorX& q, const VectorX& v, bool torque) {
-  computeNullGradient(q);
-  double damping = 1.0, stiffness = 1.0;
-  if (torque && config_.servoGainBound) {
-    // r = Σ K_ii (N M⁻¹)_ii with (N M⁻¹)_ii = M⁻¹_ii − J̄_i · (M⁻¹ Jᵀ)_i (header).
-    double rd = 0.0, rk = 0.0;
-    for (int i = 0; i < model_.nv; ++i) {
-      const double p = std::max(0.0, data_.Minv(i, i) - os_.Jbar.row(i).dot(os_.MinvJt.row(i)));
-      rd += config_.Kqd[i] * p;
-      rk += config_.alpha * config_.Kw[i] * p;
-    }
-    const double T = config_.servoPeriod;
-    if (rd * T > 1.0) damping = 1.0 / (rd * T);
-    if (rk * T * T > 1.0) stiffness = 1.0 / (rk * T * T);
+void Controller::updateGainScales() {
+  if (!config_.servoGainBound) return;
+  // r = Σ K_ii (N M⁻¹)_ii with (N M⁻¹)_ii = M⁻¹_ii − J̄_i · (M⁻¹ Jᵀ)_i (header).
+  double rd = 0.0, rk = 0.0;
+  for (int i = 0; i < model_.nv; ++i) {
+    const double p = std::max(0.0, data_.Minv(i, i) - os_.Jbar.row(i).dot(os_.MinvJt.row(i)));
+    rd += config_.Kqd[i] * p;
+    rk += config_.alpha * config_.Kw[i] * p;
   }
-  nullCommand_ = -damping * config_.Kqd.cwiseProduct(v) - stiffness * config_.alpha * nullGradient_;
+  const double T = config_.servoPeriod;
+  const double rj = config_.Kqd.dot(data_.Minv.diagonal()) * T;
+  gainScales_.nullDamping = rd * T > 1.0 ? 1.0 / (rd * T) : 1.0;
+  gainScales_.nullStiffness = rk * T * T > 1.0 ? 1.0 / (rk * T * T) : 1.0;
+  gainScales_.joint = rj > 1.0 ? 1.0 / rj : 1.0;
 }
 
-double Controller::jointDampingScale() const {
-  if (!config_.servoGainBound) return 1.0;
-  const double r = config_.Kqd.dot(data_.Minv.diagonal()) * config_.servoPeriod;
-  return r > 1.0 ? 1.0 / r : 1.0;
+void Controller::computeNullCommand(const VectorX& q, const VectorX& v, bool torque) {
+  computeNullGradient(q);
+  const double damping = torque ? gainScales_.nullDamping : 1.0;
+  const double stiffness = torque ? gainScales_.nullStiffness : 1.0;
+  nullCommand_ = -damping * config_.Kqd.cwiseProduct(v) - stiffness * config_.alpha * nullGradient_;
 }
 
 ControlStatus Controller::computeTorque(const VectorX& q, const VectorX& v,

@@ -124,7 +124,7 @@ class Controller {
   void computeNullCommand(const VectorX& q, const VectorX& v, bool torque);
   /// min(1, 1 / (r T)) for a joint damping torque K_q,d (q̇_r − q̇) in every joint: the rates of
   /// M⁻¹ K_q,d are at most r = Σ K_ii M⁻¹_ii (as computeNullCommand, without the projector).
-  double jointDampingScale() const;
+  double jointDampingScale() const { return gainScales_.joint; }
 
   const Model& model_;
   ControllerConfig config_;
@@ -154,6 +154,12 @@ class Controller {
   VectorX qKinematics_, vKinematics_;  ///< the state of the last coefficient or kinematics pass
   bool kinematicsCurrent_ = false;     ///< data_ still holds forwardKinematics at that state
   bool restGiven_ = false;  ///< qRest came with the config (else it is the reset posture)
+  /// The servo gain bounds of computeNullCommand and jointDampingScale: functions of M⁻¹, J̄ and
+  /// the gains only, so evaluated with the coefficients (1 with servoGainBound off).
+  struct GainScales {
+    double nullDamping = 1.0, nullStiffness = 1.0, joint = 1.0;
+  } gainScales_;
+  void updateGainScales();
 };
 
 }  // namespace cosmos

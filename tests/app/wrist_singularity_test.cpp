@@ -10,6 +10,8 @@
 #include "core/joint_drives.hpp"
 #include "core/kinematics.hpp"
 #include "core/simulator.hpp"
+#include "core/task.hpp"
+#include "core/trajectory.hpp"
 #include "core/urdf.hpp"
 
 namespace cosmos {
@@ -29,23 +31,19 @@ TEST(WristSingularity, PumaWithRotorsPassesThroughQ5ZeroAtTheCosmosRates) {
   const VectorX qb = (VectorX(6) << -0.5, 0.6, -2.4, 0.5, -0.15, 0.1).finished();
   const double T = 2.0;
   Data path(model);
-  Matrix6X J(6, model.nv);
   auto reference = [&](double t, VectorX& q) {
-    const double s = std::clamp(t / T, 0.0, 1.0);
-    const double x = s * s * s * (10 - 15 * s + 6 * s * s);
-    const double xd = 30 * s * s * (1 - s) * (1 - s) / T;
-    const double xdd = 60 * s * (1 - s) * (1 - 2 * s) / (T * T);
-    q = qa + x * (qb - qa);
-    const VectorX qd = xd * (qb - qa), qdd = xdd * (qb - qa);
+    // The minimum-jerk profile x(t) ∈ [0, 1] and its derivatives (core/trajectory.hpp).
+    const TaskReference s = minimumJerk(Vector3::Zero(), Vector3::UnitX(), T, t);
+    q = qa + s.p.x() * (qb - qa);
+    const VectorX qd = s.pd.x() * (qb - qa), qdd = s.pdd.x() * (qb - qa);
     forwardKinematics(model, path, q, qd, qdd);
-    const SE3 X = framePlacement(model, path, flange);
-    const Motion v = frameVelocity(model, path, flange);
+    const TaskState x = measureTask(model, path, flange);
     const Motion a = frameClassicalAcceleration(model, path, flange);
     TaskReference r;
-    r.p = X.p;
-    r.orientation = Eigen::Quaterniond(X.R);
-    r.pd = v.head<3>();
-    r.w = v.tail<3>();
+    r.p = x.p;
+    r.orientation = x.orientation;
+    r.pd = x.pd;
+    r.w = x.w;
     r.pdd = a.head<3>();
     r.wd = a.tail<3>();
     return r;
