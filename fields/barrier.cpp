@@ -77,6 +77,13 @@ double Barrier::stiffnessLimit(double stiffnessMax) const {
 BarrierValue Barrier::evaluate(double rho, double stiffnessMax) const {
   BarrierValue b = evaluate(rho);
   if (!b.active || !std::isfinite(stiffnessMax)) return b;
+  // The slope η s³ (3 s − 2 s0) grows as ρ shrinks, so ρ ≥ ρ_k exactly when the slope at ρ is
+  // within the bound: most active pairs need no ρ_k (rounding at ρ = ρ_k aside, where both sides
+  // agree). Past the cap the slope is 0, and ρ_k decides.
+  if (!b.saturated) {
+    const double s = 1.0 / rho, s0 = 1.0 / rho0_;
+    if (eta_ * s * s * s * (3.0 * s - 2.0 * s0) <= stiffnessMax) return b;
+  }
   const double rhoK = stiffnessLimit(stiffnessMax);
   if (!(rho < rhoK) || !(rhoK > rhoMin_)) return b;
   // The spring f(ρ_k) + k_max (ρ_k − ρ) below ρ_k, reaching F_max at depth `toCap` below ρ_k.

@@ -134,6 +134,12 @@ TEST(Barrier, LimitedSlopeIsTheSpringBelowRhoKAndStillMinusDUDRho) {
         << rho;
   // +∞: the barrier itself.
   EXPECT_EQ(b.evaluate(0.01, std::numeric_limits<double>::infinity()).force, 200.0);
+  // Limited exactly below ρ_k, for bounds either side of the slope at the cap.
+  for (const double bound : {10.0, 1600.0, 1e5, 1e7}) {
+    const double r = b.stiffnessLimit(bound);
+    for (const double rho : {1.001 * r, 0.999 * r})
+      EXPECT_EQ(b.evaluate(rho, bound).limited, rho < r && r > b.rhoMin()) << bound << " " << rho;
+  }
 }
 
 TEST(Barrier, ZeroGainActsNowhere) {
