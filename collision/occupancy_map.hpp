@@ -66,7 +66,7 @@ struct OccupiedLeaf {
 };
 
 /// The occupied leaves of `map` (map.occupiedLeaves of them), in breadth-first octree order: what
-/// the distance query sees, e.g. to draw the map (app/replay.hpp).
+/// the distance query sees, e.g. to draw the map (app/output/replay.hpp).
 std::vector<OccupiedLeaf> occupiedLeafCubes(const OccupancyMap& map);
 
 /// Workspace of occupancyDistance (FCL objects for the shape and the voxel cubes): one per

@@ -18,7 +18,7 @@
 // Where: in fields/, because the step uses the fields and fields/ already sits above core and
 // collision (DESIGN.md layout, core ← collision ← fields); a library of its own would add a folder
 // to the fixed top level for two files. The goals, planner calls, evaluation and recording around
-// it are the application's (app/episode.cpp).
+// it are the application's (app/run/episode.cpp).
 #pragma once
 
 #include "collision/collision_model.hpp"

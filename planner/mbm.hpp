@@ -1,8 +1,8 @@
 // MotionBenchMaker problems (Chamzas et al., RA-L 2022, as packed by VAMP; see
 // shared/benchmarks/mbm/README.md): a start and a goal configuration of the Panda among box and
 // cylinder obstacles. This file holds the problems once read (the JSON files are read by the app,
-// app/benchmark_command.hpp: nothing below app parses files other than URDF, meshes and octomaps),
-// planning one, and the per-family statistics of the benchmark.
+// app/commands/benchmark_command.hpp: nothing below app parses files other than URDF, meshes and
+// octomaps), planning one, and the per-family statistics of the benchmark.
 #pragma once
 
 #include <string>

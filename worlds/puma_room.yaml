@@ -15,7 +15,7 @@ simulation:
 obstacles:
   # A region of influence of 7 cm: the wrist links sweep 7-8 cm over the table top, so the table
   # pushes on them all the way (an 8 cm range held the wrist centre, with the PUMA's rotors, 1.7 cm
-  # above goal 1: an occupancy map gets no goal-consistent range, app/episode.cpp).
+  # above goal 1: an occupancy map gets no goal-consistent range, app/run/episode.cpp).
   room: {type: octomap, file: maps/room.bt, field: {rho0: 0.07}}
 # Over the table from left to right, 10 cm above its top (z = 0.42), then back past the pillar.
 goals:

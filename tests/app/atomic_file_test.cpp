@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "app/atomic_file.hpp"
+#include "app/output/atomic_file.hpp"
 #include "core/error.hpp"
 #include "temp_dir.hpp"
 

@@ -10,7 +10,7 @@
 #include <set>
 #include <thread>
 
-#include "app/batch.hpp"
+#include "app/commands/batch.hpp"
 #include "temp_dir.hpp"
 
 namespace cosmos {

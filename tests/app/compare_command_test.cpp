@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <utility>
 
-#include "app/compare_command.hpp"
-#include "app/tracking.hpp"
+#include "app/commands/compare_command.hpp"
+#include "app/run/tracking.hpp"
 #include "core/controller_factory.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"

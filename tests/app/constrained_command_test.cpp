@@ -1,12 +1,12 @@
 // `cosmos constrained`: the §IV study of Mistry & Righetti reproduced, each acceptance claim of
-// the issue on the study's own numbers (app/constrained_command.hpp, doc/CONSTRAINED.md).
+// the issue on the study's own numbers (app/commands/constrained_command.hpp, doc/CONSTRAINED.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "app/constrained_command.hpp"
+#include "app/commands/constrained_command.hpp"
 #include "core/urdf.hpp"
 #include "temp_dir.hpp"
 

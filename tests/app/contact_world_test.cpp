@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "allocation_counter.hpp"
-#include "app/episode.hpp"
-#include "app/run_file.hpp"
-#include "app/world.hpp"
+#include "app/output/run_file.hpp"
+#include "app/run/episode.hpp"
+#include "app/world/world.hpp"
 #include "temp_dir.hpp"
 #include "world_problems.hpp"
 

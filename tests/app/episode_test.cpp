@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "allocation_counter.hpp"
-#include "app/episode.hpp"
-#include "app/run_file.hpp"
+#include "app/output/run_file.hpp"
+#include "app/run/episode.hpp"
 #include "temp_dir.hpp"
 
 namespace cosmos {

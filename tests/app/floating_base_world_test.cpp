@@ -1,13 +1,13 @@
-// The free-floating keys of world files (app/world_tasks.hpp): robot.base's type, its default from
-// the URDF, its errors at file:line:column, and the plant's base in a run (no base wrench when
+// The free-floating keys of world files (app/world/world_tasks.hpp): robot.base's type, its default
+// from the URDF, its errors at file:line:column, and the plant's base in a run (no base wrench when
 // free-floating, the momentum conserved with zero gravity).
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "allocation_counter.hpp"
-#include "app/episode.hpp"
-#include "app/world.hpp"
+#include "app/run/episode.hpp"
+#include "app/world/world.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"
 #include "temp_dir.hpp"

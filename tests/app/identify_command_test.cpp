@@ -8,8 +8,8 @@
 #include <random>
 #include <sstream>
 
-#include "app/compare_command.hpp"
-#include "app/identify_command.hpp"
+#include "app/commands/compare_command.hpp"
+#include "app/commands/identify_command.hpp"
 #include "core/excitation.hpp"
 #include "core/urdf.hpp"
 #include "temp_dir.hpp"

@@ -10,10 +10,10 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "app/benchmark_command.hpp"
-#include "app/episode.hpp"
-#include "app/replay.hpp"
-#include "app/world.hpp"
+#include "app/commands/benchmark_command.hpp"
+#include "app/output/replay.hpp"
+#include "app/run/episode.hpp"
+#include "app/world/world.hpp"
 #include "core/error.hpp"
 #include "temp_dir.hpp"
 

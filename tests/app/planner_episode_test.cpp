@@ -8,9 +8,9 @@
 #include <filesystem>
 
 #include "allocation_counter.hpp"
-#include "app/episode.hpp"
-#include "app/replay.hpp"
-#include "app/run_file.hpp"
+#include "app/output/replay.hpp"
+#include "app/output/run_file.hpp"
+#include "app/run/episode.hpp"
 #include "collision/collision_model.hpp"
 #include "core/urdf.hpp"
 #include "planner/planner.hpp"

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "app/replay.hpp"
+#include "app/output/replay.hpp"
 #include "chromium.hpp"
 #include "collision/collision_model.hpp"
 #include "collision/mesh.hpp"

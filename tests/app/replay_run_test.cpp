@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "app/episode.hpp"
-#include "app/format.hpp"
-#include "app/replay.hpp"
-#include "app/run_file.hpp"
-#include "app/world.hpp"
+#include "app/output/format.hpp"
+#include "app/output/replay.hpp"
+#include "app/output/run_file.hpp"
+#include "app/run/episode.hpp"
+#include "app/world/world.hpp"
 #include "chromium.hpp"
 #include "collision/occupancy_map.hpp"
 #include "core/error.hpp"

@@ -3,7 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/run_file.hpp"
+#include "app/output/run_file.hpp"
 #include "temp_dir.hpp"
 
 namespace cosmos {

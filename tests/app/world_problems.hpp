@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "app/world.hpp"
+#include "app/world/world.hpp"
 
 namespace cosmos::test {
 

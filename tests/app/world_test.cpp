@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "app/world.hpp"
+#include "app/world/world.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"
 #include "temp_dir.hpp"

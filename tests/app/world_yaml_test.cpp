@@ -5,9 +5,9 @@
 
 #include <filesystem>
 
-#include "app/benchmark_command.hpp"
-#include "app/world.hpp"
-#include "app/world_yaml.hpp"
+#include "app/commands/benchmark_command.hpp"
+#include "app/world/world.hpp"
+#include "app/world/world_yaml.hpp"
 #include "core/error.hpp"
 #include "temp_dir.hpp"
 

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "app/episode.hpp"
-#include "app/run_file.hpp"
+#include "app/output/run_file.hpp"
+#include "app/run/episode.hpp"
 #include "temp_dir.hpp"
 
 namespace cosmos {

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "app/benchmark_command.hpp"
+#include "app/commands/benchmark_command.hpp"
 #include "collision/collision_check.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <memory>
 
-#include "app/batch.hpp"
-#include "app/episode.hpp"
+#include "app/commands/batch.hpp"
+#include "app/run/episode.hpp"
 
 namespace {
 

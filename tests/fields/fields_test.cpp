@@ -428,8 +428,8 @@ TEST(ObstacleField, BoundedAtContactAndInPenetration) {
 
 TEST(ObstacleField, PenetrationWithoutABarrierIsNoPenetration) {
   // A force goal switches the hand's barrier against the surface it presses on off (range 0,
-  // app/episode.cpp): that pair 1 cm deep is then intended contact, not a field penetration (every
-  // servo tick of worlds/puma_press.yaml counted as one).
+  // app/run/episode.cpp): that pair 1 cm deep is then intended contact, not a field penetration
+  // (every servo tick of worlds/puma_press.yaml counted as one).
   const VectorX q = test::pumaReady();
   FieldWorld probe;
   const SE3 wrist = probe.geometryPose("link4_collision_1", q);

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <limits>
 
-#include "app/benchmark_command.hpp"
-#include "app/episode.hpp"
+#include "app/commands/benchmark_command.hpp"
+#include "app/run/episode.hpp"
 #include "collision/collision_check.hpp"
 #include "core/error.hpp"
 #include "core/kinematics.hpp"
