@@ -10,6 +10,11 @@ add_library(cosmos_app
   world/world_tasks.cpp
   world/world_yaml.cpp
   run/episode.cpp
+  run/episode_build.cpp
+  run/episode_contact.cpp
+  run/evaluation.cpp
+  run/goal_driver.cpp
+  run/recording.cpp
   run/posture_gains.cpp
   run/tracking.cpp
   output/atomic_file.cpp

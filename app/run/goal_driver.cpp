@@ -1,0 +1,349 @@
+// The goal driver of an episode: the reference at a servo tick from the goal sequence, the goal
+// test, the goal-consistent field ranges of a new target, and the planner (khatib §6): when to
+// plan, the plans and replans after a stall, and the intermediate goals the attractor follows.
+
+#include "app/run/episode_state.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "core/kinematics.hpp"
+#include "planner/goal_sequencer.hpp"
+#include "planner/ik.hpp"
+
+namespace cosmos {
+
+// The reference at time t (goal mode): the pose at the sequencer's target (the current
+// intermediate goal's, or the carrot's), or the goal's once the target is the final goal; the
+// null-space posture at that target.
+void Episode::State::goalReference(double t) {
+  const GoalSpec& g = currentGoal();
+  const bool carrot = following && sequencer.options().carrotSpeed > 0.0;
+  const bool waypoint = following && (!sequencer.finalGoalActive() ||
+                                      (carrot && sequencer.target() != sequencer.currentGoal()));
+  SE3 carrotPose;
+  if (waypoint && carrot) {
+    forwardKinematics(controlModel, targetData, sequencer.target());
+    carrotPose = framePlacement(controlModel, targetData, frame);
+    controller->setRestPosture(sequencer.target());
+    // Velocity feed-forward through the attractor (khatib (20)): its command is
+    // ẋ_d = (Kp/Kd)(x_ref − x), so x_ref = x_c + (Kd/Kp) ẋ_c gives ẋ_d = ẋ_c + (Kp/Kd)(x_c − x)
+    // and the hand keeps up with the moving carrot instead of trailing it by (Kd/Kp) ẋ_c; the
+    // same on the angular rows. ẋ_c, ω_c: the carrot pose's change since the last tick.
+    // A carrot placed anew (a new plan starts it at the arm) has no velocity: no feed-forward
+    // from a step longer than the carrot moves in dt.
+    const SE3 now = carrotPose;
+    const double dt = t - carrotTime;
+    const double moved = (sequencer.target() - lastCarrotQ).cwiseAbs().maxCoeff();
+    if (carrotTime >= 0.0 && dt > 0.0 &&
+        moved <= sequencer.options().carrotSpeed * dt * (1.0 + 1e-9)) {
+      const TaskGains& k = controller->config().gains;
+      carrotPose.p += k.Kd.cwiseQuotient(k.Kp).cwiseProduct(now.p - lastCarrot.p) / dt;
+      const Eigen::AngleAxisd turn(Matrix3(now.R * lastCarrot.R.transpose()));
+      // The hand's speed limits (v_max, w_max) bound the carrot's from the next tick: at the
+      // joint speed where its pose would move at those speeds along its current direction.
+      if (moved > 0.0) {
+        const double linear = (now.p - lastCarrot.p).norm() / moved;  // [m/rad]
+        const double angular = turn.angle() / moved;                  // [rad/rad]
+        sequencer.limitCarrotSpeed(
+            std::min(linear > 0.0 ? vMax / linear : kInf, angular > 0.0 ? wMax / angular : kInf));
+      }
+      const Vector3 lead = k.Ka.cwiseQuotient(k.Ko).cwiseProduct(turn.angle() * turn.axis()) / dt;
+      if (lead.norm() > 0.0)
+        carrotPose.R = Eigen::AngleAxisd(lead.norm(), lead.normalized()) * now.R;
+    }
+    lastCarrot = now;
+    lastCarrotQ = sequencer.target();
+    carrotTime = t;
+  }
+  const SE3* pose = !waypoint ? nullptr
+                    : carrot  ? &carrotPose
+                              : &waypointPoses[static_cast<std::size_t>(sequencer.currentIndex())];
+  const Vector3& target = pose != nullptr ? pose->p : g.position;
+  // A force goal's motion rows track the segment (khatib (19)), so that a stroke along a surface
+  // stays on its line against friction; the attractor re-aims at the goal from wherever a
+  // disturbance put the hand.
+  if (law == "khatib" && !g.force) {
+    reference = TaskReference{};
+    reference.p = target;
+  } else {
+    const double d = (target - segmentStart).norm();
+    reference = minimumJerk(segmentStart, target, 1.875 * d / vMax, t - segmentTime);
+  }
+  reference.orientation = pose != nullptr && g.orientation
+                              ? Eigen::Quaterniond(pose->R)
+                              : g.orientation.value_or(Eigen::Quaterniond::Identity());
+}
+
+// The goal test at a servo tick (worlds/SCHEMA.md "goals"); advances the active goal.
+void Episode::State::updateGoals(double t, const SE3& hand) {
+  if (activeGoal >= static_cast<int>(goals.size())) return;
+  const GoalSpec& g = goals[static_cast<std::size_t>(activeGoal)];
+  bool inside = g.joints.size() > 0
+                    ? (plant.q() - g.joints).cwiseAbs().maxCoeff() <= g.jointTolerance
+                    : (g.force ? (hand.p - g.position).cwiseProduct(Vector3::Ones() - g.force->axes)
+                               : Vector3(hand.p - g.position))
+                              .norm() <= g.tolerance;
+  if (inside && g.joints.size() == 0 && g.orientation &&
+      controller->config().task == TaskType::Pose) {
+    inside = Eigen::Quaterniond(hand.R).angularDistance(*g.orientation) <= g.orientationTolerance;
+  }
+  if (!inside) {
+    insideSince = -1.0;
+    return;
+  }
+  if (insideSince < 0.0) insideSince = t;
+  if (t - insideSince < g.dwell - 1e-12) return;
+  goalTimes.push_back(insideSince);
+  Event e;
+  e.time = insideSince;
+  e.type = EventType::GoalReached;
+  e.goal = activeGoal;
+  addEvent(e);
+  ++activeGoal;
+  insideSince = -1.0;
+  goalStarted = false;
+}
+
+void Episode::State::addGoalEvent(double t, EventType type, double value) {
+  Event e;
+  e.time = t;
+  e.type = type;
+  e.goal = activeGoal;
+  e.value = value;
+  addEvent(e);
+}
+
+// The joint configuration the attractor is heading for: the current intermediate goal, or a
+// joint-space goal; null for a task-space goal approached directly.
+const VectorX* Episode::State::targetConfiguration() const {
+  if (following) return &sequencer.currentGoal();
+  const GoalSpec& g = currentGoal();
+  return g.joints.size() > 0 ? &g.joints : nullptr;
+}
+
+// Goal-consistent ranges (fields addGoalRanges, addGoalJointRanges) at configuration c.
+void Episode::State::addRangesAt(const VectorX& c, double t) {
+  forwardKinematics(controlModel, targetData, c);
+  computeProximity(cmodel, targetCdata, targetData, range, t);
+  addGoalRanges(cmodel, targetCdata, fieldOptions, plannerSpec.goalRangeFraction, fieldData);
+  addGoalJointRanges(controlModel, c, fieldOptions, plannerSpec.goalRangeFraction, fieldData);
+}
+
+// The configurations of the task-space goals for their goal-consistent ranges, each the IK
+// solution (planner/ik.hpp) nearest the configuration of the goal before: the field's
+// equilibrium near a surface is then the goal itself (a goal 9 cm above a table with ρ0 = 12 cm
+// was held 4 cm off). Before the loop, since IK allocates.
+void Episode::State::findGoalConfigurations(const VectorX& q0) {
+  VectorX previous = q0;
+  for (const GoalSpec& g : goals) {
+    goalConfigurations.emplace_back();
+    if (g.joints.size() > 0) {
+      previous = g.joints;
+      continue;
+    }
+    IkOptions ik;
+    ik.orientation = controller->config().task == TaskType::Pose && g.orientation.has_value();
+    const SE3 pose(g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
+                   g.position);
+    const std::vector<VectorX> solutions = ikSolutions(model, frame, pose, previous, ik);
+    if (solutions.empty()) continue;
+    goalConfigurations.back() = solutions.front();
+    previous = solutions.front();
+  }
+}
+
+// A new target (goal or intermediate goal) from time t: the null-space posture is its
+// configuration (the world's rest posture for a task-space goal); the min-jerk segment starts
+// at the hand; the field's ranges are made consistent with both ends of the way to it, the
+// configuration now and the target's (a task-space goal's IK configuration), so that neither
+// is held off by the field. Both ends at once: a range that grew back to ρ0 while a link sits
+// inside it would be a step in force that a light wrist at 225 Hz cannot take.
+void Episode::State::targetChanged(double t, const Vector3& handPosition) {
+  segmentStart = handPosition;
+  segmentTime = t;
+  const VectorX* target = targetConfiguration();
+  controller->setRestPosture(target != nullptr ? *target : restPosture);
+  clearGoalRanges(fieldData);
+  const bool taskGoal = target == nullptr && !goalConfigurations.empty() &&
+                        goalConfigurations[static_cast<std::size_t>(activeGoal)].size() > 0;
+  if (taskGoal) target = &goalConfigurations[static_cast<std::size_t>(activeGoal)];
+  if (target != nullptr && plannerSpec.goalRangeFraction > 0.0) {
+    addRangesAt(q, t);
+    addRangesAt(*target, t);
+  }
+  // A force goal's contact is intended: the hand's pairs with the solid obstacles lose their
+  // FIRAS barrier (it would push the hand off the surface it is to press on); every other link
+  // keeps its barrier, and the hand keeps those of the field-only obstacles.
+  if (currentGoal().force) {
+    const std::size_t nobstacles = cmodel.obstacles.size();
+    for (std::size_t g = 0; g < cmodel.geometries.size(); ++g) {
+      const int body = cmodel.geometries[g].body;
+      if (body < handBegin || body >= handEnd) continue;
+      for (std::size_t o = 0; o < nobstacles; ++o)
+        if (solidObstacle[o] != 0) fieldData.pairRange[g * nobstacles + o] = 0.0;
+    }
+  }
+  // An occupancy map is one obstacle for a whole room: its distance at a task-space goal (the
+  // table under the hand) says nothing of the parts passed on the way (a pillar), which must
+  // keep their full barrier. Waypoints, 0.15 rad apart, keep the compression local.
+  if (taskGoal) {
+    const std::size_t nobstacles = cmodel.obstacles.size();
+    for (std::size_t o = 0; o < nobstacles; ++o) {
+      if (cmodel.obstacles[o].shape.type != ShapeType::OccupancyMap) continue;
+      for (std::size_t g = 0; g < cmodel.geometries.size(); ++g)
+        fieldData.pairRange[g * nobstacles + o] = kInf;
+    }
+  }
+}
+
+// The joint-space goals of the current goal: itself, or the IK solutions of its pose nearest
+// first (planner/ik.hpp; position only for a position task or a goal without orientation).
+std::vector<VectorX> Episode::State::jointGoals() const {
+  const GoalSpec& g = currentGoal();
+  if (g.joints.size() > 0) return {g.joints};
+  IkOptions ik;
+  ik.orientation = controller->config().task == TaskType::Pose && g.orientation.has_value();
+  ik.seed = plannerSeed;
+  const SE3 pose(g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
+                 g.position);
+  return ikSolutions(model, frame, pose, q, ik);
+}
+
+// auto mode: is the straight joint-space segment to the (nearest) joint goal blocked?
+bool Episode::State::straightRouteBlocked(double t) {
+  const std::vector<VectorX> targets = jointGoals();
+  if (targets.empty()) return false;  // no IK solution: nothing to check, the field goes
+  PlannerOptions o = plannerSpec.options;
+  o.clearance = 0.0;
+  JointSpacePlanner planner(model, *planCollision, o);
+  return !planner.checkMotion(q, targets.front(), t);
+}
+
+// Plans from the measured state at time t (obstacles where they are at t) and, on success,
+// follows the plan's intermediate goals. When no route keeps the planning clearance (a start or
+// goal closer than it to something, as where the field held the arm, or a narrow passage), it
+// plans again at clearance 0.
+void Episode::State::plan(double t, bool afterStall, const Vector3& handPosition) {
+  PlanRecord record;
+  record.time = t;
+  record.goal = activeGoal;
+  record.afterStall = afterStall;
+  const std::vector<VectorX> targets = jointGoals();
+  PlanResult result;
+  if (targets.empty()) {
+    result.status = "no IK solution for the goal pose";
+  } else {
+    PlannerOptions o = plannerSpec.options;
+    o.seed = plannerSeed + static_cast<std::uint32_t>(plans.size());
+    for (;;) {
+      JointSpacePlanner planner(model, *planCollision, o);
+      result = planner.plan(q, targets, t);
+      record.planningTime += result.totalTime;
+      record.clearance = o.clearance;
+      if (result.success || o.clearance == 0.0) break;
+      o.clearance = 0.0;
+    }
+  }
+  record.success = result.success;
+  record.status = result.status;
+  planningTime += record.planningTime;
+  if (afterStall) ++goalReplans;
+  if (!result.success) {
+    plans.push_back(std::move(record));
+    addGoalEvent(t, EventType::PlanFailed, plans.back().planningTime);
+    if (following) {
+      sequencer.reportReplanFailure(t);
+    } else if (plannerSpec.waypointSpeed > 0.0 && currentGoal().joints.size() > 0) {
+      // No route to a joint goal: the carrot slides along the straight joint-space segment
+      // instead of the posture being pulled across the whole way at once (that asked 924 N·m
+      // of the Panda's joint 2 at t = 0 in table_under_pick/0013); a stall on it plans again.
+      sequencer.setGoals(intermediateGoals({q, currentGoal().joints}, plannerSpec.waypointStep), t);
+      carrotTime = -1.0;
+      lastCarrotQ = q;
+      following = true;
+      straight = true;
+      targetChanged(t, handPosition);
+    }
+    return;
+  }
+  record.waypoints = intermediateGoals(result.path, plannerSpec.waypointStep);
+  waypointPoses = goalPoses(model, frame, record.waypoints);
+  for (const SE3& pose : waypointPoses) record.positions.push_back(pose.p);
+  record.firstWaypoint = waypointCount;
+  followedFirst = waypointCount;
+  waypointCount += static_cast<int>(record.waypoints.size());
+  sequencer.setGoals(record.waypoints, t);
+  straight = false;
+  carrotTime = -1.0;
+  lastCarrotQ = q;  // sized here, where planning allocates anyway
+  following = true;
+  if (afterStall) ++replans;
+  plans.push_back(std::move(record));
+  addGoalEvent(t, afterStall ? EventType::Replan : EventType::Plan, plans.back().planningTime);
+  targetChanged(t, handPosition);
+}
+
+// The start of goal `activeGoal` at time t: straight to it, or along a plan (planner.enabled
+// always; auto when the straight joint-space route is blocked).
+void Episode::State::startGoal(double t, const Vector3& handPosition) {
+  goalStarted = true;
+  following = false;
+  straight = false;
+  gaveUp = false;
+  goalReplans = 0;
+  directStall.restart(t);
+  directStalled = false;
+  SequencerOptions o;
+  o.waypointTolerance = plannerSpec.waypointTolerance;
+  o.carrotSpeed = plannerSpec.waypointSpeed;
+  const GoalSpec& g = currentGoal();
+  o.goalTolerance = g.joints.size() > 0 ? g.jointTolerance : o.goalTolerance;
+  o.holdTime = g.dwell;
+  o.stallTime = stall.time;
+  o.minProgress = plannerSpec.stallProgress;       // stallCommand: on the joint speed [rad/s]
+  o.maxReplans = std::numeric_limits<int>::max();  // counted here, per goal
+  sequencer = GoalSequencer(o);
+  targetChanged(t, handPosition);
+  if (plannerSpec.mode == PlannerMode::Always ||
+      (plannerSpec.mode == PlannerMode::Auto && straightRouteBlocked(t))) {
+    plan(t, false, handPosition);
+  }
+}
+
+// One servo tick of the goal sequence after the goal test: intermediate goals switched by
+// tolerance, stalls detected (planner/ StallWatch: on the joint-space way to an intermediate
+// goal, or on the hand's distance to a goal approached directly) and answered by a replan
+// while the world allows one.
+void Episode::State::sequenceGoals(double t, const SE3& hand) {
+  if (!goalStarted) startGoal(t, hand.p);
+  const double speed = controller->taskState().pd.norm();
+  const bool replanAllowed =
+      plannerSpec.mode != PlannerMode::Never && goalReplans < plannerSpec.maxReplans;
+  if (following) {
+    const int before = sequencer.currentIndex();
+    // In joint space: the wrist may still be turning (null space) with the hand at rest.
+    const SequencerStatus status = sequencer.update(t, q, v.norm());
+    if (sequencer.currentIndex() != before) targetChanged(t, hand.p);
+    if (status == SequencerStatus::ReplanNeeded && !gaveUp) {
+      ++stalls;
+      addGoalEvent(t, EventType::Stall, sequencer.events().back().distance);
+      if (replanAllowed) {
+        plan(t, true, hand.p);
+      } else {
+        gaveUp = true;
+      }
+    }
+    return;
+  }
+  if (insideSince >= 0.0 || directStalled) return;  // holding at the goal, or stalled
+  const double distance = (hand.p - currentGoal().position).norm();
+  if (directStall.update(t, distance, speed, stall)) {
+    directStalled = true;
+    ++stalls;
+    addGoalEvent(t, EventType::Stall, distance);
+    if (replanAllowed) plan(t, true, hand.p);
+  }
+}
+
+}  // namespace cosmos
