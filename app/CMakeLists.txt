@@ -4,9 +4,12 @@ find_package(yaml-cpp REQUIRED)
 
 add_library(cosmos_app
   world/world.cpp
+  world/world_checks.cpp
   world/world_constraints.cpp
   world/world_contact.cpp
   world/world_node.cpp
+  world/world_robot.cpp
+  world/world_scene.cpp
   world/world_tasks.cpp
   world/world_yaml.cpp
   run/episode.cpp
