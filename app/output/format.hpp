@@ -16,6 +16,14 @@ inline std::string fixed(double x, int digits) {
   return s.str();
 }
 
+/// A length in metres as millimetres with one decimal ("12.3 mm").
+inline std::string formatMillimetres(double metres) {
+  std::ostringstream s;
+  s.precision(1);
+  s << std::fixed << metres * 1e3 << " mm";
+  return s.str();
+}
+
 /// x with six significant digits ("0.1", "1e+06"), for messages.
 inline std::string formatNumber(double x) {
   std::ostringstream s;
