@@ -31,6 +31,7 @@ add_library(cosmos_app
   commands/dynamics_command.cpp
   commands/identify_command.cpp
   commands/identify_log.cpp
+  commands/mbm_files.cpp
   commands/parallel.cpp
   commands/run_command.cpp
 )
