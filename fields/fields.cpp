@@ -68,6 +68,7 @@ FieldData::FieldData(const Model& model, const CollisionModel& cmodel,
       Lambda(TaskMatrix::Zero(3, 3)),
       lambdaInverse(3, singular),
       dynamics(model) {
+  normalJacobians.setZero(model.nv, static_cast<Eigen::Index>(forces.size()));
   status.bodyDistance.assign(model.nbodies, kInfinity);
   pairRange.assign(cmodel.geometries.size() * cmodel.obstacles.size(), kInfinity);
   lowerRange.assign(model.nq, kInfinity);
@@ -141,6 +142,9 @@ void checkFieldOptions(const FieldOptions& options, const CollisionModel& cmodel
     throw LoadError({}, 0, "field options", "servoPeriod must be finite and ≥ 0");
   if (!std::isfinite(options.stiffnessBound) || options.stiffnessBound < 0.0)
     throw LoadError({}, 0, "field options", "stiffnessBound must be finite and ≥ 0");
+  if (!(options.yieldShare >= 0.0 && options.yieldShare < 1.0))
+    throw LoadError({}, 0, "field options", "yieldShare must be in [0, 1)",
+                    "the barrier needs a share of its cap to brake the point's own motion");
 }
 
 double proximityRange(const FieldOptions& options) {
@@ -220,13 +224,17 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
   s.activeJointLimits = 0;
   s.nonFiniteProximities = 0;
   fd.tau.setZero();
+  fd.inverseInertiaComputed = false;
   if (!q.allFinite() || !v.allFinite()) return FieldResult::NonFinite;
   const bool decoupled = options.mapping == FieldMapping::Decoupled;
   const bool limit = bounded(options);
   const double T = options.servoPeriod;
   // M⁻¹(q): the caller's, or computed once when a pair or the joint limits first need it.
   auto inverseInertia = [&]() -> const MatrixX& {
-    if (Minv == nullptr) Minv = &computeMinverse(model, fd.dynamics, q);
+    if (Minv == nullptr) {
+      Minv = &computeMinverse(model, fd.dynamics, q);
+      fd.inverseInertiaComputed = true;
+    }
     return *Minv;
   };
 
@@ -254,7 +262,7 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
                             static_cast<std::size_t>(p.obstacle)];
     // A pair whose barrier is off (range 0: a force goal's intended contact) is no penetration.
     if (p.distance <= 0.0 && range > 0.0) ++s.penetratingPairs;
-    if (!compressedBarrier(barrier, p.distance, range).active) continue;
+    if (!(range > 0.0) || !barrier.evaluate(p.distance).active) continue;
 
     // J_rel: the linear Jacobian of the link point, minus the other link point's for a self pair.
     bodyPointJacobian(model, robotData, p.body, p.pointOnLink, fd.Ja);
@@ -263,32 +271,46 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
       bodyPointJacobian(model, robotData, otherBody, p.pointOnOther, fd.Jb);
       fd.Jrel -= fd.Jb.topRows<3>();
     }
-
-    // The loop's bound: slope ≤ κ m_eff / T², damping gain ≤ 2 √κ m_eff / T, with 1 / m_eff =
-    // nᵀ J M⁻¹ Jᵀ n (1 under the decoupled mapping; 0, a point the joints cannot move: no bound).
-    double stiffnessMax = kInfinity, dampingGain = options.dampingGain;
-    if (limit) {
-      double inverseMass = 1.0;
-      if (!decoupled) {
-        fd.Jn.noalias() = fd.Jrel.transpose() * p.normal;
-        fd.MinvJn.noalias() = inverseInertia() * fd.Jn;
-        inverseMass = fd.Jn.dot(fd.MinvJn);
-      }
-      if (inverseMass > 0.0) {
-        stiffnessMax = options.stiffnessBound / (inverseMass * T * T);
-        dampingGain =
-            std::min(dampingGain, 2.0 * std::sqrt(options.stiffnessBound) / (inverseMass * T));
-      }
+    fd.Jn.noalias() = fd.Jrel.transpose() * p.normal;
+    const double rhoDot = p.normal.dot(fd.Jrel * v - p.otherVelocity);  // ρ̇ = n·(v_p − v_o)
+    // 1 / m_eff = nᵀ J M⁻¹ Jᵀ n, the point's effective mass along n (1 under the decoupled
+    // mapping, whose F* is an acceleration; 0: a point the joints cannot move along n).
+    double inverseMass = 1.0;
+    if (!decoupled) {
+      fd.MinvJn.noalias() = inverseInertia() * fd.Jn;
+      inverseMass = fd.Jn.dot(fd.MinvJn);
     }
-    const BarrierValue b = compressedBarrier(barrier, p.distance, range, stiffnessMax);
 
-    // Direction-aware damping: F_d = −k_d a(ρ) min(0, ρ̇) n, ρ̇ = n·(v_p − v_o), capped at F_max.
+    // Braking look-ahead: a point approaching at u = −ρ̇ needs s = m_eff u² / (2 (1 − σ) F_max)
+    // to stop on the share of the cap the law leaves the barrier (barrier_yield.hpp), so the
+    // barrier is taken at ρ − s. A barrier compressed to a millimetre (goal-consistent ranges
+    // along a route through clutter) otherwise first acts when the point is a tick or two from
+    // contact, and a link at 0.15 m/s went 0.05 mm in; at rest (s = 0) nothing changes, so the
+    // goal is still the equilibrium and f = −dU/dρ.
+    const double approach = std::max(0.0, -rhoDot);
+    const double brake = (1.0 - options.yieldShare) * barrier.forceMax();
+    const double lookahead =
+        inverseMass > 0.0 ? approach * approach / (2.0 * inverseMass * brake) : 0.0;
+
+    // The loop's bound: slope ≤ κ m_eff / T², damping gain ≤ 2 √κ m_eff / T.
+    double stiffnessMax = kInfinity, dampingGain = options.dampingGain;
+    if (limit && inverseMass > 0.0) {
+      stiffnessMax = options.stiffnessBound / (inverseMass * T * T);
+      dampingGain =
+          std::min(dampingGain, 2.0 * std::sqrt(options.stiffnessBound) / (inverseMass * T));
+    }
+    const BarrierValue b =
+        compressedBarrier(barrier, p.distance - lookahead, range, stiffnessMax);
+    if (!b.active) continue;
+    fd.normalJacobians.col(s.activePairs) = fd.Jn;
+
+    // Direction-aware damping: F_d = −k_d a(ρ) min(0, ρ̇) n, capped at F_max.
     double damping = 0.0;
     if (options.damping) {
-      const Vector3 relativeVelocity = fd.Jrel * v - p.otherVelocity;
-      const double rhoDot = p.normal.dot(relativeVelocity);
-      const double a = 1.0 - std::max(p.distance, 0.0) / std::min(range, barrier.rho0());
-      damping = std::min(barrier.forceMax(), dampingGain * a * a * std::max(0.0, -rhoDot));
+      // 0 beyond the range (a pair active by its look-ahead alone).
+      const double a =
+          std::max(0.0, 1.0 - std::max(p.distance, 0.0) / std::min(range, barrier.rho0()));
+      damping = std::min(barrier.forceMax(), dampingGain * a * a * approach);
     }
 
     Vector3 force = (b.force + damping) * p.normal;  // F (Jacobian) or F* (decoupled)
@@ -315,6 +337,7 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
     out.normal = p.normal;
     out.potential = b.potential;
     out.barrierForce = b.force;
+    out.forceMax = barrier.forceMax();
     out.dampingForce = damping;
     out.force = force;
     out.saturated = b.saturated;

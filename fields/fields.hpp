@@ -95,6 +95,10 @@ struct FieldOptions {
   double servoPeriod = 1e-3;
   double stiffnessBound = 1.0;
 
+  /// σ of yieldToBarriers (fields/barrier_yield.hpp): the law pushes a link point of an active
+  /// pair toward its obstacle with at most σ of the force its barrier resists; 0: no limit.
+  double yieldShare = 0.5;
+
   bool jointLimits = true;  ///< joint-limit repulsion
   /// Revolute joints: η [N·m·rad²], ρ0 [rad], cap [N·m]. Default 5 N·m at 0.05 rad, cap 50 N·m.
   Barrier jointRevolute{1.25e-3, 0.1, 50.0, "revolute joint-limit barrier"};
@@ -103,7 +107,8 @@ struct FieldOptions {
 };
 
 /// Throws LoadError for an override naming an obstacle the world does not have, a repeated
-/// override, or a non-positive or non-finite decoupledForceMax or dampingGain < 0.
+/// override, a non-positive or non-finite decoupledForceMax, dampingGain < 0, or a yieldShare
+/// outside [0, 1).
 void checkFieldOptions(const FieldOptions& options, const CollisionModel& cmodel);
 
 /// The largest ρ0 any pair can use: pass it to computeProximity so that no active pair is missed.
@@ -122,6 +127,7 @@ struct PairField {
   Vector3 normal = Vector3::UnitZ();  ///< n, world
   double potential = 0.0;             ///< U(ρ)
   double barrierForce = 0.0;          ///< f(ρ) ≥ 0 [N] (decoupled: [m/s²])
+  double forceMax = 0.0;              ///< the barrier's cap F_max, same units
   double dampingForce = 0.0;          ///< |F_d| ≥ 0 along n, same units
   /// The force applied at p, world [N]: (f + |F_d|) n (Jacobian), Λ_p (f + |F_d|) n (decoupled).
   /// A self pair applies −force at the other link's point.
@@ -175,6 +181,12 @@ struct FieldData {
   /// Ranges of the joint-limit barriers at the lower and upper limits, size nq (idem,
   /// addGoalJointRanges; 0: no barrier on that side).
   std::vector<double> lowerRange, upperRange;
+  /// Column k: J_relᵀ n of active pair forces[k], the joint direction of its normal (nv × the
+  /// capacity of forces; fields/barrier_yield.hpp).
+  MatrixX normalJacobians;
+  /// The last computeFields computed M⁻¹(q) into dynamics.Minv (no M⁻¹ was given, and a pair or
+  /// a joint limit needed it).
+  bool inverseInertiaComputed = false;
 
   // Scratch.
   Matrix6X Ja, Jb;               ///< point Jacobians of the two points of a pair

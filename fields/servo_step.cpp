@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fields/barrier_yield.hpp"
+
 namespace cosmos {
 
 const char* servoStatusName(ServoStatus status) {
@@ -54,7 +56,14 @@ ServoStatus servoStep(const ServoModel& model, ServoData& data, const VectorX& q
     data.fieldResult = computeFields(model.model, robot, model.collision, data.collision,
                                      model.fields, data.fields, q, v, Minv);
   }
-  data.controlStatus = controller.computeTorque(q, v, reference, data.fields.tau, data.tau);
+  // The law's torque alone, limited where it would push a link through a barrier
+  // (barrier_yield.hpp; the M⁻¹ and g of this tick's coefficient pass, else of the fields or the
+  // last pass), then the fields' torques.
+  data.controlStatus = controller.computeTorque(q, v, reference, data.noTorque, data.tau);
+  const Data& robot = controller.data();
+  data.yieldedPairs = yieldToBarriers(model.model, model.fields, data.fields, q, robot.g, data.tau,
+                                      data.coefficientTick ? &robot.Minv : nullptr);
+  data.tau += data.fields.tau;
 
   data.saturatedJoints = 0;
   for (int k = 0; k < model.model.nv; ++k) {

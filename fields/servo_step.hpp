@@ -1,7 +1,8 @@
 // The servo step (DESIGN.md "One control step", khatib §3, §7) as a stage of its own: one function
 // over a Model/Data pair that, for the measured state (q, q̇) at time t, runs
 //
-//   coefficients (when due) → proximity within ρ0 → fields → torque → saturation
+//   coefficients (when due) → proximity within ρ0 → fields → torque, yielding to the barriers
+//   (fields/barrier_yield.hpp) → saturation
 //
 // and returns one status. Each quantity of a tick is computed once. The controller's workspace is
 // the step's one robot Data: the coefficient pass (Controller::updateCoefficients, at the
@@ -78,6 +79,9 @@ struct ServoData {
   VectorX tau;              ///< Γ commanded: the law's plus the fields' [N·m], [N], size nv
   VectorX applied;          ///< Γ saturated to ±effortLimit (limitEffort), size nv
   int saturatedJoints = 0;  ///< joints beyond their limit at the last step
+  /// Active pairs whose push by the law was limited at the last step (fields/barrier_yield.hpp).
+  int yieldedPairs = 0;
+  VectorX noTorque;  ///< empty: the law's torque without the fields' (computeTorque)
   bool coefficientTick = false;  ///< the last step updated the coefficients
   bool proximityTick = false;    ///< the last step computed proximities and fields
   FieldResult fieldResult = FieldResult::Ok;

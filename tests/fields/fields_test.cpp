@@ -182,18 +182,19 @@ double wristDistance(const FieldStep& step) {
 }
 
 TEST(ObstacleField, MovingObstacleFieldIsTheFixedFieldAtItsPresentPosition) {
-  // An obstacle moving at 0.2 m/s gives at time t the field of a fixed obstacle placed where it
-  // is at t; the torques are −∂U/∂q at that t.
+  // An obstacle moving away at 0.2 m/s gives at time t the field of a fixed obstacle placed
+  // where it is at t; the torques are −∂U/∂q at that t. (Approaching, the barrier is taken at
+  // its braking look-ahead: BrakingLookahead below.)
   FieldWorld moving, fixed;
   const VectorX q = test::pumaReady();
   const SE3 wrist = moving.geometryPose("link4_collision_1", q);
   const SE3 X0 =
-      besides(geometry(moving, "link4_collision_1"), wrist, Vector3::UnitZ(), 0.05, 0.09);
+      besides(geometry(moving, "link4_collision_1"), wrist, Vector3::UnitZ(), 0.05, -0.01);
   ObstacleMotion motion;
   motion.type = MotionType::ConstantVelocity;
-  motion.velocity = Vector3(0.0, 0.0, -0.2);
-  moving.world.addObstacle("falling", Shape::sphere(0.05), X0, motion);
-  const double t = 0.25;  // 5 cm down: gap 4 cm
+  motion.velocity = Vector3(0.0, 0.0, 0.2);
+  moving.world.addObstacle("rising", Shape::sphere(0.05), X0, motion);
+  const double t = 0.25;  // 5 cm up: gap 4 cm
   fixed.world.addObstacle("there", Shape::sphere(0.05), translation(X0.p + t * motion.velocity));
   FieldStep a(moving), b(fixed);
   const FieldOptions options = obstaclesOnly();
@@ -204,8 +205,8 @@ TEST(ObstacleField, MovingObstacleFieldIsTheFixedFieldAtItsPresentPosition) {
   EXPECT_LT((a.fields.tau - b.fields.tau).norm(), 1e-9 * b.fields.tau.norm());
   const VectorX fd = test::minusEnergyGradient(a, options, q, 1e-6, t);
   EXPECT_LT((a.fields.tau - fd).norm(), 1e-5 * a.fields.tau.norm());
-  // At t = 0 the sphere is 9 cm away: a weaker field.
-  a.run(options, q, VectorX::Zero(6), 0.0);
+  // At t = 0.5 the sphere is 9 cm away: a weaker field.
+  a.run(options, q, VectorX::Zero(6), 0.5);
   EXPECT_NEAR(wristDistance(a), 0.09, 1e-9);
   EXPECT_LT(a.fields.tau.norm(), 0.1 * b.fields.tau.norm());
 }
@@ -493,12 +494,16 @@ TEST(Damping, ZeroWhenSeparatingOrSlidingAndOpposesApproach) {
   }
   // Approaching at 0.2 m/s: F_d = k_d a² 0.2 along +n with a = 1 − ρ/ρ0 = 0.6, and its power on
   // the joint velocity is negative (it brakes the approach).
+  // The damping is what the damped field adds to the undamped one at the same approach (whose
+  // barrier is taken at its braking look-ahead).
   const VectorX v = jointVelocityFor(step, plain, q, -0.2 * n);
+  step.run(plain, q, v);
+  const VectorX tauApproach = step.fields.tau;
   step.run(damped, q, v);
   const PairField& p = step.fields.forces[0];
   EXPECT_NEAR(p.dampingForce, 80.0 * 0.36 * 0.2, 1e-9);
   EXPECT_NEAR(p.force.dot(n), p.barrierForce + p.dampingForce, 1e-9);
-  const VectorX tauDamping = step.fields.tau - tauStatic;
+  const VectorX tauDamping = step.fields.tau - tauApproach;
   EXPECT_NEAR(tauDamping.dot(v), -p.dampingForce * 0.2, 1e-9);
 }
 
