@@ -30,9 +30,8 @@ int yieldToBarriers(const Model& model, const FieldOptions& options, FieldData& 
       // P_k = −m_k J_kᵀ M⁻¹ (Γ − g), with J_kᵀ M⁻¹ = (M⁻¹ J_k)ᵀ (M⁻¹ symmetric).
       const double push = -(fd.MinvJn.dot(tau) - fd.MinvJn.dot(gravity)) / inverseMass;
       const double forceMax = fd.forces[static_cast<std::size_t>(k)].forceMax;
-      const double resist = decoupled
-                                ? std::min(forceMax / inverseMass, options.decoupledForceMax)
-                                : forceMax;
+      const double resist =
+          decoupled ? std::min(forceMax / inverseMass, options.decoupledForceMax) : forceMax;
       const double excess = push - options.yieldShare * resist;
       if (!(excess > 1e-9 * resist)) continue;
       tau.noalias() += excess * Jk;  // Γ + J_k (P_k − σ R)

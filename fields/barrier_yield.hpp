@@ -6,7 +6,8 @@
 // its normal (fields.hpp), the law's torque Γ (gravity g excluded: it holds the arm, it pushes
 // nothing) accelerates the point along n by
 //
-//   a_k = J_kᵀ M⁻¹ (Γ − g),     a push P_k = −m_k a_k toward the obstacle, m_k = 1 / (J_kᵀ M⁻¹ J_k),
+//   a_k = J_kᵀ M⁻¹ (Γ − g),     a push P_k = −m_k a_k toward the obstacle, m_k = 1 / (J_kᵀ M⁻¹
+//   J_k),
 //
 // and where P_k exceeds the share σ of what the barrier can resist (R = F_max; decoupled mapping:
 // min(m_k F_max, decoupledForceMax)), the excess is taken out along the pair's own direction:

@@ -299,8 +299,7 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
       dampingGain =
           std::min(dampingGain, 2.0 * std::sqrt(options.stiffnessBound) / (inverseMass * T));
     }
-    const BarrierValue b =
-        compressedBarrier(barrier, p.distance - lookahead, range, stiffnessMax);
+    const BarrierValue b = compressedBarrier(barrier, p.distance - lookahead, range, stiffnessMax);
     if (!b.active) continue;
     fd.normalJacobians.col(s.activePairs) = fd.Jn;
 

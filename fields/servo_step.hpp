@@ -81,7 +81,7 @@ struct ServoData {
   int saturatedJoints = 0;  ///< joints beyond their limit at the last step
   /// Active pairs whose push by the law was limited at the last step (fields/barrier_yield.hpp).
   int yieldedPairs = 0;
-  VectorX noTorque;  ///< empty: the law's torque without the fields' (computeTorque)
+  VectorX noTorque;              ///< empty: the law's torque without the fields' (computeTorque)
   bool coefficientTick = false;  ///< the last step updated the coefficients
   bool proximityTick = false;    ///< the last step computed proximities and fields
   FieldResult fieldResult = FieldResult::Ok;

@@ -15,7 +15,9 @@
 #include "allocation_counter.hpp"
 #include "core/error.hpp"
 #include "core/minverse.hpp"
+#include "core/rnea.hpp"
 #include "field_test_world.hpp"
+#include "fields/barrier_yield.hpp"
 
 namespace cosmos {
 namespace {
@@ -543,6 +545,75 @@ TEST(Damping, CappedAtTheBarrierForceMax) {
   const VectorX v = jointVelocityFor(step, damped, q, -5.0 * n);
   step.run(damped, q, v);
   EXPECT_EQ(step.fields.forces[0].dampingForce, damped.obstacle.forceMax());
+}
+
+TEST(BrakingLookahead, AnApproachingPointMeetsItsBarrierAtRhoMinusItsBrakingDistance) {
+  // The wrist ball 4 cm from the ball obstacle approaching at u = 0.2 m/s: the barrier is taken
+  // at ρ − s, s = m_eff u² / (2 (1 − σ) F_max), m_eff = 1 / (J_nᵀ M⁻¹ J_n); at rest and moving
+  // away, at ρ.
+  const FieldWorld w = wristBallWorld();
+  FieldStep step(w);
+  const FieldOptions options = obstaclesOnly();
+  const VectorX q = test::pumaReady();
+  step.run(options, q, VectorX::Zero(6));
+  ASSERT_EQ(step.fields.status.activePairs, 1);
+  const PairField atRest = step.fields.forces[0];
+  const Vector3 n = atRest.normal;
+  EXPECT_EQ(atRest.barrierForce, options.obstacle.evaluate(atRest.distance).force);
+  Data d(w.model);
+  const VectorX Jn = step.fields.normalJacobians.col(0);
+  const double mEff = 1.0 / Jn.dot(computeMinverse(w.model, d, q) * Jn);
+  for (const double u : {0.2, -0.2}) {
+    const VectorX v = jointVelocityFor(step, options, q, -u * n);
+    step.run(options, q, v);
+    const double s = std::max(0.0, u) * u * mEff /
+                     (2.0 * (1.0 - options.yieldShare) * options.obstacle.forceMax());
+    EXPECT_NEAR(step.fields.forces[0].barrierForce,
+                options.obstacle.evaluate(atRest.distance - s).force, 1e-9)
+        << u;
+  }
+  EXPECT_GT(step.fields.forces[0].barrierForce, 0.0);
+}
+
+TEST(BarrierYield, TheLawPushesAPointIntoItsBarrierWithAtMostSigmaFMax) {
+  // The wrist ball's pair active; a law torque g + J_n f (a force f along n at the point on top
+  // of gravity compensation) pushes the point toward the ball with −f: limited to σ F_max
+  // = 100 N, a smaller push and a pull left as they are.
+  const FieldWorld w = wristBallWorld();
+  FieldStep step(w);
+  const FieldOptions options = obstaclesOnly();
+  const VectorX q = test::pumaReady();
+  step.run(options, q, VectorX::Zero(6));
+  ASSERT_EQ(step.fields.status.activePairs, 1);
+  Data d(w.model);
+  const VectorX g = computeGeneralizedGravity(w.model, d, q);
+  const MatrixX Minv = computeMinverse(w.model, d, q);
+  const VectorX Jn = step.fields.normalJacobians.col(0);
+  auto push = [&](const VectorX& tau) {  // −m_eff J_nᵀ M⁻¹ (Γ − g)
+    return -Jn.dot(Minv * (tau - g)) / Jn.dot(Minv * Jn);
+  };
+  const double limit = options.yieldShare * options.obstacle.forceMax();
+  VectorX tau = g - 300.0 * Jn;
+  EXPECT_NEAR(push(tau), 300.0, 1e-9);
+  EXPECT_EQ(yieldToBarriers(w.model, options, step.fields, q, g, tau, &Minv), 1);
+  EXPECT_NEAR(push(tau), limit, 1e-9);
+  EXPECT_NEAR((tau - (g - limit * Jn)).norm(), 0.0, 1e-9);
+  for (const double f : {-50.0, 300.0}) {
+    VectorX same = g + f * Jn;
+    EXPECT_EQ(yieldToBarriers(w.model, options, step.fields, q, g, same, &Minv), 0);
+    EXPECT_EQ(same, g + f * Jn);
+  }
+  // Off (σ = 0): nothing changes.
+  FieldOptions off = options;
+  off.yieldShare = 0.0;
+  tau = g - 300.0 * Jn;
+  EXPECT_EQ(yieldToBarriers(w.model, off, step.fields, q, g, tau, &Minv), 0);
+  EXPECT_THROW(
+      [&] {
+        off.yieldShare = 1.0;
+        checkFieldOptions(off, w.world);
+      }(),
+      LoadError);
 }
 
 TEST(DecoupledMapping, LinkPointAccelerationIsTheCommand) {

@@ -44,16 +44,19 @@ Vector3 handAt(const Model& model, const VectorX& q) {
 
 /// Runs `duration` seconds from rest at q0 towards `goal`, or until the first contact when
 /// `stopAtContact`. `controllerModel` may differ from the plant's (the world's) model.
+/// `pairRange`: every obstacle pair's barrier compressed to this range (FieldData::pairRange).
 ScenarioResult runScenario(const FieldWorld& w, const Model& controllerModel,
                            const KhatibOptions& attractor, const FieldOptions& fields,
                            const VectorX& q0, const Vector3& goal, double duration,
-                           bool stopAtContact = false) {
+                           bool stopAtContact = false,
+                           double pairRange = std::numeric_limits<double>::infinity()) {
   PlantOptions plantOptions;
   plantOptions.dt = 1e-3;
   Plant plant(w.model, plantOptions);
   plant.reset(q0, VectorX::Zero(w.model.nv));
   KhatibController controller(controllerModel, pumaConfig(controllerModel), attractor);
   FieldStep step(w);
+  std::fill(step.fields.pairRange.begin(), step.fields.pairRange.end(), pairRange);
   VectorX q(w.model.nq), v(w.model.nv), tau = VectorX::Zero(w.model.nv);
   plant.measure(q, v);
   controller.reset(q, v);
@@ -188,6 +191,23 @@ TEST(Scenario, KeepsItsClearanceWhenPressedOntoATable) {
   const ScenarioResult blind =
       runScenario(w, weak, attractor(), withoutObstacleFields({}), q0, goal, 3.0, true);
   EXPECT_LT(blind.minClearance, 0.0);
+}
+
+TEST(Scenario, ABarrierCompressedToAMillimetreStillStopsTheHand) {
+  // A goal behind a ball on the straight line, every barrier compressed to 1 mm (the smallest
+  // goal-consistent range, which a route through clutter gives pairs a few millimetres off): the
+  // hand arrives at V_max = 0.3 m/s and the barrier has a millimetre to stop it. Taken at its
+  // braking look-ahead it acts early enough: no contact (without it, 3.5 mm deep).
+  FieldWorld w(test::pumaSelfExclusions());
+  const VectorX q0 = test::pumaReady();
+  const Vector3 start = handAt(w.model, q0);
+  const Vector3 goal = start + Vector3(0.0, 0.4, 0.0);
+  w.world.addObstacle("ball", Shape::sphere(0.05), translation(start + Vector3(0.0, 0.2, 0.0)));
+  const ScenarioResult r =
+      runScenario(w, w.model, attractor(), FieldOptions{}, q0, goal, 3.0, false, 1e-3);
+  EXPECT_TRUE(r.finite);
+  EXPECT_GT(r.minClearance, 0.0);
+  EXPECT_LT(r.minClearance, 1e-3);  // the compressed barrier is what held it
 }
 
 }  // namespace
