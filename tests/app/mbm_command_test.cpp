@@ -228,5 +228,23 @@ TEST(MbmCommand, RealFamilyWithoutValidityAndSpheresFilesJudgesAsWithThem) {
             std::string::npos);
 }
 
+TEST(MbmCommand, ClutterProblemsEndWithoutContact) {
+  // worlds/mbm_clutter: MotionBenchMaker problems with 14 boxes and cylinders of 2-4 cm added near
+  // the hand's route, each of which touched an obstacle (0.05-0.6 mm deep) before the fields'
+  // braking look-ahead: routes a centimetre from the clutter compress its barriers to about a
+  // millimetre (goal-consistent ranges), too little to stop a link arriving at 0.15 m/s.
+  MbmBenchmarkOptions options;
+  options.dir = std::string(COSMOS_WORLDS_DIR) + "/mbm_clutter";
+  options.robot = kRobot;
+  const MbmBenchmarkReport report = runMbmBenchmark(options);
+  ASSERT_EQ(report.closedLoop.size(), 6u);
+  for (std::size_t k = 0; k < report.closedLoop.size(); ++k) {
+    const MbmClosedLoopOutcome& c = report.closedLoop[k];
+    EXPECT_TRUE(c.run) << report.outcomes[k].id;
+    EXPECT_FALSE(c.collided) << report.outcomes[k].id << ": " << c.minClearance;
+    EXPECT_GT(c.minClearance, 0.0) << report.outcomes[k].id;
+  }
+}
+
 }  // namespace
 }  // namespace cosmos

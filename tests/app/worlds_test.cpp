@@ -119,8 +119,10 @@ TEST(BundledWorlds, OscillatingBallsNeedTheStiffnessBoundOnlyWithoutTheRotors) {
   // wrist is 110-4850× lighter, and barriers stiffer than the servo can hold (fields.hpp, the
   // sampled loop's bound) made it chatter between its limits, saturate and diverge (4 of seeds
   // 0-4); the plant's joint stops now keep it from diverging, but without the bound it still
-  // chatters: 640-680 saturated joint-ticks and the goal missed on seeds 1-4. With the bound: no
-  // saturation, the goal reached. With the rotors (the bundled world) it holds either way.
+  // chatters: 640-690 saturated joint-ticks and the goal missed on seeds 1-4 and 7 of 0-7, and on
+  // seeds 4 and 5 since the braking look-ahead softens the balls' approach (fields/README.md
+  // "Clutter"). With the bound: no saturation, the goal reached. With the rotors (the bundled
+  // world) it holds either way.
   WorldSpec world = loadWorld(pathOf("puma_oscillating"));
   ASSERT_EQ(world.simulation.rates.servoRate, 225.0);
   ASSERT_GT(world.robot.armature.size(), 0);
@@ -143,10 +145,10 @@ TEST(BundledWorlds, OscillatingBallsNeedTheStiffnessBoundOnlyWithoutTheRotors) {
   world.fields.stiffnessBound = 1.0;
   for (const std::uint64_t seed : {1, 2}) holds(runEpisode(world, seed), seed);
   world.fields.stiffnessBound = 0.0;
-  for (const std::uint64_t seed : {1, 2}) {
+  for (const std::uint64_t seed : {4, 5}) {
     const EpisodeResult without = runEpisode(world, seed);
     EXPECT_FALSE(without.success) << seed;
-    EXPECT_GT(without.saturations, 300) << seed;  // measured 675 and 655 joint-ticks
+    EXPECT_GT(without.saturations, 300) << seed;  // measured 642 and 653 joint-ticks
     EXPECT_GT(without.servoStatusTicks[static_cast<int>(ServoStatus::Saturated)], 0) << seed;
   }
 }
