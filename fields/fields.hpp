@@ -46,6 +46,12 @@
 // fields/README.md). Beyond ρ_k nothing changes (f = −dU/dρ exactly); within, m_eff(q) makes the
 // field no longer the exact gradient in q, as the cap does (PairField::limited).
 //
+// Braking look-ahead: a point approaching at u = −ρ̇ > 0 (ρ̇ = n·(v_p − v_o)) gets its barrier at
+// ρ − s, s = m_eff u² / (2 (1 − σ) F_max), the distance it needs to stop on the share of the cap
+// the law leaves the barrier (σ = yieldShare, fields/barrier_yield.hpp): a barrier compressed to a
+// millimetre by a goal-consistent range still acts in time (fields/README.md "Clutter"). At rest
+// and moving away s = 0, so equilibria and f = −dU/dρ are unchanged.
+//
 // The goal attractor is the Khatib controller's velocity-limited mode (khatib (20-21),
 // core/controller_khatib.hpp, KhatibOptions::attractor): the fields never pull the hand. See
 // fields/README.md for how the two combine.

@@ -57,12 +57,14 @@ ServoStatus servoStep(const ServoModel& model, ServoData& data, const VectorX& q
                                      model.fields, data.fields, q, v, Minv);
   }
   // The law's torque alone, limited where it would push a link through a barrier
-  // (barrier_yield.hpp; the M⁻¹ and g of this tick's coefficient pass, else of the fields or the
-  // last pass), then the fields' torques.
+  // (barrier_yield.hpp), then the fields' torques. M⁻¹: the coefficient pass's when the fields
+  // were computed with it (this tick's, or the held fields' tick), else the fields' own at q; g:
+  // the last coefficient pass's.
   data.controlStatus = controller.computeTorque(q, v, reference, data.noTorque, data.tau);
   const Data& robot = controller.data();
+  const bool coefficientMinv = data.coefficientTick || model.proximityWithCoefficients;
   data.yieldedPairs = yieldToBarriers(model.model, model.fields, data.fields, q, robot.g, data.tau,
-                                      data.coefficientTick ? &robot.Minv : nullptr);
+                                      coefficientMinv ? &robot.Minv : nullptr);
   data.tau += data.fields.tau;
 
   data.saturatedJoints = 0;
