@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fields/barrier_yield.hpp"
+
 namespace cosmos {
 
 const char* servoStatusName(ServoStatus status) {
@@ -54,7 +56,16 @@ ServoStatus servoStep(const ServoModel& model, ServoData& data, const VectorX& q
     data.fieldResult = computeFields(model.model, robot, model.collision, data.collision,
                                      model.fields, data.fields, q, v, Minv);
   }
-  data.controlStatus = controller.computeTorque(q, v, reference, data.fields.tau, data.tau);
+  // The law's torque alone, limited where it would push a link through a barrier
+  // (barrier_yield.hpp), then the fields' torques. M⁻¹: the coefficient pass's when the fields
+  // were computed with it (this tick's, or the held fields' tick), else the fields' own at q; g:
+  // the last coefficient pass's.
+  data.controlStatus = controller.computeTorque(q, v, reference, data.noTorque, data.tau);
+  const Data& robot = controller.data();
+  const bool coefficientMinv = data.coefficientTick || model.proximityWithCoefficients;
+  data.yieldedPairs = yieldToBarriers(model.model, model.fields, data.fields, q, robot.g, data.tau,
+                                      coefficientMinv ? &robot.Minv : nullptr);
+  data.tau += data.fields.tau;
 
   data.saturatedJoints = 0;
   for (int k = 0; k < model.model.nv; ++k) {

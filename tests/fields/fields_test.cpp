@@ -15,7 +15,9 @@
 #include "allocation_counter.hpp"
 #include "core/error.hpp"
 #include "core/minverse.hpp"
+#include "core/rnea.hpp"
 #include "field_test_world.hpp"
+#include "fields/barrier_yield.hpp"
 
 namespace cosmos {
 namespace {
@@ -182,18 +184,19 @@ double wristDistance(const FieldStep& step) {
 }
 
 TEST(ObstacleField, MovingObstacleFieldIsTheFixedFieldAtItsPresentPosition) {
-  // An obstacle moving at 0.2 m/s gives at time t the field of a fixed obstacle placed where it
-  // is at t; the torques are −∂U/∂q at that t.
+  // An obstacle moving away at 0.2 m/s gives at time t the field of a fixed obstacle placed
+  // where it is at t; the torques are −∂U/∂q at that t. (Approaching, the barrier is taken at
+  // its braking look-ahead: BrakingLookahead below.)
   FieldWorld moving, fixed;
   const VectorX q = test::pumaReady();
   const SE3 wrist = moving.geometryPose("link4_collision_1", q);
   const SE3 X0 =
-      besides(geometry(moving, "link4_collision_1"), wrist, Vector3::UnitZ(), 0.05, 0.09);
+      besides(geometry(moving, "link4_collision_1"), wrist, Vector3::UnitZ(), 0.05, -0.01);
   ObstacleMotion motion;
   motion.type = MotionType::ConstantVelocity;
-  motion.velocity = Vector3(0.0, 0.0, -0.2);
-  moving.world.addObstacle("falling", Shape::sphere(0.05), X0, motion);
-  const double t = 0.25;  // 5 cm down: gap 4 cm
+  motion.velocity = Vector3(0.0, 0.0, 0.2);
+  moving.world.addObstacle("rising", Shape::sphere(0.05), X0, motion);
+  const double t = 0.25;  // 5 cm up: gap 4 cm
   fixed.world.addObstacle("there", Shape::sphere(0.05), translation(X0.p + t * motion.velocity));
   FieldStep a(moving), b(fixed);
   const FieldOptions options = obstaclesOnly();
@@ -204,8 +207,8 @@ TEST(ObstacleField, MovingObstacleFieldIsTheFixedFieldAtItsPresentPosition) {
   EXPECT_LT((a.fields.tau - b.fields.tau).norm(), 1e-9 * b.fields.tau.norm());
   const VectorX fd = test::minusEnergyGradient(a, options, q, 1e-6, t);
   EXPECT_LT((a.fields.tau - fd).norm(), 1e-5 * a.fields.tau.norm());
-  // At t = 0 the sphere is 9 cm away: a weaker field.
-  a.run(options, q, VectorX::Zero(6), 0.0);
+  // At t = 0.5 the sphere is 9 cm away: a weaker field.
+  a.run(options, q, VectorX::Zero(6), 0.5);
   EXPECT_NEAR(wristDistance(a), 0.09, 1e-9);
   EXPECT_LT(a.fields.tau.norm(), 0.1 * b.fields.tau.norm());
 }
@@ -493,12 +496,16 @@ TEST(Damping, ZeroWhenSeparatingOrSlidingAndOpposesApproach) {
   }
   // Approaching at 0.2 m/s: F_d = k_d a² 0.2 along +n with a = 1 − ρ/ρ0 = 0.6, and its power on
   // the joint velocity is negative (it brakes the approach).
+  // The damping is what the damped field adds to the undamped one at the same approach (whose
+  // barrier is taken at its braking look-ahead).
   const VectorX v = jointVelocityFor(step, plain, q, -0.2 * n);
+  step.run(plain, q, v);
+  const VectorX tauApproach = step.fields.tau;
   step.run(damped, q, v);
   const PairField& p = step.fields.forces[0];
   EXPECT_NEAR(p.dampingForce, 80.0 * 0.36 * 0.2, 1e-9);
   EXPECT_NEAR(p.force.dot(n), p.barrierForce + p.dampingForce, 1e-9);
-  const VectorX tauDamping = step.fields.tau - tauStatic;
+  const VectorX tauDamping = step.fields.tau - tauApproach;
   EXPECT_NEAR(tauDamping.dot(v), -p.dampingForce * 0.2, 1e-9);
 }
 
@@ -538,6 +545,75 @@ TEST(Damping, CappedAtTheBarrierForceMax) {
   const VectorX v = jointVelocityFor(step, damped, q, -5.0 * n);
   step.run(damped, q, v);
   EXPECT_EQ(step.fields.forces[0].dampingForce, damped.obstacle.forceMax());
+}
+
+TEST(BrakingLookahead, AnApproachingPointMeetsItsBarrierAtRhoMinusItsBrakingDistance) {
+  // The wrist ball 4 cm from the ball obstacle approaching at u = 0.2 m/s: the barrier is taken
+  // at ρ − s, s = m_eff u² / (2 (1 − σ) F_max), m_eff = 1 / (J_nᵀ M⁻¹ J_n); at rest and moving
+  // away, at ρ.
+  const FieldWorld w = wristBallWorld();
+  FieldStep step(w);
+  const FieldOptions options = obstaclesOnly();
+  const VectorX q = test::pumaReady();
+  step.run(options, q, VectorX::Zero(6));
+  ASSERT_EQ(step.fields.status.activePairs, 1);
+  const PairField atRest = step.fields.forces[0];
+  const Vector3 n = atRest.normal;
+  EXPECT_EQ(atRest.barrierForce, options.obstacle.evaluate(atRest.distance).force);
+  Data d(w.model);
+  const VectorX Jn = step.fields.normalJacobians.col(0);
+  const double mEff = 1.0 / Jn.dot(computeMinverse(w.model, d, q) * Jn);
+  for (const double u : {0.2, -0.2}) {
+    const VectorX v = jointVelocityFor(step, options, q, -u * n);
+    step.run(options, q, v);
+    const double s = std::max(0.0, u) * u * mEff /
+                     (2.0 * (1.0 - options.yieldShare) * options.obstacle.forceMax());
+    EXPECT_NEAR(step.fields.forces[0].barrierForce,
+                options.obstacle.evaluate(atRest.distance - s).force, 1e-9)
+        << u;
+  }
+  EXPECT_GT(step.fields.forces[0].barrierForce, 0.0);
+}
+
+TEST(BarrierYield, TheLawPushesAPointIntoItsBarrierWithAtMostSigmaFMax) {
+  // The wrist ball's pair active; a law torque g + J_n f (a force f along n at the point on top
+  // of gravity compensation) pushes the point toward the ball with −f: limited to σ F_max
+  // = 100 N, a smaller push and a pull left as they are.
+  const FieldWorld w = wristBallWorld();
+  FieldStep step(w);
+  const FieldOptions options = obstaclesOnly();
+  const VectorX q = test::pumaReady();
+  step.run(options, q, VectorX::Zero(6));
+  ASSERT_EQ(step.fields.status.activePairs, 1);
+  Data d(w.model);
+  const VectorX g = computeGeneralizedGravity(w.model, d, q);
+  const MatrixX Minv = computeMinverse(w.model, d, q);
+  const VectorX Jn = step.fields.normalJacobians.col(0);
+  auto push = [&](const VectorX& tau) {  // −m_eff J_nᵀ M⁻¹ (Γ − g)
+    return -Jn.dot(Minv * (tau - g)) / Jn.dot(Minv * Jn);
+  };
+  const double limit = options.yieldShare * options.obstacle.forceMax();
+  VectorX tau = g - 300.0 * Jn;
+  EXPECT_NEAR(push(tau), 300.0, 1e-9);
+  EXPECT_EQ(yieldToBarriers(w.model, options, step.fields, q, g, tau, &Minv), 1);
+  EXPECT_NEAR(push(tau), limit, 1e-9);
+  EXPECT_NEAR((tau - (g - limit * Jn)).norm(), 0.0, 1e-9);
+  for (const double f : {-50.0, 300.0}) {
+    VectorX same = g + f * Jn;
+    EXPECT_EQ(yieldToBarriers(w.model, options, step.fields, q, g, same, &Minv), 0);
+    EXPECT_EQ(same, g + f * Jn);
+  }
+  // Off (σ = 0): nothing changes.
+  FieldOptions off = options;
+  off.yieldShare = 0.0;
+  tau = g - 300.0 * Jn;
+  EXPECT_EQ(yieldToBarriers(w.model, off, step.fields, q, g, tau, &Minv), 0);
+  EXPECT_THROW(
+      [&] {
+        off.yieldShare = 1.0;
+        checkFieldOptions(off, w.world);
+      }(),
+      LoadError);
 }
 
 TEST(DecoupledMapping, LinkPointAccelerationIsTheCommand) {
