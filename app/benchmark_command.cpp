@@ -553,6 +553,12 @@ std::string formatMbmReport(const MbmBenchmarkReport& report, const MbmBenchmark
     }
     s << "\n";
   }
+  const MbmFamilySummary& pooled = report.summaries.back();  // planner/sphere_model.hpp
+  std::ostringstream share;
+  share << std::fixed << std::setprecision(1) << 100.0 * pooled.exactCheckShare;
+  s << "\nexact check: " << share.str()
+    << " % of the states checked (the sphere model's unknown band), " << pooled.exactRejections
+    << " paths rejected by the final exact check (replanned with it alone)\n";
   if (report.validityFromFile)
     s << "\nvalidity.json (urdf_capsule): " << report.validityAgreements << " of "
       << report.validityStates << " start/goal verdicts agree\n";
@@ -652,7 +658,9 @@ nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmar
                 {"plan_time_p95", f.planTimeP95},
                 {"plan_cpu_time_median", f.planCpuTimeMedian},
                 {"states_checked_median", f.statesCheckedMedian},
-                {"recheck_failures", f.recheckFailures}};
+                {"recheck_failures", f.recheckFailures},
+                {"exact_check_share", f.exactCheckShare},
+                {"exact_rejections", f.exactRejections}};
   };
   json families = json::object(), problems = json::array(), skipped = json::array();
   json all;
@@ -674,6 +682,8 @@ nlohmann::json mbmReportJson(const MbmBenchmarkReport& report, const MbmBenchmar
                     {"plan_time", o.planTime},
                     {"plan_cpu_time", o.planCpuTime},
                     {"states_checked", o.statesChecked},
+                    {"exact_checks", o.exactChecks},
+                    {"exact_rejections", o.exactRejections},
                     {"recheck_valid", o.recheckValid},
                     {"attempts", o.attempts},
                     {"closed_loop_success", nullptr},

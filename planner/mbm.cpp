@@ -41,6 +41,8 @@ MbmOutcome planMbmProblem(const Model& model, const CollisionModel& robot,
   out.planTime = plan.totalTime;
   out.planCpuTime = plan.cpuTime;
   out.statesChecked = plan.statesChecked;
+  out.exactChecks = plan.exactChecks;
+  out.exactRejections = plan.exactRejections;
   out.attempts = plan.attempts;
   out.status = plan.status;
   out.path = std::move(plan.path);
@@ -63,6 +65,7 @@ MbmFamilySummary summarize(const std::string& family, const std::vector<const Mb
   MbmFamilySummary s;
   s.family = family;
   std::vector<double> times, cpuTimes, states;
+  long checked = 0, exact = 0;
   for (const MbmOutcome* o : rows) {
     ++s.problems;
     if (o->skipped) {
@@ -74,7 +77,11 @@ MbmFamilySummary summarize(const std::string& family, const std::vector<const Mb
     states.push_back(static_cast<double>(o->statesChecked));
     if (o->planSuccess) ++s.planSuccesses;
     if (o->planSuccess && !o->recheckValid) ++s.recheckFailures;
+    checked += o->statesChecked;
+    exact += o->exactChecks;
+    s.exactRejections += o->exactRejections;
   }
+  s.exactCheckShare = checked > 0 ? static_cast<double>(exact) / static_cast<double>(checked) : 0.0;
   const int planned = s.problems - s.skipped;
   s.planSuccessRate = planned > 0 ? static_cast<double>(s.planSuccesses) / planned : 0.0;
   s.planTimeMedian = percentile(times, 50.0);

@@ -39,6 +39,8 @@ struct MbmOutcome {
   double planTime = 0.0;     ///< [s] the whole query (PlanResult::totalTime)
   double planCpuTime = 0.0;  ///< [s] its CPU time (PlanResult::cpuTime)
   long statesChecked = 0;
+  long exactChecks = 0;     ///< of those, decided by the exact check (PlanResult::exactChecks)
+  int exactRejections = 0;  ///< paths the final exact check rejected (PlanResult::exactRejections)
   int attempts = 0;    ///< searches (PlanResult::attempts: > 1 when a path failed verification)
   std::string status;  ///< PlanResult::status
   std::vector<VectorX> path;
@@ -65,6 +67,10 @@ struct MbmFamilySummary {
   double planCpuTimeMedian = 0.0;  ///< [s] median CPU time of the same queries
   double statesCheckedMedian = 0.0;
   int recheckFailures = 0;  ///< planned paths whose re-check found an invalid state
+  /// Σ exactChecks / Σ statesChecked over the planned problems: the share of states the
+  /// planner's sphere model left to the exact check (0 when none was checked).
+  double exactCheckShare = 0.0;
+  int exactRejections = 0;  ///< Σ exactRejections: paths replanned with the exact check alone
 };
 
 /// Per family, in order of first appearance; then one "all" row pooling every problem.

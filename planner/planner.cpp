@@ -64,6 +64,7 @@
 #include "collision/collision_check.hpp"
 #include "core/error.hpp"
 #include "core/kinematics.hpp"
+#include "planner/sphere_model.hpp"
 
 namespace cosmos {
 
@@ -219,16 +220,29 @@ void silenceOmpl() {
 /// The collision world as the planner sees it: kinematics and collision workspaces, the planning
 /// time, a count of the states checked and the deadline after which every motion check fails.
 struct PlanningWorld {
-  PlanningWorld(const Model& m, const CollisionModel& c, double clearanceMargin)
-      : model(m), collision(c), data(m), cdata(c), clearance(clearanceMargin), q(m.nq) {}
+  PlanningWorld(const Model& m, const CollisionModel& c, double clearanceMargin,
+                double sphereOvershoot)
+      : model(m),
+        collision(c),
+        data(m),
+        cdata(c),
+        spheres(sphereOvershoot > 0.0 ? makeSphereModel(c, sphereOvershoot) : SphereModel{}),
+        sdata(spheres, c),
+        useSpheres(spheres.usable),
+        clearance(clearanceMargin),
+        q(m.nq) {}
 
   const Model& model;
   const CollisionModel& collision;
   Data data;
   CollisionCheckData cdata;
+  SphereModel spheres;
+  SphereCheckData sdata;
+  bool useSpheres;  ///< the sphere model decides what it can (cleared after an exact rejection)
   double clearance;
   double time = 0.0;
   long checks = 0;
+  long exactChecks = 0;  ///< checks the sphere model left to the exact one (or all, without it)
   VectorX q;
   /// Atomic: PRM's solution thread reads it while a sampler allocation moves it (lockOmpl).
   std::atomic<Clock::time_point> deadline = Clock::time_point::max();
@@ -273,13 +287,33 @@ struct PlanningWorld {
     if ((motion && pastDeadline()) || jointOutsideLimits(values) >= 0) return false;
     for (int i = 0; i < model.nq; ++i) q[i] = values[i];
     forwardKinematics(model, data, q);
-    return !inCollision(collision, cdata, data, clearance, time);
+    return !collides(clearance);
   }
 
   /// Some pair closer than `margin` at q (q within the limits), or the deadline has passed.
   bool closerThan(const VectorX& config, double margin) {
     ++checks;
     if (pastDeadline()) return true;
+    forwardKinematics(model, data, config);
+    return collides(margin);
+  }
+
+  /// Some pair closer than `margin` at data's configuration: the sphere model's certificate when
+  /// it has one (planner/sphere_model.hpp), else the exact check.
+  bool collides(double margin) {
+    if (useSpheres) {
+      if (sdata.time != time) placeSphereObstacles(spheres, collision, sdata, time);
+      const SphereVerdict verdict = checkSpheres(spheres, sdata, data, margin);
+      if (verdict != SphereVerdict::Unknown) return verdict == SphereVerdict::Collision;
+    }
+    ++exactChecks;
+    return inCollision(collision, cdata, data, margin, time);
+  }
+
+  /// The exact check alone at margin `margin` (the final verification).
+  bool collidesExactly(const VectorX& config, double margin) {
+    ++checks;
+    ++exactChecks;
     forwardKinematics(model, data, config);
     return inCollision(collision, cdata, data, margin, time);
   }
@@ -313,26 +347,50 @@ VectorX reachBound(const Model& model, const CollisionModel& collision) {
   return rho;
 }
 
-/// The straight motion a → b (both within the limits) checked at two levels. Coarse samples at
-/// spacing ≤ r (‖Δq‖₂) are tested for a margin clearance + D, D = Σ_k ρ_k |Δq_k| the largest
-/// motion of any robot point over one coarse step: a sample that passes certifies the half steps
-/// beside it (every point then moves ≤ D/2, a pair's distance changes by ≤ D). Steps with a sample
-/// that does not pass are sampled at spacing ≤ rf and each state is tested for the clearance.
-/// False also when the world's deadline passes (w.expired tells).
+/// The straight motion a → b (both within the limits) checked by bisection. It is cut into n
+/// pieces of ‖Δq‖₂ ≤ r; a piece is certified when its middle state keeps clearance + D, with
+/// D = Σ_k ρ_k |Δq_k| over the piece (every robot point stays within D/2 of where it is at the
+/// middle, so no pair's distance, two links' included, drops by more than D); a piece that does not
+/// pass is halved, down to pieces of ‖Δq‖₂ ≤ rf, whose ends are tested for the clearance. Near an
+/// obstacle at distance δ the pieces shrink to ~δ/‖ρ‖ only, instead of to rf everywhere within
+/// D of it. False also when the world's deadline passes (w.expired tells).
 bool verifyMotion(PlanningWorld& w, const VectorX& rho, const VectorX& a, const VectorX& b,
                   double r, double rf) {
   const VectorX delta = b - a;
-  const long n = std::max(1L, static_cast<long>(std::ceil(delta.norm() / r)));
-  const double D = rho.dot(delta.cwiseAbs()) / static_cast<double>(n);
-  const long m = std::max(1L, static_cast<long>(std::ceil(delta.norm() / n / rf)));
-  const auto sample = [&](double k) { return a + delta * (k / static_cast<double>(n)); };
-  bool nearBefore = w.closerThan(sample(0.0), w.clearance + D);
-  for (long k = 0; k < n; ++k) {
-    const bool nearAfter = w.closerThan(sample(k + 1.0), w.clearance + D);
-    if (nearBefore || nearAfter)
-      for (long j = 0; j <= m; ++j)
-        if (w.closerThan(sample(k + static_cast<double>(j) / m), w.clearance)) return false;
-    nearBefore = nearAfter;
+  const double length = delta.norm(), reach = rho.dot(delta.cwiseAbs());
+  const long n = std::max(1L, static_cast<long>(std::ceil(length / r)));
+  const auto sample = [&](double s) { return a + delta * s; };
+  std::vector<std::pair<double, double>> pieces;  // [s0, s1] fractions of the motion
+  for (long k = n; k > 0; --k)
+    pieces.emplace_back(static_cast<double>(k - 1) / n, static_cast<double>(k) / n);
+  while (!pieces.empty()) {
+    const auto [s0, s1] = pieces.back();
+    pieces.pop_back();
+    const double h = s1 - s0;
+    if (h * length <= rf) {
+      if (w.closerThan(sample(s0), w.clearance) || w.closerThan(sample(s1), w.clearance))
+        return false;
+      continue;
+    }
+    if (!w.closerThan(sample(0.5 * (s0 + s1)), w.clearance + h * reach)) continue;
+    pieces.emplace_back(0.5 * (s0 + s1), s1);
+    pieces.emplace_back(s0, 0.5 * (s0 + s1));
+  }
+  return true;
+}
+
+/// Whether every state of the path at spacing ≤ r (‖Δq‖₂) keeps the clearance under the exact
+/// check. Not bounded by a deadline: its checks are as many as the search's of the path's motions.
+bool exactlyClear(PlanningWorld& w, const std::vector<VectorX>& path, double r) {
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const long n =
+        k == 0 ? 0 : std::max(1L, static_cast<long>(std::ceil((path[k] - path[k - 1]).norm() / r)));
+    for (long j = k == 0 ? 0 : 1; j <= n; ++j) {
+      const double s = n == 0 ? 1.0 : static_cast<double>(j) / static_cast<double>(n);
+      if (w.collidesExactly(k == 0 ? path[0] : path[k - 1] + s * (path[k] - path[k - 1]),
+                            w.clearance))
+        return false;
+    }
   }
   return true;
 }
@@ -353,13 +411,41 @@ class ValidityChecker final : public ob::StateValidityChecker {
   PlanningWorld& world_;
 };
 
-/// OMPL's discrete motion validator, its state checks marked as those of a motion.
+/// OMPL's discrete motion validator, its state checks marked as those of a motion. A motion a → b
+/// cut into n = validSegmentCount(a, b) steps is checked at b, then at its n − 1 interior states
+/// coarse to fine — the midpoint, the quarter points, … (bisection order: a collision anywhere
+/// is found after few checks) — interpolated straight into one buffer, the first invalid state
+/// ending the check. A motion with a last valid state is OMPL's (in order from a).
 class MotionValidator final : public ob::DiscreteMotionValidator {
  public:
-  using ob::DiscreteMotionValidator::DiscreteMotionValidator;
+  MotionValidator(const ob::SpaceInformationPtr& si, PlanningWorld& world)
+      : ob::DiscreteMotionValidator(si), world_(world), q_(world.model.nq) {}
   bool checkMotion(const ob::State* a, const ob::State* b) const override {
     const Scope scope;
-    return ob::DiscreteMotionValidator::checkMotion(a, b);
+    const double* qa = a->as<ob::RealVectorStateSpace::StateType>()->values;
+    const double* qb = b->as<ob::RealVectorStateSpace::StateType>()->values;
+    if (!world_.valid(qb, true)) {
+      ++invalid_;
+      return false;
+    }
+    const int n = static_cast<int>(si_->getStateSpace()->validSegmentCount(a, b));
+    // Intervals [lo, hi] of interior states still to check, first in first out.
+    intervals_.assign(1, {1, n - 1});
+    for (std::size_t next = 0; next < intervals_.size(); ++next) {
+      const auto [lo, hi] = intervals_[next];
+      if (lo > hi) continue;
+      const int mid = lo + (hi - lo) / 2;
+      const double s = static_cast<double>(mid) / n;
+      for (int i = 0; i < world_.model.nq; ++i) q_[i] = qa[i] + s * (qb[i] - qa[i]);
+      if (!world_.valid(q_.data(), true)) {
+        ++invalid_;
+        return false;
+      }
+      intervals_.push_back({lo, mid - 1});
+      intervals_.push_back({mid + 1, hi});
+    }
+    ++valid_;
+    return true;
   }
   bool checkMotion(const ob::State* a, const ob::State* b,
                    std::pair<ob::State*, double>& lastValid) const override {
@@ -368,6 +454,9 @@ class MotionValidator final : public ob::DiscreteMotionValidator {
   }
 
  private:
+  PlanningWorld& world_;
+  mutable std::vector<double> q_;                       ///< the state being checked
+  mutable std::vector<std::pair<int, int>> intervals_;  ///< the bisection's queue
   struct Scope {
     Scope() { ++motionChecks; }
     ~Scope() { --motionChecks; }
@@ -421,13 +510,16 @@ void checkPlannerOptions(const PlannerOptions& options) {
                "verification resolution", "rad", "0 (none) or " + minResolution.str());
   requireRange(o.range == 0.0 || (o.range > 0.0 && std::isfinite(o.range)), o.range, "range", "rad",
                "0 (OMPL's default) or positive and finite");
+  requireRange(
+      o.sphereOvershoot == 0.0 || (o.sphereOvershoot > 0.0 && std::isfinite(o.sphereOvershoot)),
+      o.sphereOvershoot, "sphere overshoot", "m", "0 (exact check only) or positive and finite");
   requireRange(duration(o.simplifyTimeLimit), o.simplifyTimeLimit, "simplification time limit", "s",
                maxTime.str());
 }
 
 struct JointSpacePlanner::Impl {
   Impl(const Model& m, const CollisionModel& c, PlannerOptions o)
-      : model(m), options(std::move(o)), world(m, c, options.clearance) {}
+      : model(m), options(std::move(o)), world(m, c, options.clearance, options.sphereOvershoot) {}
 
   const Model& model;
   PlannerOptions options;
@@ -442,7 +534,7 @@ struct JointSpacePlanner::Impl {
   ob::SpaceInformationPtr makeSpaceInformation(double resolution) {
     auto si = std::make_shared<ob::SpaceInformation>(space);
     si->setStateValidityChecker(std::make_shared<ValidityChecker>(si, world));
-    si->setMotionValidator(std::make_shared<MotionValidator>(si));
+    si->setMotionValidator(std::make_shared<MotionValidator>(si, world));
     // OMPL's resolution is a fraction of the space's extent (its L2 diameter), in (0, 1): at
     // most 0.5, so a coarser resolution checks a motion at its ends and middle.
     si->setStateValidityCheckingResolution(std::min(0.5, resolution / space->getMaximumExtent()));
@@ -643,24 +735,29 @@ PlanResult JointSpacePlanner::plan(const VectorX& start, const std::vector<Vecto
   Impl& I = *impl_;
   PlanningWorld& w = I.world;
   w.checks = 0;
+  w.exactChecks = 0;
+  w.useSpheres = w.spheres.usable;
   w.time = time;
   PlanResult result;
   auto finish = [&](std::string status) {
     result.status = std::move(status);
     result.statesChecked = w.checks;
+    result.exactChecks = w.exactChecks;
     result.totalTime = secondsSince(t0);
     result.cpuTime = threadCpuSeconds() - cpu0;
     return result;
   };
 
-  const StateCheck startCheck = checkState(start, time);
+  const StateCheck startCheck = checkState(start, time);  // the exact check, for its reason
   ++w.checks;
+  ++w.exactChecks;
   if (!startCheck.valid) return finish("invalid start: " + startCheck.reason);
   std::vector<const VectorX*> validGoals;
   std::string goalReason = "no goal given";
   for (const VectorX& g : goals) {
     const StateCheck c = checkState(g, time);
     ++w.checks;
+    ++w.exactChecks;
     if (c.valid)
       validGoals.push_back(&g);
     else
@@ -691,6 +788,14 @@ PlanResult JointSpacePlanner::plan(const VectorX& start, const std::vector<Vecto
     if (!last && w.expired) {
       result.reproducible = false;
       return finish("Timeout (verification)");
+    }
+    // The exact model has the last word on every state of the path at the planning resolution
+    // (the sphere model's verdicts are its certificates, so this should never reject; when it
+    // does, the remaining searches use the exact check alone).
+    if (verified && !exactlyClear(w, path, r)) {
+      ++result.exactRejections;
+      w.useSpheres = false;
+      verified = false;
     }
     if (verified) {
       result.path = std::move(path);

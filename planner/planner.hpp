@@ -90,6 +90,10 @@ struct PlannerOptions {
   /// Asymptotically optimal planners: false stops at the first solution, true refines it until
   /// the time limit (machine-dependent).
   bool optimize = false;
+  /// [m] bound on how far the planner's sphere cover of the robot (planner/sphere_model.hpp)
+  /// reaches beyond its geometry: the states the cover decides skip the exact check; 0: the
+  /// exact check for every state.
+  double sphereOvershoot = 0.01;
   /// Seed of every RNG of a search (see the file comment); 0: a seed from std::random_device
   /// (nondeterministic).
   std::uint32_t seed = 1;
@@ -127,6 +131,9 @@ struct PlanResult {
   int attempts = 0;           ///< searches run (each failed verification adds one)
   double resolution = 0.0;    ///< [rad] planning resolution of the last search
   long statesChecked = 0;     ///< collision queries: search, simplification, verification
+  long exactChecks = 0;       ///< of those, decided by the exact check (the sphere model's
+                              ///< unknown band, and the final check of the path)
+  int exactRejections = 0;    ///< paths the sphere model passed and the exact check rejected
   /// The same inputs and seed give this result again, on any machine and thread: false when a
   /// time limit ended the search, the simplification or the verification (or may have), for
   /// seed = 0 and for the planners whose threads race (PRM, PRMstar, SPARS, SPARStwo).

@@ -145,3 +145,11 @@ if(COSMOS_BUILD_BENCHMARKS)
   target_link_libraries(bench_worlds PRIVATE cosmos_app benchmark::benchmark)
   target_compile_definitions(bench_worlds PRIVATE COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 endif()
+
+# The planner's sphere model against the exact check, one configuration (planner/sphere_model.hpp).
+if(COSMOS_BUILD_BENCHMARKS)
+  add_executable(bench_check bench/bench_check.cpp)
+  target_link_libraries(bench_check PRIVATE cosmos_app benchmark::benchmark)
+  target_compile_definitions(bench_check PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
+                                                 COSMOS_MBM_DIR="${COSMOS_MBM_DIR}")
+endif()

@@ -277,6 +277,9 @@ TEST(Planner, OutOfRangeOptionsAreLoadErrors) {
        "is -1 rad (must be 0 (OMPL's default) or positive and finite)"},
       {"zero simplification time", [](PlannerOptions& o) { o.simplifyTimeLimit = 0.0; },
        "planner simplification time limit", "is 0 s (must be in (0, 86400] s)"},
+      {"negative sphere overshoot", [](PlannerOptions& o) { o.sphereOvershoot = -0.01; },
+       "planner sphere overshoot",
+       "is -0.01 m (must be 0 (exact check only) or positive and finite)"},
   };
   for (const Case& c : cases) {
     PlannerOptions options;
