@@ -131,14 +131,14 @@ void placeGroup(const SphereModel& m, SphereCheckData& d, const Data& robot, int
   const Vector3& t = X.p;
   const double *bx = m.x.data(), *by = m.y.data(), *bz = m.z.data();
   double *x = d.x.data(), *y = d.y.data(), *z = d.z.data();
+#pragma omp simd
+  for (int i = m.groupSphereBegin[k]; i < m.groupSphereBegin[k + 1]; ++i) {
+    x[i] = R(0, 0) * bx[i] + R(0, 1) * by[i] + R(0, 2) * bz[i] + t.x();
+    y[i] = R(1, 0) * bx[i] + R(1, 1) * by[i] + R(1, 2) * bz[i] + t.y();
+    z[i] = R(2, 0) * bx[i] + R(2, 1) * by[i] + R(2, 2) * bz[i] + t.z();
+  }
   for (int j = m.groupBegin[k]; j < m.groupBegin[k + 1]; ++j) {
     const int g = m.groupGeometry[j];
-#pragma omp simd
-    for (int i = m.geometryBegin[g]; i < m.geometryBegin[g + 1]; ++i) {
-      x[i] = R(0, 0) * bx[i] + R(0, 1) * by[i] + R(0, 2) * bz[i] + t.x();
-      y[i] = R(1, 0) * bx[i] + R(1, 1) * by[i] + R(1, 2) * bz[i] + t.y();
-      z[i] = R(2, 0) * bx[i] + R(2, 1) * by[i] + R(2, 2) * bz[i] + t.z();
-    }
     const Vector3 b = X.actPoint(Vector3(m.boundX[g], m.boundY[g], m.boundZ[g]));
     d.boundX[g] = b.x();
     d.boundY[g] = b.y();
@@ -154,29 +154,18 @@ int checkObstacle(const SphereModel& m, SphereCheckData& d, const Data& robot, i
   if (!d.placed[k]) placeGroup(m, d, robot, k);
   const SE3& X = d.oMo[o];
   const Vector3& s = m.obstacleSize[o];
-  const int exact = m.obstacleExact[o];
-  int unknown = 0;
-  for (int j = m.groupBegin[k]; j < m.groupBegin[k + 1]; ++j) {
-    const int g = m.groupGeometry[j];
-    if (!m.obstaclePair[o][g]) continue;
-    double px, py, pz;
-    localPoint(X, d.boundX[g], d.boundY[g], d.boundZ[g], px, py, pz);
-    if (pointDistance<T>(s, px, py, pz) >= m.boundRadius[g] + margin) continue;
-    int hit = 0, near = 0;
-    const double *x = d.x.data(), *y = d.y.data(), *z = d.z.data();
-    const double *outer = m.outer.data(), *inner = m.inner.data();
+  int hit = 0, near = 0;
+  const double *x = d.x.data(), *y = d.y.data(), *z = d.z.data();
+  const double *outer = m.outer.data(), *inner = m.inner.data();
 #pragma omp simd reduction(| : hit, near)
-    for (int i = m.geometryBegin[g]; i < m.geometryBegin[g + 1]; ++i) {
-      double qx, qy, qz;
-      localPoint(X, x[i], y[i], z[i], qx, qy, qz);
-      const double dist = larger(pointDistance<T>(s, qx, qy, qz), 0.0);
-      hit |= static_cast<int>(dist < inner[i] + margin);
-      near |= static_cast<int>(dist < outer[i] + margin);
-    }
-    if (hit & exact) return 2;
-    unknown |= near;
+  for (int i = m.groupSphereBegin[k]; i < m.groupSphereBegin[k + 1]; ++i) {
+    double qx, qy, qz;
+    localPoint(X, x[i], y[i], z[i], qx, qy, qz);
+    const double dist = larger(pointDistance<T>(s, qx, qy, qz), 0.0);
+    hit |= static_cast<int>(dist < inner[i] + margin);
+    near |= static_cast<int>(dist < outer[i] + margin);
   }
-  return unknown;
+  return (hit & m.obstacleExact[o]) ? 2 : near;
 }
 
 /// Half-extents of a box about the shape frame's origin that contains the shape (infinite for a
@@ -233,50 +222,62 @@ SphereModel makeSphereModel(const CollisionModel& collision, double maxOvershoot
   SphereModel m;
   m.usable = true;
   const int geometries = static_cast<int>(collision.geometries.size());
-  for (int g = 0; g < geometries; ++g) {
-    const LinkGeometry& geometry = collision.geometries[g];
-    const std::vector<CoverSphere> cover = coverShape(geometry.shape, maxOvershoot);
-    if (cover.empty()) m.usable = false;
-    m.geometryBegin.push_back(m.sphereCount());
-    m.geometryBody.push_back(geometry.body);
-    Vector3 mean = Vector3::Zero();
-    for (const CoverSphere& c : cover) {
-      const Vector3 p = geometry.placement.actPoint(c.centre);
-      m.x.push_back(p.x());
-      m.y.push_back(p.y());
-      m.z.push_back(p.z());
-      m.outer.push_back(c.outer);
-      m.inner.push_back(c.inner);
-      m.overshoot = std::max(m.overshoot, c.overshoot);
-      mean += p / static_cast<double>(cover.size());
-    }
-    double radius = 0.0;
-    for (int i = m.geometryBegin[g]; i < m.sphereCount(); ++i)
-      radius = std::max(radius, (Vector3(m.x[i], m.y[i], m.z[i]) - mean).norm() + m.outer[i]);
-    m.boundX.push_back(mean.x());
-    m.boundY.push_back(mean.y());
-    m.boundZ.push_back(mean.z());
-    m.boundRadius.push_back(radius);
-  }
-  m.geometryBegin.push_back(m.sphereCount());
-  // Groups: the bodies with geometry, each with the ball about its geometries' mean centre.
+  // Groups: the bodies with geometry; a group's spheres are contiguous, by geometry.
   std::vector<int> groupOf(geometries);
   for (int g = 0; g < geometries; ++g) {
-    const auto it = std::find(m.groupBody.begin(), m.groupBody.end(), m.geometryBody[g]);
+    const int body = collision.geometries[g].body;
+    const auto it = std::find(m.groupBody.begin(), m.groupBody.end(), body);
     groupOf[g] = static_cast<int>(it - m.groupBody.begin());
-    if (it == m.groupBody.end()) m.groupBody.push_back(m.geometryBody[g]);
+    if (it == m.groupBody.end()) m.groupBody.push_back(body);
   }
+  m.geometryBegin.resize(geometries);
+  m.geometryEnd.resize(geometries);
+  m.boundX.resize(geometries);
+  m.boundY.resize(geometries);
+  m.boundZ.resize(geometries);
+  m.boundRadius.resize(geometries);
   for (int k = 0; k < m.groupCount(); ++k) {
     m.groupBegin.push_back(static_cast<int>(m.groupGeometry.size()));
-    Vector3 mean = Vector3::Zero();
-    for (int g = 0; g < geometries; ++g)
-      if (groupOf[g] == k) {
-        m.groupGeometry.push_back(g);
-        mean += Vector3(m.boundX[g], m.boundY[g], m.boundZ[g]);
+    m.groupSphereBegin.push_back(m.sphereCount());
+    for (int g = 0; g < geometries; ++g) {
+      if (groupOf[g] != k) continue;
+      m.groupGeometry.push_back(g);
+      const LinkGeometry& geometry = collision.geometries[g];
+      const std::vector<CoverSphere> cover = coverShape(geometry.shape, maxOvershoot);
+      if (cover.empty()) m.usable = false;
+      m.geometryBegin[g] = m.sphereCount();
+      Vector3 mean = Vector3::Zero();
+      for (const CoverSphere& c : cover) {
+        const Vector3 p = geometry.placement.actPoint(c.centre);
+        m.x.push_back(p.x());
+        m.y.push_back(p.y());
+        m.z.push_back(p.z());
+        m.outer.push_back(c.outer);
+        m.inner.push_back(c.inner);
+        m.overshoot = std::max(m.overshoot, c.overshoot);
+        mean += p / static_cast<double>(cover.size());
       }
-    mean /= static_cast<double>(m.groupGeometry.size() - m.groupBegin[k]);
+      m.geometryEnd[g] = m.sphereCount();
+      double radius = 0.0;
+      for (int i = m.geometryBegin[g]; i < m.geometryEnd[g]; ++i)
+        radius = std::max(radius, (Vector3(m.x[i], m.y[i], m.z[i]) - mean).norm() + m.outer[i]);
+      m.boundX[g] = mean.x();
+      m.boundY[g] = mean.y();
+      m.boundZ[g] = mean.z();
+      m.boundRadius[g] = radius;
+    }
+  }
+  m.groupBegin.push_back(static_cast<int>(m.groupGeometry.size()));
+  m.groupSphereBegin.push_back(m.sphereCount());
+  for (int k = 0; k < m.groupCount(); ++k) {
+    Vector3 mean = Vector3::Zero();
+    for (int j = m.groupBegin[k]; j < m.groupBegin[k + 1]; ++j) {
+      const int g = m.groupGeometry[j];
+      mean += Vector3(m.boundX[g], m.boundY[g], m.boundZ[g]);
+    }
+    mean /= static_cast<double>(m.groupBegin[k + 1] - m.groupBegin[k]);
     double radius = 0.0;
-    for (int j = m.groupBegin[k]; j < static_cast<int>(m.groupGeometry.size()); ++j) {
+    for (int j = m.groupBegin[k]; j < m.groupBegin[k + 1]; ++j) {
       const int g = m.groupGeometry[j];
       radius = std::max(radius, (Vector3(m.boundX[g], m.boundY[g], m.boundZ[g]) - mean).norm() +
                                     m.boundRadius[g]);
@@ -286,15 +287,12 @@ SphereModel makeSphereModel(const CollisionModel& collision, double maxOvershoot
     m.groupZ.push_back(mean.z());
     m.groupRadius.push_back(radius);
   }
-  m.groupBegin.push_back(static_cast<int>(m.groupGeometry.size()));
   for (int o = 0; o < static_cast<int>(collision.obstacles.size()); ++o) {
     const Shape& shape = collision.obstacles[o].shape;
-    std::vector<char> pairs(geometries), groups(m.groupCount(), 0);
-    for (int g = 0; g < geometries; ++g) {
-      pairs[g] = collision.invariantPair(g, o) ? 0 : 1;
-      groups[groupOf[g]] |= pairs[g];
-    }
-    m.obstaclePair.push_back(std::move(pairs));
+    // Invariance (CollisionModel::invariantPair) depends on a geometry's body and its joints
+    // only: it holds for all of a group's geometries or for none.
+    std::vector<char> groups(m.groupCount(), 0);
+    for (int g = 0; g < geometries; ++g) groups[groupOf[g]] |= !collision.invariantPair(g, o);
     m.obstacleGroup.push_back(std::move(groups));
     m.obstacleHalfExtents.push_back(halfExtents(shape));
     switch (shape.type) {
@@ -374,6 +372,13 @@ SphereVerdict checkSpheres(const SphereModel& model, SphereCheckData& data, cons
     data.groupZ[k] = c.z();
     data.placed[k] = 0;
   }
+  // The robot's world box: around every group ball, grown by the margin.
+  Vector3 lo = Vector3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (int k = 0; k < groups; ++k) {
+    const Vector3 c(data.groupX[k], data.groupY[k], data.groupZ[k]);
+    lo = lo.cwiseMin(c - Vector3::Constant(model.groupRadius[k] + margin));
+    hi = hi.cwiseMax(c + Vector3::Constant(model.groupRadius[k] + margin));
+  }
   int unknown = 0;
   const double *gx = data.groupX.data(), *gy = data.groupY.data(), *gz = data.groupZ.data();
   const double* radius = model.groupRadius.data();
@@ -381,6 +386,9 @@ SphereVerdict checkSpheres(const SphereModel& model, SphereCheckData& data, cons
   for (int o = 0; o < static_cast<int>(model.obstacleType.size()); ++o) {
     const double ax = data.boxCentre[o].x(), ay = data.boxCentre[o].y(), az = data.boxCentre[o].z();
     const double hx = data.boxHalf[o].x(), hy = data.boxHalf[o].y(), hz = data.boxHalf[o].z();
+    if (ax + hx < lo.x() || ax - hx > hi.x() || ay + hy < lo.y() || ay - hy > hi.y() ||
+        az + hz < lo.z() || az - hz > hi.z())
+      continue;  // the obstacle's box misses the robot's
     const char* active = model.obstacleGroup[o].data();
     // Each group's ball against the obstacle's world box: apart when the distance from its
     // centre to the box is at least its radius + the margin.
@@ -431,13 +439,13 @@ SphereVerdict checkSpheres(const SphereModel& model, SphereCheckData& data, cons
       const double reach = model.boundRadius[g] + model.boundRadius[h] + margin;
       if (bx * bx + by * by + bz * bz >= reach * reach) continue;
       int hit = 0, near = 0;
-      for (int i = model.geometryBegin[g]; i < model.geometryBegin[g + 1]; ++i) {
+      for (int i = model.geometryBegin[g]; i < model.geometryEnd[g]; ++i) {
         const double xi = data.x[i], yi = data.y[i], zi = data.z[i];
         const double Ri = model.outer[i] + margin, ri = model.inner[i] + margin;
         const double *x = data.x.data(), *y = data.y.data(), *z = data.z.data();
         const double *outer = model.outer.data(), *inner = model.inner.data();
 #pragma omp simd reduction(| : hit, near)
-        for (int l = model.geometryBegin[h]; l < model.geometryBegin[h + 1]; ++l) {
+        for (int l = model.geometryBegin[h]; l < model.geometryEnd[h]; ++l) {
           const double dx = x[l] - xi, dy = y[l] - yi, dz = z[l] - zi;
           const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
           hit |= static_cast<int>(dist < ri + inner[l]);

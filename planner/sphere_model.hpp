@@ -23,9 +23,11 @@
 //   |c_i − c_j| ≥ R_i + R_j + m) over every pair the exact check queries: then G is;
 //   unknown otherwise (the exact check decides).
 // So the verdicts are the exact model's own, not an approximation: "free" and "collision" are
-// certificates, and only the band of width ≤ δ around the surfaces goes to the exact check. Each
-// geometry has a bounding ball of its outer balls, tested first against each obstacle and each
-// self-pair partner; the first certified collision ends the check.
+// certificates, and only the band of width ≤ δ around the surfaces goes to the exact check. The
+// spheres of one body form a group with a bounding ball, tested first against each obstacle's
+// world axis-aligned box (and, for self pairs, against the other group's ball, then geometry
+// ball against geometry ball); a group's centres are placed only when a test needs them, and
+// the first certified collision ends the check.
 //
 // Obstacles: box, sphere, cylinder, capsule and half-space by their closed-form point distance;
 // cones, meshes and occupancy maps only through their bounding ball (far ⇒ free, else unknown:
@@ -66,21 +68,20 @@ struct CoverSphere {
 std::vector<CoverSphere> coverShape(const Shape& shape, double maxOvershoot);
 
 /// The compiled model, const after makeSphereModel. Spheres are grouped by link geometry
-/// (geometry g owns [geometryBegin[g], geometryBegin[g + 1])), geometries by body (group k owns
-/// groupGeometry[groupBegin[k] … groupBegin[k + 1])); centres in the body frame.
+/// (geometry g owns [geometryBegin[g], geometryEnd[g])), geometries by body (group k owns
+/// groupGeometry[groupBegin[k] … groupBegin[k + 1]) and the spheres [groupSphereBegin[k],
+/// groupSphereBegin[k + 1])); centres in the body frame.
 struct SphereModel {
-  bool usable = false;             ///< every link geometry has a cover: checks can be decided
-  double overshoot = 0.0;          ///< largest overshoot bound over all spheres [m]
-  std::vector<int> geometryBegin;  ///< size geometries + 1
-  std::vector<int> geometryBody;   ///< per geometry
-  std::vector<double> x, y, z, outer, inner;   ///< per sphere, body frame [m]
-  std::vector<double> boundX, boundY, boundZ;  ///< per geometry: centre of its bounding ball
-  std::vector<double> boundRadius;             ///< containing every outer ball of it [m]
-  std::vector<int> groupBody, groupBegin, groupGeometry;  ///< the bodies with geometry
+  bool usable = false;     ///< every link geometry has a cover: checks can be decided
+  double overshoot = 0.0;  ///< largest overshoot bound over all spheres [m]
+  std::vector<int> geometryBegin, geometryEnd;  ///< per geometry
+  std::vector<double> x, y, z, outer, inner;    ///< per sphere, body frame [m]
+  std::vector<double> boundX, boundY, boundZ;   ///< per geometry: centre of its bounding ball
+  std::vector<double> boundRadius;              ///< containing every outer ball of it [m]
+  std::vector<int> groupBody, groupBegin, groupGeometry, groupSphereBegin;  ///< the bodies
   std::vector<double> groupX, groupY, groupZ;    ///< per group: centre of its bounding ball
   std::vector<double> groupRadius;               ///< containing its geometries' balls [m]
-  std::vector<std::vector<char>> obstaclePair;   ///< [obstacle][geometry]: 0 if invariant
-  std::vector<std::vector<char>> obstacleGroup;  ///< [obstacle][group]: some pair not invariant
+  std::vector<std::vector<char>> obstacleGroup;  ///< [obstacle][group]: pairs not invariant
   /// Self pairs (CollisionModel::selfPairs) sorted by their groups: group pair p is
   /// (selfGroups[p].first, .second) with geometry pairs [selfBegin[p], selfBegin[p + 1]).
   std::vector<std::pair<int, int>> selfPairs, selfGroups;

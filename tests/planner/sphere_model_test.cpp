@@ -132,7 +132,7 @@ TEST(SphereModel, PlacedCoverHoldsTheLinksAtRandomConfigurations) {
         const Vector3 p =
             X.actPoint(toSurface(geometry.shape, reach * Vector3(u(rng), u(rng), u(rng))).pointOnB);
         double gap = std::numeric_limits<double>::infinity();
-        for (int i = model.geometryBegin[g]; i < model.geometryBegin[g + 1]; ++i)
+        for (int i = model.geometryBegin[g]; i < model.geometryEnd[g]; ++i)
           gap = std::min(
               gap,
               (p - robot.oMi[geometry.body].actPoint({model.x[i], model.y[i], model.z[i]})).norm() -
