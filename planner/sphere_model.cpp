@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "collision/collision_check.hpp"
 #include "collision/distance.hpp"
@@ -151,9 +152,12 @@ void placeGroup(const SphereModel& m, SphereCheckData& d, const Data& robot, int
 template <ShapeType T>
 int checkObstacle(const SphereModel& m, SphereCheckData& d, const Data& robot, int o, int k,
                   double margin) {
-  if (!d.placed[k]) placeGroup(m, d, robot, k);
   const SE3& X = d.oMo[o];
   const Vector3& s = m.obstacleSize[o];
+  double px, py, pz;  // the group's ball against the obstacle itself, then its spheres
+  localPoint(X, d.groupX[k], d.groupY[k], d.groupZ[k], px, py, pz);
+  if (pointDistance<T>(s, px, py, pz) >= m.groupRadius[k] + margin) return 0;
+  if (!d.placed[k]) placeGroup(m, d, robot, k);
   int hit = 0, near = 0;
   const double *x = d.x.data(), *y = d.y.data(), *z = d.z.data();
   const double *outer = m.outer.data(), *inner = m.inner.data();
@@ -166,6 +170,60 @@ int checkObstacle(const SphereModel& m, SphereCheckData& d, const Data& robot, i
     near |= static_cast<int>(dist < outer[i] + margin);
   }
   return (hit & m.obstacleExact[o]) ? 2 : near;
+}
+
+/// Group k against obstacle o, by the obstacle's type (checkObstacle's verdict).
+int obstacleVerdict(const SphereModel& m, SphereCheckData& d, const Data& robot, int o, int k,
+                    double margin) {
+  switch (m.obstacleType[o]) {
+    case ShapeType::Box:
+      return checkObstacle<ShapeType::Box>(m, d, robot, o, k, margin);
+    case ShapeType::Cylinder:
+      return checkObstacle<ShapeType::Cylinder>(m, d, robot, o, k, margin);
+    case ShapeType::Capsule:
+      return checkObstacle<ShapeType::Capsule>(m, d, robot, o, k, margin);
+    case ShapeType::HalfSpace:
+      return checkObstacle<ShapeType::HalfSpace>(m, d, robot, o, k, margin);
+    default:
+      return checkObstacle<ShapeType::Sphere>(m, d, robot, o, k, margin);
+  }
+}
+
+/// The self pairs of group pair p: balls about centres i, j are |c_i − c_j| − r_i − r_j apart
+/// (2 a certified collision, 1 some pair of balls in the unknown band, 0 free).
+int selfVerdict(const SphereModel& m, SphereCheckData& d, const Data& robot, int p, double margin) {
+  const auto [ka, kb] = m.selfGroups[p];
+  const double gx = d.groupX[ka] - d.groupX[kb], gy = d.groupY[ka] - d.groupY[kb],
+               gz = d.groupZ[ka] - d.groupZ[kb];
+  const double groupReach = m.groupRadius[ka] + m.groupRadius[kb] + margin;
+  if (gx * gx + gy * gy + gz * gz >= groupReach * groupReach) return 0;
+  if (!d.placed[ka]) placeGroup(m, d, robot, ka);
+  if (!d.placed[kb]) placeGroup(m, d, robot, kb);
+  int unknown = 0;
+  for (int j = m.selfBegin[p]; j < m.selfBegin[p + 1]; ++j) {
+    const auto [g, h] = m.selfPairs[j];
+    const double bx = d.boundX[g] - d.boundX[h], by = d.boundY[g] - d.boundY[h],
+                 bz = d.boundZ[g] - d.boundZ[h];
+    const double reach = m.boundRadius[g] + m.boundRadius[h] + margin;
+    if (bx * bx + by * by + bz * bz >= reach * reach) continue;
+    int hit = 0, near = 0;
+    for (int i = m.geometryBegin[g]; i < m.geometryEnd[g]; ++i) {
+      const double xi = d.x[i], yi = d.y[i], zi = d.z[i];
+      const double Ri = m.outer[i] + margin, ri = m.inner[i] + margin;
+      const double *x = d.x.data(), *y = d.y.data(), *z = d.z.data();
+      const double *outer = m.outer.data(), *inner = m.inner.data();
+#pragma omp simd reduction(| : hit, near)
+      for (int l = m.geometryBegin[h]; l < m.geometryEnd[h]; ++l) {
+        const double dx = x[l] - xi, dy = y[l] - yi, dz = z[l] - zi;
+        const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+        hit |= static_cast<int>(dist < ri + inner[l]);
+        near |= static_cast<int>(dist < Ri + outer[l]);
+      }
+    }
+    if (hit) return 2;
+    unknown |= near;
+  }
+  return unknown;
 }
 
 /// Half-extents of a box about the shape frame's origin that contains the shape (infinite for a
@@ -222,13 +280,18 @@ SphereModel makeSphereModel(const CollisionModel& collision, double maxOvershoot
   SphereModel m;
   m.usable = true;
   const int geometries = static_cast<int>(collision.geometries.size());
-  // Groups: the bodies with geometry; a group's spheres are contiguous, by geometry.
+  // Groups: the URDF links with geometry (several may share a body: the hand and fingers of a
+  // fixed gripper), small enough for their balls to cull; a group's spheres are contiguous.
   std::vector<int> groupOf(geometries);
+  std::vector<std::string> groupLink;
   for (int g = 0; g < geometries; ++g) {
-    const int body = collision.geometries[g].body;
-    const auto it = std::find(m.groupBody.begin(), m.groupBody.end(), body);
-    groupOf[g] = static_cast<int>(it - m.groupBody.begin());
-    if (it == m.groupBody.end()) m.groupBody.push_back(body);
+    const LinkGeometry& geometry = collision.geometries[g];
+    const auto it = std::find(groupLink.begin(), groupLink.end(), geometry.link);
+    groupOf[g] = static_cast<int>(it - groupLink.begin());
+    if (it == groupLink.end()) {
+      groupLink.push_back(geometry.link);
+      m.groupBody.push_back(geometry.body);
+    }
   }
   m.geometryBegin.resize(geometries);
   m.geometryEnd.resize(geometries);
@@ -379,6 +442,12 @@ SphereVerdict checkSpheres(const SphereModel& model, SphereCheckData& data, cons
     lo = lo.cwiseMin(c - Vector3::Constant(model.groupRadius[k] + margin));
     hi = hi.cwiseMax(c + Vector3::Constant(model.groupRadius[k] + margin));
   }
+  // The pairs that collided last first: consecutive states of a motion tend to collide there.
+  if (data.lastObstacle >= 0 &&
+      obstacleVerdict(model, data, robotData, data.lastObstacle, data.lastGroup, margin) == 2)
+    return SphereVerdict::Collision;
+  if (data.lastSelf >= 0 && selfVerdict(model, data, robotData, data.lastSelf, margin) == 2)
+    return SphereVerdict::Collision;
   int unknown = 0;
   const double *gx = data.groupX.data(), *gy = data.groupY.data(), *gz = data.groupZ.data();
   const double* radius = model.groupRadius.data();
@@ -402,59 +471,22 @@ SphereVerdict checkSpheres(const SphereModel& model, SphereCheckData& data, cons
     }
     for (int k = 0; k < groups; ++k) {
       if (!active[k] || gap[k] >= 0.0) continue;
-      int verdict = 0;
-      switch (model.obstacleType[o]) {
-        case ShapeType::Box:
-          verdict = checkObstacle<ShapeType::Box>(model, data, robotData, o, k, margin);
-          break;
-        case ShapeType::Cylinder:
-          verdict = checkObstacle<ShapeType::Cylinder>(model, data, robotData, o, k, margin);
-          break;
-        case ShapeType::Capsule:
-          verdict = checkObstacle<ShapeType::Capsule>(model, data, robotData, o, k, margin);
-          break;
-        case ShapeType::HalfSpace:
-          verdict = checkObstacle<ShapeType::HalfSpace>(model, data, robotData, o, k, margin);
-          break;
-        default:
-          verdict = checkObstacle<ShapeType::Sphere>(model, data, robotData, o, k, margin);
+      const int verdict = obstacleVerdict(model, data, robotData, o, k, margin);
+      if (verdict == 2) {
+        data.lastObstacle = o;
+        data.lastGroup = k;
+        return SphereVerdict::Collision;
       }
-      if (verdict == 2) return SphereVerdict::Collision;
       unknown |= verdict;
     }
   }
-  // Self pairs: balls about centres i, j are |c_i − c_j| − r_i − r_j apart.
-  for (std::size_t p = 0; p < model.selfGroups.size(); ++p) {
-    const auto [ka, kb] = model.selfGroups[p];
-    const double gx = data.groupX[ka] - data.groupX[kb], gy = data.groupY[ka] - data.groupY[kb],
-                 gz = data.groupZ[ka] - data.groupZ[kb];
-    const double groupReach = model.groupRadius[ka] + model.groupRadius[kb] + margin;
-    if (gx * gx + gy * gy + gz * gz >= groupReach * groupReach) continue;
-    if (!data.placed[ka]) placeGroup(model, data, robotData, ka);
-    if (!data.placed[kb]) placeGroup(model, data, robotData, kb);
-    for (int j = model.selfBegin[p]; j < model.selfBegin[p + 1]; ++j) {
-      const auto [g, h] = model.selfPairs[j];
-      const double bx = data.boundX[g] - data.boundX[h], by = data.boundY[g] - data.boundY[h],
-                   bz = data.boundZ[g] - data.boundZ[h];
-      const double reach = model.boundRadius[g] + model.boundRadius[h] + margin;
-      if (bx * bx + by * by + bz * bz >= reach * reach) continue;
-      int hit = 0, near = 0;
-      for (int i = model.geometryBegin[g]; i < model.geometryEnd[g]; ++i) {
-        const double xi = data.x[i], yi = data.y[i], zi = data.z[i];
-        const double Ri = model.outer[i] + margin, ri = model.inner[i] + margin;
-        const double *x = data.x.data(), *y = data.y.data(), *z = data.z.data();
-        const double *outer = model.outer.data(), *inner = model.inner.data();
-#pragma omp simd reduction(| : hit, near)
-        for (int l = model.geometryBegin[h]; l < model.geometryEnd[h]; ++l) {
-          const double dx = x[l] - xi, dy = y[l] - yi, dz = z[l] - zi;
-          const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
-          hit |= static_cast<int>(dist < ri + inner[l]);
-          near |= static_cast<int>(dist < Ri + outer[l]);
-        }
-      }
-      if (hit) return SphereVerdict::Collision;
-      unknown |= near;
+  for (int p = 0; p < static_cast<int>(model.selfGroups.size()); ++p) {
+    const int verdict = selfVerdict(model, data, robotData, p, margin);
+    if (verdict == 2) {
+      data.lastSelf = p;
+      return SphereVerdict::Collision;
     }
+    unknown |= verdict;
   }
   return unknown ? SphereVerdict::Unknown : SphereVerdict::Free;
 }

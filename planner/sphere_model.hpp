@@ -24,7 +24,7 @@
 //   unknown otherwise (the exact check decides).
 // So the verdicts are the exact model's own, not an approximation: "free" and "collision" are
 // certificates, and only the band of width ≤ δ around the surfaces goes to the exact check. The
-// spheres of one body form a group with a bounding ball, tested first against each obstacle's
+// spheres of one URDF link form a group with a bounding ball, tested first against each obstacle's
 // world axis-aligned box (and, for self pairs, against the other group's ball, then geometry
 // ball against geometry ball); a group's centres are placed only when a test needs them, and
 // the first certified collision ends the check.
@@ -68,7 +68,7 @@ struct CoverSphere {
 std::vector<CoverSphere> coverShape(const Shape& shape, double maxOvershoot);
 
 /// The compiled model, const after makeSphereModel. Spheres are grouped by link geometry
-/// (geometry g owns [geometryBegin[g], geometryEnd[g])), geometries by body (group k owns
+/// (geometry g owns [geometryBegin[g], geometryEnd[g])), geometries by URDF link (group k owns
 /// groupGeometry[groupBegin[k] … groupBegin[k + 1]) and the spheres [groupSphereBegin[k],
 /// groupSphereBegin[k + 1])); centres in the body frame.
 struct SphereModel {
@@ -78,7 +78,7 @@ struct SphereModel {
   std::vector<double> x, y, z, outer, inner;    ///< per sphere, body frame [m]
   std::vector<double> boundX, boundY, boundZ;   ///< per geometry: centre of its bounding ball
   std::vector<double> boundRadius;              ///< containing every outer ball of it [m]
-  std::vector<int> groupBody, groupBegin, groupGeometry, groupSphereBegin;  ///< the bodies
+  std::vector<int> groupBody, groupBegin, groupGeometry, groupSphereBegin;  ///< the links
   std::vector<double> groupX, groupY, groupZ;    ///< per group: centre of its bounding ball
   std::vector<double> groupRadius;               ///< containing its geometries' balls [m]
   std::vector<std::vector<char>> obstacleGroup;  ///< [obstacle][group]: pairs not invariant
@@ -115,6 +115,8 @@ struct SphereCheckData {
   std::vector<SE3> oMo;          ///< X_world,obstacle at `time`
   std::vector<Vector3> boxCentre, boxHalf;  ///< world axis-aligned box of each obstacle [m]
   double time = 0.0;
+  int lastObstacle = -1, lastGroup = -1;  ///< the obstacle pair of the last certified collision
+  int lastSelf = -1;                      ///< the self group pair of the last one
 };
 
 /// Places the obstacles at `time` [s] (obstaclePoseAt). Allocates nothing.
