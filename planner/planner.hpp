@@ -3,18 +3,21 @@
 //
 // A state q is valid when every joint is within its limits (1e-9 rad tolerance, inclusive) and no
 // link geometry comes closer than the clearance to an obstacle (placed at the planning time) or to
-// the other geometry of a self pair (collision/collision_check.hpp). During the search a motion
-// between two valid states is valid when the states on the straight joint-space segment, spaced
-// at most `resolution` apart in ‖Δq‖₂, are valid (OMPL's discrete motion validator;
-// MotionBenchMaker/VAMP check at 1/32 rad).
+// the other geometry of a self pair (collision/collision_check.hpp), as decided by the planner's
+// sphere cover where it certifies the answer and by that exact check elsewhere
+// (planner/sphere_model.hpp). During the search a motion between two valid states is valid when
+// the states on the straight joint-space segment, spaced at most `resolution` apart in ‖Δq‖₂, are
+// valid, checked in bisection order (MotionBenchMaker/VAMP check at 1/32 rad).
 //
-// Verification: a found path is checked again, segment by segment, at two levels. With ρ_k a bound
+// Verification: a found path is checked again, segment by segment, by bisection. With ρ_k a bound
 // on the distance of any robot point from joint k's axis (the chain length from the joint to the
-// point), a joint step Δq moves every robot point by at most D = Σ_k ρ_k |Δq_k|. Each state at
-// the planning resolution is tested for clearance + D, D the bound of one such step: when it
-// passes, the half steps on either side are clear (a point moves ≤ D/2, a pair's distance changes
-// by ≤ D). Steps next to a state that does not pass are sampled at `verifyResolution` and tested
-// for the clearance. A path that fails is planned again at half the resolution (the same seed),
+// point), a joint step Δq moves every robot point by at most D = Σ_k ρ_k |Δq_k|. A piece of a
+// segment (first those of the planning resolution) is certified when its middle state keeps
+// clearance + D, D the bound over the piece (a point moves ≤ D/2 from where it is at the middle,
+// a pair's distance changes by ≤ D); a piece that does not pass is halved, down to pieces of
+// `verifyResolution` whose ends are tested for the clearance. Then the exact check alone tests
+// every state of the path at the planning resolution (a path it rejects is planned again with it
+// alone). A path that fails is planned again at half the resolution (the same seed),
 // until one passes or the resolution reaches verifyResolution; so a returned path can violate the
 // clearance only between two states verifyResolution apart near an obstacle, by at most
 // ‖ρ‖₂ · verifyResolution / 2 (≤ 3.3 mm for the Panda at 1/320 rad), and is certified elsewhere.
