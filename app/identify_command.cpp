@@ -114,7 +114,7 @@ IdentifyReport identifyRobot(const IdentifyOptions& options) {
   r.subspace = identifiableSubspace(normal, identification.rankTolerance);
   const VectorX theta0 = modelParameters(prior, r.layout);
   const VectorX ols = solveLeastSquares(normal, r.subspace, theta0);
-  r.projection = projectConsistent(normal, r.layout, ols, theta0, identification);
+  r.projection = projectConsistent(normal, r.subspace, r.layout, ols, theta0, identification);
   r.ols = judge(r, samples, ols, options);
   r.projected = judge(r, samples, r.projection.theta, options);
   return r;

@@ -180,19 +180,27 @@ BodyConsistency checkConsistency(const Inertia& Y) {
   return c;
 }
 
-ProjectionResult projectConsistent(const NormalEquations& normal, const RegressorLayout& layout,
-                                   const VectorX& ols, const VectorX& prior,
-                                   const IdentificationOptions& options) {
+ProjectionResult projectConsistent(const NormalEquations& normal,
+                                   const IdentifiableSubspace& subspace,
+                                   const RegressorLayout& layout, const VectorX& ols,
+                                   const VectorX& prior, const IdentificationOptions& options) {
   const int p = layout.columns;
   const int joints = p - 10 * layout.bodies;
   MatrixX H = normal.normalMatrix();
   const double unit = H.trace() / p;  // F in units of H's mean diagonal
   H /= unit;
-  const VectorX w = H.diagonal().cwiseMax(1.0) * options.priorWeight;
-  // F(θ) = ½ θᵀ Q θ − ℓᵀ θ: ½ (θ − θ_ols)ᵀ H (θ − θ_ols) + ½ Σ w_j (θ_j − θ_0,j)² + const.
-  MatrixX Q = H;
-  Q.diagonal() += w;
-  const VectorX linear = H * ols + w.cwiseProduct(prior);
+  // The prior's pull P = μ D⁻¹ (E − V_r V_rᵀ) D⁻¹ acts on the unidentifiable directions only
+  // (scaled coordinates x = D⁻¹ θ; D⁻¹ = 1 on columns no sample excites), so that θ_ols, whose
+  // unidentifiable part is the prior's, stays the unconstrained minimum.
+  VectorX scaleInverse = VectorX::Ones(p);
+  for (int j = 0; j < p; ++j) {
+    if (subspace.scale[j] > 0.0) scaleInverse[j] = 1.0 / (subspace.scale[j] * std::sqrt(unit));
+  }
+  MatrixX pull = -subspace.basis * subspace.basis.transpose();
+  pull.diagonal().array() += 1.0;
+  pull = options.priorWeight * scaleInverse.asDiagonal() * pull * scaleInverse.asDiagonal();
+  // F(θ) = ½ (θ − θ_ols)ᵀ H (θ − θ_ols) + ½ (θ − θ_0)ᵀ P (θ − θ_0), Hessian Q = H + P.
+  const MatrixX Q = H + pull;
   const MatrixX T = consistencyMap(layout);
   const double delta = options.margin;
 
@@ -245,17 +253,17 @@ ProjectionResult projectConsistent(const NormalEquations& normal, const Regresso
 
   // Barrier method (Boyd & Vandenberghe §11.3): minimise F + t φ by Newton with backtracking for
   // t = 1, 10⁻¹, … until the duality gap bound m t (m = 4 per body + 1 per joint entry) is below
-  // the tolerance.
+  // the tolerance. F's gradient H (θ − θ_ols) + P (θ − θ_0) and its change along a step,
+  // F(θ + s d) − F(θ) = s ∇Fᵀd + ½ s² dᵀQd, are formed from differences: F itself would lose to
+  // round-off the decrements of the last centrings, which fix the weakly excited parameters.
   ProjectionResult result;
   const double m = 4.0 * layout.bodies + joints;
-  auto objective = [&](const VectorX& x, double t) {
-    return 0.5 * x.dot(Q * x) - linear.dot(x) + t * barrier(x, false);
-  };
   result.converged = true;
   for (double t = 1.0; m * t > options.tolerance; t *= 0.1) {
     for (int newton = 0;; ++newton, ++result.iterations) {
-      barrier(theta, true);
-      const VectorX grad = Q * theta - linear + t * (T.transpose() * gradZ);
+      const double phi = barrier(theta, true);
+      const VectorX gradF = H * (theta - ols) + pull * (theta - prior);
+      const VectorX grad = gradF + t * (T.transpose() * gradZ);
       const MatrixX hess = Q + t * (T.transpose() * hessZ * T);
       // Jacobi-equilibrated Cholesky: the Hessian's diagonal spans many decades.
       const VectorX d = hess.diagonal().cwiseSqrt().cwiseInverse();
@@ -268,9 +276,12 @@ ProjectionResult projectConsistent(const NormalEquations& normal, const Regresso
         result.converged = false;
         break;
       }
-      const double f0 = objective(theta, t);
+      const double slope = gradF.dot(step), curvature = step.dot(Q * step);
+      auto change = [&](double s) {
+        return s * slope + 0.5 * s * s * curvature + t * (barrier(theta + s * step, false) - phi);
+      };
       double s = 1.0;
-      while (s > 1e-20 && !(objective(theta + s * step, t) <= f0 - 0.25 * s * decrement)) s *= 0.5;
+      while (s > 1e-20 && !(change(s) <= -0.25 * s * decrement)) s *= 0.5;
       theta += s * step;
     }
   }

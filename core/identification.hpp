@@ -15,8 +15,9 @@
 //    I_c ≻ 0 and strict triangle inequalities exists; the virtual parameters of (81-88) are a
 //    Cholesky factor of I_c and give the same set without the triangle inequalities), friction and
 //    armature > 0 as (89). The projection minimises the torque-fit increase
-//    ½ (θ − θ_ols)ᵀ H (θ − θ_ols) + ½ μ Σ_j max(H_jj, h̄) (θ_j − θ_0,j)², h̄ the mean of H's
-//    diagonal (μ small: it only fixes the directions the data does not see), subject to J_i −
+//    ½ (θ − θ_ols)ᵀ H (θ − θ_ols) + ½ μ ‖(E − V_r V_rᵀ) D⁻¹ (θ − θ_0)‖², H in units of its mean
+//    diagonal (the pull acts only on the directions the data does not see, so it never biases the
+//    identified ones), subject to J_i −
 //    margin·E ≻ 0 and the joint entries > 0, by the barrier method (Boyd & Vandenberghe, Convex
 //    Optimization, §11.3): Newton steps on F + t φ, φ = −Σ log det(J_i − margin E) − Σ log x_j, for
 //    t = 1, 0.1, … until the duality-gap bound m t (m = 4 per body + 1 per joint entry) is below
@@ -82,9 +83,9 @@ Eigen::Matrix4d pseudoInertia(const Inertia& Y);
 
 struct IdentificationOptions {
   double rankTolerance = 1e-10;  ///< on the eigenvalues of the scaled normal matrix
-  double priorWeight = 1e-6;     ///< μ: pull of the prior on what the data does not fix
+  double priorWeight = 1e-8;     ///< μ: pull of the prior on what the data does not fix
   double margin = 1e-6;      ///< λ_min(J_i) ≥ margin [kg, kg·m, kg·m²]: strictly consistent
-  double tolerance = 1e-10;  ///< duality-gap bound of the projection, units of H's mean diagonal
+  double tolerance = 1e-14;  ///< duality-gap bound of the projection, units of H's mean diagonal
 };
 
 /// Both stages' parameters and what the projection did.
@@ -99,10 +100,12 @@ struct ProjectionResult {
 /// θ_ols of stage 1.
 VectorX solveLeastSquares(const NormalEquations& normal, const IdentifiableSubspace& subspace,
                           const VectorX& prior);
-/// Stage 2: θ_ols projected onto the consistent set of `layout`.
-ProjectionResult projectConsistent(const NormalEquations& normal, const RegressorLayout& layout,
-                                   const VectorX& ols, const VectorX& prior,
-                                   const IdentificationOptions& options);
+/// Stage 2: θ_ols projected onto the consistent set of `layout`; the prior pulls only on what
+/// `subspace` (of `normal`) leaves unidentifiable.
+ProjectionResult projectConsistent(const NormalEquations& normal,
+                                   const IdentifiableSubspace& subspace,
+                                   const RegressorLayout& layout, const VectorX& ols,
+                                   const VectorX& prior, const IdentificationOptions& options);
 
 /// True when b has a's tree: the same joints (names, types, parents, axes and placements within
 /// 1e-9) — as an identified model of a has, whatever its inertias.

@@ -41,7 +41,7 @@ void identify(const Problem& p, benchmark::State& state, bool stack, bool solve)
     }
     const IdentifiableSubspace s = identifiableSubspace(normal, options.rankTolerance);
     const VectorX ols = solveLeastSquares(normal, s, prior);
-    const ProjectionResult r = projectConsistent(normal, p.layout, ols, prior, options);
+    const ProjectionResult r = projectConsistent(normal, s, p.layout, ols, prior, options);
     benchmark::DoNotOptimize(r.theta.data());
   }
 }

@@ -28,7 +28,7 @@ Fit identifyFrom(const Model& priorModel, const RegressorLayout& layout,
   fit.subspace = identifiableSubspace(normal, options.rankTolerance);
   fit.prior = modelParameters(priorModel, layout);
   fit.ols = solveLeastSquares(normal, fit.subspace, fit.prior);
-  fit.projected = projectConsistent(normal, layout, fit.ols, fit.prior, options);
+  fit.projected = projectConsistent(normal, fit.subspace, layout, fit.ols, fit.prior, options);
   return fit;
 }
 
@@ -138,6 +138,33 @@ TEST(Identification, LeastSquaresReproduceNoiseFreeTorquesAndTheInertiaMatrix) {
     const VectorX q = test::randomConfiguration(c.truth, rng);
     EXPECT_LT((crba(ols, dOls, q) - crba(c.truth, dTruth, q)).cwiseAbs().maxCoeff(), 1e-9);
   }
+}
+
+// Noise-free data, a prior 30 % off: the OLS parameters reproduce the truth's torques, but the
+// prior's unidentifiable part makes some bodies inconsistent. The projection must move only what
+// the data does not see. With a pull to the prior of μ = 1e-6 and a duality gap of 1e-10 (units
+// of H's mean diagonal) it moved the weakly excited wrist parameters instead: 0.012 rad/s² of
+// acceleration error, 6 % more tracking error in `compare --model` (Panda, 60 s, prior 30 % off).
+TEST(Identification, ProjectionOfNoiseFreeDataKeepsTheTruthsDynamics) {
+  const Case c = simulate(test::loadRobot("panda.urdf"), {}, 0.0);
+  const VectorX truth = modelParameters(c.truth, c.layout);
+  ASSERT_FALSE(everyBodyConsistent(c, c.fit.ols));
+  EXPECT_TRUE(c.fit.projected.converged);
+  EXPECT_TRUE(everyBodyConsistent(c, c.fit.projected.theta));
+  Data data(c.truth);
+  MatrixX Y(c.truth.nv, c.layout.columns);
+  std::mt19937 rng(6);
+  std::normal_distribution<double> normal;
+  double worst = 0.0;  // max |M⁻¹ Y (θ − θ_true)| [rad/s²]
+  for (int n = 0; n < 100; ++n) {
+    const VectorX q = test::randomConfiguration(c.truth, rng);
+    const VectorX v = VectorX::NullaryExpr(c.truth.nv, [&] { return normal(rng); });
+    const VectorX a = VectorX::NullaryExpr(c.truth.nv, [&] { return normal(rng); });
+    computeRegressor(c.truth, data, c.layout, q, v, a, Y);
+    const VectorX error = Y * (c.fit.projected.theta - truth);
+    worst = std::max(worst, crba(c.truth, data, q).llt().solve(error).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-3);  // 1.2e-4 on 2026-12-21 (the margin 1e-6 on panda_link2's 8.6e-7)
 }
 
 // nakanishi Appendix B: OLS on noisy data gives a model whose M(q) is not positive definite
