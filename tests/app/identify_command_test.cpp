@@ -186,11 +186,11 @@ class IdentifyCompare : public ::testing::Test {
     delete baseline_;
     delete truth_;
   }
-  static IdentifyReport identified(double noise) {
+  static IdentifyReport identified(double noise, double seconds = 10, double rate = 100) {
     IdentifyOptions o;
     o.robot = kPanda;
-    o.excite = 10;
-    o.rate = 100;
+    o.excite = seconds;
+    o.rate = rate;
     o.noise = noise;
     o.priorError = 0.3;
     return identifyRobot(o);
@@ -199,6 +199,16 @@ class IdentifyCompare : public ::testing::Test {
     CompareOptions o = options_;
     o.controlModel = modelWithParameters(r.model, r.layout, theta);
     return runComparison(*truth_, o);
+  }
+  // Laws 3-8 on every task within 10 % of the true model's RMS position error.
+  static void expectTracksLikeTheTrueModel(const CompareReport& r) {
+    for (std::size_t t = 0; t < r.tasks.size(); ++t) {
+      for (std::size_t c = 2; c < 8; ++c) {
+        EXPECT_LT(std::abs(r.rmsPosition[t][c] - baseline_->rmsPosition[t][c]),
+                  0.1 * baseline_->rmsPosition[t][c])
+            << r.tasks[t] << " / " << r.controllers[c];
+      }
+    }
   }
   static inline Model* truth_ = nullptr;
   static inline CompareOptions options_;
@@ -229,14 +239,18 @@ TEST_F(IdentifyCompare, OlsModelSaturatesTheLawsWhereTheProjectedModelTracks) {
 
 TEST_F(IdentifyCompare, ProjectedModelOfNoiseFreeDataTracksLikeTheTrueModel) {
   const IdentifyReport r = identified(0.0);
-  const CompareReport projected = compareWith(r, r.projected.theta);
-  for (std::size_t t = 0; t < projected.tasks.size(); ++t) {
-    for (std::size_t c = 2; c < 8; ++c) {
-      EXPECT_LT(std::abs(projected.rmsPosition[t][c] - baseline_->rmsPosition[t][c]),
-                0.1 * baseline_->rmsPosition[t][c])
-          << projected.tasks[t] << " / " << projected.controllers[c];
-    }
-  }
+  expectTracksLikeTheTrueModel(compareWith(r, r.projected.theta));
+}
+
+TEST_F(IdentifyCompare, ProjectedModelOfSixtySecondsOfLowNoiseTracksLikeTheTrueModel) {
+  // `cosmos identify panda.urdf --excite 60 --noise 0.005 --prior-error 0.3` (seed 0): within
+  // 10 % of the true model for laws 3-8 on every task (worst 7.3 %, law 8 on figure8_fast, on
+  // 2026-12-21; the OLS model of the same data is positive definite and within 6.1 %: at this noise
+  // there is nothing to repair). The error grows as σ / √T (doc/IDENTIFY.md): 60 s at σ = 0.01 N·m
+  // give 14 %, σ = 1 N·m about 50 times the true model's 0.03-0.25 mm.
+  const IdentifyReport r = identified(0.005, 60, 1000);
+  EXPECT_TRUE(r.projected.consistent);
+  expectTracksLikeTheTrueModel(compareWith(r, r.projected.theta));
 }
 
 }  // namespace
