@@ -143,8 +143,8 @@ TEST(Identification, LeastSquaresReproduceNoiseFreeTorquesAndTheInertiaMatrix) {
 // Noise-free data, a prior 30 % off: the OLS parameters reproduce the truth's torques, but the
 // prior's unidentifiable part makes some bodies inconsistent. The projection must move only what
 // the data does not see. With a pull to the prior of μ = 1e-6 and a duality gap of 1e-10 (units
-// of H's mean diagonal) it moved the weakly excited wrist parameters instead: 0.012 rad/s² of
-// acceleration error, 6 % more tracking error in `compare --model` (Panda, 60 s, prior 30 % off).
+// of H's mean diagonal) it moved the weakly excited wrist parameters instead: ≈ 0.01 rad/s² of
+// acceleration error, 5.7 % more tracking error in `compare --model` (Panda, 60 s, prior 30 % off).
 TEST(Identification, ProjectionOfNoiseFreeDataKeepsTheTruthsDynamics) {
   const Case c = simulate(test::loadRobot("panda.urdf"), {}, 0.0);
   const VectorX truth = modelParameters(c.truth, c.layout);
