@@ -271,7 +271,9 @@ ProjectionResult projectConsistent(const NormalEquations& normal,
           -(d.asDiagonal() *
             (d.asDiagonal() * hess * d.asDiagonal()).llt().solve(d.cwiseProduct(grad)));
       const double decrement = -grad.dot(step);  // λ², the Newton decrement squared
-      if (decrement <= 1e-3 * options.tolerance) break;
+      // Each centring to a thousandth of its gap bound: the barrier's round-off, t |φ| 1e-16, stays
+      // below it, and the last one ends within 1e-3 of the tolerance.
+      if (decrement <= 1e-3 * m * t) break;
       if (newton == 100) {
         result.converged = false;
         break;

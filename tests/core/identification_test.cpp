@@ -167,6 +167,22 @@ TEST(Identification, ProjectionOfNoiseFreeDataKeepsTheTruthsDynamics) {
   EXPECT_LT(worst, 1e-3);  // 1.2e-4 on 2026-12-21 (the margin 1e-6 on panda_link2's 8.6e-7)
 }
 
+// The barrier method converges (every centring within its 100 Newton steps) on both arms, six
+// excitation seeds and three noise levels. With the centrings held to 1e-3 of the final tolerance
+// instead of their own gap bound, the PUMA with seeds 3 (σ = 0.5, 1) and 5 (σ = 0) did not: the
+// barrier's round-off at t = 1 hid the last decrements.
+TEST(Identification, ProjectionConvergesOnBothArmsEverySeedAndNoise) {
+  for (const char* robot : {"panda.urdf", "puma560.urdf"}) {
+    for (unsigned seed = 1; seed <= 6; ++seed) {
+      for (const double sigma : {0.0, 0.5, 1.0}) {
+        const Case c = simulate(test::loadRobot(robot), {}, sigma, seed);
+        EXPECT_TRUE(c.fit.projected.converged) << robot << " seed " << seed << " σ " << sigma;
+        EXPECT_TRUE(everyBodyConsistent(c, c.fit.projected.theta));
+      }
+    }
+  }
+}
+
 // nakanishi Appendix B: OLS on noisy data gives a model whose M(q) is not positive definite
 // somewhere; the projection makes every body consistent and M(q) positive definite at all 10⁴
 // configurations, for a small loss of fit.
