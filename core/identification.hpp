@@ -17,12 +17,12 @@
 //    armature > 0 as (89). The projection minimises the torque-fit increase
 //    ½ (θ − θ_ols)ᵀ H (θ − θ_ols) + ½ μ ‖(E − V_r V_rᵀ) D⁻¹ (θ − θ_0)‖², H in units of its mean
 //    diagonal (the pull acts only on the directions the data does not see, so it never biases the
-//    identified ones), subject to J_i −
-//    margin·E ≻ 0 and the joint entries > 0, by the barrier method (Boyd & Vandenberghe, Convex
-//    Optimization, §11.3): Newton steps on F + t φ, φ = −Σ log det(J_i − margin E) − Σ log x_j, for
-//    t = 1, 0.1, … until the duality-gap bound m t (m = 4 per body + 1 per joint entry) is below
-//    `tolerance`, F measured in units of H's mean diagonal. Every iterate is strictly feasible, so
-//    the result is consistent whatever the tolerance.
+//    identified ones), subject to J_i − margin·E ≻ 0 and the joint entries > 0, by the barrier
+//    method (Boyd & Vandenberghe, Convex Optimization, §11.3): Newton steps on F + t φ,
+//    φ = −Σ log det(J_i − margin E) − Σ log x_j, for t = 1, 0.1, … until the duality-gap bound
+//    m t (m = 4 per body + 1 per joint entry) is below `tolerance`, F measured in units of H's
+//    mean diagonal. Every iterate is strictly feasible, so the result is consistent whatever the
+//    tolerance.
 #pragma once
 
 #include <random>
