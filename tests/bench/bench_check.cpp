@@ -9,7 +9,7 @@
 #include <map>
 #include <random>
 
-#include "app/benchmark_command.hpp"
+#include "app/commands/benchmark_command.hpp"
 #include "collision/collision_check.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"

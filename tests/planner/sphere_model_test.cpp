@@ -10,7 +10,7 @@
 #include <random>
 
 #include "allocation_counter.hpp"
-#include "app/benchmark_command.hpp"
+#include "app/commands/benchmark_command.hpp"
 #include "collision/collision_check.hpp"
 #include "collision/distance.hpp"
 #include "core/kinematics.hpp"
