@@ -73,6 +73,23 @@ std::vector<VectorX> ikSolutions(const Model& model, int frame, const SE3& targe
   return solutions;
 }
 
+std::vector<VectorX> validIkSolutions(JointSpacePlanner& planner, const Model& model, int frame,
+                                      const SE3& target, const VectorX& qInit,
+                                      const IkOptions& options, double time, int rounds) {
+  std::vector<VectorX> first;
+  IkOptions o = options;
+  for (int round = 0; round < rounds; ++round) {
+    o.seed = options.seed + static_cast<std::uint32_t>(round) * 7919u;  // another seed stream
+    std::vector<VectorX> solutions = ikSolutions(model, frame, target, qInit, o);
+    std::vector<VectorX> valid;
+    for (const VectorX& q : solutions)
+      if (planner.checkState(q, time).valid) valid.push_back(q);
+    if (!valid.empty()) return valid;
+    if (round == 0) first = std::move(solutions);
+  }
+  return first;
+}
+
 IkReach ikReach(const Model& model, int frame, const SE3& target, const VectorX& qInit,
                 const IkOptions& options) {
   Data data(model);
@@ -97,7 +114,8 @@ IkReach ikReach(const Model& model, int frame, const SE3& target, const VectorX&
 
 PlanResult planToPose(JointSpacePlanner& planner, const Model& model, const VectorX& start,
                       int frame, const SE3& target, const IkOptions& options, double time) {
-  const std::vector<VectorX> goals = ikSolutions(model, frame, target, start, options);
+  const std::vector<VectorX> goals =
+      validIkSolutions(planner, model, frame, target, start, options, time);
   if (goals.empty()) {
     PlanResult result;
     result.status = "no IK solution";

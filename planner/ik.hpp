@@ -43,6 +43,15 @@ bool solveIk(const Model& model, Data& data, int frame, const SE3& target, Vecto
 std::vector<VectorX> ikSolutions(const Model& model, int frame, const SE3& target,
                                  const VectorX& qInit, const IkOptions& options = {});
 
+/// ikSolutions without those `planner` finds invalid at `time` (outside the joint limits, or in
+/// collision at the planner's clearance), seeds drawn in rounds of options.attempts until one is
+/// valid or `rounds` rounds are spent: a goal among clutter whose nearest solutions put the elbow
+/// through a post. When none is valid, the first round's solutions, so that planning says why.
+/// Allocates.
+std::vector<VectorX> validIkSolutions(JointSpacePlanner& planner, const Model& model, int frame,
+                                      const SE3& target, const VectorX& qInit,
+                                      const IkOptions& options, double time, int rounds = 4);
+
 /// How close DLS from the seeds of ikSolutions brings the frame to a pose: the first converged
 /// attempt, or else the attempt that ended nearest in position.
 struct IkReach {

@@ -42,7 +42,7 @@ struct Episode::State {
   void addRangesAt(const VectorX& c, double t);
   void findGoalConfigurations(const VectorX& q0);
   void targetChanged(double t, const Vector3& handPosition);
-  std::vector<VectorX> jointGoals() const;
+  std::vector<VectorX> jointGoals(double t) const;
   bool straightRouteBlocked(double t);
   void plan(double t, bool afterStall, const Vector3& handPosition);
   void startGoal(double t, const Vector3& handPosition);

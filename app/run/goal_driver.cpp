@@ -131,9 +131,10 @@ void Episode::State::addRangesAt(const VectorX& c, double t) {
 }
 
 // The configurations of the task-space goals for their goal-consistent ranges, each the IK
-// solution (planner/ik.hpp) nearest the configuration of the goal before: the field's
-// equilibrium near a surface is then the goal itself (a goal 9 cm above a table with ρ0 = 12 cm
-// was held 4 cm off). Before the loop, since IK allocates.
+// solution (planner/ik.hpp) nearest the configuration of the goal before, free of collision when
+// the world plans (a solution through a post would compress that post's barrier to nothing): the
+// field's equilibrium near a surface is then the goal itself (a goal 9 cm above a table with ρ0 =
+// 12 cm was held 4 cm off). Before the loop, since IK allocates.
 void Episode::State::findGoalConfigurations(const VectorX& q0) {
   VectorX previous = q0;
   for (const GoalSpec& g : goals) {
@@ -146,7 +147,15 @@ void Episode::State::findGoalConfigurations(const VectorX& q0) {
     ik.orientation = controller->config().task == TaskType::Pose && g.orientation.has_value();
     const SE3 pose(g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
                    g.position);
-    const std::vector<VectorX> solutions = ikSolutions(model, frame, pose, previous, ik);
+    std::vector<VectorX> solutions;
+    if (planCollision) {
+      PlannerOptions o = plannerSpec.options;
+      o.clearance = 0.0;
+      JointSpacePlanner planner(model, *planCollision, o);
+      solutions = validIkSolutions(planner, model, frame, pose, previous, ik, 0.0);
+    } else {
+      solutions = ikSolutions(model, frame, pose, previous, ik);
+    }
     if (solutions.empty()) continue;
     goalConfigurations.back() = solutions.front();
     previous = solutions.front();
@@ -197,9 +206,11 @@ void Episode::State::targetChanged(double t, const Vector3& handPosition) {
   }
 }
 
-// The joint-space goals of the current goal: itself, or the IK solutions of its pose nearest
-// first (planner/ik.hpp; position only for a position task or a goal without orientation).
-std::vector<VectorX> Episode::State::jointGoals() const {
+// The joint-space goals of the current goal: itself, or the IK solutions of its pose free of
+// collision at time t, nearest first (planner/ik.hpp validIkSolutions; position only for a
+// position task or a goal without orientation). Clearance 0 here: the planner's own clearance
+// is tried first and then given up, as plan() does.
+std::vector<VectorX> Episode::State::jointGoals(double t) const {
   const GoalSpec& g = currentGoal();
   if (g.joints.size() > 0) return {g.joints};
   IkOptions ik;
@@ -207,12 +218,15 @@ std::vector<VectorX> Episode::State::jointGoals() const {
   ik.seed = plannerSeed;
   const SE3 pose(g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
                  g.position);
-  return ikSolutions(model, frame, pose, q, ik);
+  PlannerOptions o = plannerSpec.options;
+  o.clearance = 0.0;
+  JointSpacePlanner planner(model, *planCollision, o);
+  return validIkSolutions(planner, model, frame, pose, q, ik, t);
 }
 
 // auto mode: is the straight joint-space segment to the (nearest) joint goal blocked?
 bool Episode::State::straightRouteBlocked(double t) {
-  const std::vector<VectorX> targets = jointGoals();
+  const std::vector<VectorX> targets = jointGoals(t);
   if (targets.empty()) return false;  // no IK solution: nothing to check, the field goes
   PlannerOptions o = plannerSpec.options;
   o.clearance = 0.0;
@@ -229,7 +243,7 @@ void Episode::State::plan(double t, bool afterStall, const Vector3& handPosition
   record.time = t;
   record.goal = activeGoal;
   record.afterStall = afterStall;
-  const std::vector<VectorX> targets = jointGoals();
+  const std::vector<VectorX> targets = jointGoals(t);
   PlanResult result;
   if (targets.empty()) {
     result.status = "no IK solution for the goal pose";

@@ -475,6 +475,43 @@ TEST(Ik, ReachesThePoseOfAKnownConfiguration) {
     EXPECT_LE((solutions[k - 1] - test::ready()).norm(), (solutions[k] - test::ready()).norm());
 }
 
+TEST(Ik, ValidSolutionsSkipThoseThroughAnObstacle) {
+  // A position goal whose nearest solution puts the elbow where a ball is: the valid solutions
+  // keep the ball clear.
+  const Model& model = test::panda().model;
+  const int frame = model.frameIndex("panda_grasptarget");
+  Data data(model);
+  VectorX target(7);
+  target << 0.4, -0.2, 0.3, -2.0, 0.2, 1.9, 0.5;
+  forwardKinematics(model, data, target);
+  const SE3 X = framePlacement(model, data, frame);
+  IkOptions ik;
+  ik.orientation = false;
+  const std::vector<VectorX> all = ikSolutions(model, frame, X, test::ready(), ik);
+  ASSERT_GE(all.size(), 2u);
+  forwardKinematics(model, data, all.front());
+  CollisionModel world = test::panda().robot;
+  const int elbow = model.frameIndex("panda_link4");
+  world.addObstacle("ball", Shape::sphere(0.06),
+                    SE3{Matrix3::Identity(), framePlacement(model, data, elbow).p});
+  PlannerOptions options;
+  options.clearance = 0.0;
+  JointSpacePlanner planner(model, world, options);
+  ASSERT_FALSE(planner.checkState(all.front()).valid);
+  const std::vector<VectorX> valid =
+      validIkSolutions(planner, model, frame, X, test::ready(), ik, 0.0);
+  ASSERT_FALSE(valid.empty());
+  for (const VectorX& q : valid) EXPECT_TRUE(planner.checkState(q).valid);
+  // A ball on the hand's goal itself: no solution is valid, and the first round's are returned
+  // for the planner to say why.
+  world.addObstacle("on the goal", Shape::sphere(0.05), SE3{Matrix3::Identity(), X.p});
+  JointSpacePlanner blocked(model, world, options);
+  const std::vector<VectorX> none =
+      validIkSolutions(blocked, model, frame, X, test::ready(), ik, 0.0);
+  ASSERT_EQ(none.size(), all.size());
+  for (const VectorX& q : none) EXPECT_FALSE(blocked.checkState(q).valid);
+}
+
 TEST(Ik, PlanToPoseEndsAtThePose) {
   const Model& model = test::panda().model;
   const CollisionModel world = test::wallWorld();
