@@ -1,6 +1,7 @@
 // The servo-rate functions touch no heap: every allocation is counted while a flag is set.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <functional>
 #include <vector>
 
@@ -186,6 +187,22 @@ TEST(NoAllocationControllers, ConstrainedUnderactuatedLaws) {
               0)
         << name;
   }
+}
+
+// The zero counts above mean something only if the counter sees every kind of heap allocation, in
+// this build too (glibc's functions replaced; under AddressSanitizer, the sanitizer's hook).
+TEST(AllocationCounter, SeesEveryKindOfHeapAllocation) {
+  static void* volatile sink = nullptr;  // an allocation nothing keeps may be optimised away
+  EXPECT_EQ(allocationsDuring([] {}), 0);
+  EXPECT_EQ(allocationsDuring([] { sink = std::malloc(24); }), 1);
+  std::free(sink);
+  EXPECT_EQ(allocationsDuring([] { sink = std::aligned_alloc(64, 128); }), 1);
+  std::free(sink);
+  EXPECT_EQ(allocationsDuring([] { sink = new double[3]; }), 1);
+  delete[] static_cast<double*>(sink);
+  VectorX v;
+  const volatile int n = 7;
+  EXPECT_EQ(allocationsDuring([&] { v.resize(n); }), 1);
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, NoAllocation,
