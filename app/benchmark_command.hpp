@@ -31,7 +31,7 @@ struct MbmBenchmarkOptions {
   std::string robot;   ///< URDF of the Panda with its hand (fingers fixed at MBM's 0.065 m)
   std::string family;  ///< only this family; empty: every family of index.json
   int limit = 0;       ///< the first N problems of each family; 0: all
-  int jobs = 1;        ///< worker threads (plans stay the same only with 1, see planner.hpp)
+  int jobs = 1;        ///< worker threads (plans do not depend on them, see planner.hpp)
   PlannerOptions planner;
   double recheckResolution = 1.0 / 320.0;  ///< [rad] dense re-check of every path; 0: none
   bool closedLoop = true;                  ///< also run every valid problem in closed loop

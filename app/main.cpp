@@ -252,7 +252,7 @@ int main(int argc, char** argv) {
   mbm->add_option("--family", mbmOptions.family, "Only this family");
   mbm->add_option("--limit", mbmOptions.limit, "First N problems of each family (0: all)")
       ->check(CLI::NonNegativeNumber);
-  mbm->add_option("--jobs", mbmOptions.jobs, "Worker threads (1: reproducible plans)")
+  mbm->add_option("--jobs", mbmOptions.jobs, "Worker threads (plans do not depend on them)")
       ->check(CLI::PositiveNumber);
   mbm->add_option("--report", mbmReport, "Write the results as JSON");
   mbm->add_option("--robot", mbmOptions.robot, "Panda with hand URDF (default: bundled)");

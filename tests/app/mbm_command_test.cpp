@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "app/benchmark_command.hpp"
 #include "app/episode.hpp"
@@ -147,6 +148,47 @@ TEST(MbmCommand, FolderWithoutOptionalFilesRunsExportsAndReplaysItsFailures) {
   EXPECT_NE(index.find("href=\"mini_0002.html\""), std::string::npos);
   EXPECT_NE(index.find("cosmos run " + w2), std::string::npos);
   EXPECT_EQ(index.find("mini/0001"), std::string::npos);
+}
+
+// The report's JSON without what measures the machine: plan wall and CPU times, per problem and
+// their statistics.
+std::string withoutTimes(nlohmann::json report) {
+  auto strip = [](nlohmann::json& j) {
+    for (const char* key : {"plan_time", "plan_cpu_time", "plan_time_median", "plan_time_p95",
+                            "plan_cpu_time_median"}) {
+      j.erase(key);
+    }
+  };
+  strip(report["all"]);
+  for (auto& [family, stats] : report["families"].items()) strip(stats);
+  for (nlohmann::json& problem : report["problems"]) strip(problem);
+  return report.dump(1);
+}
+
+// Each problem is planned from the options' seed alone (planner.hpp), wherever and whenever it
+// runs: the same report, byte for byte but for the times, run to run and for 1 or 2 jobs.
+TEST(MbmCommand, ReportDoesNotDependOnTheRunOrTheNumberOfJobs) {
+  test::TempDir tmp;
+  tmp.write("in/mini.json", miniFamily());
+  MbmBenchmarkOptions options;
+  options.dir = tmp.file("in");
+  options.robot = kRobot;
+  options.duration = 3.0;
+  std::vector<MbmBenchmarkOptions> sets{options};
+  if (std::filesystem::exists(kMbm + "/index.json")) {
+    options.dir = kMbm;
+    options.family = "bookshelf_small";
+    options.limit = 6;
+    options.closedLoop = false;
+    sets.push_back(options);
+  }
+  for (MbmBenchmarkOptions& set : sets) {
+    set.jobs = 1;
+    const std::string first = withoutTimes(mbmReportJson(runMbmBenchmark(set), set));
+    EXPECT_EQ(withoutTimes(mbmReportJson(runMbmBenchmark(set), set)), first) << set.dir;
+    set.jobs = 2;
+    EXPECT_EQ(withoutTimes(mbmReportJson(runMbmBenchmark(set), set)), first) << set.dir;
+  }
 }
 
 TEST(MbmCommand, FolderErrors) {
