@@ -339,5 +339,35 @@ TEST(ReplayBrowser, RendersWithoutErrorsMovesWithTimeAndShowsTheMinimumClearance
   EXPECT_GT(test::changedFraction(shots[0].image, shots[1].image, r), 0.01);
 }
 
+// Names and texts are data: a page whose names hold markup shows them as text and runs none of
+// it (each payload would mark the page if the browser ever parsed it as HTML).
+TEST(ReplayBrowser, NamesHoldingMarkupShowAsTextAndRunNoScript) {
+  if (test::chromiumPath().empty()) GTEST_SKIP() << "Chromium was not found when CMake ran";
+  const std::string img = "<img src=x onerror=\"document.documentElement.dataset.pwned=1\">";
+  const std::string script = "<script>document.documentElement.dataset.pwned=2</script>";
+  ReplayScene s = spikeScene();
+  s.title = "title " + script + img;
+  s.bodies[0].name = "body " + img;
+  s.bodies[0].parts[0].name = "part " + img;
+  s.obstacles[0].name = "wall " + script;
+  s.plots[0].series[0].name = "series " + img;
+  s.events.push_back({0.5, ReplayEventKind::Other, "event " + script + img, "kind " + img});
+  const fs::path dir = freshDir("markup");
+  const fs::path page = dir / "markup.html";
+  writeReplayHtml(s, page.string());
+  std::string dom = test::shootPage(dir, page, 0.7).dom;
+  // The scene JSON holds the payloads verbatim (as script data, never parsed as HTML): left out.
+  const std::size_t data = dom.find("id=\"replay-data\"");
+  ASSERT_NE(data, std::string::npos);
+  dom.erase(data, dom.find("</script>", data) - data);
+  EXPECT_EQ(dom.find("pwned=\""), std::string::npos) << dom.substr(0, 4000);
+  EXPECT_EQ(dom.find("<img"), std::string::npos);
+  // --dump-dom serializes text with < and > as entities.
+  EXPECT_NE(dom.find("series &lt;img src=x onerror="), std::string::npos);
+  EXPECT_NE(dom.find("event &lt;script&gt;document.documentElement.dataset.pwned=2"),
+            std::string::npos);
+  EXPECT_NE(dom.find("kind &lt;img"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace cosmos
