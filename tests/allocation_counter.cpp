@@ -18,7 +18,17 @@ void count() {
 }
 }  // namespace
 
+// GCC says -fsanitize=address by __SANITIZE_ADDRESS__, clang 14 only through __has_feature (with
+// clang the replacements below took malloc from AddressSanitizer, which then aborted at start-up).
 #if defined(__SANITIZE_ADDRESS__)
+#define COSMOS_ADDRESS_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define COSMOS_ADDRESS_SANITIZER 1
+#endif
+#endif
+
+#if defined(COSMOS_ADDRESS_SANITIZER)
 // Under AddressSanitizer the C allocation functions are the sanitizer's own: count through its
 // allocation hook instead of replacing them.
 // (GCC ships no sanitizer headers: the hook's declaration from the sanitizer interface.)
