@@ -21,27 +21,39 @@ std::vector<NamedModel> bundledRobots() {
 }
 
 namespace {
+// Every draw is a statement of its own: the order of a call's arguments is unspecified, and clang
+// and GCC made different models of one seed. The draws keep the order GCC gave them (last argument
+// first), so the models are those the tests were written with.
 double uniform(std::mt19937& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);
 }
+Vector3 uniform3(std::mt19937& rng, double lo, double hi) {
+  const double z = uniform(rng, lo, hi), y = uniform(rng, lo, hi), x = uniform(rng, lo, hi);
+  return {x, y, z};
+}
+Eigen::Vector4d normal4(std::mt19937& rng) {
+  std::normal_distribution<double> n;
+  const double d = n(rng), c = n(rng), b = n(rng), a = n(rng);
+  return {a, b, c, d};
+}
 Vector3 randomUnit(std::mt19937& rng) {
   std::normal_distribution<double> n;
-  Vector3 a(n(rng), n(rng), n(rng));
-  return a.normalized();
+  const double z = n(rng), y = n(rng), x = n(rng);
+  return Vector3(x, y, z).normalized();
 }
 Matrix3 randomRotation(std::mt19937& rng) {
-  std::normal_distribution<double> n;
-  return Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
+  const Eigen::Vector4d wxyz = normal4(rng);
+  return Eigen::Quaterniond(wxyz[0], wxyz[1], wxyz[2], wxyz[3]).normalized().toRotationMatrix();
 }
 // A solid box of random size and mass, rotated and offset: always a physical rigid body.
 Inertia randomInertia(std::mt19937& rng) {
   const double m = uniform(rng, 0.2, 5.0);
-  const Vector3 s(uniform(rng, 0.02, 0.4), uniform(rng, 0.02, 0.4), uniform(rng, 0.02, 0.4));
+  const Vector3 s = uniform3(rng, 0.02, 0.4);
   const Vector3 d(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(),
                   s.x() * s.x() + s.y() * s.y());
   const Matrix3 R = randomRotation(rng);
   const Matrix3 Ic = R * (m / 12.0 * d).asDiagonal() * R.transpose();
-  const Vector3 c(uniform(rng, -0.2, 0.2), uniform(rng, -0.2, 0.2), uniform(rng, -0.2, 0.2));
+  const Vector3 c = uniform3(rng, -0.2, 0.2);
   return Inertia::fromMassComInertia(m, c, Ic);
 }
 }  // namespace
@@ -49,15 +61,16 @@ Inertia randomInertia(std::mt19937& rng) {
 namespace {
 // A random revolute (or, one time in four, prismatic) joint and body on `parent`.
 void addRandomBody(Model& model, std::mt19937& rng, int parent) {
-  const SE3 X{randomRotation(rng),
-              Vector3(uniform(rng, -0.5, 0.5), uniform(rng, -0.5, 0.5), uniform(rng, -0.5, 0.5))};
+  const Matrix3 R = randomRotation(rng);
+  const SE3 X{R, uniform3(rng, -0.5, 0.5)};
   const bool prismatic = uniform(rng, 0, 1) < 0.25;
   JointLimits limits;
   limits.lower = prismatic ? -0.5 : -2.5;
   limits.upper = prismatic ? 0.5 : 2.5;
   const std::string n = std::to_string(model.nbodies);
+  const Inertia inertia = randomInertia(rng);
   model.addBody(parent, prismatic ? JointType::Prismatic : JointType::Revolute, randomUnit(rng), X,
-                randomInertia(rng), "link" + n, "joint" + n, limits);
+                inertia, "link" + n, "joint" + n, limits);
 }
 
 void addFrames(Model& model, std::mt19937& rng) {
@@ -112,9 +125,7 @@ VectorX randomConfiguration(const Model& model, std::mt19937& rng) {
   }
   if (model.hasFloatingBase()) {
     const int iq = model.idxQ[1];
-    std::normal_distribution<double> n;
-    Eigen::Vector4d quat(n(rng), n(rng), n(rng), n(rng));
-    q.segment<4>(iq + 3) = quat.normalized();
+    q.segment<4>(iq + 3) = normal4(rng).normalized();
   }
   return q;
 }
