@@ -14,6 +14,28 @@ option(COSMOS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# AddressSanitizer and UndefinedBehaviorSanitizer on everything (a build of CI's), every UB report
+# fatal so that the test showing it fails.
+option(COSMOS_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(COSMOS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -O1 -g1)
+  add_link_options(-fsanitize=address,undefined)
+  # Eigen 3.4 takes its hand-made aligned malloc when GCC defines __SANITIZE_ADDRESS__, but Debian's
+  # libompl was built with plain malloc: a matrix made in libompl and freed by an OMPL destructor
+  # inlined in our code was freed wrongly (ASan: a free or read outside the allocation, in
+  # ~RealVectorRandomLinearProjectionEvaluator). ASan's malloc is 16-byte aligned, like glibc's.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
+# libFuzzer harnesses (tests/fuzz, clang only); the libraries get libFuzzer's coverage hooks.
+option(COSMOS_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang)" OFF)
+if(COSMOS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "COSMOS_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
 
@@ -24,7 +46,7 @@ add_subdirectory(fields)
 add_subdirectory(planner)
 add_subdirectory(app)
 
-if(COSMOS_BUILD_TESTS OR COSMOS_BUILD_BENCHMARKS)
+if(COSMOS_BUILD_TESTS OR COSMOS_BUILD_BENCHMARKS OR COSMOS_FUZZ)
   enable_testing()
   add_subdirectory(tests)
 endif()

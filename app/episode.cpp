@@ -725,8 +725,8 @@ struct Episode::State {
       }
       IkOptions ik;
       ik.orientation = controller->config().task == TaskType::Pose && g.orientation.has_value();
-      const SE3 pose(g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
-                     g.position);
+      const SE3 pose{g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
+                     g.position};
       const std::vector<VectorX> solutions = ikSolutions(model, frame, pose, previous, ik);
       if (solutions.empty()) continue;
       goalConfigurations.back() = solutions.front();
@@ -786,8 +786,8 @@ struct Episode::State {
     IkOptions ik;
     ik.orientation = controller->config().task == TaskType::Pose && g.orientation.has_value();
     ik.seed = plannerSeed;
-    const SE3 pose(g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
-                   g.position);
+    const SE3 pose{g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
+                   g.position};
     return ikSolutions(model, frame, pose, q, ik);
   }
 

@@ -965,8 +965,8 @@ void checkGoalByIk(const Model& model, int frame, const WorldSpec& w, std::size_
   options.orientation = w.controller.task == TaskType::Pose && g.orientation.has_value();
   options.attempts = 32;
   options.maxIterations = 300;
-  const SE3 target(g.orientation ? g.orientation->toRotationMatrix() : Matrix3::Identity(),
-                   g.position);
+  const SE3 target{g.orientation ? g.orientation->toRotationMatrix() : Matrix3::Identity(),
+                   g.position};
   const IkReach r = ikReach(model, frame, target, w.robot.q0, options);
   if (r.converged) return;
   const std::string goal = "goals[" + std::to_string(k) + "]: ";

@@ -146,3 +146,7 @@ if(COSMOS_BUILD_BENCHMARKS)
   target_link_libraries(bench_worlds PRIVATE cosmos_app benchmark::benchmark)
   target_compile_definitions(bench_worlds PRIVATE COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 endif()
+
+if(COSMOS_FUZZ)
+  add_subdirectory(fuzz)
+endif()
