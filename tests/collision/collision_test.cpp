@@ -325,7 +325,7 @@ TEST(PandaCollision, CylinderWithEndSpheresIsFusedIntoACapsule) {
     const SE3 X_WC = data.oMi[capsule.body] * capsule.placement;
     for (const Vector3& p :
          {Vector3(0.5, 0.1, 0.4), Vector3(0.0, 0.4, 0.9), Vector3(-0.3, 0, 0.2)}) {
-      const SE3 X_WO(Matrix3::Identity(), p);
+      const SE3 X_WO{Matrix3::Identity(), p};
       double parts = 1e9;
       for (const LinkGeometry& g : unfused.geometries)
         if (g.link == capsule.link &&

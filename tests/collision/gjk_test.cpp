@@ -61,8 +61,8 @@ Vector3 solidSupport(const Shape& shape, const SE3& X, const Vector3& uWorld) {
 // ---- Closed forms, to rounding --------------------------------------------------------------
 
 TEST(Gjk, SphereBoxIsTheClampedPoint) {
-  const SE3 X_box(Eigen::AngleAxisd(0.3, Vector3(1, 2, 3).normalized()).toRotationMatrix(),
-                  Vector3(0.1, -0.2, 0.3));
+  const SE3 X_box{Eigen::AngleAxisd(0.3, Vector3(1, 2, 3).normalized()).toRotationMatrix(),
+                  Vector3(0.1, -0.2, 0.3)};
   const Shape box = Shape::box(0.1, 0.2, 0.3);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -86,8 +86,8 @@ TEST(Gjk, ParallelCapsulesAndFacingBoxes) {
   EXPECT_NEAR(c.distance, 0.35, 1e-15);
   EXPECT_NEAR(c.normal.x(), -1.0, 1e-15);
   // Boxes face to face, rotated about the common axis by different angles.
-  const SE3 A(Eigen::AngleAxisd(0.2, Vector3::UnitZ()).toRotationMatrix(), Vector3::Zero());
-  const SE3 B(Eigen::AngleAxisd(-0.7, Vector3::UnitZ()).toRotationMatrix(), Vector3(0, 0, 1));
+  const SE3 A{Eigen::AngleAxisd(0.2, Vector3::UnitZ()).toRotationMatrix(), Vector3::Zero()};
+  const SE3 B{Eigen::AngleAxisd(-0.7, Vector3::UnitZ()).toRotationMatrix(), Vector3(0, 0, 1)};
   const ShapeDistance b =
       computeShapeDistance(Shape::box(0.1, 0.1, 0.2), A, Shape::box(0.05, 0.05, 0.3), B);
   EXPECT_NEAR(b.distance, 0.5, 1e-15);
@@ -102,8 +102,8 @@ TEST(Gjk, ShallowPenetrationOfSweptShapesIsExact) {
   EXPECT_NEAR(s.pointOnA.z(), 0.18, 1e-15);  // A's point deepest in B
   EXPECT_NEAR(s.pointOnB.z(), 0.2, 1e-15);
   EXPECT_NEAR(s.normal.z(), 1.0, 1e-15);
-  const SE3 across(Eigen::AngleAxisd(M_PI / 2, Vector3::UnitX()).toRotationMatrix(),
-                   Vector3(0, 0, 0.32));
+  const SE3 across{Eigen::AngleAxisd(M_PI / 2, Vector3::UnitX()).toRotationMatrix(),
+                   Vector3(0, 0, 0.32)};
   const ShapeDistance c = computeShapeDistance(Shape::capsule(0.1, 0.4), at(0, 0, 0),
                                                Shape::capsule(0.05, 0.6), across);
   EXPECT_NEAR(c.distance, -0.03, 1e-15);  // segment ends at z = 0.2, other axis at z = 0.32
@@ -119,8 +119,8 @@ TEST(Gjk, ConvexMeshOfABoxIsTheBox) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int k = 0; k < 100; ++k) {
-    const SE3 X_WA(randomRotation(rng), Vector3::Zero());
-    const SE3 X_WB(randomRotation(rng), Vector3(u(rng), u(rng), u(rng)).normalized() * 0.9);
+    const SE3 X_WA{randomRotation(rng), Vector3::Zero()};
+    const SE3 X_WB{randomRotation(rng), Vector3(u(rng), u(rng), u(rng)).normalized() * 0.9};
     const Shape other = k % 2 ? Shape::capsule(0.05, 0.2) : Shape::box(0.05, 0.1, 0.05);
     const ShapeDistance a = computeShapeDistance(hull, X_WA, other, X_WB);
     const ShapeDistance b = computeShapeDistance(box, X_WA, other, X_WB);
@@ -140,8 +140,8 @@ TEST(Gjk, TouchingPointAndSegmentCoresPenetrateByTheSummedRadii) {
                                                Shape::capsule(0.1, 0.4), at(0, 0, 0));
   EXPECT_DOUBLE_EQ(a.distance, -0.15);
   EXPECT_NEAR(a.normal.z(), 0.0, 1e-15);  // perpendicular to the axis
-  const SE3 across(Eigen::AngleAxisd(M_PI / 2, Vector3::UnitX()).toRotationMatrix(),
-                   Vector3(0, 0, 0.05));
+  const SE3 across{Eigen::AngleAxisd(M_PI / 2, Vector3::UnitX()).toRotationMatrix(),
+                   Vector3(0, 0, 0.05)};
   const ShapeDistance c = computeShapeDistance(Shape::capsule(0.1, 0.4), at(0, 0, 0),
                                                Shape::capsule(0.05, 0.6), across);
   EXPECT_DOUBLE_EQ(c.distance, -0.15);
@@ -169,8 +169,8 @@ TEST(Gjk, RandomPairsSatisfyTheSeparatingPlaneCertificate) {
   for (const Shape& a : shapes) {
     for (const Shape& b : shapes) {
       for (int k = 0; k < 300; ++k) {
-        const SE3 X_WA(randomRotation(rng), Vector3(u(rng), u(rng), u(rng)) * 0.3);
-        const SE3 X_WB(randomRotation(rng), Vector3(u(rng), u(rng), u(rng)) * 0.3);
+        const SE3 X_WA{randomRotation(rng), Vector3(u(rng), u(rng), u(rng)) * 0.3};
+        const SE3 X_WB{randomRotation(rng), Vector3(u(rng), u(rng), u(rng)) * 0.3};
         const ShapeDistance d = computeShapeDistance(a, X_WA, b, X_WB);
         if (d.distance <= 1e-3) continue;  // penetration: EPA's business, not this certificate
         ++checked;

@@ -695,28 +695,37 @@ struct RandomCase {
 std::vector<RandomCase> randomCases(int count, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0), size(0.02, 0.12);
+  // Each draw a statement of its own, in the order GCC evaluated the arguments (last first): the
+  // order of a call's arguments is unspecified, and clang drew other cases from the seed.
+  auto draw3 = [&](auto& d) {
+    const double z = d(rng), y = d(rng), x = d(rng);
+    return Vector3(x, y, z);
+  };
   std::vector<RandomCase> cases;
   for (int k = 0; k < count; ++k) {
     Shape shape;
+    const double a = size(rng);  // the last size argument
     switch (k % 5) {
       case 0:
-        shape = Shape::sphere(size(rng));
+        shape = Shape::sphere(a);
         break;
       case 1:
-        shape = Shape::capsule(size(rng), 2.0 * size(rng));
+        shape = Shape::capsule(size(rng), 2.0 * a);
         break;
-      case 2:
-        shape = Shape::box(size(rng), size(rng), size(rng));
+      case 2: {
+        const double y = size(rng), x = size(rng);
+        shape = Shape::box(x, y, a);
         break;
+      }
       case 3:
-        shape = Shape::cylinder(size(rng), 2.0 * size(rng));
+        shape = Shape::cylinder(size(rng), 2.0 * a);
         break;
       default:
-        shape = Shape::cone(size(rng), 2.0 * size(rng));
+        shape = Shape::cone(size(rng), 2.0 * a);
         break;
     }
-    const Vector3 axis(u(rng), u(rng), u(rng));
-    const Vector3 p(0.6 * u(rng), 0.1 + 0.6 * u(rng), 0.25 + 0.4 * u(rng));
+    const Vector3 axis = draw3(u);
+    const Vector3 p = draw3(u).cwiseProduct(Vector3(0.6, 0.6, 0.4)) + Vector3(0.0, 0.1, 0.25);
     cases.push_back({shape, rotated(axis, 3.0 * u(rng), p)});
   }
   return cases;
