@@ -281,7 +281,7 @@ BatchReport readBatchReport(const std::string& path) {
   json j;
   try {
     j = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw LoadError(path, 0, "", std::string("malformed JSON: ") + e.what(),
                     "a batch killed while writing leaves the previous report intact; this file "
                     "is not one");

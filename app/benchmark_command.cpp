@@ -35,7 +35,7 @@ json readJson(const std::string& path) {
                     "give the MotionBenchMaker folder, e.g. shared/benchmarks/mbm");
   try {
     return json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw LoadError(path, 0, "", std::string("malformed JSON: ") + e.what());
   }
 }

@@ -29,7 +29,7 @@ nlohmann::json readJsonFile(const std::string& path) {
   if (!in) throw cosmos::LoadError(path, 0, "", "cannot open file");
   try {
     return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw cosmos::LoadError(path, 0, "", std::string("malformed JSON: ") + e.what());
   }
 }

@@ -422,7 +422,7 @@ json readRunFile(const std::string& path) {
   json doc;
   try {
     doc = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw LoadError(path, 0, "", std::string("malformed JSON: ") + e.what());
   }
   if (!doc.is_object() || doc.value("format", "") != "cosmos-run") {

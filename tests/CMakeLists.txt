@@ -69,7 +69,7 @@ if(COSMOS_BUILD_TESTS)
                           app/constrained_command_test.cpp
                           app/contact_world_test.cpp app/wrist_singularity_test.cpp
                           app/floating_base_world_test.cpp app/constraint_world_test.cpp
-                          app/kill_test.cpp)
+                          app/kill_test.cpp app/json_input_test.cpp)
   target_link_libraries(test_app PRIVATE cosmos_app GTest::gtest_main)
   target_include_directories(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_app PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
