@@ -29,7 +29,7 @@ TEST(LibraryExample, ReachesAcrossABallWithTheServoStep) {
   TaskReference goal;
   goal.p = start + Vector3(-0.3, 0.4, 0.0);  // a ball 2 cm below the middle of the way:
   world.addObstacle("ball", Shape::sphere(0.06),
-                    SE3(Matrix3::Identity(), 0.5 * (start + goal.p) - Vector3(0, 0, 0.02)));
+                    SE3{Matrix3::Identity(), 0.5 * (start + goal.p) - Vector3(0, 0, 0.02)});
 
   const FieldOptions fields;                           // FIRAS ρ0 = 0.1 m, joint limits
   const ServoModel model(robot, world, fields, 1e-3);  // dt = 1 ms, everything every tick
