@@ -29,7 +29,7 @@ nlohmann::json readJsonFile(const std::string& path) {
   if (!in) throw cosmos::LoadError(path, 0, "", "cannot open file");
   try {
     return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw cosmos::LoadError(path, 0, "", std::string("malformed JSON: ") + e.what());
   }
 }
@@ -252,7 +252,7 @@ int main(int argc, char** argv) {
   mbm->add_option("--family", mbmOptions.family, "Only this family");
   mbm->add_option("--limit", mbmOptions.limit, "First N problems of each family (0: all)")
       ->check(CLI::NonNegativeNumber);
-  mbm->add_option("--jobs", mbmOptions.jobs, "Worker threads (1: reproducible plans)")
+  mbm->add_option("--jobs", mbmOptions.jobs, "Worker threads (plans do not depend on them)")
       ->check(CLI::PositiveNumber);
   mbm->add_option("--report", mbmReport, "Write the results as JSON");
   mbm->add_option("--robot", mbmOptions.robot, "Panda with hand URDF (default: bundled)");

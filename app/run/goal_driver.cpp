@@ -145,8 +145,8 @@ void Episode::State::findGoalConfigurations(const VectorX& q0) {
     }
     IkOptions ik;
     ik.orientation = controller->config().task == TaskType::Pose && g.orientation.has_value();
-    const SE3 pose(g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
-                   g.position);
+    const SE3 pose{g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
+                   g.position};
     std::vector<VectorX> solutions;
     if (planCollision) {
       PlannerOptions o = plannerSpec.options;
@@ -216,8 +216,8 @@ std::vector<VectorX> Episode::State::jointGoals(double t) const {
   IkOptions ik;
   ik.orientation = controller->config().task == TaskType::Pose && g.orientation.has_value();
   ik.seed = plannerSeed;
-  const SE3 pose(g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
-                 g.position);
+  const SE3 pose{g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
+                 g.position};
   PlannerOptions o = plannerSpec.options;
   o.clearance = 0.0;
   JointSpacePlanner planner(model, *planCollision, o);
