@@ -22,12 +22,15 @@ add_library(cosmos_app
   run/tracking.cpp
   output/atomic_file.cpp
   output/replay_scene.cpp
+  output/replay_physics.cpp
   output/run_file.cpp
+  output/run_file_physics.cpp
   commands/batch.cpp
   commands/batch_command.cpp
   commands/benchmark_command.cpp
   commands/compare_command.cpp
   commands/constrained_command.cpp
+  commands/constrained_replay.cpp
   commands/dynamics_command.cpp
   commands/identify_command.cpp
   commands/identify_log.cpp

@@ -72,4 +72,11 @@ std::string formatConstrainedStudy(const ConstrainedStudy& study);
 nlohmann::json constrainedStudyJson(const ConstrainedStudy& study,
                                     const ConstrainedStudyOptions& options);
 
+/// The replay page of each of the five runs, DIR/FA.html … DIR/UAPN.html (constrained_replay.cpp):
+/// the arm, the tip's constraint (drawn as the plane x = x₀) and its force λ, the target, and the
+/// plots task error, λ, kinetic energy and joint 3's torque. DIR is created. Returns the paths.
+std::vector<std::string> writeConstrainedReplays(const Model& model, const ConstrainedStudy& study,
+                                                 const ConstrainedStudyOptions& options,
+                                                 const std::string& dir);
+
 }  // namespace cosmos

@@ -17,6 +17,7 @@
 #include "app/commands/run_command.hpp"
 #include "app/output/atomic_file.hpp"
 #include "app/output/format.hpp"
+#include "app/output/replay.hpp"
 #include "app/world/world.hpp"
 #include "core/error.hpp"
 #include "core/joint_drives.hpp"
@@ -127,10 +128,16 @@ int runBenchmarkMbm(const cosmos::MbmBenchmarkOptions& options, const std::strin
   return 0;
 }
 
-int runConstrained(const cosmos::ConstrainedStudyOptions& options, const std::string& json) {
-  const cosmos::ConstrainedStudy study =
-      cosmos::runConstrainedStudy(cosmos::loadUrdf(options.robot), options);
+int runConstrained(const cosmos::ConstrainedStudyOptions& options, const std::string& json,
+                   const std::string& html) {
+  if (!html.empty()) cosmos::checkReplayPagePath(html + "/FA.html", "--html");
+  const cosmos::Model model = cosmos::loadUrdf(options.robot);
+  const cosmos::ConstrainedStudy study = cosmos::runConstrainedStudy(model, options);
   std::cout << cosmos::formatConstrainedStudy(study);
+  if (!html.empty()) {
+    for (const std::string& page : cosmos::writeConstrainedReplays(model, study, options, html))
+      std::cout << "replay page " << page << "\n";
+  }
   if (!json.empty()) {
     cosmos::writeFileAtomically(
         json, cosmos::jsonText(cosmos::constrainedStudyJson(study, options), 2) + "\n");
@@ -426,6 +433,9 @@ int main(int argc, char** argv) {
       "constrained", "The constrained, underactuated 3-DOF arm study of mistry §IV (5 laws)");
   constrained->add_option("--robot", constrainedOptions.robot, "URDF of the planar 3-DOF arm");
   constrained->add_option("--json", constrainedJson, "Write the results here (JSON)");
+  std::string constrainedHtml;
+  constrained->add_option("--html", constrainedHtml,
+                          "DIR: write the replay page of each law's run, DIR/FA.html … UAPN.html");
 
   try {
     app.parse(argc, argv);
@@ -455,7 +465,7 @@ int main(int argc, char** argv) {
       if (!compareModel.empty()) compareOptions.controlModel = cosmos::loadUrdf(compareModel);
       return runCompare(compareOptions, compareJson, compareArmature);
     }
-    if (*constrained) return runConstrained(constrainedOptions, constrainedJson);
+    if (*constrained) return runConstrained(constrainedOptions, constrainedJson, constrainedHtml);
     if (*mbm) {
       mbmOptions.closedLoop = !planOnly;
       mbmOptions.closedLoopPlanner =

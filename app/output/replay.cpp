@@ -273,6 +273,18 @@ void checkReplayScene(const ReplayScene& scene) {
     for (double c : p)
       if (!std::isfinite(c)) fail("endEffector", "non-finite position");
   checkCount(scene.pairs.size(), n, "pairs");
+  for (const auto& [arrows, element] :
+       {std::pair{&scene.contacts, "contacts"}, {&scene.constraintForces, "constraintForces"}}) {
+    if (!arrows->empty()) checkCount(arrows->size(), n, element);
+    for (const std::vector<ReplayArrow>& tick : *arrows)
+      for (const ReplayArrow& a : tick)
+        for (std::size_t c = 0; c < 3; ++c)
+          if (!std::isfinite(a.point[c]) || !std::isfinite(a.force[c]))
+            fail(element, "non-finite point or force");
+  }
+  for (const ReplayConstraint& c : scene.constraints)
+    for (double x : c.anchor)
+      if (!std::isfinite(x)) fail("constraint '" + c.name + "'", "non-finite anchor");
   for (const ReplayPlot& plot : scene.plots)
     for (const ReplaySeries& s : plot.series)
       checkCount(s.values.size(), n, "plot '" + plot.id + "' series '" + s.name + "'");
@@ -368,6 +380,29 @@ std::string replaySceneJson(const ReplayScene& scene, const ReplayDecimation& de
     }
     pairs.push_back(std::move(tick));
   }
+  // Arrows per displayed frame, 6 numbers each (point, force); none: an empty list.
+  auto arrowsJson = [&view](const std::vector<std::vector<ReplayArrow>>& arrows) {
+    json out = json::array();
+    if (arrows.empty()) return out;
+    for (std::size_t i : view) {
+      json tick = json::array();
+      for (const ReplayArrow& a : arrows[i]) {
+        appendPoint(tick, a.point);
+        for (double c : a.force) tick.push_back(roundSignificant(c, 6));
+      }
+      out.push_back(std::move(tick));
+    }
+    return out;
+  };
+  j["contacts"] = arrowsJson(scene.contacts);
+  j["constraintForces"] = arrowsJson(scene.constraintForces);
+  json constraints = json::array();
+  for (const ReplayConstraint& c : scene.constraints) {
+    json anchor = json::array();
+    appendPoint(anchor, c.anchor);
+    constraints.push_back({{"name", c.name}, {"anchor", std::move(anchor)}, {"held", c.held}});
+  }
+  j["constraints"] = std::move(constraints);
   j["activeGoal"] = std::move(active);
   j["endEffector"] = std::move(hand);
   j["pairs"] = std::move(pairs);

@@ -91,6 +91,21 @@ struct ReplayPair {
   double distance = 0.0;  ///< signed [m]
 };
 
+/// A force at a point, drawn as an arrow from the point along the force.
+struct ReplayArrow {
+  ReplayPoint point{0.0, 0.0, 0.0};  ///< world [m]
+  ReplayPoint force{0.0, 0.0, 0.0};  ///< world [N]
+};
+
+/// A holonomic constraint of the plant (core/constraint.hpp): the world-aligned directions of its
+/// frame's origin held at `anchor`. Drawn as the set the origin may move on: a plane through the
+/// anchor normal to one held direction, a line along the free one of two, a point for three.
+struct ReplayConstraint {
+  std::string name;                   ///< the frame
+  ReplayPoint anchor{0.0, 0.0, 0.0};  ///< world [m]
+  std::array<bool, 3> held{};         ///< x, y, z held
+};
+
 /// The event kinds the page colours; any other kind (a run file's "non_finite", a planner's
 /// "plan_failed", …) is Other and keeps its name.
 enum class ReplayEventKind { GoalReached, Replan, Saturation, Collision, Stall, Other };
@@ -147,6 +162,11 @@ struct ReplayScene {
   std::vector<ReplayPlot> plots;               ///< series values per tick
   std::vector<ReplayEvent> events;
   std::optional<ReplayMinimum> minClearance;  ///< none when no pair came within query range
+  /// Per tick (or empty: none): the plant's contact points and forces on the robot.
+  std::vector<std::vector<ReplayArrow>> contacts;
+  std::vector<ReplayConstraint> constraints;
+  /// Per tick (or empty: none): the constraint forces on the robot at their frames' origins.
+  std::vector<std::vector<ReplayArrow>> constraintForces;
 };
 
 /// How much of a scene the page gets.

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "app/output/format.hpp"
+#include "app/output/replay_physics.hpp"
 #include "app/world/world.hpp"
 #include "collision/collision_model.hpp"
 #include "collision/mesh.hpp"
@@ -517,6 +518,7 @@ ReplayScene replaySceneOfRun(const json& run, const std::string& file) {
       scene.plots[kFieldEnergyPlot].series[0].values.push_back(force);
     }
 
+    addRunPhysics(scene, run, model, element);
     element = "events";
     for (const json& e : run.at("events")) scene.events.push_back(runEvent(e));
     element = "summary.min_clearance";

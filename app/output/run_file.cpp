@@ -413,6 +413,7 @@ json runDocument(const Episode& episode, const EpisodeResult& r) {
     }
     doc["sensors"] = sensors;
   }
+  addPhysicsKeys(doc, episode, r);
   return doc;
 }
 

@@ -27,6 +27,11 @@ std::string formatSummary(const EpisodeResult& result);
 /// The run file of an episode that has run (`result` from episode.run()).
 nlohmann::json runDocument(const Episode& episode, const EpisodeResult& result);
 
+/// Adds to a run document the keys of the plant's contact and constraints (run_file_physics.cpp):
+/// `constraints` (the world's, as the plant holds them) and the samples' `contacts` and
+/// `constraint_force`; nothing for a world without solid obstacles or constraints.
+void addPhysicsKeys(nlohmann::json& document, const Episode& episode, const EpisodeResult& result);
+
 /// Reads a run file; throws LoadError naming the file when it is not one.
 nlohmann::json readRunFile(const std::string& path);
 

@@ -87,6 +87,7 @@ bool Episode::State::step() {
     return false;
   }
   ++steps;
+  if (stepOutputsPending) recordStepOutputs();
   const std::span<const ContactPoint> touching(contacts.data(),
                                                static_cast<std::size_t>(contactCount));
   for (std::size_t k = 0; k < sensors.size(); ++k) sensors[k].update(touching, sensorOrigins[k]);

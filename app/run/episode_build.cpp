@@ -30,6 +30,7 @@ namespace {
 
 constexpr std::size_t kEventCapacity = 4096;
 constexpr std::size_t kPairsPerSample = 8;
+constexpr std::size_t kContactsPerSample = 4;  // a hand on a surface: a few points at a time
 // A run file holds at most 10^7 samples (several GB in memory); the first 2^16 are reserved.
 constexpr double kMaxRecordedSamples = 1e7;
 constexpr std::size_t kReservedSamples = std::size_t{1} << 16;
@@ -435,6 +436,15 @@ Episode::State::State(const WorldSpec& w, const EpisodeOptions& options)
     r.sensors = static_cast<int>(w.sensors.size());
     r.wrench.reserve(n * 6 * w.sensors.size());
     r.forceTarget.reserve(n * 3);
+    r.contact = std::any_of(w.obstacles.begin(), w.obstacles.end(),
+                            [](const ObstacleSpec& o) { return o.solid; });
+    if (r.contact) {
+      r.contactBegin.reserve(n + 1);
+      r.contactBegin.push_back(0);
+      r.contacts.reserve(n * kContactsPerSample);
+    }
+    r.constraintRows = static_cast<int>(plant.constraintForces().size());
+    r.constraintForce.reserve(n * static_cast<std::size_t>(r.constraintRows));
   }
 }
 

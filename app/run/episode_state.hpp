@@ -61,6 +61,7 @@ struct Episode::State {
   // recording.cpp: events and samples.
   void addEvent(const Event& e);
   void recordSample(double t, const SE3& hand);
+  void recordStepOutputs();
   Model model;
   Model controlModel;
   std::string law;
@@ -155,6 +156,7 @@ struct Episode::State {
   long eventsDropped = 0;
   Recording recording;
   double nextRecord = 0.0;
+  bool stepOutputsPending = false;  ///< a sample waits for the next plant step's contacts and λ
   double wallTime = 0.0;
 
   // Contact in the plant, sensors and force goals (worlds/SCHEMA.md "Contact and force control").

@@ -3,7 +3,13 @@
 
 #include "app/run/episode_state.hpp"
 
+#include <limits>
+
 namespace cosmos {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
 
 const char* eventTypeName(EventType type) {
   switch (type) {
@@ -70,6 +76,29 @@ void Episode::State::recordSample(double t, const SE3& hand) {
     r.pairs.push_back(p);
   }
   r.pairBegin.push_back(static_cast<int>(r.pairs.size()));
+  if (r.contact) r.contactBegin.push_back(static_cast<int>(r.contacts.size()));
+  for (int k = 0; k < r.constraintRows; ++k) r.constraintForce.push_back(kNaN);
+  stepOutputsPending = true;
+}
+
+// After the plant step that follows a sample: its contacts (those pushing) and λ, both at the
+// sample's state (the state the step started from).
+void Episode::State::recordStepOutputs() {
+  Recording& r = recording;
+  stepOutputsPending = false;
+  if (r.contact) {
+    for (int k = 0; k < contactCount; ++k) {
+      const ContactPoint& c = contacts[static_cast<std::size_t>(k)];
+      if (!(c.depth > 0.0)) continue;
+      const int o = contactData->proximities[static_cast<std::size_t>(k)].obstacle;
+      r.contacts.push_back(
+          {c.body, contactObstacle[static_cast<std::size_t>(o)], c.position, c.force});
+    }
+    r.contactBegin.back() = static_cast<int>(r.contacts.size());
+  }
+  const VectorX& lambda = plant.constraintForces();
+  const std::size_t at = r.constraintForce.size() - static_cast<std::size_t>(r.constraintRows);
+  for (int k = 0; k < r.constraintRows; ++k) r.constraintForce[at + k] = lambda[k];
 }
 
 }  // namespace cosmos

@@ -48,6 +48,15 @@ struct RecordedPair {
   Vector3 force = Vector3::Zero();         ///< repulsive force applied at pointOnLink, world [N]
 };
 
+/// A contact of the plant at a recorded sample (core/contact.hpp): one pushing (δ > 0) in the plant
+/// step from the sample's state.
+struct RecordedContact {
+  int body = 0;                     ///< link body
+  int obstacle = -1;                ///< world obstacle index
+  Vector3 point = Vector3::Zero();  ///< p_P, world [m]
+  Vector3 force = Vector3::Zero();  ///< f_n n + f_t on the body, world [N]
+};
+
 /// The samples of an episode, stored column by column in flat arrays (row k of a quantity of
 /// width w is [k w, (k + 1) w)).
 struct Recording {
@@ -69,6 +78,15 @@ struct Recording {
   /// force the robot applies) [N], [N·m], 6 · sensors per sample.
   std::vector<double> wrench;
   std::vector<double> forceTarget;  ///< F_d of the active force goal [N], 3 per sample (0: none)
+  /// Worlds with solid obstacles: the contacts of sample k, [contactBegin[k], contactBegin[k + 1]),
+  /// written by the plant step that follows the sample (none when the episode ended before it).
+  bool contact = false;
+  std::vector<int> contactBegin;
+  std::vector<RecordedContact> contacts;
+  /// Constraint forces λ of the plant (core/constraint.hpp) at the sample's state [N, N·m],
+  /// constraintRows per sample (NaN when the episode ended before the step that computes them).
+  int constraintRows = 0;
+  std::vector<double> constraintForce;
   int samples() const { return static_cast<int>(t.size()); }
 };
 

@@ -21,6 +21,7 @@
 #include "collision/occupancy_map.hpp"
 #include "core/error.hpp"
 #include "core/kinematics.hpp"
+#include "recorded_run.hpp"
 
 namespace cosmos {
 namespace {
@@ -30,24 +31,8 @@ using json = nlohmann::json;
 
 const std::string kWorlds = COSMOS_WORLDS_DIR;
 
-struct RecordedRun {
-  std::unique_ptr<Episode> episode;
-  EpisodeResult result;
-  json document;
-};
-
-// A bundled world run with recording, optionally cut short [s].
-RecordedRun recordWorld(const std::string& file, double duration = 0.0) {
-  WorldSpec world = instantiateWorld(loadWorld(kWorlds + "/" + file), 0);
-  if (duration > 0.0) world.simulation.duration = duration;
-  EpisodeOptions options;
-  options.record = true;
-  RecordedRun r;
-  r.episode = std::make_unique<Episode>(world, options);
-  r.result = r.episode->run();
-  r.document = runDocument(*r.episode, r.result);
-  return r;
-}
+using test::RecordedRun;
+using test::recordWorld;
 
 std::string loadErrorOf(const json& document) {
   try {
