@@ -82,8 +82,8 @@ if(COSMOS_BUILD_TESTS)
   # (Node.js and npm at configure time); the browser test only when Chromium is found.
   find_package(PNG REQUIRED)
   find_program(COSMOS_CHROMIUM NAMES chromium chromium-browser)
-  add_executable(test_replay app/replay_page_test.cpp app/replay_run_test.cpp
-                           app/replay_physics_test.cpp)
+  add_executable(test_replay allocation_counter.cpp app/replay_page_test.cpp
+                           app/replay_run_test.cpp app/replay_physics_test.cpp)
   target_link_libraries(test_replay PRIVATE cosmos_app cosmos_fields PNG::PNG GTest::gtest_main)
   # An empty COSMOS_CHROMIUM (not found) makes the browser tests skip themselves.
   set(COSMOS_CHROMIUM_PATH "${COSMOS_CHROMIUM}")

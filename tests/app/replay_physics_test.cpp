@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../allocation_counter.hpp"
 #include "app/output/replay.hpp"
 #include "chromium.hpp"
 #include "core/energy.hpp"
@@ -94,6 +95,23 @@ TEST(ContactReplay, WorldsWithoutSolidObstaclesHaveNoContactKeys) {
   const ReplayScene scene = replaySceneOfRun(run.document, "");
   EXPECT_TRUE(scene.contacts.empty());
   EXPECT_EQ(scene.plots.size(), 5u);  // the page of such a run is unchanged
+}
+
+TEST(ContactReplay, RecordingContactsAndConstraintForcesAllocatesNothing) {
+  for (const char* file : {"puma_press.yaml", "panda_table_plane.yaml"}) {
+    WorldSpec world = instantiateWorld(loadWorld(kWorlds + "/" + file), 0);
+    world.simulation.duration = 3.0;
+    EpisodeOptions options;
+    options.record = true;
+    Episode episode(world, options);
+    long steps = 0;
+    EXPECT_EQ(test::allocationsDuring([&] {
+                while (episode.step()) ++steps;
+              }),
+              0)
+        << file;
+    EXPECT_GT(steps, 1000) << file;
+  }
 }
 
 // ---- constraints (issue 15) --------------------------------------------------------------------

@@ -3,6 +3,7 @@
 // Bundled with three.js into one classic script by esbuild at build time (see README.md).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { ARROW_LENGTH, addConstraints, arrowLayer } from './forces.js';
 
 const data = JSON.parse(document.getElementById('replay-data').textContent);
 if (data.format !== 'cosmos-replay' || data.version !== 1) {
@@ -187,56 +188,23 @@ pairLines.renderOrder = 10;
 scene.add(pairLines);
 const colour = new THREE.Color();
 
-// Forces as arrows — the plant's contact forces (magenta) and the constraint forces (red): an
-// arrow from the point along the force, the run's largest ARROW_LENGTH long, drawn over the
-// scene. frames: per 3-D frame [x y z fx fy fz …] (an empty list: none recorded).
-const ARROW_LENGTH = 0.2;  // [m]
+// Forces as arrows (forces.js): the plant's contact forces (magenta) and the constraint forces
+// (red), each set scaled to the run's largest force; the legend says what that length means.
 const forceLegend = document.createElement('div');
 forceLegend.id = 'force-legend';
 $('view').appendChild(forceLegend);
-function arrowLayer(frames, hex, what) {
-  let largest = 0;
-  for (const f of frames) {
-    for (let k = 0; k < f.length; k += 6) largest = Math.max(largest, Math.hypot(f[k + 3], f[k + 4], f[k + 5]));
-  }
-  const scale = largest > 0 ? ARROW_LENGTH / largest : 0;
-  const count = frames.length ? Math.max(...frames.map((f) => f.length / 6)) : 0;
-  const arrows = [];
-  for (let i = 0; i < count; ++i) {
-    const arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 1, hex);
-    for (const part of [arrow.line, arrow.cone]) {
-      Object.assign(part.material, { depthTest: false, transparent: true });
-      part.renderOrder = 11;
-    }
-    arrow.visible = false;
-    scene.add(arrow);
-    arrows.push(arrow);
-  }
+function forceArrows(frames, hex, what) {
+  const layer = arrowLayer(scene, frames, hex);
   if (frames.length) {
     const item = document.createElement('span');
     item.style.color = `#${hex.toString(16).padStart(6, '0')}`;
-    item.textContent = `${what}: ${ARROW_LENGTH} m = ${formatValue(largest)} N`;
+    item.textContent = `${what}: ${ARROW_LENGTH} m = ${formatValue(layer.largest)} N`;
     forceLegend.appendChild(item);
   }
-  const force = new THREE.Vector3();
-  return (k) => {  // shows frame k; returns the number of arrows drawn
-    const f = frames.length ? frames[k] : [];
-    let shown = 0;
-    arrows.forEach((arrow, i) => {
-      force.set(f[6 * i + 3], f[6 * i + 4], f[6 * i + 5]);
-      const length = scale * force.length();
-      arrow.visible = 6 * i < f.length && length > 0;
-      if (!arrow.visible) return;
-      arrow.position.set(f[6 * i], f[6 * i + 1], f[6 * i + 2]);
-      arrow.setDirection(force.normalize());
-      arrow.setLength(length, Math.min(0.04, 0.4 * length), Math.min(0.02, 0.2 * length));
-      ++shown;
-    });
-    return shown;
-  };
+  return layer.show;
 }
-const showContacts = arrowLayer(data.contacts, 0xe020e0, 'contact force');
-const showConstraintForces = arrowLayer(data.constraintForces, 0xe00000, 'constraint force');
+const showContacts = forceArrows(data.contacts, 0xe020e0, 'contact force');
+const showConstraintForces = forceArrows(data.constraintForces, 0xe00000, 'constraint force');
 
 // Camera: look at the middle of what moves, from a distance that shows all of it.
 const bounds = new THREE.Box3();
@@ -255,36 +223,9 @@ controls.target.copy(centre);
 camera.position.copy(centre).add(new THREE.Vector3(1.6, -2.2, 1.1).normalize().multiplyScalar(radius * 3.2));
 controls.update();
 
-// Constraints (the paper's red lines): where the held frame origin may move — a plane through the
-// anchor normal to one held direction, a line along the free direction of two, a point for three.
-// Drawn after the camera's bounds, which they do not widen.
-const constraintLine = new THREE.LineBasicMaterial({ color: 0xe00000 });
-const constraintFace = new THREE.MeshBasicMaterial({
-  color: 0xe00000, transparent: true, opacity: 0.12, side: THREE.DoubleSide, depthWrite: false,
-});
-const HALF = radius;  // [m] half the drawn line or plane: as far as the run reaches
-for (const c of data.constraints) {
-  const a = new THREE.Vector3(...c.anchor);
-  const axes = [0, 1, 2].map((i) => new THREE.Vector3().setComponent(i, 1));
-  const held = axes.filter((_, i) => c.held[i]), free = axes.filter((_, i) => !c.held[i]);
-  if (held.length === 2) {
-    const d = free[0].multiplyScalar(HALF);
-    scene.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints([a.clone().sub(d), a.clone().add(d)]),
-      constraintLine));
-  } else if (held.length === 1) {
-    const [u, v] = free.map((e) => e.multiplyScalar(HALF));
-    const corners = [[-1, -1], [1, -1], [1, 1], [-1, 1]].map(([i, j]) =>
-      a.clone().addScaledVector(u, i).addScaledVector(v, j));
-    scene.add(new THREE.LineLoop(new THREE.BufferGeometry().setFromPoints(corners), constraintLine));
-    const face = new THREE.BufferGeometry().setFromPoints(corners);
-    face.setIndex([0, 1, 2, 0, 2, 3]);
-    scene.add(new THREE.Mesh(face, constraintFace));
-  } else {
-    const dot = new THREE.Mesh(new THREE.SphereGeometry(0.015, 16, 8), new THREE.MeshBasicMaterial({ color: 0xe00000 }));
-    dot.position.copy(a);
-    scene.add(dot);
-  }
-}
+// The constraints (forces.js), as far as the run reaches; drawn after the camera's bounds, which
+// they do not widen.
+addConstraints(scene, data.constraints, radius);
 document.documentElement.dataset.constraints = String(data.constraints.length);
 
 // ---- plots (plain canvas) -------------------------------------------------------------------

@@ -36,11 +36,12 @@ if(COSMOS_REPLAY_PAGE AND COSMOS_NODE AND COSMOS_NPM)
   add_custom_command(
     OUTPUT ${COSMOS_REPLAY_BUNDLE}
     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${COSMOS_REPLAY_SOURCE}/replay.js
-            ${COSMOS_REPLAY_BUILD}/replay.js
+            ${COSMOS_REPLAY_SOURCE}/forces.js ${COSMOS_REPLAY_BUILD}
     COMMAND ${COSMOS_REPLAY_BUILD}/node_modules/.bin/esbuild
             ${COSMOS_REPLAY_BUILD}/replay.js --bundle --format=iife --minify --target=es2020
             --legal-comments=inline --log-level=warning --outfile=${COSMOS_REPLAY_BUNDLE}
     DEPENDS ${COSMOS_REPLAY_STAMP} ${COSMOS_REPLAY_SOURCE}/replay.js
+            ${COSMOS_REPLAY_SOURCE}/forces.js
     COMMENT "Bundling the replay page script with three.js (esbuild)"
     VERBATIM)
   add_custom_command(
