@@ -15,6 +15,7 @@
 #include "app/output/replay.hpp"
 #include "chromium.hpp"
 #include "core/energy.hpp"
+#include "core/error.hpp"
 #include "core/kinematics.hpp"
 #include "recorded_run.hpp"
 
@@ -86,6 +87,33 @@ TEST(ContactReplay, RunFileRecordsThePlantsContactsAndThePageDrawsThem) {
   EXPECT_GE(drawn, 6u);
   EXPECT_TRUE(page["constraints"].empty());
   EXPECT_TRUE(page["constraintForces"].empty());
+}
+
+std::string loadErrorOf(const json& document) {
+  try {
+    replaySceneOfRun(document, "run.json");
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "no LoadError";
+}
+
+TEST(ContactReplay, BadContactAndConstraintKeysNameTheFileAndTheElement) {
+  const test::RecordedRun press = test::recordWorld("puma_press.yaml", 0.1);
+  json doc = press.document;
+  doc["samples"]["contacts"].erase(0);
+  EXPECT_EQ(loadErrorOf(doc),
+            "run.json: samples.contacts: " + std::to_string(doc["samples"]["contacts"].size()) +
+                " rows for " + std::to_string(doc["samples"]["t"].size()) + " samples");
+  const test::RecordedRun plane = test::recordWorld("panda_table_plane.yaml", 0.1);
+  doc = plane.document;
+  doc["constraints"][0]["frame"] = "no_such_link";
+  EXPECT_EQ(loadErrorOf(doc),
+            "run.json: constraints: the frame 'no_such_link' is not in the robot");
+  doc = plane.document;
+  doc["samples"]["constraint_force"][3] = json::array({1.0});
+  EXPECT_EQ(loadErrorOf(doc),
+            "run.json: samples.constraint_force: sample 3: 1 forces for 3 constraint rows");
 }
 
 TEST(ContactReplay, WorldsWithoutSolidObstaclesHaveNoContactKeys) {
