@@ -247,7 +247,10 @@ void recordReplayTick(ReplayScene& scene, const Model& model, const Data& robotD
 /// field ρ0, or the success criterion's clearance when larger). Plots: task error ‖reference −
 /// hand‖ [m], the recorded link_distance per body with geometry [m] (reference ρ0), torques
 /// against ±effort, joint positions against their limits, and — a run file records forces, not
-/// energies — the summed magnitude of the active pairs' repulsive forces [N] (id "force"). The
+/// energies — the summed magnitude of the active pairs' repulsive forces [N] (id "force"); then,
+/// from the run's contact, constraint and floating-base keys, the contact and constraint-force
+/// arrows, the constraints, and the plots contact_force, constraint_force, kinetic_energy, momentum
+/// and angular_momentum (app/output/replay_physics.hpp). The
 /// recorded minimum clearance is the summary's. A diverged run is replayed up to its last finite
 /// sample. Throws LoadError naming `file` (the run file, "" for a document in memory) and the
 /// element for a document that is not a run, a URDF that is missing or no longer matches the
