@@ -21,8 +21,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* kAxisNames[6] = {"x", "y", "z", "rx", "ry", "rz"};
 
-double number(const json& x) { return x.is_null() ? kNaN : x.get<double>(); }
-
 // Rows of `key` for each of the n ticks.
 const json& sampleRows(const json& samples, const char* key, std::size_t n) {
   const json& rows = samples.at(key);
@@ -66,14 +64,14 @@ void addContacts(ReplayScene& scene, const json& s, std::size_t n, std::string& 
   for (int a = 0; a < 3; ++a) plot.series.push_back(series(std::string("sensed ") + kAxisNames[a]));
   for (int a = 0; a < 3; ++a) {
     bool set = false;
-    for (std::size_t k = 0; k < n && !set; ++k) set = number(target[k].at(a)) != 0.0;
+    for (std::size_t k = 0; k < n && !set; ++k) set = runNumber(target[k].at(a)) != 0.0;
     if (!set) continue;
     ReplaySeries& desired =
         plot.series.emplace_back(series(std::string("desired ") + kAxisNames[a]));
-    for (std::size_t k = 0; k < n; ++k) desired.values.push_back(number(target[k].at(a)));
+    for (std::size_t k = 0; k < n; ++k) desired.values.push_back(runNumber(target[k].at(a)));
   }
   for (std::size_t k = 0; k < n; ++k)
-    for (int a = 0; a < 3; ++a) plot.series[a].values.push_back(number(wrench[k].at(a)));
+    for (int a = 0; a < 3; ++a) plot.series[a].values.push_back(runNumber(wrench[k].at(a)));
   scene.plots.push_back(std::move(plot));
 }
 
@@ -115,7 +113,7 @@ void addConstraints(ReplayScene& scene, const json& run, const Model& model, std
     for (std::size_t c = 0; c < frames.size(); ++c)
       tick.push_back({frameOrigin(scene, *frames[c], k), {0.0, 0.0, 0.0}});
     for (std::size_t r = 0; r < rows.size(); ++r) {
-      const double x = number(lambda[k][r]);
+      const double x = runNumber(lambda[k][r]);
       plot.series[r].values.push_back(x);
       if (rows[r].axis < 3 && std::isfinite(x))
         tick[static_cast<std::size_t>(rows[r].constraint)]
@@ -143,8 +141,8 @@ void addEnergyAndMomentum(ReplayScene& scene, const json& s, const Model& model,
   Data data(model);
   VectorX q(model.nq), v(model.nv);
   for (std::size_t k = 0; k < n; ++k) {
-    for (int i = 0; i < model.nq; ++i) q[i] = number(qs[k].at(i));
-    for (int i = 0; i < model.nv; ++i) v[i] = number(vs[k].at(i));
+    for (int i = 0; i < model.nq; ++i) q[i] = runNumber(qs[k].at(i));
+    for (int i = 0; i < model.nv; ++i) v[i] = runNumber(vs[k].at(i));
     forwardKinematics(model, data, q, v);
     energy.series[0].values.push_back(kineticEnergy(model, data, v));
     if (!momentum) continue;
@@ -161,6 +159,8 @@ void addEnergyAndMomentum(ReplayScene& scene, const json& s, const Model& model,
 }
 
 }  // namespace
+
+double runNumber(const json& x) { return x.is_null() ? kNaN : x.get<double>(); }
 
 void addRunPhysics(ReplayScene& scene, const json& run, const Model& model, std::string& element) {
   const json& s = run.at("samples");

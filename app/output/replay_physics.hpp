@@ -10,6 +10,9 @@
 
 namespace cosmos {
 
+/// A run file's number, NaN for null (no value).
+double runNumber(const nlohmann::json& x);
+
 /// For the ticks of `scene` (its first scene.times.size() samples, bodies posed): the contact
 /// points and forces (samples.contacts), the constraints and their forces at the frames' origins
 /// (constraints, samples.constraint_force), and the plots: sensed vs desired force (samples.wrench

@@ -233,8 +233,6 @@ namespace {
 // for a missing key or a wrong type, which replaySceneOfRun turns into a LoadError naming the
 // element.
 
-double runNumber(const json& x) { return x.is_null() ? kNaN : x.get<double>(); }
-
 Vector3 runVector(const json& a) {
   if (!a.is_array() || a.size() != 3) throw std::invalid_argument("expected [x, y, z]");
   return {a[0].get<double>(), a[1].get<double>(), a[2].get<double>()};
