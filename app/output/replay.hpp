@@ -91,6 +91,21 @@ struct ReplayPair {
   double distance = 0.0;  ///< signed [m]
 };
 
+/// A force at a point, drawn as an arrow from the point along the force.
+struct ReplayArrow {
+  ReplayPoint point{0.0, 0.0, 0.0};  ///< world [m]
+  ReplayPoint force{0.0, 0.0, 0.0};  ///< world [N]
+};
+
+/// A holonomic constraint of the plant (core/constraint.hpp): the world-aligned directions of its
+/// frame's origin held at `anchor`. Drawn as the set the origin may move on: a plane through the
+/// anchor normal to one held direction, a line along the free one of two, a point for three.
+struct ReplayConstraint {
+  std::string name;                   ///< the frame
+  ReplayPoint anchor{0.0, 0.0, 0.0};  ///< world [m]
+  std::array<bool, 3> held{};         ///< x, y, z held
+};
+
 /// The event kinds the page colours; any other kind (a run file's "non_finite", a planner's
 /// "plan_failed", …) is Other and keeps its name.
 enum class ReplayEventKind { GoalReached, Replan, Saturation, Collision, Stall, Other };
@@ -147,6 +162,11 @@ struct ReplayScene {
   std::vector<ReplayPlot> plots;               ///< series values per tick
   std::vector<ReplayEvent> events;
   std::optional<ReplayMinimum> minClearance;  ///< none when no pair came within query range
+  /// Per tick (or empty: none): the plant's contact points and forces on the robot.
+  std::vector<std::vector<ReplayArrow>> contacts;
+  std::vector<ReplayConstraint> constraints;
+  /// Per tick (or empty: none): the constraint forces on the robot at their frames' origins.
+  std::vector<std::vector<ReplayArrow>> constraintForces;
 };
 
 /// How much of a scene the page gets.
@@ -227,7 +247,10 @@ void recordReplayTick(ReplayScene& scene, const Model& model, const Data& robotD
 /// field ρ0, or the success criterion's clearance when larger). Plots: task error ‖reference −
 /// hand‖ [m], the recorded link_distance per body with geometry [m] (reference ρ0), torques
 /// against ±effort, joint positions against their limits, and — a run file records forces, not
-/// energies — the summed magnitude of the active pairs' repulsive forces [N] (id "force"). The
+/// energies — the summed magnitude of the active pairs' repulsive forces [N] (id "force"); then,
+/// from the run's contact, constraint and floating-base keys, the contact and constraint-force
+/// arrows, the constraints, and the plots contact_force, constraint_force, kinetic_energy, momentum
+/// and angular_momentum (app/output/replay_physics.hpp). The
 /// recorded minimum clearance is the summary's. A diverged run is replayed up to its last finite
 /// sample. Throws LoadError naming `file` (the run file, "" for a document in memory) and the
 /// element for a document that is not a run, a URDF that is missing or no longer matches the

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "app/output/format.hpp"
+#include "app/output/replay_physics.hpp"
 #include "app/world/world.hpp"
 #include "collision/collision_model.hpp"
 #include "collision/mesh.hpp"
@@ -231,8 +232,6 @@ namespace {
 // Reading app/output/run_file.hpp's layout (worlds/RUN_FORMAT.md); json::at throws json::exception
 // for a missing key or a wrong type, which replaySceneOfRun turns into a LoadError naming the
 // element.
-
-double runNumber(const json& x) { return x.is_null() ? kNaN : x.get<double>(); }
 
 Vector3 runVector(const json& a) {
   if (!a.is_array() || a.size() != 3) throw std::invalid_argument("expected [x, y, z]");
@@ -517,6 +516,7 @@ ReplayScene replaySceneOfRun(const json& run, const std::string& file) {
       scene.plots[kFieldEnergyPlot].series[0].values.push_back(force);
     }
 
+    addRunPhysics(scene, run, model, element);
     element = "events";
     for (const json& e : run.at("events")) scene.events.push_back(runEvent(e));
     element = "summary.min_clearance";

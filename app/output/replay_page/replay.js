@@ -3,6 +3,7 @@
 // Bundled with three.js into one classic script by esbuild at build time (see README.md).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { ARROW_LENGTH, addConstraints, arrowLayer } from './forces.js';
 
 const data = JSON.parse(document.getElementById('replay-data').textContent);
 if (data.format !== 'cosmos-replay' || data.version !== 1) {
@@ -187,6 +188,24 @@ pairLines.renderOrder = 10;
 scene.add(pairLines);
 const colour = new THREE.Color();
 
+// Forces as arrows (forces.js): the plant's contact forces (magenta) and the constraint forces
+// (red), each set scaled to the run's largest force; the legend says what that length means.
+const forceLegend = document.createElement('div');
+forceLegend.id = 'force-legend';
+$('view').appendChild(forceLegend);
+function forceArrows(frames, hex, what) {
+  const layer = arrowLayer(scene, frames, hex);
+  if (frames.length) {
+    const item = document.createElement('span');
+    item.style.color = `#${hex.toString(16).padStart(6, '0')}`;
+    item.textContent = `${what}: ${ARROW_LENGTH} m = ${formatValue(layer.largest)} N`;
+    forceLegend.appendChild(item);
+  }
+  return layer.show;
+}
+const showContacts = forceArrows(data.contacts, 0xe020e0, 'contact force');
+const showConstraintForces = forceArrows(data.constraintForces, 0xe00000, 'constraint force');
+
 // Camera: look at the middle of what moves, from a distance that shows all of it.
 const bounds = new THREE.Box3();
 for (let k = 0; k < tracePositions.length; k += 3) {
@@ -203,6 +222,11 @@ const radius = Math.max(0.4, bounds.getSize(new THREE.Vector3()).length() / 2);
 controls.target.copy(centre);
 camera.position.copy(centre).add(new THREE.Vector3(1.6, -2.2, 1.1).normalize().multiplyScalar(radius * 3.2));
 controls.update();
+
+// The constraints (forces.js), as far as the run reaches; drawn after the camera's bounds, which
+// they do not widen.
+addConstraints(scene, data.constraints, radius);
+document.documentElement.dataset.constraints = String(data.constraints.length);
 
 // ---- plots (plain canvas) -------------------------------------------------------------------
 const plotTimes = data.plots.times;
@@ -440,6 +464,8 @@ function showFrame(k) {
     for (const at of [6 * k, 6 * k + 3]) colour.toArray(pairColours, at);
   }
   pairGeometry.setDrawRange(0, 2 * n);
+  document.documentElement.dataset.contacts = String(showContacts(frame));
+  document.documentElement.dataset.constraintForces = String(showConstraintForces(frame));
   pairGeometry.attributes.position.needsUpdate = true;
   pairGeometry.attributes.color.needsUpdate = true;
   slider.value = String(frame);
