@@ -44,9 +44,10 @@ void Episode::State::updateContacts(double t) {
 
 // Whether proximity p is the intended contact of a force goal: the hand (the operational frame's
 // body and those below it) on a solid obstacle while a force goal is active, or until the hand
-// has left the surface after one. It is neither a collision nor a clearance.
+// has left the contact range (kContactRange) of the solid obstacles after one. It is neither a
+// collision nor a clearance.
 bool Episode::State::intendedContact(const Proximity& p) const {
-  return (forceActive != nullptr || touching) && p.obstacle >= 0 &&
+  return (forceActive != nullptr || handNear) && p.obstacle >= 0 &&
          solidObstacle[static_cast<std::size_t>(p.obstacle)] != 0 && p.body >= handBegin &&
          p.body < handEnd;
 }
@@ -61,7 +62,8 @@ void Episode::State::updateForce(double t, bool goalMode) {
     forceActive = f;
     forceSelection.setOnes();
     if (f != nullptr) forceSelection.head<3>() = Vector3::Ones() - f->axes;
-    khatib->setForceTask(forceSelection, Matrix3::Identity(), f != nullptr ? f->gain : 0.0,
+    forceFrame = f != nullptr ? f->frame : Matrix3::Identity();
+    khatib->setForceTask(forceSelection, forceFrame, f != nullptr ? f->gain : 0.0,
                          f != nullptr ? f->damping : KhatibOptions{}.forceDamping);
     khatib->setAttractor(f == nullptr);
     forceStart = t;
@@ -71,24 +73,46 @@ void Episode::State::updateForce(double t, bool goalMode) {
     forceTarget.setZero();
   }
   const bool now = sensors.front().trueWrench().head<3>().squaredNorm() > 0.0;
+  // The hand within the contact range of a solid obstacle (a contact candidate on it): a peg
+  // resting in its hole touches no wall, yet has not left it.
+  bool near = now;
+  for (int k = 0; k < contactCount; ++k) {
+    const int body = contacts[static_cast<std::size_t>(k)].body;
+    near = near || (body >= handBegin && body < handEnd);
+  }
   if (f == nullptr) {
     khatib->setForce(forceReferenceRows, forceSensedRows);
-    touching = touching && now;  // lifting off after a force goal
+    handNear = handNear && near;  // leaving the surface after a force goal
     return;
   }
-  forceTarget = forceReference(*f, t - forceStart);
+  handNear = true;
+  if (now && !touched) {
+    touched = true;
+    touchTime = t;
+    if (f->contactNormal) {
+      // S from the contact normal at the first touch: the rotation taking z onto the mean normal
+      // of the hand's penetrating pairs (weighted by depth), Ω = Sᵀ Σ S (khatib (17)).
+      Vector3 n = Vector3::Zero();
+      for (int k = 0; k < contactData->count; ++k) {
+        const Proximity& p = contactData->proximities[static_cast<std::size_t>(k)];
+        if (p.distance < 0.0 && p.body >= handBegin && p.body < handEnd) n -= p.distance * p.normal;
+      }
+      if (n.squaredNorm() > 0.0) {
+        forceFrame =
+            Eigen::Quaterniond::FromTwoVectors(Vector3::UnitZ(), n).toRotationMatrix().transpose();
+        khatib->setForceTask(forceSelection, forceFrame, f->gain, f->damping);
+      }
+    }
+  }
+  forceTarget = forceFrame.transpose() * forceReference(*f, t - forceStart);  // world
   forceReferenceRows.head<3>() = forceTarget;
   forceSensedRows.head<3>() = sensors.front().wrench().head<3>();
   khatib->setForce(forceReferenceRows, forceSensedRows);
   const Vector3 sensed = sensors.front().trueWrench().head<3>();
-  if (now && !touched) {
-    touched = true;
-    touchTime = t;
-  }
   if (touched && touching && !now) ++contactLost;
   touching = now;
   if (touched && t >= touchTime + f->settle - 1e-12) {
-    forceSquaredError += f->axes.cwiseProduct(forceTarget - sensed).squaredNorm();
+    forceSquaredError += f->axes.cwiseProduct(forceFrame * (forceTarget - sensed)).squaredNorm();
     ++forceSamples;
   }
 }

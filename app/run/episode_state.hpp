@@ -176,9 +176,11 @@ struct Episode::State {
   bool forceGoals = false;
   const ForceGoalSpec* forceActive = nullptr;  ///< the active goal's force reference
   TaskVector forceSelection, forceReferenceRows, forceSensedRows;
-  Vector3 forceTarget = Vector3::Zero();  ///< F_d now [N]
+  Vector3 forceTarget = Vector3::Zero();     ///< F_d now [N]
+  Matrix3 forceFrame = Matrix3::Identity();  ///< S of the force rows (rows: axes in the world)
   double forceStart = 0.0, touchTime = 0.0;
   bool touched = false, touching = false;
+  bool handNear = false;  ///< from a force goal until the hand leaves the contact range
   double forceSquaredError = 0.0;
   long forceSamples = 0;
   int contactLost = 0;

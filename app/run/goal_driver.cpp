@@ -79,11 +79,16 @@ void Episode::State::goalReference(double t) {
 void Episode::State::updateGoals(double t, const SE3& hand) {
   if (activeGoal >= static_cast<int>(goals.size())) return;
   const GoalSpec& g = goals[static_cast<std::size_t>(activeGoal)];
-  bool inside = g.joints.size() > 0
-                    ? (plant.q() - g.joints).cwiseAbs().maxCoeff() <= g.jointTolerance
-                    : (g.force ? (hand.p - g.position).cwiseProduct(Vector3::Ones() - g.force->axes)
-                               : Vector3(hand.p - g.position))
-                              .norm() <= g.tolerance;
+  // A force goal's motion axes in its task frame (the measured one once it is active).
+  const Matrix3 S = !g.force                   ? Matrix3::Identity()
+                    : forceActive == &*g.force ? forceFrame
+                                               : g.force->frame;
+  bool inside =
+      g.joints.size() > 0
+          ? (plant.q() - g.joints).cwiseAbs().maxCoeff() <= g.jointTolerance
+          : (g.force ? (S * (hand.p - g.position)).cwiseProduct(Vector3::Ones() - g.force->axes)
+                     : Vector3(hand.p - g.position))
+                    .norm() <= g.tolerance;
   if (inside && g.joints.size() == 0 && g.orientation &&
       controller->config().task == TaskType::Pose) {
     inside = Eigen::Quaterniond(hand.R).angularDistance(*g.orientation) <= g.orientationTolerance;

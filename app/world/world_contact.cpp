@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "app/world/world_parser.hpp"
+
 namespace cosmos {
 
 namespace {
@@ -62,7 +64,8 @@ void parseObstacleContact(MapReader& r, bool& solid, ContactMaterial& material,
   readBounded(c, "slip_speed", true, "[m/s]", problems, material.slipSpeed);
 }
 
-std::optional<ForceGoalSpec> parseGoalForce(MapReader& r, Problems& problems) {
+std::optional<ForceGoalSpec> parseGoalForce(world_detail::Parser& P, MapReader& r) {
+  Problems& problems = P.problems();
   const WorldNode* n = r.get("force");
   if (n == nullptr) return std::nullopt;
   MapReader f(*n, r.path("force"), problems);
@@ -97,6 +100,19 @@ std::optional<ForceGoalSpec> parseGoalForce(MapReader& r, Problems& problems) {
   readBounded(f, "gain", false, "", problems, force.gain);
   readBounded(f, "damping", false, "[1/s]", problems, force.damping);
   readBounded(f, "settle", false, "[s]", problems, force.settle);
+  // The task frame: `world`, `contact_normal` or a rotation [w, x, y, z].
+  if (const WorldNode* fr = f.get("frame"); fr != nullptr && fr->isSequence()) {
+    Eigen::Quaterniond q;
+    if (P.quaternion(f, "frame", q)) force.frame = q.toRotationMatrix().transpose();
+  } else if (std::string name; fr != nullptr && readString(*fr, f.path("frame"), problems, name)) {
+    force.contactNormal = name == "contact_normal";
+    if (name != "world" && name != "contact_normal") {
+      problems.add(fr->where, f.path("frame") +
+                                  ": expected world, contact_normal or a quaternion [w, x, y, z], "
+                                  "got '" +
+                                  name + "'");
+    }
+  }
   return force;
 }
 

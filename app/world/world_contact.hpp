@@ -13,6 +13,10 @@
 
 namespace cosmos {
 
+namespace world_detail {
+class Parser;
+}
+
 /// A 6-axis force/torque sensor (core/contact.hpp ForceTorqueSensor) on a frame of the robot.
 struct SensorSpec {
   std::string frame;       ///< URDF link or frame name
@@ -37,6 +41,11 @@ struct ForceGoalSpec {
   double gain = 1.0;      ///< K_f of the force error
   double damping = 20.0;  ///< k_vf on the force rows [1/s]
   double settle = 0.5;    ///< [s] after the first touch before the force error counts
+  /// The task frame S of the force rows (rows: its axes in the world; `value` and `axes` are
+  /// in it), Ω = Sᵀ Σ S: the world, a given rotation R (S = Rᵀ), or, with contactNormal, the
+  /// world until the first touch and then the rotation taking z onto the contact normal.
+  Matrix3 frame = Matrix3::Identity();
+  bool contactNormal = false;
   SourceLocation where;
 };
 
@@ -47,7 +56,7 @@ Vector3 forceReference(const ForceGoalSpec& force, double elapsed);
 void parseObstacleContact(MapReader& r, bool& solid, ContactMaterial& material, Problems& problems);
 
 /// Reads the `force` key of a goal map (absent: none).
-std::optional<ForceGoalSpec> parseGoalForce(MapReader& r, Problems& problems);
+std::optional<ForceGoalSpec> parseGoalForce(world_detail::Parser& P, MapReader& r);
 
 /// Reads the top-level `sensors` list.
 std::vector<SensorSpec> parseSensors(const WorldNode& node, Problems& problems);

@@ -219,7 +219,7 @@ void parseGoal(Parser& P, const WorldNode& node, const std::string& context, Goa
     MapReader rr(*n, r.path("random"), P.problems());
     P.vector3(rr, "position", g.positionRange, Bound::NonNegative);
   }
-  g.force = parseGoalForce(r, P.problems());
+  g.force = parseGoalForce(P, r);
 }
 
 void parsePlanner(Parser& P, const WorldNode& node, PlannerSpec& s) {

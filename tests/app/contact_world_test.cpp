@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "allocation_counter.hpp"
 #include "app/output/run_file.hpp"
@@ -162,6 +163,97 @@ TEST(ContactWorld, PressRunRecordsTheSensorAndAllocatesNothing) {
   const std::size_t k = 4 * s["t"].size() / 5;
   EXPECT_NEAR(s["wrench"][k][2].get<double>(), -10.0, 0.3);
   EXPECT_EQ(s["force_target"][k][2].get<double>(), -10.0);
+}
+
+TEST(ContactWorld, PegEntersItsHoleOnTwentySeedsAndJamsWithoutItsForceRows) {
+  // panda_insert: the peg starts 2 mm beside the hole's axis (the goal's x is 2 mm off too) and
+  // must go 5 cm down a hole 1 mm wider than it. Issue 17 asks ≥ 18 of 20 seeds; measured 20/20,
+  // the lateral force RMS ≤ 0.01 N (the rows hold F_d = 0).
+  const WorldSpec world = loadWorld(kWorlds + "/panda_insert.yaml");
+  int inserted = 0;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    const EpisodeResult r = runEpisode(world, seed);
+    EXPECT_FALSE(r.diverged) << "seed " << seed;
+    EXPECT_LT(r.forceRmsError, 0.1) << "seed " << seed;
+    if (r.success && r.reached == 1 && r.collisions == 0) ++inserted;
+  }
+  EXPECT_GE(inserted, 18);
+  // The same motion with the lateral rows position-controlled (and no field, so that only the
+  // contact stops it): the peg is held against the hole's wall, pressed toward its 2 mm-off goal,
+  // and never reaches it.
+  WorldSpec stiff = world;
+  stiff.goals.front().force.reset();
+  stiff.fields.obstacle.eta = 0.0;
+  const EpisodeResult r = runEpisode(stiff, 0);
+  EXPECT_FALSE(r.diverged);
+  EXPECT_EQ(r.reached, 0);
+  EXPECT_GT(r.collisions, 0);
+}
+
+TEST(ContactWorld, ForceFrameKeyAndItsProblems) {
+  test::TempDir tmp;
+  const auto frameOf = [&](const std::string& frame) {
+    return tmp.write(
+        "frame.yaml",
+        pressWorld("    solid: true\n", "    force: {value: [0, 0, -5], frame: " + frame + "}\n",
+                   "sensors: [{type: force_torque, frame: probe}]\n"));
+  };
+  const ForceGoalSpec world = *loadWorld(frameOf("world")).goals[0].force;
+  EXPECT_EQ(world.frame, Matrix3::Identity());
+  EXPECT_FALSE(world.contactNormal);
+  EXPECT_TRUE(loadWorld(frameOf("contact_normal")).goals[0].force->contactNormal);
+  // 90° about x: S = Rᵀ, whose rows are the frame's axes in the world (its z is the world's −y).
+  const ForceGoalSpec given = *loadWorld(frameOf("[0.7071068, 0.7071068, 0, 0]")).goals[0].force;
+  EXPECT_TRUE(given.frame.row(2).transpose().isApprox(Vector3(0, -1, 0), 1e-6));
+  const std::string bad = frameOf("tool");
+  EXPECT_EQ(problemsOf(bad),
+            std::vector<std::string>{
+                bad + ":13:39: goals[0].force.frame: expected world, contact_normal or a "
+                      "quaternion [w, x, y, z], got 'tool'"});
+  const std::string notUnit = frameOf("[1, 1, 0, 0]");
+  EXPECT_EQ(problemsOf(notUnit),
+            std::vector<std::string>{
+                notUnit + ":13:39: goals[0].force.frame: not a unit quaternion (norm 1.41421); "
+                          "write [w, x, y, z] with w² + x² + y² + z² = 1, or use rpy"});
+}
+
+TEST(ContactWorld, PressOnASlopeHoldsItsForceAlongTheMeasuredNormal) {
+  // puma_press on a table tilted 20° about x, the force frame measured from the contact normal
+  // at the first touch: 10 N along the slope's normal n, the tangential force small (the motion
+  // rows hold the probe on the slope), and F_d recorded along −n.
+  test::TempDir tmp;
+  const double slope = 20.0 * std::numbers::pi / 180.0;
+  const std::string path = tmp.write(
+      "slope.yaml", "include: " + kWorlds +
+                        "/puma_press.yaml\n"
+                        "obstacles:\n"
+                        "  table: {rpy: [0.3490658503988659, 0, 0]}\n"
+                        "goals:\n"
+                        "  - position: [0.5, 0.0, 0.312]\n"
+                        "    orientation: [0, 1, 0, 0]\n"
+                        "    tolerance: 0.005\n"
+                        "    dwell: 4.5\n"
+                        "    force: {value: [0, 0, -10], profile: ramp, time: 0.5, gain: 1,\n"
+                        "            damping: 100, frame: contact_normal}\n");
+  const Vector3 n(0.0, -std::sin(slope), std::cos(slope));  // the slope's normal, out of it
+  EpisodeOptions options;
+  options.record = true;
+  for (const std::uint64_t seed : {0, 1, 2}) {
+    Episode episode(instantiateWorld(loadWorld(path), seed), options);
+    const EpisodeResult r = episode.run();
+    EXPECT_TRUE(r.success) << "seed " << seed << ": "
+                           << (r.failures.empty() ? "" : r.failures.front());
+    EXPECT_LT(r.forceRmsError, 0.5) << "seed " << seed;
+    EXPECT_EQ(r.contactLost, 0) << "seed " << seed;
+    const Recording& rec = r.recording;
+    const std::size_t k = 4 * static_cast<std::size_t>(rec.samples()) / 5;  // late in the press
+    const Vector3 target(rec.forceTarget[3 * k], rec.forceTarget[3 * k + 1],
+                         rec.forceTarget[3 * k + 2]);
+    EXPECT_TRUE(target.isApprox(-10.0 * n, 1e-3)) << "seed " << seed << ": " << target.transpose();
+    const Vector3 sensed(rec.wrench[6 * k], rec.wrench[6 * k + 1], rec.wrench[6 * k + 2]);
+    EXPECT_NEAR(sensed.dot(n), -10.0, 0.3) << "seed " << seed;  // noise 0.05 N, 200 Hz filter
+    EXPECT_LT((sensed - sensed.dot(n) * n).norm(), 1.0) << "seed " << seed;
+  }
 }
 
 }  // namespace
