@@ -61,6 +61,12 @@ BENCHMARK_CAPTURE(worldEpisode, panda_figure8, std::string("panda_figure8"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(worldEpisode, panda_shelf, std::string("panda_shelf"))
     ->Unit(benchmark::kMillisecond);
+// The contact worlds (issue 17's target: ≥ 200× real time on one core).
+BENCHMARK_CAPTURE(worldEpisode, puma_press, std::string("puma_press"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(worldEpisode, puma_wipe, std::string("puma_wipe"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(worldEpisode, panda_insert, std::string("panda_insert"))
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(batchOfPumaBox)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
