@@ -59,4 +59,7 @@ goals:
     force: {value: [0, 0, 0], axes: [1, 1, 0], gain: 1, damping: 20}
 success:
   within: 6
+  # During the force goal the hand (panda_link7's body, which carries the peg) has no FIRAS
+  # barrier against the solid walls — it would hold the peg out of the hole — and its contact
+  # with them is no collision; every other link keeps its barrier and this clearance.
   min_clearance: 0.005

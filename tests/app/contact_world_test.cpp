@@ -240,7 +240,14 @@ TEST(ContactWorld, PressOnASlopeHoldsItsForceAlongTheMeasuredNormal) {
   options.record = true;
   for (const std::uint64_t seed : {0, 1, 2}) {
     Episode episode(instantiateWorld(loadWorld(path), seed), options);
-    const EpisodeResult r = episode.run();
+    // The frame measured at the touch, in the servo loop: no allocation.
+    EXPECT_EQ(test::allocationsDuring([&] {
+                while (episode.step()) {
+                }
+              }),
+              0)
+        << "seed " << seed;
+    const EpisodeResult r = episode.result();
     EXPECT_TRUE(r.success) << "seed " << seed << ": "
                            << (r.failures.empty() ? "" : r.failures.front());
     EXPECT_LT(r.forceRmsError, 0.5) << "seed " << seed;
