@@ -60,9 +60,11 @@ void Controller::setRestPosture(const VectorX& qRest) {
 void Controller::computeVelocityProducts(const VectorX& q) {
   const int n = model_.nv;
   const int r0 = os_.type == TaskType::Orientation ? 3 : 0;
-  // Column c of f ∈ {C q̇, J̇ q̇} at the unit velocity u: f(u), with q̈ = 0 and b = nle − g.
+  // Column c of f ∈ {C q̇, J̇ q̇} at the unit velocity u: f(u), with q̈ = 0 and b = nle − g; the
+  // n (n + 1) / 2 evaluations share the placements at q, computed once.
+  forwardKinematics(model_, data_, q);
   auto evaluate = [&](int c) {
-    forwardKinematics(model_, data_, q, work_, work2_);
+    forwardMotion(model_, data_, work_, work2_);
     computeNonLinearEffectsAndGravity(model_, data_);
     coriolisProducts_.col(c) = data_.nle - data_.g;
     hProducts_.col(c) = frameClassicalAcceleration(model_, data_, os_.frame).segment(r0, os_.m);

@@ -7,16 +7,19 @@ namespace cosmos {
 namespace {
 enum class Level { Position, Velocity, Acceleration };
 
+// q = nullptr keeps the placements data.liMi and data.oMi already in data.
 template <Level L>
-void kinematicsPass(const Model& model, Data& data, const VectorX& q, const VectorX* v,
+void kinematicsPass(const Model& model, Data& data, const VectorX* q, const VectorX* v,
                     const VectorX* a) {
   data.oMi[0] = SE3{};
   data.v[0].setZero();
   data.a[0].setZero();
   for (int i = 1; i < model.nbodies; ++i) {
     const int lambda = model.parent[i];
-    data.liMi[i] = placementInParent(model, i, q);
-    data.oMi[i] = data.oMi[lambda] * data.liMi[i];
+    if (q != nullptr) {
+      data.liMi[i] = placementInParent(model, i, *q);
+      data.oMi[i] = data.oMi[lambda] * data.liMi[i];
+    }
     if constexpr (L == Level::Position) continue;
     const Motion vJ = jointMotion(model, i, *v);  // S q̇
     data.v[i] = data.liMi[i].actInvMotion(data.v[lambda]) + vJ;
@@ -30,16 +33,20 @@ void kinematicsPass(const Model& model, Data& data, const VectorX& q, const Vect
 }  // namespace
 
 void forwardKinematics(const Model& model, Data& data, const VectorX& q) {
-  kinematicsPass<Level::Position>(model, data, q, nullptr, nullptr);
+  kinematicsPass<Level::Position>(model, data, &q, nullptr, nullptr);
 }
 
 void forwardKinematics(const Model& model, Data& data, const VectorX& q, const VectorX& v) {
-  kinematicsPass<Level::Velocity>(model, data, q, &v, nullptr);
+  kinematicsPass<Level::Velocity>(model, data, &q, &v, nullptr);
 }
 
 void forwardKinematics(const Model& model, Data& data, const VectorX& q, const VectorX& v,
                        const VectorX& a) {
-  kinematicsPass<Level::Acceleration>(model, data, q, &v, &a);
+  kinematicsPass<Level::Acceleration>(model, data, &q, &v, &a);
+}
+
+void forwardMotion(const Model& model, Data& data, const VectorX& v, const VectorX& a) {
+  kinematicsPass<Level::Acceleration>(model, data, nullptr, &v, &a);
 }
 
 SE3 framePlacement(const Model& model, const Data& data, int frame) {

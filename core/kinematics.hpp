@@ -15,6 +15,10 @@ void forwardKinematics(const Model& model, Data& data, const VectorX& q, const V
 /// the velocity-product accelerations, J̇ q̇ in spatial form.
 void forwardKinematics(const Model& model, Data& data, const VectorX& q, const VectorX& v,
                        const VectorX& a);
+/// The velocities and accelerations of forwardKinematics(q, v, a) on the placements data
+/// already holds from a forwardKinematics at q: many velocities at one configuration without
+/// recomputing the joint transforms.
+void forwardMotion(const Model& model, Data& data, const VectorX& v, const VectorX& a);
 /// data.oMf from data.oMi (call after forwardKinematics).
 void updateFramePlacements(const Model& model, Data& data);
 /// Placement of one frame from data.oMi.

@@ -63,6 +63,27 @@ TEST_P(Dynamics, CrbaEqualsRneaColumns) {
   }
 }
 
+TEST_P(Dynamics, ForwardMotionOnHeldPlacementsIsForwardKinematics) {
+  // forwardMotion at the placements of forwardKinematics(q) (the velocity products' many unit
+  // velocities at one q, core/controller.cpp): the same operations, so bit for bit the same.
+  Data full(model), held(model);
+  for (int t = 0; t < kStates; ++t) {
+    const VectorX q = test::randomConfiguration(model, rng);
+    forwardKinematics(model, held, q);
+    for (int k = 0; k < 3; ++k) {
+      const VectorX v = test::randomVector(model.nv, rng);
+      const VectorX a = test::randomVector(model.nv, rng);
+      forwardKinematics(model, full, q, v, a);
+      forwardMotion(model, held, v, a);
+      for (int i = 0; i < model.nbodies; ++i) {
+        EXPECT_EQ(held.v[i], full.v[i]) << "body " << i;
+        EXPECT_EQ(held.a[i], full.a[i]) << "body " << i;
+        EXPECT_EQ(held.oMi[i].p, full.oMi[i].p) << "body " << i;
+      }
+    }
+  }
+}
+
 TEST_P(Dynamics, AbaInvertsRnea) {
   Data data(model);
   for (int t = 0; t < kStates; ++t) {
