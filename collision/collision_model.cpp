@@ -357,8 +357,13 @@ void queryPair(const CollisionModel& model, CollisionData& data, const Collision
   p.pointOnOther = impl.distance.pointOnB;
   p.distance = impl.distance.distance;
   p.normal = impl.distance.normal;
-  p.otherVelocity =
-      pair.self ? Vector3::Zero() : obstacleVelocityAt(model.obstacles[pair.other].motion, time);
+  if (pair.self) {
+    p.otherVelocity.setZero();
+  } else {  // a turning obstacle's point r from its origin moves at v + ω × r
+    const ObstacleMotion& motion = model.obstacles[pair.other].motion;
+    p.otherVelocity = obstacleVelocityAt(motion, time) +
+                      obstacleAngularVelocityAt(motion, time).cross(p.pointOnOther - X_WB.p);
+  }
 }
 
 }  // namespace

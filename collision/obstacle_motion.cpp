@@ -21,8 +21,8 @@ std::size_t segmentOf(const std::vector<Waypoint>& w, double t) {
 }  // namespace
 
 void checkMotion(const ObstacleMotion& motion, const std::string& element) {
-  if (!finite(motion.velocity) || !finite(motion.amplitude) || !std::isfinite(motion.frequency) ||
-      !std::isfinite(motion.phase))
+  if (!finite(motion.velocity) || !finite(motion.angularVelocity) || !finite(motion.amplitude) ||
+      !std::isfinite(motion.frequency) || !std::isfinite(motion.phase))
     throw LoadError({}, 0, element, "motion has a non-finite value");
   if (motion.frequency < 0.0) throw LoadError({}, 0, element, "sinusoid frequency is negative");
   if (motion.type == MotionType::Waypoints) {
@@ -47,6 +47,11 @@ SE3 obstaclePoseAt(const SE3& X0, const ObstacleMotion& motion, double t) {
       break;
     case MotionType::ConstantVelocity:
       X.p += motion.velocity * t;
+      if (!motion.angularVelocity.isZero()) {
+        const double angle = motion.angularVelocity.norm() * t;
+        X.R =
+            Eigen::AngleAxisd(angle, motion.angularVelocity.normalized()).toRotationMatrix() * X.R;
+      }
       break;
     case MotionType::Waypoints: {
       const std::vector<Waypoint>& w = motion.waypoints;
@@ -86,6 +91,10 @@ Vector3 obstacleVelocityAt(const ObstacleMotion& motion, double t) {
     }
   }
   return Vector3::Zero();
+}
+
+Vector3 obstacleAngularVelocityAt(const ObstacleMotion& motion, double /*t*/) {
+  return motion.type == MotionType::ConstantVelocity ? motion.angularVelocity : Vector3::Zero();
 }
 
 }  // namespace cosmos

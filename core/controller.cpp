@@ -181,7 +181,7 @@ ControlStatus Controller::computeTorque(const VectorX& q, const VectorX& v,
   x_ = measureTask(model_, data_, config_.frame);
   control(q, v, reference, tau);
   kinematicsCurrent_ = false;  // laws may run RNEA at other states in data_
-  if (extraTorque.size() == model_.nv) tau += extraTorque;
+  if (extraTorque.size() == model_.nv) addExtraTorque(extraTorque, tau);
   if (!tau.allFinite()) {
     tau = -config_.Kqd.cwiseProduct(v);
     if (!tau.allFinite()) tau.setZero();

@@ -104,6 +104,8 @@ class Controller {
   /// The control law proper; data_ holds forwardKinematics(q, v) and x_ the measured task.
   virtual void control(const VectorX& q, const VectorX& v, const TaskReference& reference,
                        VectorX& tau) = 0;
+  /// Adds computeTorque's extraTorque (size nv) to the law's τ: as it is, by default.
+  virtual void addExtraTorque(const VectorX& extraTorque, VectorX& tau) { tau += extraTorque; }
 
   /// The velocity-product matrices of C q̇, J̇ q̇ and μ at q (top of this file); clobbers data_'s
   /// kinematics and nle.

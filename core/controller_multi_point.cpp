@@ -36,4 +36,8 @@ void MultiPointLaw::control(const VectorX& q, const VectorX& v, const TaskRefere
   law_->computeTorque(q, v, references_, tau);
 }
 
+void MultiPointLaw::addExtraTorque(const VectorX& extraTorque, VectorX& tau) {
+  law_->addNullSpaceTorque(extraTorque, tau);
+}
+
 }  // namespace cosmos

@@ -1,8 +1,8 @@
 // The multi-point controller (core/multi_point_controller.hpp, abiko (8-11)) behind the Controller
 // interface, for the episode's servo step: task `follow` tracks the servo's reference (the world's
 // goals), every other task holds the value its frame had at reset(). The base class measures
-// ControllerConfig::frame and adds the field torques; the law's own dynamic coefficients are
-// evaluated at every servo tick (MultiPointController).
+// ControllerConfig::frame; the field torques come in through the tasks' null space (below). The
+// law's own dynamic coefficients are evaluated at every servo tick (MultiPointController).
 #pragma once
 
 #include <optional>
@@ -30,6 +30,9 @@ class MultiPointLaw : public Controller {
  protected:
   void control(const VectorX& q, const VectorX& v, const TaskReference& reference,
                VectorX& tau) override;
+  /// The fields' torques as the lowest priority: through the tasks' null space
+  /// (MultiPointController::addNullSpaceTorque), so that they disturb no task.
+  void addExtraTorque(const VectorX& extraTorque, VectorX& tau) override;
 
  private:
   std::vector<PointTask> tasks_;

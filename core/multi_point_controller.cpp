@@ -78,4 +78,9 @@ ControlStatus MultiPointController::computeTorque(const VectorX& q, const Vector
   return regular ? ControlStatus::Ok : ControlStatus::Singular;
 }
 
+void MultiPointController::addNullSpaceTorque(const VectorX& extraTorque, VectorX& tau) {
+  tauActuated_.noalias() = ops_.N.transpose() * extraTorque.tail(ops_.nActuated);
+  tau.tail(ops_.nActuated) += tauActuated_;
+}
+
 }  // namespace cosmos

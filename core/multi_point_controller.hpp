@@ -40,6 +40,12 @@ class MultiPointController {
   ControlStatus computeTorque(const VectorX& q, const VectorX& v,
                               const std::vector<TaskReference>& references, VectorX& tau);
 
+  /// Adds Nᵀ Γ_f to τ (its actuated DOFs) for joint torques Γ_f (size nv; a free-floating base's
+  /// entries are dropped) of lower priority than every task, e.g. the fields': with N of the last
+  /// computeTorque they move no operational point (abiko (8, 11), core/operational_points.hpp).
+  /// Allocates nothing.
+  void addNullSpaceTorque(const VectorX& extraTorque, VectorX& tau);
+
   const OperationalPoints& points() const { return ops_; }
   /// The tasks as measured by the last computeTorque().
   const std::vector<TaskState>& taskStates() const { return states_; }

@@ -27,6 +27,8 @@ void Episode::State::servoTick(double t) {
     if (activeGoal < static_cast<int>(goals.size())) {
       sequenceGoals(t, hand);
       goalReference(t);
+    } else {
+      holdLastGoal(t);
     }
   } else {
     reference = trajectory->at(t);

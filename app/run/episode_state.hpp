@@ -36,6 +36,9 @@ struct Episode::State {
   // goal_driver.cpp: goals, planner calls, intermediate goals.
   void goalReference(double t);
   void updateGoals(double t, const SE3& hand);
+  void placeAttachedGoal(double t, std::size_t k);
+  void carryByAttachedGoal(const GoalSpec& g);
+  void holdLastGoal(double t);
   void addGoalEvent(double t, EventType type, double value);
   const GoalSpec& currentGoal() const { return goals[static_cast<std::size_t>(activeGoal)]; }
   const VectorX* targetConfiguration() const;
@@ -94,6 +97,10 @@ struct Episode::State {
   double insideSince = -1.0;
   Vector3 segmentStart = Vector3::Zero();
   double segmentTime = 0.0;
+  Vector3 segmentGoal = Vector3::Zero();  ///< an attached goal's position at segmentTime
+  /// The active attached goal's velocity, acceleration and angular velocity at this tick.
+  Vector3 goalVelocity = Vector3::Zero(), goalAcceleration = Vector3::Zero();
+  Vector3 goalAngularVelocity = Vector3::Zero();
   std::vector<double> goalTimes;
   VectorX restPosture;  ///< the world's null-space posture (task-space goals approached directly)
   /// Per goal: the IK configuration nearest the previous goal's (q0 for the first) of a task-space

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "collision/obstacle_motion.hpp"
 #include "core/kinematics.hpp"
 #include "planner/goal_sequencer.hpp"
 #include "planner/ik.hpp"
@@ -60,6 +61,16 @@ void Episode::State::goalReference(double t) {
                     : carrot  ? &carrotPose
                               : &waypointPoses[static_cast<std::size_t>(sequencer.currentIndex())];
   const Vector3& target = pose != nullptr ? pose->p : g.position;
+  if (law != "khatib" && pose == nullptr && g.attachObstacle >= 0) {
+    // A goal moving with its obstacle: the minimum-jerk segment runs from the hand's offset to
+    // the goal at the segment's start down to zero, carried by the goal, with its velocity and
+    // acceleration fed forward.
+    const double d = (segmentGoal - segmentStart).norm();
+    reference =
+        minimumJerk(segmentStart - segmentGoal, Vector3::Zero(), 1.875 * d / vMax, t - segmentTime);
+    carryByAttachedGoal(g);
+    return;
+  }
   // A force goal's motion rows track the segment (khatib (19)), so that a stroke along a surface
   // stays on its line against friction; the attractor re-aims at the goal from wherever a
   // disturbance put the hand.
@@ -75,8 +86,48 @@ void Episode::State::goalReference(double t) {
                               : g.orientation.value_or(Eigen::Quaterniond::Identity());
 }
 
-// The goal test at a servo tick (worlds/SCHEMA.md "goals"); advances the active goal.
+// The active goal, when attached to an obstacle (worlds/SCHEMA.md "goals"), at its obstacle's
+// pose at time t: X_WO(t) · offset, moving at v_O + ω × r with r from the obstacle's origin, and
+// (constant v, ω: the turning motion) accelerating at ω × (ω × r); the other motions' own
+// accelerations are not fed forward.
+void Episode::State::placeAttachedGoal(double t, std::size_t k) {
+  if (k >= goals.size()) return;
+  GoalSpec& g = goals[k];
+  if (g.attachObstacle < 0) return;
+  const Obstacle& o = cmodel.obstacles[static_cast<std::size_t>(g.attachObstacle)];
+  const SE3 X_WO = obstaclePoseAt(o.pose, o.motion, t);
+  const SE3 X = X_WO * g.offset;
+  g.position = X.p;
+  if (g.orientation) g.orientation = Eigen::Quaterniond(X.R);
+  const Vector3 w = obstacleAngularVelocityAt(o.motion, t);
+  const Vector3 r = X.p - X_WO.p;
+  goalVelocity = obstacleVelocityAt(o.motion, t) + w.cross(r);
+  goalAcceleration = w.cross(w.cross(r));
+  goalAngularVelocity = w;
+}
+
+// The reference (a relative offset from the goal) carried by the attached goal g: its pose,
+// velocity and acceleration added, its orientation and angular velocity.
+void Episode::State::carryByAttachedGoal(const GoalSpec& g) {
+  reference.p += g.position;
+  reference.pd += goalVelocity;
+  reference.pdd += goalAcceleration;
+  reference.orientation = g.orientation.value_or(Eigen::Quaterniond::Identity());
+  reference.w = goalAngularVelocity;
+}
+
+// After the last goal: the hand keeps hold of a goal that moves with its obstacle (a grasp).
+void Episode::State::holdLastGoal(double t) {
+  if (goals.empty() || goals.back().attachObstacle < 0) return;
+  placeAttachedGoal(t, goals.size() - 1);
+  reference = TaskReference{};
+  carryByAttachedGoal(goals.back());
+}
+
+// The goal test at a servo tick (worlds/SCHEMA.md "goals"); advances the active goal (and places
+// an attached one at t, before and after).
 void Episode::State::updateGoals(double t, const SE3& hand) {
+  placeAttachedGoal(t, static_cast<std::size_t>(activeGoal));
   if (activeGoal >= static_cast<int>(goals.size())) return;
   const GoalSpec& g = goals[static_cast<std::size_t>(activeGoal)];
   bool inside = g.joints.size() > 0
@@ -103,6 +154,7 @@ void Episode::State::updateGoals(double t, const SE3& hand) {
   ++activeGoal;
   insideSince = -1.0;
   goalStarted = false;
+  placeAttachedGoal(t, static_cast<std::size_t>(activeGoal));
 }
 
 void Episode::State::addGoalEvent(double t, EventType type, double value) {
@@ -142,6 +194,9 @@ void Episode::State::findGoalConfigurations(const VectorX& q0) {
       previous = g.joints;
       continue;
     }
+    // A goal moving with its obstacle: a configuration at its start pose says nothing of the
+    // pairs when it is reached.
+    if (g.attachObstacle >= 0) continue;
     IkOptions ik;
     ik.orientation = controller->config().task == TaskType::Pose && g.orientation.has_value();
     const SE3 pose(g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
@@ -161,6 +216,7 @@ void Episode::State::findGoalConfigurations(const VectorX& q0) {
 // inside it would be a step in force that a light wrist at 225 Hz cannot take.
 void Episode::State::targetChanged(double t, const Vector3& handPosition) {
   segmentStart = handPosition;
+  segmentGoal = currentGoal().position;
   segmentTime = t;
   const VectorX* target = targetConfiguration();
   controller->setRestPosture(target != nullptr ? *target : restPosture);

@@ -43,6 +43,17 @@ std::pair<Vector3, double> reachBound(const Model& model, int frame) {
   return {origin, reach};
 }
 
+namespace {
+
+// An attached goal's world pose at t = 0 from its obstacle's pose X_WO: X_WO · offset.
+void placeAttachedGoal(GoalSpec& g, const SE3& X_WO) {
+  const SE3 X = X_WO * g.offset;
+  g.position = X.p;
+  if (g.orientation) g.orientation = Eigen::Quaterniond(X.R);
+}
+
+}  // namespace
+
 WorldSpec loadWorld(const std::string& path) {
   Problems problems(path);
   const WorldNode root = loadWorldTree(path, problems);
@@ -104,6 +115,27 @@ WorldSpec loadWorld(const std::string& path) {
     top.finish();
 
     // Cross-section checks.
+    // Attached goals (worlds/SCHEMA.md "goals"): their obstacle by name; what they give as
+    // position and orientation is their pose in its frame.
+    for (std::size_t k = 0; k < w.goals.size(); ++k) {
+      GoalSpec& g = w.goals[k];
+      if (g.attach.empty()) continue;
+      std::vector<std::string> names;
+      for (const ObstacleSpec& o : w.obstacles) names.push_back(o.name);
+      const auto found = std::find(names.begin(), names.end(), g.attach);
+      if (found == names.end()) {
+        const std::string guess = closestMatch(g.attach, names);
+        problems.add(pending.goalAttach[k],
+                     "goals[" + std::to_string(k) + "].attach: no obstacle '" + g.attach + "'" +
+                         (guess.empty() ? " (obstacles: " + joinList(names) + ")"
+                                        : " (did you mean '" + guess + "'?)"));
+        continue;
+      }
+      g.attachObstacle = static_cast<int>(found - names.begin());
+      g.offset = SE3{g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
+                     g.position};
+      placeAttachedGoal(g, w.obstacles[static_cast<std::size_t>(g.attachObstacle)].pose);
+    }
     if (w.goals.empty() == !w.trajectory.has_value()) {
       problems.add(root.where, w.goals.empty()
                                    ? "the world needs 'goals' (positions to reach) or a "
@@ -263,8 +295,16 @@ WorldSpec instantiateWorld(const WorldSpec& spec, std::uint64_t seed) {
     o.rpyRange.setZero();
   }
   for (GoalSpec& g : w.goals) {
-    for (int k = 0; k < 3; ++k) g.position[k] += draw(g.positionRange[k]);
+    Vector3 dp;
+    for (int k = 0; k < 3; ++k) dp[k] = draw(g.positionRange[k]);
     g.positionRange.setZero();
+    if (g.attachObstacle < 0) {
+      g.position += dp;
+      continue;
+    }
+    // An attached goal's draw moves its offset (obstacle frame); it follows the drawn obstacle.
+    g.offset.p += dp;
+    placeAttachedGoal(g, w.obstacles[static_cast<std::size_t>(g.attachObstacle)].pose);
   }
   return w;
 }

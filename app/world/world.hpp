@@ -175,6 +175,13 @@ struct GoalSpec {
   double dwell = 0.0;  ///< time to stay within tolerance before the goal counts as reached [s]
   Vector3 positionRange = Vector3::Zero();  ///< half-widths of a uniform draw [m]
   std::optional<ForceGoalSpec> force;       ///< force rows of the khatib law (task-space goals)
+  /// `attach`: the obstacle the goal moves with (its name; empty: fixed in the world) and its index
+  /// in WorldSpec::obstacles (−1: none). `offset` is the goal's pose in that obstacle's frame, as
+  /// written; position and orientation are then its world pose at t = 0 (loadWorld,
+  /// instantiateWorld), the episode places it at the obstacle's pose of each servo tick.
+  std::string attach;
+  int attachObstacle = -1;
+  SE3 offset;
   SourceLocation where;
 };
 

@@ -275,8 +275,9 @@ struct Pending {
   SourceLocation urdf, frame, law, task, controlModel;
   std::vector<SourceLocation> pushLinks;
   std::vector<SourceLocation> disabledPairs;
-  std::vector<JointVector> goalJoints;  ///< per goal (not given: a task-space goal)
-  std::optional<BaseMode> baseMode;     ///< robot.base type, when given
+  std::vector<JointVector> goalJoints;     ///< per goal (not given: a task-space goal)
+  std::vector<SourceLocation> goalAttach;  ///< per goal: its `attach` key (absent: empty)
+  std::optional<BaseMode> baseMode;        ///< robot.base type, when given
   SourceLocation base;
   SourceLocation tasks;
   bool haveUrdf = false;

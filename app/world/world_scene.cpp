@@ -14,6 +14,7 @@ void parseMotion(Parser& P, const WorldNode& node, const std::string& context,
   if (type == "constant_velocity") {
     motion.type = MotionType::ConstantVelocity;
     if (r.require("velocity") != nullptr) P.vector3(r, "velocity", motion.velocity);
+    P.vector3(r, "angular_velocity", motion.angularVelocity);  // optional: a tumble [rad/s]
   } else if (type == "waypoints") {
     motion.type = MotionType::Waypoints;
     if (const WorldNode* list = r.require("waypoints")) {
@@ -197,8 +198,9 @@ void parseGoal(Parser& P, const WorldNode& node, const std::string& context, Goa
   MapReader r(node, context, P.problems());
   g.where = node.where;
   pending.goalJoints.push_back(P.jointVector(r, "joints"));
+  pending.goalAttach.emplace_back();
   if (pending.goalJoints.back().given) {
-    for (const char* key : {"position", "orientation", "rpy", "random"}) {
+    for (const char* key : {"position", "orientation", "rpy", "random", "attach"}) {
       if (const WorldNode* n = r.get(key)) {
         P.problems().add(n->where, r.path(key) +
                                        ": a joint-space goal ('joints') takes its pose "
@@ -209,6 +211,10 @@ void parseGoal(Parser& P, const WorldNode& node, const std::string& context, Goa
     P.number(r, "joint_tolerance", g.jointTolerance, Bound::Positive, "[rad]");
     P.number(r, "dwell", g.dwell, Bound::NonNegative, "[s]");
     return;
+  }
+  if (const WorldNode* n = r.get("attach");
+      n != nullptr && readString(*n, r.path("attach"), P.problems(), g.attach)) {
+    pending.goalAttach.back() = n->where;
   }
   if (r.require("position") != nullptr) P.vector3(r, "position", g.position);
   g.orientation = P.orientation(r);

@@ -76,9 +76,12 @@ void checkWritable(const WorldSpec& w) {
     if (!o.positionRange.isZero() || !o.rpyRange.isZero())
       refuse(element + ".random", "a random obstacle pose");
   }
-  for (std::size_t k = 0; k < w.goals.size(); ++k)
+  for (std::size_t k = 0; k < w.goals.size(); ++k) {
     if (!w.goals[k].positionRange.isZero())
       refuse("goals[" + std::to_string(k) + "].random", "a random goal");
+    if (w.goals[k].attachObstacle >= 0)
+      refuse("goals[" + std::to_string(k) + "].attach", "a goal attached to an obstacle");
+  }
 }
 
 const char* plannerMode(PlannerMode mode) {

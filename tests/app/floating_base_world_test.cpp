@@ -3,11 +3,14 @@
 // free-floating, the momentum conserved with zero gravity).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
+#include <vector>
 
 #include "allocation_counter.hpp"
 #include "app/run/episode.hpp"
 #include "app/world/world.hpp"
+#include "collision/obstacle_motion.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"
 #include "temp_dir.hpp"
@@ -171,32 +174,131 @@ TEST(FloatingBaseWorld, HandFollowsItsGoalWhileHeadAndBaseHold) {
   EXPECT_LT(r.heldTasks[1].orientation, 1e-3);
 }
 
-// worlds/space_grasp.yaml (abiko §VII): on three seeds the hand ends on its grasp pose beside the
-// target, the head and the base hold their orientations, the base gets no wrench, the field acts.
-TEST(FloatingBaseWorld, SpaceGraspHoldsHeadAndBaseWithoutBaseWrench) {
+// worlds/space_grasp.yaml (abiko §VII, Fig. 3): on three seeds the hand goes through wait,
+// approach and grasp and ends on the grasp frame of the drifting, tumbling target, the head and the
+// base hold their orientations, the base gets no wrench, FIRAS (self pairs on) acts.
+TEST(FloatingBaseWorld, SpaceGraspFollowsTheTumblingTargetWhileHeadAndBaseHold) {
   const WorldSpec world = loadWorld(std::string(COSMOS_WORLDS_DIR) + "/space_grasp.yaml");
-  const GoalSpec& goal = world.goals.front();
+  ASSERT_EQ(world.goals.size(), 3u);
+  const GoalSpec& grasp = world.goals[2];
+  ASSERT_EQ(grasp.attachObstacle, 0);
+  const ObstacleSpec& target = world.obstacles[0];
+  ASSERT_FALSE(target.motion.angularVelocity.isZero());
   for (const std::uint64_t seed : {0, 1, 2}) {
     EpisodeOptions options;
     options.record = true;
     const EpisodeResult r = runEpisode(world, seed, options);
     EXPECT_TRUE(r.success) << "seed " << seed;
+    EXPECT_EQ(r.reached, 3);  // wait, approach, grasp
     EXPECT_EQ(r.collisions, 0);
     EXPECT_EQ(r.maxBaseWrench, 0.0);  // free-floating: the plant applies none
     EXPECT_LT(r.minClearance, r.clearanceRange) << "FIRAS never acted";
+    EXPECT_GT(r.selfRange, 0.0);  // the self pairs are on
     ASSERT_EQ(r.heldTasks.size(), 2u);
     EXPECT_LT(r.heldTasks[0].orientation, 1e-3);  // head
     EXPECT_LT(r.heldTasks[1].orientation, 1e-3);  // base
-    // The hand at the end of the run (it stays after reaching: stop_at_goal false).
+    // The hand at the end of the run (it keeps hold of the grasp frame after reaching it) against
+    // the grasp frame where the target is then.
     const Recording& rec = r.recording;
     ASSERT_GT(rec.samples(), 0);
-    const std::size_t last = 7 * static_cast<std::size_t>(rec.samples() - 1);
-    const Vector3 p(rec.hand[last], rec.hand[last + 1], rec.hand[last + 2]);
-    const Eigen::Quaterniond o(rec.hand[last + 3], rec.hand[last + 4], rec.hand[last + 5],
-                               rec.hand[last + 6]);
-    EXPECT_LT((p - goal.position).norm(), 5e-3);
-    EXPECT_LT(o.angularDistance(*goal.orientation), 0.02);
+    const std::size_t k = static_cast<std::size_t>(rec.samples() - 1);
+    const SE3 X = obstaclePoseAt(target.pose, target.motion, rec.t[k]) * grasp.offset;
+    const Vector3 p(rec.hand[7 * k], rec.hand[7 * k + 1], rec.hand[7 * k + 2]);
+    const Eigen::Quaterniond o(rec.hand[7 * k + 3], rec.hand[7 * k + 4], rec.hand[7 * k + 5],
+                               rec.hand[7 * k + 6]);
+    EXPECT_GT((X.p - grasp.position).norm(), 0.01);  // the grasp frame moved
+    EXPECT_LT((p - X.p).norm(), 5e-3);
+    EXPECT_LT(o.angularDistance(Eigen::Quaterniond(X.R)), 0.02);
   }
+}
+
+// The grasp of space_grasp.yaml at the end of a recorded run: the hand's distance [m] and angle
+// [rad] to the target's grasp frame, and how far the base moved [m].
+struct GraspOutcome {
+  double position = 0.0, orientation = 0.0, baseDrift = 0.0;
+};
+
+GraspOutcome graspOutcome(const WorldSpec& world, const Recording& rec) {
+  const GoalSpec& grasp = world.goals.back();
+  const ObstacleSpec& target = world.obstacles[static_cast<std::size_t>(grasp.attachObstacle)];
+  const std::size_t k = static_cast<std::size_t>(rec.samples() - 1);
+  const SE3 X = obstaclePoseAt(target.pose, target.motion, rec.t[k]) * grasp.offset;
+  const Vector3 p(rec.hand[7 * k], rec.hand[7 * k + 1], rec.hand[7 * k + 2]);
+  const Eigen::Quaterniond o(rec.hand[7 * k + 3], rec.hand[7 * k + 4], rec.hand[7 * k + 5],
+                             rec.hand[7 * k + 6]);
+  const std::size_t nq = static_cast<std::size_t>(rec.nq);
+  const Vector3 base0(rec.q[0], rec.q[1], rec.q[2]);
+  const Vector3 base(rec.q[nq * k], rec.q[nq * k + 1], rec.q[nq * k + 2]);
+  return {(p - X.p).norm(), o.angularDistance(Eigen::Quaterniond(X.R)), (base - base0).norm()};
+}
+
+// The comparison of worlds/README.md: space_grasp free-floating with a perfect model, with
+// thrusters (space_grasp_thrusters.yaml) and with a 20 % model error
+// (space_grasp_model_error.yaml), seed 0. Every variant grasps; only the free-floating ones keep
+// the momentum and get no base wrench.
+TEST(FloatingBaseWorld, SpaceGraspWithThrustersAndWithAModelError) {
+  const std::string dir = COSMOS_WORLDS_DIR;
+  EpisodeOptions options;
+  options.record = true;
+  std::vector<EpisodeResult> runs;
+  std::vector<GraspOutcome> grasps;
+  for (const char* name : {"space_grasp", "space_grasp_thrusters", "space_grasp_model_error"}) {
+    const WorldSpec world = loadWorld(dir + "/" + name + ".yaml");
+    runs.push_back(runEpisode(world, 0, options));
+    grasps.push_back(graspOutcome(world, runs.back().recording));
+    const EpisodeResult& r = runs.back();
+    std::printf(
+        "%s: grasp %.2e m %.2e rad, head %.2e rad, base %.2e rad, base moved %.4f m, momentum "
+        "drift %.2e N·s %.2e N·m·s, base wrench %.3f, peak torque %.3f N·m (%s)\n",
+        name, grasps.back().position, grasps.back().orientation, r.heldTasks[0].orientation,
+        r.heldTasks[1].orientation, grasps.back().baseDrift, r.linearMomentumDrift,
+        r.angularMomentumDrift, r.maxBaseWrench, r.peakTorque, r.peakTorqueJoint.c_str());
+    EXPECT_TRUE(r.success) << name;
+    EXPECT_LT(grasps.back().position, 5e-3) << name;
+    EXPECT_LT(grasps.back().orientation, 0.02) << name;
+  }
+  const EpisodeResult &floating = runs[0], &thrusters = runs[1], &perturbed = runs[2];
+  EXPECT_EQ(floating.maxBaseWrench, 0.0);
+  EXPECT_EQ(perturbed.maxBaseWrench, 0.0);
+  EXPECT_GT(thrusters.maxBaseWrench, 0.0);
+  // RK4 round-off over 4 s, against the thrusters' impulse.
+  EXPECT_LT(floating.linearMomentumDrift, 1e-8);
+  EXPECT_LT(perturbed.linearMomentumDrift, 1e-8);
+  EXPECT_GT(thrusters.linearMomentumDrift, 1e-3);
+  // The 20 % error (seed 0) changes the held errors by a few per cent only (zero gravity: no
+  // gravity model to get wrong; the feedback takes the rest): bound twice the perfect model's.
+  EXPECT_LT(perturbed.heldTasks[0].orientation, 2e-3);
+  EXPECT_LT(perturbed.heldTasks[1].orientation, 2e-3);
+}
+
+// The fields act through the tasks' null space (MultiPointLaw::addExtraTorque): a ball 3 cm from
+// the left elbow pushes that arm with FIRAS at up to 100 N while the held head does not turn.
+TEST(FloatingBaseWorld, RepulsionOnAnArmDoesNotDisturbTheHeldHead) {
+  Model model = loadUrdf(kRobots + "/space_robot.urdf");
+  Data data(model);
+  forwardKinematics(model, data, model.neutralConfiguration());
+  // 12 cm from the axis of left_link4's 6 cm cylinder: 3 cm from its surface to the ball's.
+  const Vector3 ball =
+      framePlacement(model, data, model.frameIndex("left_link4")).actPoint(Vector3(0.12, 0, 0.1));
+  test::TempDir tmp;
+  const std::string world = spaceWorld("") + kTasks +
+                            "fields: {rho0: 0.1}\n"
+                            "obstacles:\n"
+                            "  ball:\n"
+                            "    type: sphere\n"
+                            "    radius: 0.03\n"
+                            "    position: [" +
+                            std::to_string(ball.x()) + ", " + std::to_string(ball.y()) + ", " +
+                            std::to_string(ball.z()) + "]\n";
+  const EpisodeResult r = runEpisode(loadWorld(tmp.write("ball.yaml", world)), 0);
+  ASSERT_FALSE(r.diverged);
+  EXPECT_EQ(r.clearanceObstacle, "ball");
+  EXPECT_LT(r.minClearance, 0.035);  // the arm starts inside the ball's 10 cm range
+  ASSERT_EQ(r.heldTasks.size(), 2u);
+  // The held orientations see only the 1 ms servo's zero-order hold of the projected torque:
+  // the same 1e-3 rad bound as without an obstacle.
+  EXPECT_LT(r.heldTasks[0].orientation, 1e-3);  // head
+  EXPECT_LT(r.heldTasks[1].orientation, 1e-3);  // base
 }
 
 // The servo step of a floating-base world with tasks (the multi-point law, the base and held-task

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "allocation_counter.hpp"
+#include "core/aba.hpp"
 #include "core/kinematics.hpp"
 #include "core/multi_point_controller.hpp"
 #include "core/simulator.hpp"
@@ -76,6 +77,46 @@ TEST(MultiPointController, HandMovesWhileHeadAndBaseHoldTheirOrientation) {
   EXPECT_LT(worstHead, 1e-3);
   EXPECT_LT(worstBase, 1e-3);
   EXPECT_EQ(test::allocationsDuring([&] { controller.computeTorque(q, v, refs, tau); }), 0);
+}
+
+// Torques of lower priority than every task (the fields') go through the tasks' null space: with
+// Nᵀ Γ_f added, the plant's accelerations change but no task point's does (abiko (8, 11)).
+TEST(MultiPointController, NullSpaceTorqueMovesNoTaskPoint) {
+  Model model = test::loadRobot("space_robot.urdf");
+  model.gravity.setZero();
+  const std::vector<PointTask> tasks = {{model.frameIndex("right_hand"), TaskType::Pose, {}},
+                                        {model.frameIndex("head"), TaskType::Orientation, {}},
+                                        {model.frameIndex("base"), TaskType::Orientation, {}}};
+  std::mt19937 rng(5);
+  Data data(model);
+  int regular = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const VectorX q = test::randomConfiguration(model, rng);
+    const VectorX v = test::randomVector(model.nv, rng, 0.3);
+    MultiPointController controller(model, tasks, BaseMode::FreeFloating, q, 25.0, 10.0);
+    std::vector<TaskReference> refs(3);
+    VectorX tau(model.nv);
+    // A direction faded out of Λ (khatib §5) is left to the null space: N is then no projector.
+    if (controller.computeTorque(q, v, refs, tau) == ControlStatus::Singular) continue;
+    ++regular;
+    // A field-like torque on every DOF, 10 N·m (the base's entries dropped: free-floating).
+    const VectorX field = 10.0 * test::randomVector(model.nv, rng);
+    VectorX projected = tau;
+    EXPECT_EQ(test::allocationsDuring([&] { controller.addNullSpaceTorque(field, projected); }), 0);
+    EXPECT_EQ(projected.head<6>(), tau.head<6>());
+    const VectorX a = aba(model, data, q, v, tau);
+    const VectorX aProjected = aba(model, data, q, v, projected);
+    VectorX raw = tau;
+    raw.tail(model.nv - 6) += field.tail(model.nv - 6);
+    const VectorX aRaw = aba(model, data, q, v, raw);
+    const MatrixX& J = controller.points().J;
+    const double disturbance = (J * (aRaw - a)).norm();  // what the torque does unprojected
+    ASSERT_GT(disturbance, 1.0);
+    // Round-off of the 24-DOF M⁻¹ and of the faded Λ⁻¹: relative 1e-8.
+    EXPECT_LT((J * (aProjected - a)).norm(), 1e-8 * disturbance) << "trial " << trial;
+    EXPECT_GT((aProjected - a).norm(), 1e-3);  // the posture still moves
+  }
+  EXPECT_GE(regular, 15);
 }
 
 }  // namespace
