@@ -148,6 +148,7 @@ void checkWithModel(Parser& P, WorldSpec& w, const Pending& pending, const Model
     const auto [origin, reach] = reachBound(model, frame);
     for (std::size_t k = 0; k < w.goals.size(); ++k) {
       const GoalSpec& g = w.goals[k];
+      if (!g.attach.empty() && g.attachObstacle < 0) continue;  // no obstacle: no pose to check
       const double d = (g.position - origin).norm();
       if (d - g.positionRange.norm() > reach) {
         problems.add(g.where, "goals[" + std::to_string(k) + "]: " + formatVector(g.position) +

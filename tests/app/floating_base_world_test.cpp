@@ -10,6 +10,7 @@
 #include "allocation_counter.hpp"
 #include "app/run/episode.hpp"
 #include "app/world/world.hpp"
+#include "app/world/world_yaml.hpp"
 #include "collision/obstacle_motion.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf.hpp"
@@ -210,6 +211,28 @@ TEST(FloatingBaseWorld, SpaceGraspFollowsTheTumblingTargetWhileHeadAndBaseHold) 
     EXPECT_LT((p - X.p).norm(), 5e-3);
     EXPECT_LT(o.angularDistance(Eigen::Quaterniond(X.R)), 0.02);
   }
+}
+
+// `attach:` goals (worlds/SCHEMA.md "goals"): their pose is read in the obstacle's frame and placed
+// at its pose; a name that is no obstacle is a problem at the attach value; the writer refuses
+// them.
+TEST(FloatingBaseWorld, AttachedGoalsAreReadInTheirObstaclesFrame) {
+  test::TempDir tmp;
+  const std::string base = "robot:\n  urdf: " + kRobots +
+                           "/puma560.urdf\nsimulation:\n  duration: 1\n"
+                           "obstacles:\n"
+                           "  ball: {type: sphere, radius: 0.05, position: [0.5, 0.3, 0.6], "
+                           "rpy: [0, 0, 1.5707963267948966]}\n";
+  const WorldSpec w =
+      loadWorld(tmp.write("a.yaml", base + "goals:\n  - {attach: ball, position: [0.1, 0, 0]}\n"));
+  ASSERT_EQ(w.goals[0].attachObstacle, 0);
+  EXPECT_LT((w.goals[0].offset.p - Vector3(0.1, 0, 0)).norm(), 1e-15);
+  EXPECT_LT((w.goals[0].position - Vector3(0.5, 0.4, 0.6)).norm(), 1e-12);  // yawed 90°
+  const std::string typo =
+      tmp.write("t.yaml", base + "goals:\n  - {attach: bal, position: [0.1, 0, 0]}\n");
+  EXPECT_EQ(firstProblem(typo),
+            typo + ":8:14: goals[0].attach: no obstacle 'bal' (did you mean 'ball'?)");
+  EXPECT_THROW(worldYaml(w), LoadError);
 }
 
 // The grasp of space_grasp.yaml at the end of a recorded run: the hand's distance [m] and angle

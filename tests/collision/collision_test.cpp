@@ -709,5 +709,52 @@ TEST(CollisionErrors, UrdfShapesAndMeshes) {
             good + ": disabled pair 'arm'-'hand': no link named 'hand'");
 }
 
+// A constant velocity with an angular velocity (a tumble): R(t) = exp([ω] t) R0 about the
+// obstacle's origin, and each proximity reports the obstacle's velocity at its own closest point,
+// v + ω × r — checked against finite differences of the pose.
+TEST(ObstacleMotion, TumblingObstacleTurnsAndReportsItsPointVelocity) {
+  ObstacleMotion motion;
+  motion.type = MotionType::ConstantVelocity;
+  motion.velocity = Vector3(0.01, -0.02, 0.005);
+  motion.angularVelocity = Vector3(0.3, -0.2, 0.5);
+  const SE3 X0{Matrix3(Eigen::AngleAxisd(0.4, Vector3::UnitY())), Vector3(0.3, -0.1, 0.6)};
+  const double t = 0.7;
+  const SE3 X = obstaclePoseAt(X0, motion, t);
+  const Matrix3 turn(
+      Eigen::AngleAxisd(motion.angularVelocity.norm() * t, motion.angularVelocity.normalized()));
+  EXPECT_LT((X.R - turn * X0.R).norm(), 1e-15);
+  EXPECT_LT((X.p - (X0.p + motion.velocity * t)).norm(), 1e-15);
+  EXPECT_EQ(obstacleAngularVelocityAt(motion, t), motion.angularVelocity);
+
+  const Model model = loadUrdf(kPanda);
+  CollisionModel collision = loadCollisionModel(model, kPanda);
+  Data data(model);
+  forwardKinematics(model, data, pandaPose(model));
+  // A box beside link 7 at time t, so that its closest points are off its origin.
+  const SE3 Xt = obstaclePoseAt(X0, motion, t);
+  const SE3 X0box{X0.R, data.oMi[7].actPoint(Vector3(-0.15, -0.1, 0.0)) - (Xt.p - X0.p)};
+  const int box = collision.addObstacle("box", Shape::box(0.1, 0.06, 0.04), X0box, motion);
+  CollisionData cdata(collision);
+  computeProximity(collision, cdata, data, 0.2, t);
+  int checked = 0;
+  const double h = 1e-6;  // [s], central differences: O(h²) of a 1 m/s² motion
+  for (int k = 0; k < cdata.count; ++k) {
+    const Proximity& p = cdata.proximities[k];
+    if (p.obstacle != box) continue;
+    // The material point at pointOnOther at t, carried by the pose to t ± h.
+    const SE3 Xb = obstaclePoseAt(X0box, motion, t);
+    const Vector3 local = Xb.actInvPoint(p.pointOnOther);
+    const Vector3 ahead = obstaclePoseAt(X0box, motion, t + h).actPoint(local);
+    const Vector3 behind = obstaclePoseAt(X0box, motion, t - h).actPoint(local);
+    EXPECT_LT((p.otherVelocity - (ahead - behind) / (2.0 * h)).norm(), 1e-8);
+    EXPECT_GT((p.otherVelocity - motion.velocity).norm(), 1e-3);  // ω × r is there
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
+  ObstacleMotion bad = motion;
+  bad.angularVelocity.x() = std::nan("");
+  EXPECT_THROW(checkMotion(bad, "obstacles.box.motion"), LoadError);
+}
+
 }  // namespace
 }  // namespace cosmos
