@@ -295,7 +295,8 @@ TEST(FloatingBaseWorld, SpaceGraspWithThrustersAndWithAModelError) {
 }
 
 // The fields act through the tasks' null space (MultiPointLaw::addExtraTorque): a ball 3 cm from
-// the left elbow pushes that arm with FIRAS at up to 100 N while the held head does not turn.
+// the left elbow pushes that arm with FIRAS (≈ 130 N at 3 cm, η = 0.005, ρ0 = 0.1 m) while the
+// held head and base do not turn beyond 1e-3 rad.
 TEST(FloatingBaseWorld, RepulsionOnAnArmDoesNotDisturbTheHeldHead) {
   Model model = loadUrdf(kRobots + "/space_robot.urdf");
   Data data(model);
@@ -306,6 +307,8 @@ TEST(FloatingBaseWorld, RepulsionOnAnArmDoesNotDisturbTheHeldHead) {
   test::TempDir tmp;
   const std::string world = spaceWorld("") + kTasks +
                             "fields: {rho0: 0.1}\n"
+                            // the full ρ0 from the start (no goal-consistent range)
+                            "planner: {enabled: never, goal_range_fraction: 0}\n"
                             "obstacles:\n"
                             "  ball:\n"
                             "    type: sphere\n"
@@ -319,7 +322,8 @@ TEST(FloatingBaseWorld, RepulsionOnAnArmDoesNotDisturbTheHeldHead) {
   EXPECT_LT(r.minClearance, 0.035);  // the arm starts inside the ball's 10 cm range
   ASSERT_EQ(r.heldTasks.size(), 2u);
   // The held orientations see only the 1 ms servo's zero-order hold of the projected torque:
-  // the same 1e-3 rad bound as without an obstacle.
+  // 7.5e-4 / 1.4e-4 rad measured, within the 1e-3 rad of the world without an obstacle; the same
+  // torques added unprojected (Σ J_pᵀ F) turned them 6.0e-3 / 2.5e-3 rad.
   EXPECT_LT(r.heldTasks[0].orientation, 1e-3);  // head
   EXPECT_LT(r.heldTasks[1].orientation, 1e-3);  // base
 }
