@@ -289,6 +289,7 @@ ObstacleMotion runMotion(const json& j) {
   } else if (type == "constant_velocity") {
     m.type = MotionType::ConstantVelocity;
     m.velocity = runVector(j.at("velocity"));
+    if (j.contains("angular_velocity")) m.angularVelocity = runVector(j.at("angular_velocity"));
   } else if (type == "waypoints") {
     m.type = MotionType::Waypoints;
     for (const json& w : j.at("waypoints"))

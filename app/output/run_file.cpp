@@ -80,8 +80,11 @@ json motionJson(const ObstacleMotion& m) {
   switch (m.type) {
     case MotionType::Fixed:
       return {{"type", "fixed"}};
-    case MotionType::ConstantVelocity:
-      return {{"type", "constant_velocity"}, {"velocity", vec3(m.velocity)}};
+    case MotionType::ConstantVelocity: {
+      json j = {{"type", "constant_velocity"}, {"velocity", vec3(m.velocity)}};
+      if (!m.angularVelocity.isZero()) j["angular_velocity"] = vec3(m.angularVelocity);
+      return j;
+    }
     case MotionType::Waypoints: {
       json points = json::array();
       for (const Waypoint& w : m.waypoints) {

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "app/output/replay.hpp"
+#include "app/output/run_file.hpp"
 #include "app/run/episode.hpp"
 #include "app/world/world.hpp"
 #include "app/world/world_yaml.hpp"
@@ -233,6 +235,25 @@ TEST(FloatingBaseWorld, AttachedGoalsAreReadInTheirObstaclesFrame) {
   EXPECT_EQ(firstProblem(typo),
             typo + ":8:14: goals[0].attach: no obstacle 'bal' (did you mean 'ball'?)");
   EXPECT_THROW(worldYaml(w), LoadError);
+}
+
+// A run file keeps the tumble: the replay scene read back from it turns the target as the run did.
+TEST(FloatingBaseWorld, RunFileKeepsTheTargetsAngularVelocity) {
+  WorldSpec world = loadWorld(std::string(COSMOS_WORLDS_DIR) + "/space_grasp.yaml");
+  world.simulation.duration = 0.1;
+  EpisodeOptions options;
+  options.record = true;
+  Episode episode(instantiateWorld(world, 0), options);
+  const EpisodeResult result = episode.run();
+  const ReplayScene scene = replaySceneOfRun(runDocument(episode, result), "space_grasp.json");
+  const ObstacleSpec& target = world.obstacles[0];
+  ASSERT_EQ(scene.obstacles[0].poses.size(), scene.times.size());
+  const std::size_t k = scene.times.size() - 1;
+  const std::array<double, 4>& o = scene.obstacles[0].poses[k].orientation;
+  const Eigen::Quaterniond drawn(o[0], o[1], o[2], o[3]);
+  const SE3 X = obstaclePoseAt(target.pose, target.motion, scene.times[k]);
+  EXPECT_GT(Eigen::Quaterniond(X.R).angularDistance(Eigen::Quaterniond::Identity()), 1e-3);
+  EXPECT_LT(drawn.angularDistance(Eigen::Quaterniond(X.R)), 1e-12);
 }
 
 // The grasp of space_grasp.yaml at the end of a recorded run: the hand's distance [m] and angle
