@@ -350,16 +350,17 @@ TEST(FloatingBaseWorld, RepulsionOnAnArmDoesNotDisturbTheHeldHead) {
 }
 
 // The servo step of a floating-base world with tasks (the multi-point law, the base and held-task
-// tracking) allocates nothing.
+// tracking; the attached goals placed at the target's pose and held after the grasp) allocates
+// nothing, over the whole 4 s run.
 TEST(FloatingBaseWorld, SpaceGraspStepsAllocateNothing) {
   const WorldSpec world = loadWorld(std::string(COSMOS_WORLDS_DIR) + "/space_grasp.yaml");
   Episode episode(instantiateWorld(world, 0));
   long steps = 0;
   const long allocations = test::allocationsDuring([&] {
-    while (episode.step() && steps < 500) ++steps;
+    while (episode.step()) ++steps;
   });
   EXPECT_EQ(allocations, 0);
-  EXPECT_EQ(steps, 500);
+  EXPECT_EQ(steps, 4000);
 }
 
 }  // namespace
