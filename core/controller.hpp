@@ -85,6 +85,11 @@ class Controller {
   ControlStatus computeTorque(const VectorX& q, const VectorX& v, const TaskReference& reference,
                               const VectorX& extraTorque, VectorX& tau);
 
+  /// Adds torques of lower priority than the law (computeTorque's extraTorque, size nv, such as
+  /// the fields') to the law's τ of the last computeTorque: as they are, by default; a law with
+  /// tasks to keep undisturbed projects them (MultiPointLaw). Allocates nothing.
+  virtual void addExtraTorque(const VectorX& extraTorque, VectorX& tau) { tau += extraTorque; }
+
   const Model& model() const { return model_; }
   /// Coefficient updates since construction: laws that differentiate a coefficient use it to
   /// know when a new value arrived.
@@ -104,8 +109,6 @@ class Controller {
   /// The control law proper; data_ holds forwardKinematics(q, v) and x_ the measured task.
   virtual void control(const VectorX& q, const VectorX& v, const TaskReference& reference,
                        VectorX& tau) = 0;
-  /// Adds computeTorque's extraTorque (size nv) to the law's τ: as it is, by default.
-  virtual void addExtraTorque(const VectorX& extraTorque, VectorX& tau) { tau += extraTorque; }
 
   /// The velocity-product matrices of C q̇, J̇ q̇ and μ at q (top of this file); clobbers data_'s
   /// kinematics and nle.

@@ -26,13 +26,13 @@ class MultiPointLaw : public Controller {
   void reset(const VectorX& q, const VectorX& v) override;
   /// Per task: the reference of the last servo tick (held tasks: their value at reset()).
   const std::vector<TaskReference>& references() const { return references_; }
+  /// The fields' torques as the lowest priority: through the tasks' null space
+  /// (MultiPointController::addNullSpaceTorque), so that they disturb no task.
+  void addExtraTorque(const VectorX& extraTorque, VectorX& tau) override;
 
  protected:
   void control(const VectorX& q, const VectorX& v, const TaskReference& reference,
                VectorX& tau) override;
-  /// The fields' torques as the lowest priority: through the tasks' null space
-  /// (MultiPointController::addNullSpaceTorque), so that they disturb no task.
-  void addExtraTorque(const VectorX& extraTorque, VectorX& tau) override;
 
  private:
   std::vector<PointTask> tasks_;

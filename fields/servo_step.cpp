@@ -65,7 +65,7 @@ ServoStatus servoStep(const ServoModel& model, ServoData& data, const VectorX& q
   const bool coefficientMinv = data.coefficientTick || model.proximityWithCoefficients;
   data.yieldedPairs = yieldToBarriers(model.model, model.fields, data.fields, q, robot.g, data.tau,
                                       coefficientMinv ? &robot.Minv : nullptr);
-  data.tau += data.fields.tau;
+  controller.addExtraTorque(data.fields.tau, data.tau);  // the multi-point law: through N
 
   data.saturatedJoints = 0;
   for (int k = 0; k < model.model.nv; ++k) {

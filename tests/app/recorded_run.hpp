@@ -5,9 +5,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "app/output/replay.hpp"
 #include "app/output/run_file.hpp"
 #include "app/run/episode.hpp"
 #include "app/world/world.hpp"
+#include "core/error.hpp"
 
 namespace cosmos::test {
 
@@ -28,6 +30,16 @@ inline RecordedRun recordWorld(const std::string& file, double duration = 0.0) {
   r.result = r.episode->run();
   r.document = runDocument(*r.episode, r.result);
   return r;
+}
+
+/// The message of the LoadError the replay scene of `document` throws (as read from run.json).
+inline std::string replayErrorOf(const nlohmann::json& document) {
+  try {
+    replaySceneOfRun(document, "run.json");
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "no LoadError";
 }
 
 }  // namespace cosmos::test

@@ -89,30 +89,21 @@ TEST(ContactReplay, RunFileRecordsThePlantsContactsAndThePageDrawsThem) {
   EXPECT_TRUE(page["constraintForces"].empty());
 }
 
-std::string loadErrorOf(const json& document) {
-  try {
-    replaySceneOfRun(document, "run.json");
-  } catch (const LoadError& e) {
-    return e.what();
-  }
-  return "no LoadError";
-}
-
 TEST(ContactReplay, BadContactAndConstraintKeysNameTheFileAndTheElement) {
   const test::RecordedRun press = test::recordWorld("puma_press.yaml", 0.1);
   json doc = press.document;
   doc["samples"]["contacts"].erase(0);
-  EXPECT_EQ(loadErrorOf(doc),
+  EXPECT_EQ(test::replayErrorOf(doc),
             "run.json: samples.contacts: " + std::to_string(doc["samples"]["contacts"].size()) +
                 " rows for " + std::to_string(doc["samples"]["t"].size()) + " samples");
   const test::RecordedRun plane = test::recordWorld("panda_table_plane.yaml", 0.1);
   doc = plane.document;
   doc["constraints"][0]["frame"] = "no_such_link";
-  EXPECT_EQ(loadErrorOf(doc),
+  EXPECT_EQ(test::replayErrorOf(doc),
             "run.json: constraints: the frame 'no_such_link' is not in the robot");
   doc = plane.document;
   doc["samples"]["constraint_force"][3] = json::array({1.0});
-  EXPECT_EQ(loadErrorOf(doc),
+  EXPECT_EQ(test::replayErrorOf(doc),
             "run.json: samples.constraint_force: sample 3: 1 forces for 3 constraint rows");
 }
 

@@ -34,15 +34,6 @@ const std::string kWorlds = COSMOS_WORLDS_DIR;
 using test::RecordedRun;
 using test::recordWorld;
 
-std::string loadErrorOf(const json& document) {
-  try {
-    replaySceneOfRun(document, "run.json");
-  } catch (const LoadError& e) {
-    return e.what();
-  }
-  return "no LoadError";
-}
-
 // ---- the scene of a run document -------------------------------------------------------------
 
 TEST(RunReplayScene, ReproducesTheRecordedRun) {
@@ -148,24 +139,25 @@ TEST(RunReplayScene, BadRunDocumentsNameTheFileAndTheElement) {
   const RecordedRun run = recordWorld("puma_sphere.yaml", 0.1);
   json doc = run.document;
   doc["format"] = "cosmos-batch";
-  EXPECT_EQ(loadErrorOf(doc),
+  EXPECT_EQ(test::replayErrorOf(doc),
             "run.json: format: not a cosmos run file (hint: write one with cosmos run WORLD.yaml "
             "--out RUN.json)");
   doc = run.document;
   doc["robot"]["urdf"] = "/nonexistent/arm.urdf";
-  EXPECT_NE(loadErrorOf(doc).find("run.json: robot.urdf: the robot '/nonexistent/arm.urdf' is "
-                                  "not found"),
-            std::string::npos)
-      << loadErrorOf(doc);
+  EXPECT_NE(
+      test::replayErrorOf(doc).find("run.json: robot.urdf: the robot '/nonexistent/arm.urdf' is "
+                                    "not found"),
+      std::string::npos)
+      << test::replayErrorOf(doc);
   doc = run.document;
   doc["robot"]["links"][2] = "renamed";
-  EXPECT_NE(loadErrorOf(doc).find("run.json: robot.links: "), std::string::npos);
+  EXPECT_NE(test::replayErrorOf(doc).find("run.json: robot.links: "), std::string::npos);
   doc = run.document;
   doc["samples"]["q"].erase(0);
-  EXPECT_NE(loadErrorOf(doc).find("run.json: samples.q: "), std::string::npos);
+  EXPECT_NE(test::replayErrorOf(doc).find("run.json: samples.q: "), std::string::npos);
   doc = run.document;
   doc["obstacles"][0]["motion"] = {{"type", "teleport"}};
-  EXPECT_EQ(loadErrorOf(doc), "run.json: obstacles[0]: unknown motion type 'teleport'");
+  EXPECT_EQ(test::replayErrorOf(doc), "run.json: obstacles[0]: unknown motion type 'teleport'");
 }
 
 // ---- the commands ----------------------------------------------------------------------------
