@@ -159,3 +159,10 @@ endif()
 if(COSMOS_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+if(COSMOS_BUILD_BENCHMARKS)
+  add_executable(bench_soak bench/bench_soak.cpp)
+  target_link_libraries(bench_soak PRIVATE cosmos_app benchmark::benchmark)
+  target_compile_definitions(bench_soak PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
+                             COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
+endif()
