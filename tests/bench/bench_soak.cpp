@@ -8,16 +8,18 @@
 // nearly singular; Panda: stretched, q = 0, q4 past its upper limit), q̇ uniform within ±2× the
 // velocity limits, and 1-4 spheres and boxes kept only if within ρ0 = 0.1 m of the arm (some
 // penetrating). Counters: `states`, `non_finite` (states with a non-finite commanded torque),
+// `status_non_finite` (states where the step replaced a non-finite term, ServoStatus::NonFinite),
 // `max_torque_over_limit` (max_i |Γ_i| / effort_i before saturation) and `applied_over_limit`
 // (states whose saturated torque exceeds an effort limit: 0 by construction of the saturation).
 //
 // Worlds/<n>: n random worlds run to completion through the real Episode: the PUMA (puma_box.yaml)
 // or the Panda (panda_floor.yaml) with their obstacles replaced by 0-6 random spheres and boxes,
 // 1-3 random goals, a random start within the limits, the servo at 1 kHz, 500 Hz or 225 Hz
-// (coefficients at 100 Hz), a random law among the soaked ones, a random seed, 3 s. Counters:
-// `crashes` (exceptions but LoadError), `load_errors` (worlds the Episode rejected), `diverged`,
-// `past_limit` (recorded samples with a joint past its position limit by more than 1e-6 rad) and
-// `max_past_limit` [rad], `joint_stops`.
+// (coefficients at 100 Hz), a random law among the soaked ones but the joint-space baselines, a
+// random seed, 3 s. Counters: `crashes` (exceptions but LoadError), `load_errors` (worlds the
+// Episode rejected, the first one's message as the label), `diverged`, `past_limit` (recorded
+// samples with a joint past its position limit by more than 1e-6 rad) and `max_past_limit` [rad],
+// `joint_stops`.
 //
 // 10⁷ states (60 rows: 166 667 each) and 1 000 worlds:
 //   ./build/tests/bench_soak --soak_states=166667 --soak_worlds=1000
@@ -127,7 +129,7 @@ void soak(benchmark::State& state, bool isPuma, const std::string& law, FieldMap
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const auto pm = [&] { return 2.0 * u(rng) - 1.0; };
   VectorX q(model.nq), v(model.nv);
-  long states = 0, nonFinite = 0, appliedOver = 0, active = 0;
+  long states = 0, nonFinite = 0, replaced = 0, appliedOver = 0, active = 0;
   double maxRatio = 0.0;
   for (auto _ : state) {
     const bool singular = states % 3 == 0;
@@ -166,7 +168,7 @@ void soak(benchmark::State& state, bool isPuma, const std::string& law, FieldMap
     TaskReference reference;
     reference.p = Vector3(0.6 * pm(), 0.6 * pm(), 0.3 + 0.6 * u(rng));
     reference.orientation = Eigen::Quaterniond::UnitRandom();
-    servoStep(servo, step, q, v, reference, 0.0);
+    replaced += servoStep(servo, step, q, v, reference, 0.0) == ServoStatus::NonFinite ? 1 : 0;
     ++states;
     active += step.fields.status.activePairs;
     if (!step.tau.allFinite()) {
@@ -179,6 +181,7 @@ void soak(benchmark::State& state, bool isPuma, const std::string& law, FieldMap
   }
   state.counters["states"] = static_cast<double>(states);
   state.counters["non_finite"] = static_cast<double>(nonFinite);
+  state.counters["status_non_finite"] = static_cast<double>(replaced);
   state.counters["max_torque_over_limit"] = maxRatio;
   state.counters["applied_over_limit"] = static_cast<double>(appliedOver);
   state.counters["active_pairs"] =
@@ -197,7 +200,10 @@ WorldSpec randomWorld(std::mt19937_64& rng) {
   const double rates[3][2] = {{0.0, 0.0}, {500.0, 0.0}, {225.0, 100.0}};
   const int rate = static_cast<int>(rng() % 3);
   w.simulation.rates = {rates[rate][0], rates[rate][1]};
-  const std::vector<std::string>& laws = soakedLaws();
+  // The joint-space baselines take no task-space goal: the Episode rejects them (LoadError).
+  std::vector<std::string> laws = soakedLaws();
+  std::erase_if(
+      laws, [](const std::string& law) { return law == "computed_torque" || law == "pd_gravity"; });
   w.controller.law = laws[rng() % laws.size()];
   for (int k = 0; k < w.robot.q0.size(); ++k)
     w.robot.q0[k] = w.robot.qLower[k] + (w.robot.qUpper[k] - w.robot.qLower[k]) * u(rng);
@@ -251,8 +257,8 @@ void worlds(benchmark::State& state) {
           maxPast = std::max(maxPast, past);
           pastLimit += past > 1e-6 ? 1 : 0;
         }
-      } catch (const LoadError&) {
-        ++loadErrors;
+      } catch (const LoadError& e) {
+        if (loadErrors++ == 0) state.SetLabel(std::string("first load error: ") + e.what());
       } catch (const std::exception&) {
         ++crashes;
       }
