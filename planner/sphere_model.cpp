@@ -201,7 +201,8 @@ int selfVerdict(const SphereModel& m, SphereCheckData& d, const Data& robot, int
   if (!d.placed[kb]) placeGroup(m, d, robot, kb);
   int unknown = 0;
   for (int j = m.selfBegin[p]; j < m.selfBegin[p + 1]; ++j) {
-    const auto [g, h] = m.selfPairs[j];
+    // Not a structured binding: clang 14 cannot capture one in the simd loop's outlined body.
+    const int g = m.selfPairs[j].first, h = m.selfPairs[j].second;
     const double bx = d.boundX[g] - d.boundX[h], by = d.boundY[g] - d.boundY[h],
                  bz = d.boundZ[g] - d.boundZ[h];
     const double reach = m.boundRadius[g] + m.boundRadius[h] + margin;
