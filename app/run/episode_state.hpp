@@ -45,7 +45,8 @@ struct Episode::State {
   void addRangesAt(const VectorX& c, double t);
   void findGoalConfigurations(const VectorX& q0);
   void targetChanged(double t, const Vector3& handPosition);
-  std::vector<VectorX> jointGoals(double t) const;
+  JointSpacePlanner contactChecker() const;
+  std::vector<VectorX> jointGoals(JointSpacePlanner& contactCheck, double t) const;
   bool straightRouteBlocked(double t);
   void plan(double t, bool afterStall, const Vector3& handPosition);
   void startGoal(double t, const Vector3& handPosition);

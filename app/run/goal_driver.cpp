@@ -194,6 +194,7 @@ void Episode::State::addRangesAt(const VectorX& c, double t) {
 // 12 cm was held 4 cm off). Before the loop, since IK allocates.
 void Episode::State::findGoalConfigurations(const VectorX& q0) {
   VectorX previous = q0;
+  std::optional<JointSpacePlanner> contactCheck;  // built at the first task-space goal
   for (const GoalSpec& g : goals) {
     goalConfigurations.emplace_back();
     if (g.joints.size() > 0) {
@@ -207,15 +208,10 @@ void Episode::State::findGoalConfigurations(const VectorX& q0) {
     ik.orientation = controller->config().task == TaskType::Pose && g.orientation.has_value();
     const SE3 pose{g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
                    g.position};
-    std::vector<VectorX> solutions;
-    if (planCollision) {
-      PlannerOptions o = plannerSpec.options;
-      o.clearance = 0.0;
-      JointSpacePlanner planner(model, *planCollision, o);
-      solutions = validIkSolutions(planner, model, frame, pose, previous, ik, 0.0);
-    } else {
-      solutions = ikSolutions(model, frame, pose, previous, ik);
-    }
+    if (planCollision && !contactCheck) contactCheck.emplace(contactChecker());
+    const std::vector<VectorX> solutions =
+        contactCheck ? validIkSolutions(*contactCheck, model, frame, pose, previous, ik, 0.0)
+                     : ikSolutions(model, frame, pose, previous, ik);
     if (solutions.empty()) continue;
     goalConfigurations.back() = solutions.front();
     previous = solutions.front();
@@ -267,11 +263,18 @@ void Episode::State::targetChanged(double t, const Vector3& handPosition) {
   }
 }
 
+// A planner checking contact only (clearance 0): what a start, goal or IK solution must keep
+// clear of, the planner's own clearance being tried first and then given up, as plan() does.
+JointSpacePlanner Episode::State::contactChecker() const {
+  PlannerOptions o = plannerSpec.options;
+  o.clearance = 0.0;
+  return JointSpacePlanner(model, *planCollision, o);
+}
+
 // The joint-space goals of the current goal: itself, or the IK solutions of its pose free of
-// collision at time t, nearest first (planner/ik.hpp validIkSolutions; position only for a
-// position task or a goal without orientation). Clearance 0 here: the planner's own clearance
-// is tried first and then given up, as plan() does.
-std::vector<VectorX> Episode::State::jointGoals(double t) const {
+// contact at time t by `contactCheck` (contactChecker), nearest first (planner/ik.hpp
+// validIkSolutions; position only for a position task or a goal without orientation).
+std::vector<VectorX> Episode::State::jointGoals(JointSpacePlanner& contactCheck, double t) const {
   const GoalSpec& g = currentGoal();
   if (g.joints.size() > 0) return {g.joints};
   IkOptions ik;
@@ -279,19 +282,14 @@ std::vector<VectorX> Episode::State::jointGoals(double t) const {
   ik.seed = plannerSeed;
   const SE3 pose{g.orientation.value_or(Eigen::Quaterniond::Identity()).toRotationMatrix(),
                  g.position};
-  PlannerOptions o = plannerSpec.options;
-  o.clearance = 0.0;
-  JointSpacePlanner planner(model, *planCollision, o);
-  return validIkSolutions(planner, model, frame, pose, q, ik, t);
+  return validIkSolutions(contactCheck, model, frame, pose, q, ik, t);
 }
 
 // auto mode: is the straight joint-space segment to the (nearest) joint goal blocked?
 bool Episode::State::straightRouteBlocked(double t) {
-  const std::vector<VectorX> targets = jointGoals(t);
+  JointSpacePlanner planner = contactChecker();
+  const std::vector<VectorX> targets = jointGoals(planner, t);
   if (targets.empty()) return false;  // no IK solution: nothing to check, the field goes
-  PlannerOptions o = plannerSpec.options;
-  o.clearance = 0.0;
-  JointSpacePlanner planner(model, *planCollision, o);
   return !planner.checkMotion(q, targets.front(), t);
 }
 
@@ -304,7 +302,8 @@ void Episode::State::plan(double t, bool afterStall, const Vector3& handPosition
   record.time = t;
   record.goal = activeGoal;
   record.afterStall = afterStall;
-  const std::vector<VectorX> targets = jointGoals(t);
+  JointSpacePlanner contactCheck = contactChecker();
+  const std::vector<VectorX> targets = jointGoals(contactCheck, t);
   PlanResult result;
   if (targets.empty()) {
     result.status = "no IK solution for the goal pose";
