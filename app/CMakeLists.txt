@@ -21,6 +21,7 @@ add_library(cosmos_app
   run/posture_gains.cpp
   run/tracking.cpp
   output/atomic_file.cpp
+  output/json_file.cpp
   output/replay_scene.cpp
   output/replay_physics.cpp
   output/run_file.cpp

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <map>
 #include <mutex>
@@ -14,6 +13,7 @@
 
 #include "app/commands/parallel.hpp"
 #include "app/output/format.hpp"
+#include "app/output/json_file.hpp"
 #include "app/output/run_file.hpp"
 #include "app/run/episode.hpp"
 #include "app/world/world.hpp"
@@ -276,17 +276,10 @@ BatchReport batchFromJson(const json& j, const std::string& file) {
 }
 
 BatchReport readBatchReport(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw LoadError(path, 0, "", "cannot open file");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
-    throw LoadError(path, 0, "", std::string("malformed JSON: ") + e.what(),
-                    "a batch killed while writing leaves the previous report intact; this file "
-                    "is not one");
-  }
-  return batchFromJson(j, path);
+  return batchFromJson(readJsonFile(path, {},
+                                    "a batch killed while writing leaves the previous report "
+                                    "intact; this file is not one"),
+                       path);
 }
 
 bool sameBatch(const BatchReport& a, const BatchReport& b) {

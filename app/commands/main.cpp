@@ -3,7 +3,6 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <optional>
 #include <thread>
@@ -17,6 +16,7 @@
 #include "app/commands/run_command.hpp"
 #include "app/output/atomic_file.hpp"
 #include "app/output/format.hpp"
+#include "app/output/json_file.hpp"
 #include "app/output/replay.hpp"
 #include "app/world/world.hpp"
 #include "core/error.hpp"
@@ -24,16 +24,6 @@
 #include "core/urdf.hpp"
 
 namespace {
-
-nlohmann::json readJsonFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw cosmos::LoadError(path, 0, "", "cannot open file");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
-    throw cosmos::LoadError(path, 0, "", std::string("malformed JSON: ") + e.what());
-  }
-}
 
 // --armature: a joint-drives preset name (core/joint_drives.hpp) or a JSON file holding a list of
 // one reflected rotor inertia per joint [kg·m²]; empty keeps the URDF's (none).
@@ -43,7 +33,7 @@ void setArmature(cosmos::Model& model, const std::string& spec) {
   if (const auto drives = cosmos::jointDrivesPreset(spec)) {
     armature = drives->armature;
   } else {
-    const nlohmann::json list = readJsonFile(spec);
+    const nlohmann::json list = cosmos::readJsonFile(spec);
     if (!list.is_array()) throw cosmos::LoadError(spec, 0, "", "expected a JSON list of numbers");
     armature.resize(static_cast<int>(list.size()));
     for (std::size_t k = 0; k < list.size(); ++k) {
@@ -69,8 +59,8 @@ int runDynamics(const std::string& urdf, const std::string& statesFile, const st
   cosmos::Model model = cosmos::loadUrdf(urdf, options);
   setArmature(model, armature);
   for (const std::string& w : model.warnings) std::cerr << "warning: " << w << "\n";
-  const nlohmann::json report =
-      cosmos::dynamicsReport(model, frame, readJsonFile(statesFile), statesFile, generalized);
+  const nlohmann::json report = cosmos::dynamicsReport(
+      model, frame, cosmos::readJsonFile(statesFile), statesFile, generalized);
   const std::string text = cosmos::jsonText(report, 2) + "\n";
   if (out.empty()) {
     std::cout << text;

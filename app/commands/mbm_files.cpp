@@ -7,8 +7,8 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 
+#include "app/output/json_file.hpp"
 #include "core/error.hpp"
 
 namespace cosmos {
@@ -18,15 +18,7 @@ namespace {
 using nlohmann::json;
 
 json readJson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in)
-    throw LoadError(path, 0, "", "cannot open file",
-                    "give the MotionBenchMaker folder, e.g. shared/benchmarks/mbm");
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
-    throw LoadError(path, 0, "", std::string("malformed JSON: ") + e.what());
-  }
+  return readJsonFile(path, "give the MotionBenchMaker folder, e.g. shared/benchmarks/mbm");
 }
 
 /// obj[key], which must exist and have the given type.

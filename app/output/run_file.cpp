@@ -3,12 +3,12 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 
 #include "app/output/atomic_file.hpp"
 #include "app/output/format.hpp"
+#include "app/output/json_file.hpp"
 #include "collision/occupancy_map.hpp"
 #include "core/error.hpp"
 
@@ -421,14 +421,7 @@ json runDocument(const Episode& episode, const EpisodeResult& r) {
 }
 
 json readRunFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw LoadError(path, 0, "", "cannot open file");
-  json doc;
-  try {
-    doc = json::parse(in);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
-    throw LoadError(path, 0, "", std::string("malformed JSON: ") + e.what());
-  }
+  const json doc = readJsonFile(path);
   if (!doc.is_object() || doc.value("format", "") != "cosmos-run") {
     throw LoadError(path, 0, "format", "not a cosmos run file",
                     "write one with cosmos run WORLD.yaml --out RUN.json");
