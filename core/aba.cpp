@@ -1,5 +1,7 @@
 #include "core/aba.hpp"
 
+#include <cassert>
+
 #include "core/joint.hpp"
 
 namespace cosmos {
@@ -38,6 +40,8 @@ void forwardStep(const Model& model, Data& data, int i) {
 
 const VectorX& aba(const Model& model, Data& data, const VectorX& q, const VectorX& v,
                    const VectorX& tau) {
+  assert(check(model, data) && q.size() == model.nq && v.size() == model.nv &&
+         tau.size() == model.nv);
   // Pass 1: velocities, velocity-product accelerations c_i = v_i × S q̇ (kept in data.aGravity
   // until pass 3 replaces them), rigid-body inertias and bias forces pᵃ_i = v_i ×* I_i v_i.
   setRootWithGravity(model, data);

@@ -1,5 +1,7 @@
 #include "core/crba.hpp"
 
+#include <cassert>
+
 #include "core/joint.hpp"
 
 namespace cosmos {
@@ -8,11 +10,13 @@ namespace cosmos {
 // F = I^c_i S_k gives M_kk' = S_k'ᵀ F on body i, then F is carried up the chain, F ← X*_λ,j F, and
 // M_k'k = S_k'ᵀ F for every DOF k' of each ancestor j.
 const MatrixX& crba(const Model& model, Data& data, const VectorX& q) {
+  assert(q.size() == model.nq);
   for (int i = 1; i < model.nbodies; ++i) data.liMi[i] = placementInParent(model, i, q);
   return crba(model, data);
 }
 
 const MatrixX& crba(const Model& model, Data& data) {
+  assert(check(model, data));
   for (int i = 1; i < model.nbodies; ++i) data.Ycrb[i] = model.inertia[i];
   for (int i = model.nbodies - 1; i > 0; --i) {
     const int iv = model.idxV[i];

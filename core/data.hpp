@@ -44,4 +44,9 @@ struct Data {
                  ///< at the world origin
 };
 
+/// Whether `data` is a workspace of `model`: every buffer has the size Data(model) gives it (a Data
+/// built from another model, or resized since, is not). The entry points of core's algorithms
+/// assert it in debug builds, with the sizes of q, q̇, q̈ and τ (Pinocchio's `model.check(data)`).
+bool check(const Model& model, const Data& data);
+
 }  // namespace cosmos

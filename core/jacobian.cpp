@@ -1,5 +1,7 @@
 #include "core/jacobian.hpp"
 
+#include <cassert>
+
 #include "core/kinematics.hpp"
 
 namespace cosmos {
@@ -10,6 +12,7 @@ const Matrix6X& computeJointJacobians(const Model& model, Data& data, const Vect
 }
 
 const Matrix6X& computeJointJacobians(const Model& model, Data& data) {
+  assert(check(model, data));
   for (int k = 0; k < model.nv; ++k) {
     data.J.col(k) = data.oMi[model.bodyOfDof[k]].actMotion(model.motionSubspace[k]);
   }

@@ -1,5 +1,7 @@
 #include "core/kinematics.hpp"
 
+#include <cassert>
+
 #include "core/joint.hpp"
 
 namespace cosmos {
@@ -11,6 +13,8 @@ enum class Level { Position, Velocity, Acceleration };
 template <Level L>
 void kinematicsPass(const Model& model, Data& data, const VectorX* q, const VectorX* v,
                     const VectorX* a) {
+  assert(check(model, data) && (q == nullptr || q->size() == model.nq) &&
+         (v == nullptr || v->size() == model.nv) && (a == nullptr || a->size() == model.nv));
   data.oMi[0] = SE3{};
   data.v[0].setZero();
   data.a[0].setZero();

@@ -1,5 +1,7 @@
 #include "core/minverse.hpp"
 
+#include <cassert>
+
 #include "core/joint.hpp"
 
 namespace cosmos {
@@ -61,11 +63,13 @@ void forwardStep(const Model& model, Data& data, int i) {
 }  // namespace
 
 const MatrixX& computeMinverse(const Model& model, Data& data, const VectorX& q) {
+  assert(q.size() == model.nq);
   for (int i = 1; i < model.nbodies; ++i) data.liMi[i] = placementInParent(model, i, q);
   return computeMinverse(model, data);
 }
 
 const MatrixX& computeMinverse(const Model& model, Data& data) {
+  assert(check(model, data));
   for (int i = 1; i < model.nbodies; ++i) {
     data.Ia[i] = model.inertia[i].matrix();
     data.Fminv[i].middleCols(model.idxV[i], model.subtreeEndV(i) - model.idxV[i]).setZero();

@@ -1,5 +1,7 @@
 #include "core/rnea.hpp"
 
+#include <cassert>
+
 #include "core/joint.hpp"
 
 namespace cosmos {
@@ -11,6 +13,8 @@ namespace {
 template <bool WithVelocity, bool WithAcceleration>
 void rneaPass(const Model& model, Data& data, const VectorX& q, const VectorX* v, const VectorX* a,
               VectorX& out) {
+  assert(check(model, data) && q.size() == model.nq && (v == nullptr || v->size() == model.nv) &&
+         (a == nullptr || a->size() == model.nv));
   setRootWithGravity(model, data);
   for (int i = 1; i < model.nbodies; ++i) {
     const int lambda = model.parent[i];
@@ -58,6 +62,7 @@ const VectorX& computeGeneralizedGravity(const Model& model, Data& data, const V
 }
 
 void computeNonLinearEffectsAndGravity(const Model& model, Data& data) {
+  assert(check(model, data));
   // data.f carries f (velocity and gravity), data.pa carries f_g (gravity only).
   for (int i = 1; i < model.nbodies; ++i) {
     const Inertia& Y = model.inertia[i];

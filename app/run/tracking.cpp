@@ -4,6 +4,7 @@
 
 #include "core/kinematics.hpp"
 #include "core/task.hpp"
+#include "fields/servo_step.hpp"
 
 namespace cosmos {
 
@@ -11,11 +12,17 @@ TrackingResult trackTrajectory(Plant& plant, Controller& controller, const Traje
                                const RateOptions& rates) {
   const Model& model = plant.model();
   const double dt = plant.options().dt;
-  RateSchedule schedule(dt, rates);
-  VectorX q(model.nq), v(model.nv), tau = VectorX::Zero(model.nv);
-  const VectorX none;
+  // The servo step without collision: no geometry, no obstacles, no joint-limit field. The plant
+  // saturates (and counts) what the step commands, as nakanishi §6 reports it.
+  const CollisionModel noGeometry;
+  FieldOptions noFields;
+  noFields.jointLimits = false;
+  ServoModel servo(controller.model(), noGeometry, noFields, dt, rates);
+  servo.limitEffort = false;
+  VectorX q(model.nq), v(model.nv);
   plant.measure(q, v);
   controller.reset(q, v);
+  ServoData step(servo, controller);
   const bool orientation = controller.config().task == TaskType::Pose;
   TrackingResult r;
   double sumP = 0.0, sumO = 0.0;
@@ -31,12 +38,11 @@ TrackingResult trackTrajectory(Plant& plant, Controller& controller, const Traje
   for (long k = 0; k < steps; ++k) {
     const double t = plant.time() - t0;
     const TaskReference reference = trajectory.at(t);
-    if (schedule.servoDue(t)) {
+    if (step.schedule.servoDue(t)) {
       plant.measure(q, v);
-      if (schedule.coefficientsDue(t)) controller.updateCoefficients(q, v);
-      const ControlStatus status = controller.computeTorque(q, v, reference, none, tau);
-      if (status == ControlStatus::NonFinite) r.diverged = true;
-      if (status == ControlStatus::Singular) ++r.singularTicks;
+      const ServoStatus status = servoStep(servo, step, q, v, reference, t);
+      if (status == ServoStatus::NonFinite) r.diverged = true;
+      if (step.controlStatus == ControlStatus::Singular) ++r.singularTicks;
       // The error is sampled at the servo: with exact sensors from the controller's measurement
       // of the hand, else from the true state.
       if (!exactSensors) {
@@ -50,7 +56,7 @@ TrackingResult trackTrajectory(Plant& plant, Controller& controller, const Traje
       if (orientation) sumO += quaternionError(reference.orientation, x.orientation).squaredNorm();
       ++samples;
     }
-    if (plant.step(tau) != StepStatus::Ok) {
+    if (plant.step(step.applied) != StepStatus::Ok) {
       r.diverged = true;
       break;
     }

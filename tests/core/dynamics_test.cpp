@@ -339,5 +339,21 @@ TEST(CenterOfMass, FloatingRobotMomentumFreeMotion) {
   EXPECT_NEAR(totalMass(model), 481.0, 1.0);
 }
 
+// check(model, data), which the algorithms assert in debug builds: a Data built from the model
+// passes, one built from another robot, or with one buffer resized, does not.
+TEST(DataCheck, HoldsOnlyForTheModelsOwnWorkspace) {
+  const Model panda = test::loadRobot("panda.urdf");
+  const Model puma = test::loadRobot("puma560.urdf");
+  Data data(panda);
+  EXPECT_TRUE(check(panda, data));
+  EXPECT_FALSE(check(puma, data));
+  EXPECT_FALSE(check(panda, Data(puma)));
+  data.Minv.resize(panda.nv - 1, panda.nv);
+  EXPECT_FALSE(check(panda, data));
+  Data fewerFrames(panda);
+  fewerFrames.oMf.pop_back();
+  EXPECT_FALSE(check(panda, fewerFrames));
+}
+
 }  // namespace
 }  // namespace cosmos
