@@ -146,6 +146,7 @@ int runConstrained(const cosmos::ConstrainedStudyOptions& options, const std::st
 }
 
 // Every problem of every file, one `file:line:column: message` per line on stderr; exit 2 if any.
+// Warnings (`file:line:column: warning: …`) go to stderr too and leave the exit code 0.
 int runValidate(const std::vector<std::string>& files) {
   int bad = 0;
   for (const std::string& file : files) {
@@ -156,6 +157,7 @@ int runValidate(const std::vector<std::string>& files) {
                 << (world.trajectory ? std::string("a trajectory")
                                      : std::to_string(world.goals.size()) + " goals")
                 << ")\n";
+      for (const cosmos::Problem& w : world.warnings) std::cerr << w.format() << "\n";
     } catch (const cosmos::WorldError& e) {
       ++bad;
       for (const cosmos::Problem& p : e.problems()) std::cerr << p.format() << "\n";

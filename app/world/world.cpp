@@ -244,6 +244,7 @@ WorldSpec loadWorld(const std::string& path) {
         problems.add(pending.urdf, std::string("robot.urdf: collision geometry: ") + e.what());
       }
       checkWithModel(P, w, pending, model);
+      checkSolidThickness(w, model);
       w.robot.baseMode = resolveBaseMode(model, pending.baseMode, pending.base, problems);
       if (!w.tasks.empty()) {
         const bool oriented =

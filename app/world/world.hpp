@@ -260,6 +260,10 @@ struct WorldSpec {
   /// single operational frame.
   std::vector<TaskSpec> tasks;
   std::vector<ConstraintSpec> constraints;  ///< holonomic constraints of the plant
+  /// Inputs that load and run but may not do what they say (`cosmos validate` prints them):
+  /// a solid obstacle too thin for the contact to stop a link at fields.v_max
+  /// (worlds/SCHEMA.md "Contact and force control").
+  std::vector<Problem> warnings;
 };
 
 /// Reads and checks a world file. Throws WorldError listing every problem.

@@ -233,4 +233,61 @@ void checkStart(Problems& problems, const WorldSpec& w, const std::vector<bool>&
   }
 }
 
+/// Half the thinnest extent of a solid obstacle's shape [m]: a link driven deeper than this may
+/// reach the closest point of its other side, whose normal pushes it on through. +∞ for shapes
+/// without one (half-spaces) and for meshes and maps (not checked).
+double halfThickness(const Shape& shape) {
+  const double r = shape.size.x(), length = shape.size.z();
+  switch (shape.type) {
+    case ShapeType::Sphere:
+    case ShapeType::Capsule:
+      return r;
+    case ShapeType::Box:
+      return shape.size.minCoeff();
+    case ShapeType::Cylinder:
+      return std::min(r, 0.5 * length);
+    case ShapeType::Cone:  // its inscribed sphere
+      return r * length / (r + std::hypot(r, length));
+    default:
+      return std::numeric_limits<double>::infinity();
+  }
+}
+
+/// A warning for each solid obstacle thinner than twice the depth a link can reach in it at the
+/// hand's speed limit v = fields.v_max: the Hunt-Crossley spring of stiffness k stops a moving
+/// mass m at speed v within δ_s = (5 m v² / (4 k))^(2/5) (½ m v² = ⅖ k δ_s^(5/2), damping and the
+/// drive's push left out), with m the robot's whole moving mass (no point faster than v: the
+/// kinetic energy is at most ½ m v²); and a step of dt travels v dt, of which what exceeds the
+/// contact range kContactRange may pass before the contact is seen. Past half the thickness h
+/// the link may come out on the far side: warned when δ_s + max(0, v dt − kContactRange) ≥ h.
+void checkSolidThickness(WorldSpec& w, const Model& model) {
+  double m = w.robot.payload ? w.robot.payload->mass : 0.0;
+  for (int i = 1; i < model.nbodies; ++i) m += model.inertia[static_cast<std::size_t>(i)].m;
+  const double v = w.fields.vMax, dt = w.simulation.dt;
+  const double lag = std::max(0.0, v * dt - kContactRange);
+  const auto mm = [](double x) { return formatNumber(std::round(x * 1e4) / 10.0) + " mm"; };
+  for (const ObstacleSpec& o : w.obstacles) {
+    const double h = halfThickness(o.shape), k = o.contact.stiffness;
+    if (!o.solid || !std::isfinite(h) || !(m > 0.0) || !(k > 0.0)) continue;
+    const double stop = std::pow(5.0 * m * v * v / (4.0 * k), 0.4);
+    if (stop + lag < h) continue;
+    // The speed at which the link stops within h without passing the contact range in a step.
+    const double safe =
+        std::min(std::sqrt(4.0 * k * std::pow(h, 2.5) / (5.0 * m)), kContactRange / dt);
+    w.warnings.push_back(
+        {o.where,
+         "warning: obstacles." + o.name + ": a link at fields.v_max = " + formatNumber(v) +
+             " m/s may sink " + mm(stop + lag) + " into this solid obstacle, more than half its " +
+             "thickness (" + mm(h) + "), and pass through it: the contact stops the robot's " +
+             formatNumber(std::round(m * 100.0) / 100.0) + " kg within (5 m v² / (4 k))^(2/5) = " +
+             mm(stop) + " at k = " + formatNumber(k) + " N/m^1.5" +
+             (lag > 0.0 ? " after " + mm(lag) + " of one step's travel beyond the " +
+                              mm(kContactRange) + " contact range"
+                        : "") +
+             " (make it at least " + mm(std::ceil(2e4 * (stop + lag)) / 1e4) +
+             " thick, stiffer, or fields.v_max ≤ " +
+             formatNumber(std::floor(safe * 100.0) / 100.0) + " m/s)"});
+  }
+}
+
 }  // namespace cosmos::world_detail

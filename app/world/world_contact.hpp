@@ -17,6 +17,10 @@ namespace world_detail {
 class Parser;
 }
 
+/// [m] Range of the contact query of solid obstacles (app/run/episode_contact.cpp): every physics
+/// tick the link–solid pairs this close are the plant's contact candidates for the next step.
+constexpr double kContactRange = 5e-3;
+
 /// A 6-axis force/torque sensor (core/contact.hpp ForceTorqueSensor) on a frame of the robot.
 struct SensorSpec {
   std::string frame;       ///< URDF link or frame name

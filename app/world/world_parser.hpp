@@ -305,5 +305,6 @@ void checkControlModel(Problems& problems, const WorldSpec& w, const Pending& pe
                        const Model& plant);
 void checkStart(Problems& problems, const WorldSpec& w, const std::vector<bool>& valid,
                 const Pending& pending, const Model& model, CollisionModel links, bool meshLinks);
+void checkSolidThickness(WorldSpec& w, const Model& model);
 
 }  // namespace cosmos::world_detail

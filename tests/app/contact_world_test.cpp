@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "allocation_counter.hpp"
+#include "app/output/format.hpp"
 #include "app/output/run_file.hpp"
 #include "app/run/episode.hpp"
 #include "app/world/world.hpp"
@@ -157,6 +158,8 @@ TEST(ContactWorld, PressRunRecordsTheSensorAndAllocatesNothing) {
   ASSERT_EQ(s["wrench"][0].size(), 6u);
   ASSERT_EQ(s["force_target"].size(), s["t"].size());
   EXPECT_EQ(doc["sensors"][0]["frame"], "probe");
+  EXPECT_EQ(doc["sensors"][0]["noise"], 0.05);  // puma_press: noise 0.05 N, 200 Hz
+  EXPECT_EQ(doc["sensors"][0]["bandwidth"], 200.0);
   EXPECT_EQ(doc["summary"]["contact_lost"], 0);
   // Late in the press (the last sample is past the goal, its force released) the probe presses
   // with the target force (noise 0.05 N, 200 Hz filter).
@@ -261,6 +264,149 @@ TEST(ContactWorld, PressOnASlopeHoldsItsForceAlongTheMeasuredNormal) {
     EXPECT_NEAR(sensed.dot(n), -10.0, 0.3) << "seed " << seed;  // noise 0.05 N, 200 Hz filter
     EXPECT_LT((sensed - sensed.dot(n) * n).norm(), 1.0) << "seed " << seed;
   }
+}
+
+// The PUMA's ball probe (radius 1 cm) pointing down, 21 cm above a solid plate `thickness` [m]
+// thick with its top at z = 0.12 (default contact parameters), driven toward a goal below the
+// plate at v_max = 1 m/s with no field: only the contact stops it. `extra` is appended.
+std::string plateWorld(double thickness, const std::string& extra) {
+  return "include: " + kWorlds +
+         "/common/puma560.yaml\n"
+         "robot:\n"
+         "  urdf: " +
+         kRobots +
+         "/puma560_probe.urdf\n"
+         "  frame: probe\n"
+         "  q0: [0.3048, 0.4491, -3.3388, 0, -0.2519, -2.8368]\n"
+         "controller: {task: pose}\n"
+         "fields: {eta: 0, v_max: 1.0}\n"
+         "obstacles:\n"
+         "  plate:\n"
+         "    type: box\n"
+         "    size: [0.4, 0.4, " +
+         formatNumber(thickness) +
+         "]\n"
+         "    position: [0.5, 0.0, " +
+         formatNumber(0.12 - thickness / 2.0) +
+         "]\n"
+         "    solid: true\n"
+         "goals:\n"
+         "  - position: [0.5, 0.0, -0.05]\n"
+         "    orientation: [0, 1, 0, 0]\n"
+         "success: {no_collision: false}\n" +
+         extra;
+}
+
+TEST(ContactWorld, LinkAtOneMetrePerSecondNeverPassesThroughACentimetrePlate) {
+  // Issue 17: no tunnelling at 1 m/s with the default dt (1 ms). The probe hits the 1 cm plate at
+  // ≥ 0.95 m/s, at the COSMOS rates (225 Hz servo: the touch begins between two servo ticks, the
+  // torque held) and with the servo every tick. It sinks at most the bound the validator states
+  // for it (checkSolidThickness: 15.4 mm, the robot's 23.45 kg undamped) — measured 8.2 and
+  // 8.4 mm — and stays on the near side: its ball's centre never goes below the plate's top.
+  test::TempDir tmp;
+  const double top = 0.12, radius = 0.01;
+  EpisodeOptions options;
+  options.record = true;
+  for (const std::string rates :
+       {"", "simulation: {duration: 1, rates: {servo: 0, coefficients: 0}}\n"}) {
+    const std::string path = tmp.write(
+        "plate.yaml", plateWorld(0.01, rates.empty() ? "simulation: {duration: 1}\n" : rates));
+    const WorldSpec world = loadWorld(path);
+    EXPECT_EQ(world.simulation.dt, 1e-3);
+    Episode episode(instantiateWorld(world, 0), options);
+    const EpisodeResult r = episode.run();
+    ASSERT_FALSE(r.diverged) << rates;
+    const Recording& rec = r.recording;
+    const auto z = [&](int k) { return rec.hand[static_cast<std::size_t>(7 * k + 2)]; };
+    const auto touching = [&](int k) {
+      return rec.contactBegin[static_cast<std::size_t>(k) + 1] >
+             rec.contactBegin[static_cast<std::size_t>(k)];
+    };
+    int first = 2;
+    while (first < rec.samples() && !touching(first)) ++first;
+    ASSERT_LT(first, rec.samples()) << rates;
+    const double speed =
+        (z(first - 2) - z(first - 1)) /
+        (rec.t[static_cast<std::size_t>(first - 1)] - rec.t[static_cast<std::size_t>(first - 2)]);
+    EXPECT_GE(speed, 0.95) << rates;
+    // Above the plate at the tick before: the contact began between two servo ticks.
+    EXPECT_GT(z(first - 1) - radius, top) << rates;
+    double lowest = z(0);
+    for (int k = 0; k < rec.samples(); ++k) lowest = std::min(lowest, z(k));
+    const double depth = top - (lowest - radius);
+    EXPECT_LT(depth, 0.0154) << rates;  // the validator's bound
+    EXPECT_GT(lowest, top) << rates;    // the ball's centre above the top: never through
+    EXPECT_GT(z(rec.samples() - 1), top) << rates;
+    EXPECT_TRUE(std::all_of(rec.q.begin(), rec.q.end(), [](double x) { return std::isfinite(x); }));
+  }
+}
+
+TEST(ContactWorld, ThinSolidObstacleWarnsWithTheSpeedItStopsALinkAt) {
+  // checkSolidThickness: the Hunt-Crossley spring (k = 1e6) stops the PUMA's 23.45 kg moving at
+  // v_max = 1 m/s within (5 m v² / (4 k))^(2/5) = 15.4 mm, more than half of 1 cm: a warning at
+  // the obstacle, with the thickness and the v_max that are safe; 4 cm (half 20 mm) is.
+  test::TempDir tmp;
+  const std::string thin = tmp.write("thin.yaml", plateWorld(0.01, "simulation: {duration: 1}\n"));
+  const WorldSpec w = loadWorld(thin);
+  ASSERT_EQ(w.warnings.size(), 1u);
+  EXPECT_EQ(w.warnings[0].format(),
+            thin +
+                ":10:5: warning: obstacles.plate: a link at fields.v_max = 1 m/s may sink "
+                "15.4 mm into this solid obstacle, more than half its thickness (5 mm), and "
+                "pass through it: the contact stops the robot's 23.45 kg within "
+                "(5 m v² / (4 k))^(2/5) = 15.4 mm at k = 1e+06 N/m^1.5 (make it at least "
+                "30.8 mm thick, stiffer, or fields.v_max ≤ 0.24 m/s)");
+  EXPECT_TRUE(loadWorld(tmp.write("thick.yaml", plateWorld(0.04, "simulation: {duration: 1}\n")))
+                  .warnings.empty());
+  // cosmos validate prints it and still accepts the world.
+  const test::CommandResult validate = test::runCosmos("validate " + thin);
+  EXPECT_EQ(validate.exitCode, 0) << validate.out;
+  EXPECT_NE(validate.out.find(w.warnings[0].format() + "\n"), std::string::npos) << validate.out;
+  EXPECT_NE(validate.out.find(thin + ": ok"), std::string::npos) << validate.out;
+  // A 10 ms step at 1 m/s travels 10 mm, 5 mm beyond the contact range: a 4 cm plate may then
+  // see the link first 5 mm deep (15.4 + 5 > 20 mm).
+  const std::string coarse = tmp.write(
+      "coarse.yaml",
+      plateWorld(0.04,
+                 "simulation: {duration: 1, dt: 0.01, rates: {servo: 0, coefficients: 0}}\n"));
+  const WorldSpec c = loadWorld(coarse);
+  ASSERT_EQ(c.warnings.size(), 1u);
+  EXPECT_NE(c.warnings[0].message.find("may sink 20.4 mm"), std::string::npos)
+      << c.warnings[0].message;
+  EXPECT_NE(c.warnings[0].message.find("after 5 mm of one step's travel beyond the 5 mm contact "
+                                       "range (make it at least 40.8 mm thick, stiffer, or "
+                                       "fields.v_max ≤ 0.5 m/s)"),
+            std::string::npos)
+      << c.warnings[0].message;
+  // The bundled contact worlds stop their links well inside their solid obstacles.
+  for (const char* name : {"puma_press", "puma_wipe", "panda_insert"}) {
+    EXPECT_TRUE(loadWorld(kWorlds + "/" + name + ".yaml").warnings.empty()) << name;
+  }
+}
+
+TEST(ContactWorld, ForceCriterionAndSummaryKeys) {
+  // success.max_force_rms_error fails the run when exceeded; the summary's force_rms_error [N]
+  // and contact_lost, null in a world without force goals.
+  test::TempDir tmp;
+  const std::string strict =
+      tmp.write("strict.yaml", "include: " + kWorlds +
+                                   "/puma_press.yaml\n"
+                                   "success: {max_force_rms_error: 0.001}\n");
+  const WorldSpec world = loadWorld(strict);
+  ASSERT_TRUE(world.success.maxForceRmsError);
+  EXPECT_EQ(*world.success.maxForceRmsError, 0.001);
+  const EpisodeResult r = runEpisode(world, 0);
+  EXPECT_FALSE(r.success);
+  ASSERT_EQ(r.failures.size(), 1u);
+  EXPECT_EQ(r.failures[0].rfind("force RMS error 0.0", 0), 0u) << r.failures[0];
+  EXPECT_NE(r.failures[0].find(" N > 0.001 N"), std::string::npos) << r.failures[0];
+  const nlohmann::json summary = summaryJson(r);
+  EXPECT_EQ(summary["force_rms_error"].get<double>(), r.forceRmsError);
+  EXPECT_EQ(summary["contact_lost"], 0);
+  EXPECT_NE(formatSummary(r).find("force       rms error "), std::string::npos);
+  const nlohmann::json none = summaryJson(runEpisode(loadWorld(kWorlds + "/puma_box.yaml"), 0));
+  EXPECT_TRUE(none["force_rms_error"].is_null());
+  EXPECT_TRUE(none["contact_lost"].is_null());
 }
 
 }  // namespace

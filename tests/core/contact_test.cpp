@@ -237,6 +237,36 @@ TEST(ForceTorqueSensor, NoiseSpreadAndFirstOrderBandwidth) {
   EXPECT_THROW(ForceTorqueSensor(model, frame, -1.0, 0.0, dt, 1), std::invalid_argument);
 }
 
+TEST(ForceTorqueSensor, AnyFrameMeasuresTheContactsOfItsSubtree) {
+  // The planar arm's three links each touched: a sensor reads the contacts of its frame's body and
+  // the bodies below it, −Σ [f; (p − o) × f] about its origin o — the base and link1 all three,
+  // link2 the last two, the fixed `tip` frame (on link3) only link3's — and none above it.
+  const Model model = test::loadRobot("planar3.urdf");
+  std::vector<ContactPoint> c(3);
+  for (int k = 0; k < 3; ++k) {
+    c[static_cast<std::size_t>(k)].body = k + 1;
+    c[static_cast<std::size_t>(k)].position = Vector3(0.3 + k, 0.1 * k, 0.0);
+    c[static_cast<std::size_t>(k)].force = Vector3(1.0, 2.0 * k, -3.0 + k);
+  }
+  const Vector3 o(0.2, -0.1, 0.05);
+  const auto expected = [&](int firstBody) {
+    Vector6 w = Vector6::Zero();
+    for (const ContactPoint& p : c) {
+      if (p.body < firstBody) continue;
+      w.head<3>() -= p.force;
+      w.tail<3>() -= (p.position - o).cross(p.force);
+    }
+    return w;
+  };
+  for (const auto& [frame, firstBody] : {std::pair{"base_link", 1}, std::pair{"link1", 1},
+                                         std::pair{"link2", 2}, std::pair{"tip", 3}}) {
+    ForceTorqueSensor sensor(model, model.frameIndex(frame), 0.0, 0.0, 1e-3, 1);
+    sensor.update(c, o);
+    EXPECT_TRUE(sensor.trueWrench().isApprox(expected(firstBody), 1e-15)) << frame;
+    EXPECT_EQ(sensor.wrench(), sensor.trueWrench()) << frame;  // no noise, no filter
+  }
+}
+
 TEST(ContactPlant, StickViscosityIsCappedAtWhatTheStepResolves) {
   // A 50 g ball pressed on the floor by 100 N and sliding at 0.1 m/s: the stick viscosity
   // μ f_n / v_s = 5000 N·s/m is 100 times what a 1 ms explicit step resolves on 50 g
