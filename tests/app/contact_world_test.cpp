@@ -141,6 +141,43 @@ TEST(ContactWorld, WipeSlidesOnItsLineHoldingItsForceOnThreeSeeds) {
   }
 }
 
+TEST(ContactWorld, PressHoldsItsForceUnderConstantAndStepReferencesOnThreeSeeds) {
+  // puma_press's ramp replaced by the two other profiles (khatib (17) force rows, issue 17):
+  // 10 N from the start, or from 0.3 s on, the probe 2 cm above the table until it falls onto it.
+  // The recorded F_d follows the profile; the force RMS error stays under the press's 0.5 N
+  // (measured 0.016-0.019 N) without contact loss.
+  test::TempDir tmp;
+  EpisodeOptions options;
+  options.record = true;
+  for (const std::string profile : {"profile: constant", "profile: step, time: 0.3"}) {
+    const std::string path = tmp.write("profile.yaml", "include: " + kWorlds +
+                                                           "/puma_press.yaml\n"
+                                                           "goals:\n"
+                                                           "  - position: [0.5, 0.0, 0.31]\n"
+                                                           "    orientation: [0, 1, 0, 0]\n"
+                                                           "    tolerance: 0.005\n"
+                                                           "    dwell: 4.5\n"
+                                                           "    force: {value: [0, 0, -10], " +
+                                                           profile + ", gain: 1, damping: 100}\n");
+    const WorldSpec world = loadWorld(path);
+    for (const std::uint64_t seed : {0, 1, 2}) {
+      Episode episode(instantiateWorld(world, seed), options);
+      const EpisodeResult r = episode.run();
+      EXPECT_TRUE(r.success) << profile << ", seed " << seed << ": "
+                             << (r.failures.empty() ? "" : r.failures.front());
+      EXPECT_LT(r.forceRmsError, 0.5) << profile << ", seed " << seed;
+      EXPECT_EQ(r.contactLost, 0) << profile << ", seed " << seed;
+      const Recording& rec = r.recording;
+      const double start = world.goals[0].force->profile == ForceProfile::Step ? 0.3 : 0.0;
+      for (int k = 0; k + 1 < rec.samples(); ++k) {  // the last sample is past the goal
+        const double t = rec.t[static_cast<std::size_t>(k)];
+        ASSERT_EQ(rec.forceTarget[3 * static_cast<std::size_t>(k) + 2], t >= start ? -10.0 : 0.0)
+            << profile << ", t = " << t;
+      }
+    }
+  }
+}
+
 TEST(ContactWorld, PressRunRecordsTheSensorAndAllocatesNothing) {
   const WorldSpec world = instantiateWorld(loadWorld(kWorlds + "/puma_press.yaml"), 1);
   EpisodeOptions options;
