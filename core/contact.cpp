@@ -33,8 +33,10 @@ Vector3 contactForce(const ContactPoint& c, const Vector3& p_P, const Vector3& v
 
 void computeContactMobility(const Model& model, Data& data, const VectorX& q, double dt,
                             std::span<ContactPoint> contacts, Matrix6X& J) {
-  computeMinverse(model, data, q);
+  // The placements once: M⁻¹ from those the Jacobians' forward kinematics leaves in data. The
+  // plant's first stage then reuses data's kinematics, J and M⁻¹ at q (Plant::computeAcceleration).
   computeJointJacobians(model, data, q);
+  computeMinverse(model, data);
   for (ContactPoint& c : contacts) {
     bodyPointJacobian(model, data, c.body, data.oMi[c.body].actPoint(c.point), J);
     // tr(J_P M⁻¹ J_Pᵀ) = Σ_r Σ_ij J_ri M⁻¹_ij J_rj, without a temporary.

@@ -8,6 +8,7 @@
 #include "core/aba.hpp"
 #include "core/jacobian.hpp"
 #include "core/operational_space.hpp"
+#include "core/rnea.hpp"
 
 namespace cosmos {
 
@@ -229,9 +230,12 @@ bool Plant::computeAcceleration(const VectorX& q, const VectorX& v, VectorX& a) 
       tau_.noalias() += Jpoint_.topRows<3>().transpose() * p.force;
     }
   }
+  // The step's first stage with contacts is at q = q_, where computeContactMobility has just
+  // left the placements, the joint Jacobians and M⁻¹ in data_.
+  const bool mobilityAtQ = writeContacts_ && !contacts_.empty();
   if (!contacts_.empty()) {
     // τ_contact = Σ J_Pᵀ f at this stage's (q, q̇) (core/contact.hpp).
-    if (!anyPushActive_) computeJointJacobians(model_, data_, q);
+    if (!anyPushActive_ && !mobilityAtQ) computeJointJacobians(model_, data_, q);
     for (ContactPoint& c : contacts_) {
       const Vector3 p = data_.oMi[c.body].actPoint(c.point);
       bodyPointJacobian(model_, data_, c.body, p, Jpoint_);
@@ -246,6 +250,13 @@ bool Plant::computeAcceleration(const VectorX& q, const VectorX& v, VectorX& a) 
     }
   }
   writeContacts_ = false;
+  if (constraints_.rows() == 0 && mobilityAtQ) {
+    // M⁻¹ at hand: q̈ = M⁻¹ (τ − C q̇ − g), one RNEA sweep instead of the articulated-body
+    // algorithm.
+    tau_ -= nonLinearEffects(model_, data_, q, v);
+    a.noalias() = data_.Minv * tau_;
+    return a.allFinite();
+  }
   if (constraints_.rows() == 0) {
     a = aba(model_, data_, q, v, tau_);
     return a.allFinite();

@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "core/aba.hpp"
 #include "core/energy.hpp"
+#include "core/jacobian.hpp"
 #include "core/kinematics.hpp"
 #include "core/simulator.hpp"
 #include "test_models.hpp"
@@ -300,6 +302,55 @@ TEST(ContactPlant, StickViscosityIsCappedAtWhatTheStepResolves) {
     EXPECT_NEAR(contact[0].viscosityMax, 0.05 / (3.0 * options.dt), 1e-9);
     EXPECT_LT(plant.v()[0], 1e-3);  // the slide stopped [m/s]
   }
+}
+
+TEST(ContactPlant, StepWithContactsEqualsTheArticulatedBodyStep) {
+  // The first stage of a step with contacts reuses the mobility's kinematics, Jacobians and M⁻¹:
+  // q̈ = M⁻¹ (τ + Σ J_Pᵀ f − C q̇ − g). The same step by hand, through the articulated-body
+  // algorithm at fresh kinematics, on the PUMA with rotor inertia, moving, two contacts with
+  // friction (one sliding): equal to round-off (measured 1e-15 relative; bound 1e-12).
+  Model model = test::loadRobot("puma560.urdf");
+  model.armature = VectorX::LinSpaced(6, 0.2, 1.2);
+  Data data(model);
+  VectorX q(6), v(6), tau(6);
+  q << 0.3, 0.45, -3.3, 0.1, -0.5, 0.2;
+  v << 0.4, -0.3, 0.5, 1.0, -0.7, 0.9;
+  tau << 5.0, -20.0, 8.0, 1.0, -0.5, 0.3;
+  forwardKinematics(model, data, q);
+  ContactMaterial m;
+  m.friction = 0.5;
+  std::vector<ContactPoint> contacts(2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    ContactPoint& c = contacts[k];
+    c.body = k == 0 ? 3 : 6;
+    c.point = Vector3(0.02, 0.01 * static_cast<double>(k), 0.05);
+    c.normal = Vector3(0.3, -0.2, 1.0).normalized();
+    c.surfacePoint = data.oMi[c.body].actPoint(c.point) + 1e-3 * c.normal;  // 1 mm deep
+    c.material = m;
+  }
+  std::vector<ContactPoint> byHand = contacts;
+  PlantOptions options;
+  Plant plant(model, options);
+  plant.setContacts(contacts);
+  plant.reset(q, v);
+  ASSERT_EQ(plant.step(tau), StepStatus::Ok);
+  Matrix6X J(6, model.nv);
+  computeContactMobility(model, data, q, options.dt, byHand, J);
+  computeJointJacobians(model, data, q);
+  VectorX tauTotal = tau;
+  for (ContactPoint& c : byHand) {
+    const Vector3 p = data.oMi[c.body].actPoint(c.point);
+    bodyPointJacobian(model, data, c.body, p, J);
+    double depth = 0.0;
+    tauTotal += J.topRows<3>().transpose() * contactForce(c, p, J.topRows<3>() * v, depth);
+  }
+  const VectorX v1 = v + options.dt * aba(model, data, q, v, tauTotal);
+  VectorX q1(6);
+  integrate(model, q, options.dt * v1, q1);
+  EXPECT_LT((plant.v() - v1).norm(), 1e-12 * v1.norm());
+  EXPECT_LT((plant.q() - q1).norm(), 1e-12 * q1.norm());
+  EXPECT_GT(contacts[0].force.norm(), 1.0);  // both contacts pushed [N]
+  EXPECT_GT(contacts[1].force.norm(), 1.0);
 }
 
 TEST(ContactPlant, StepWithContactsAllocatesNothing) {
