@@ -432,6 +432,7 @@ TEST(ContactWorld, ForceCriterionAndSummaryKeys) {
   const WorldSpec world = loadWorld(strict);
   ASSERT_TRUE(world.success.maxForceRmsError);
   EXPECT_EQ(*world.success.maxForceRmsError, 0.001);
+  EXPECT_EQ(world.goals[0].force->settle, 0.5);  // the error counts from 0.5 s after the touch
   const EpisodeResult r = runEpisode(world, 0);
   EXPECT_FALSE(r.success);
   ASSERT_EQ(r.failures.size(), 1u);
