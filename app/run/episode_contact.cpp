@@ -11,10 +11,6 @@
 
 namespace cosmos {
 
-// kContactRange (app/world/world_contact.hpp), 5 mm: the plant evaluates the candidates' depth at
-// every stage; 5 steps of travel at 1 m/s and the default dt, so a contact that begins within a
-// step is not missed.
-
 // The contact candidates of the next plant step from the true state (truthData at plant.q()):
 // every link–solid-obstacle pair within kContactRange, its point on the link in the body frame,
 // and the sensor frames' origins there. Allocates nothing.

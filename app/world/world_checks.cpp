@@ -233,6 +233,8 @@ void checkStart(Problems& problems, const WorldSpec& w, const std::vector<bool>&
   }
 }
 
+namespace {
+
 /// Half the thinnest extent of a solid obstacle's shape [m]: a link driven deeper than this may
 /// reach the closest point of its other side, whose normal pushes it on through. +∞ for shapes
 /// without one (half-spaces) and for meshes and maps (not checked).
@@ -252,6 +254,8 @@ double halfThickness(const Shape& shape) {
       return std::numeric_limits<double>::infinity();
   }
 }
+
+}  // namespace
 
 /// A warning for each solid obstacle thinner than twice the depth a link can reach in it at the
 /// hand's speed limit v = fields.v_max: the Hunt-Crossley spring of stiffness k stops a moving

@@ -18,7 +18,9 @@ class Parser;
 }
 
 /// [m] Range of the contact query of solid obstacles (app/run/episode_contact.cpp): every physics
-/// tick the link–solid pairs this close are the plant's contact candidates for the next step.
+/// tick the link–solid pairs this close are the plant's contact candidates for the next step,
+/// whose depth it evaluates at every stage; 5 steps of travel at 1 m/s and the default dt, so that
+/// a contact that begins within a step is not missed (checkSolidThickness warns beyond).
 constexpr double kContactRange = 5e-3;
 
 /// A 6-axis force/torque sensor (core/contact.hpp ForceTorqueSensor) on a frame of the robot.
