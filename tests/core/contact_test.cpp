@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "core/aba.hpp"
 #include "core/energy.hpp"
+#include "core/jacobian.hpp"
 #include "core/kinematics.hpp"
 #include "core/simulator.hpp"
 #include "test_models.hpp"
@@ -237,6 +239,36 @@ TEST(ForceTorqueSensor, NoiseSpreadAndFirstOrderBandwidth) {
   EXPECT_THROW(ForceTorqueSensor(model, frame, -1.0, 0.0, dt, 1), std::invalid_argument);
 }
 
+TEST(ForceTorqueSensor, AnyFrameMeasuresTheContactsOfItsSubtree) {
+  // The planar arm's three links each touched: a sensor reads the contacts of its frame's body and
+  // the bodies below it, −Σ [f; (p − o) × f] about its origin o — the base and link1 all three,
+  // link2 the last two, the fixed `tip` frame (on link3) only link3's — and none above it.
+  const Model model = test::loadRobot("planar3.urdf");
+  std::vector<ContactPoint> c(3);
+  for (int k = 0; k < 3; ++k) {
+    c[static_cast<std::size_t>(k)].body = k + 1;
+    c[static_cast<std::size_t>(k)].position = Vector3(0.3 + k, 0.1 * k, 0.0);
+    c[static_cast<std::size_t>(k)].force = Vector3(1.0, 2.0 * k, -3.0 + k);
+  }
+  const Vector3 o(0.2, -0.1, 0.05);
+  const auto expected = [&](int firstBody) {
+    Vector6 w = Vector6::Zero();
+    for (const ContactPoint& p : c) {
+      if (p.body < firstBody) continue;
+      w.head<3>() -= p.force;
+      w.tail<3>() -= (p.position - o).cross(p.force);
+    }
+    return w;
+  };
+  for (const auto& [frame, firstBody] : {std::pair{"base_link", 1}, std::pair{"link1", 1},
+                                         std::pair{"link2", 2}, std::pair{"tip", 3}}) {
+    ForceTorqueSensor sensor(model, model.frameIndex(frame), 0.0, 0.0, 1e-3, 1);
+    sensor.update(c, o);
+    EXPECT_TRUE(sensor.trueWrench().isApprox(expected(firstBody), 1e-15)) << frame;
+    EXPECT_EQ(sensor.wrench(), sensor.trueWrench()) << frame;  // no noise, no filter
+  }
+}
+
 TEST(ContactPlant, StickViscosityIsCappedAtWhatTheStepResolves) {
   // A 50 g ball pressed on the floor by 100 N and sliding at 0.1 m/s: the stick viscosity
   // μ f_n / v_s = 5000 N·s/m is 100 times what a 1 ms explicit step resolves on 50 g
@@ -270,6 +302,55 @@ TEST(ContactPlant, StickViscosityIsCappedAtWhatTheStepResolves) {
     EXPECT_NEAR(contact[0].viscosityMax, 0.05 / (3.0 * options.dt), 1e-9);
     EXPECT_LT(plant.v()[0], 1e-3);  // the slide stopped [m/s]
   }
+}
+
+TEST(ContactPlant, StepWithContactsEqualsTheArticulatedBodyStep) {
+  // The first stage of a step with contacts reuses the mobility's kinematics, Jacobians and M⁻¹:
+  // q̈ = M⁻¹ (τ + Σ J_Pᵀ f − C q̇ − g). The same step by hand, through the articulated-body
+  // algorithm at fresh kinematics, on the PUMA with rotor inertia, moving, two contacts with
+  // friction (one sliding): equal to round-off (measured 1e-15 relative; bound 1e-12).
+  Model model = test::loadRobot("puma560.urdf");
+  model.armature = VectorX::LinSpaced(6, 0.2, 1.2);
+  Data data(model);
+  VectorX q(6), v(6), tau(6);
+  q << 0.3, 0.45, -3.3, 0.1, -0.5, 0.2;
+  v << 0.4, -0.3, 0.5, 1.0, -0.7, 0.9;
+  tau << 5.0, -20.0, 8.0, 1.0, -0.5, 0.3;
+  forwardKinematics(model, data, q);
+  ContactMaterial m;
+  m.friction = 0.5;
+  std::vector<ContactPoint> contacts(2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    ContactPoint& c = contacts[k];
+    c.body = k == 0 ? 3 : 6;
+    c.point = Vector3(0.02, 0.01 * static_cast<double>(k), 0.05);
+    c.normal = Vector3(0.3, -0.2, 1.0).normalized();
+    c.surfacePoint = data.oMi[c.body].actPoint(c.point) + 1e-3 * c.normal;  // 1 mm deep
+    c.material = m;
+  }
+  std::vector<ContactPoint> byHand = contacts;
+  PlantOptions options;
+  Plant plant(model, options);
+  plant.setContacts(contacts);
+  plant.reset(q, v);
+  ASSERT_EQ(plant.step(tau), StepStatus::Ok);
+  Matrix6X J(6, model.nv);
+  computeContactMobility(model, data, q, options.dt, byHand, J);
+  computeJointJacobians(model, data, q);
+  VectorX tauTotal = tau;
+  for (ContactPoint& c : byHand) {
+    const Vector3 p = data.oMi[c.body].actPoint(c.point);
+    bodyPointJacobian(model, data, c.body, p, J);
+    double depth = 0.0;
+    tauTotal += J.topRows<3>().transpose() * contactForce(c, p, J.topRows<3>() * v, depth);
+  }
+  const VectorX v1 = v + options.dt * aba(model, data, q, v, tauTotal);
+  VectorX q1(6);
+  integrate(model, q, options.dt * v1, q1);
+  EXPECT_LT((plant.v() - v1).norm(), 1e-12 * v1.norm());
+  EXPECT_LT((plant.q() - q1).norm(), 1e-12 * q1.norm());
+  EXPECT_GT(contacts[0].force.norm(), 1.0);  // both contacts pushed [N]
+  EXPECT_GT(contacts[1].force.norm(), 1.0);
 }
 
 TEST(ContactPlant, StepWithContactsAllocatesNothing) {
