@@ -1,5 +1,7 @@
 #include "core/operational_points_recursive.hpp"
 
+#include <algorithm>
+
 #include "core/aba.hpp"
 #include "core/jacobian.hpp"
 #include "core/joint.hpp"
@@ -9,11 +11,32 @@ namespace cosmos {
 OperationalPointsRecursion::OperationalPointsRecursion(const Model& model,
                                                        const OperationalPoints& ops)
     : Omega(model.nbodies, Matrix6::Zero()),
-      G(ops.points.size(), Matrix6::Zero()),
+      T(ops.points.size() * ops.points.size(), Matrix6::Zero()),
+      ancestor(ops.points.size() * ops.points.size()),
+      top(ops.points.size()),
       aGravity(model.nbodies, Motion::Zero()),
       zero(VectorX::Zero(model.nv)),
       Jb(ops.m, 6),
-      HbInvJbt(6, ops.m) {}
+      HbInvJbt(6, ops.m) {
+  const std::size_t np = ops.points.size();
+  for (std::size_t r = 0; r < np; ++r) {
+    top[r] = model.frames[ops.points[r].frame].body;
+    for (std::size_t s = 0; s < np; ++s) {
+      int i = model.frames[ops.points[r].frame].body;
+      int j = model.frames[ops.points[s].frame].body;
+      // A parent's index is below its children's.
+      while (i != j) {
+        if (i > j) {
+          i = model.parent[i];
+        } else {
+          j = model.parent[j];
+        }
+      }
+      ancestor[r * np + s] = i;
+      top[r] = std::min(top[r], i);
+    }
+  }
+}
 
 namespace {
 
@@ -52,15 +75,46 @@ void outwardStep(const Model& model, const Data& data, OperationalPointsRecursio
   }
 }
 
-// T ← T L_k X_k,λ(k), one step of T_i = P_i P_λ(i) ⋯ (abiko (37)): T L = T − (T S) D⁻¹ Uᵀ, and
-// the rows of (T L) X are those of T L moved as forces by X_k,λᵀ = X*_λ,k.
-template <int NV>
-void propagateUp(const Model& model, const Data& data, int k, Matrix6& T) {
+// T ← T L_k X_k,λ(k), one step of T_i = P_i P_λ(i) ⋯ (abiko (37)) on the R task rows of T:
+// T L = T − (T S) D⁻¹ Uᵀ, and the rows of (T L) X are those of T L moved as forces by
+// X_k,λᵀ = X*_λ,k: [T_l, T_a] → [T_l Rᵀ, T_a Rᵀ − T_l Rᵀ [p]×].
+template <int NV, int R>
+void propagateUp(const Model& model, const Data& data, int k, Eigen::Matrix<double, R, 6>& T) {
   const int iv = model.idxV[k];
-  const Eigen::Matrix<double, 6, NV> S = motionSubspace<NV>(model, k);
-  const Eigen::Matrix<double, 6, NV> TSDinv = T * S * data.Dinv.block<NV, NV>(iv, iv);
+  const Eigen::Matrix<double, R, NV> TSDinv =
+      T * motionSubspace<NV>(model, k) * data.Dinv.block<NV, NV>(iv, iv);
   T.noalias() -= TSDinv * data.U.middleCols<NV>(iv).transpose();
-  for (int r = 0; r < 6; ++r) T.row(r) = data.liMi[k].actForce(T.row(r).transpose()).transpose();
+  const SE3& X = data.liMi[k];
+  const Eigen::Matrix<double, R, 3> Tl = T.template leftCols<3>() * X.R.transpose();
+  T.template rightCols<3>() = T.template rightCols<3>() * X.R.transpose() - Tl * skew(X.p);
+  T.template leftCols<3>() = Tl;
+}
+
+// Step 3 for point r with R task rows: T = G_r's rows, G = [R, −R [r]×; 0, R] (abiko (38)), walked
+// from its body down to the highest common ancestor it shares with another point, left in
+// rec.T[r, s] at the common ancestor with point s: one walk per point for all its pairs.
+template <int R>
+void walkDown(const Model& model, const Data& data, const OperationalPoints& ops,
+              OperationalPointsRecursion& rec, std::size_t r) {
+  const std::size_t np = ops.points.size();
+  const Frame& F = model.frames[ops.points[r].frame];
+  const Matrix3& Rw = data.oMi[F.body].R;
+  Matrix6 G = Matrix6::Zero();
+  G.topLeftCorner<3, 3>() = Rw;
+  G.topRightCorner<3, 3>().noalias() = -Rw * skew(F.placement.p);
+  G.bottomRightCorner<3, 3>() = Rw;
+  Eigen::Matrix<double, R, 6> T = G.middleRows<R>(firstTaskRow(ops.points[r].type));
+  for (int i = F.body;; i = model.parent[i]) {
+    for (std::size_t s = 0; s < np; ++s) {
+      if (rec.ancestor[r * np + s] == i) rec.T[r * np + s].topRows<R>() = T;
+    }
+    if (i == rec.top[r]) break;
+    if (model.nvJoint[i] == 1) {
+      propagateUp<1, R>(model, data, i, T);
+    } else {
+      propagateUp<6, R>(model, data, i, T);
+    }
+  }
 }
 
 // The world-aligned classical acceleration of a frame origin from its body's spatial velocity v
@@ -135,47 +189,24 @@ bool computeOperationalPointsRecursive(const Model& model, Data& data, const Vec
     }
   }
 
-  // Step 4's maps G = [R, −R [r]×; 0, R] (abiko (38)).
-  for (std::size_t k = 0; k < ops.points.size(); ++k) {
-    const Frame& F = model.frames[ops.points[k].frame];
-    const Matrix3& R = data.oMi[F.body].R;
-    Matrix6& G = rec.G[k];
-    G.setZero();
-    G.topLeftCorner<3, 3>() = R;
-    G.topRightCorner<3, 3>().noalias() = -R * skew(F.placement.p);
-    G.bottomRightCorner<3, 3>() = R;
+  // Steps 3 and 4: Γ_e⁻¹ block by block, Λ_r,s = T_r Λ_c,c T_sᵀ at their common ancestor c
+  // (abiko (37-38)).
+  const std::size_t np = ops.points.size();
+  for (std::size_t r = 0; r < np; ++r) {
+    if (taskRows(ops.points[r].type) == 6) {
+      walkDown<6>(model, data, ops, rec, r);
+    } else {
+      walkDown<3>(model, data, ops, rec, r);
+    }
   }
-
-  // Step 3 and 4: Γ_e⁻¹ block by block (abiko (37-38)).
-  for (std::size_t r = 0; r < ops.points.size(); ++r) {
-    for (std::size_t s = r; s < ops.points.size(); ++s) {
-      int i = model.frames[ops.points[r].frame].body;
-      int j = model.frames[ops.points[s].frame].body;
-      Matrix6 Ti = rec.G[r], Tj = rec.G[s];  // G_i T_i, G_j T_j as they grow
-      // Up to the deepest common ancestor: a parent's index is below its children's.
-      while (i != j) {
-        if (i > j) {
-          if (model.nvJoint[i] == 1) {
-            propagateUp<1>(model, data, i, Ti);
-          } else {
-            propagateUp<6>(model, data, i, Ti);
-          }
-          i = model.parent[i];
-        } else {
-          if (model.nvJoint[j] == 1) {
-            propagateUp<1>(model, data, j, Tj);
-          } else {
-            propagateUp<6>(model, data, j, Tj);
-          }
-          j = model.parent[j];
-        }
-      }
-      const Matrix6 block = Ti * rec.Omega[i] * Tj.transpose();
-      const TaskType tr = ops.points[r].type, ts = ops.points[s].type;
-      ops.LambdaInv.block(ops.firstRow[r], ops.firstRow[s], taskRows(tr), taskRows(ts)) =
-          block.block(firstTaskRow(tr), firstTaskRow(ts), taskRows(tr), taskRows(ts));
-      ops.LambdaInv.block(ops.firstRow[s], ops.firstRow[r], taskRows(ts), taskRows(tr)) =
-          block.block(firstTaskRow(tr), firstTaskRow(ts), taskRows(tr), taskRows(ts)).transpose();
+  for (std::size_t r = 0; r < np; ++r) {
+    for (std::size_t s = r; s < np; ++s) {
+      const Matrix6 block =
+          rec.T[r * np + s] * rec.Omega[rec.ancestor[r * np + s]] * rec.T[s * np + r].transpose();
+      const int mr = taskRows(ops.points[r].type), ms = taskRows(ops.points[s].type);
+      ops.LambdaInv.block(ops.firstRow[r], ops.firstRow[s], mr, ms) = block.topLeftCorner(mr, ms);
+      ops.LambdaInv.block(ops.firstRow[s], ops.firstRow[r], ms, mr) =
+          block.topLeftCorner(mr, ms).transpose();
     }
   }
 

@@ -11,7 +11,9 @@
 //    Λ_1,1 = (I^A_1)⁻¹ as in the paper. P_i is never formed: the congruence and the rank-NV
 //    projection are applied in turn.
 // 3. Cross-coupling (abiko (37)): for points on bodies i and j with deepest common ancestor c,
-//    Λ_i,j = T_i Λ_c,c T_jᵀ with T_i = P_i P_λ(i) ⋯ (the product down from c to i).
+//    Λ_i,j = T_i Λ_c,c T_jᵀ with T_i = P_i P_λ(i) ⋯ (the product down from c to i). Each point's
+//    G T is built once, on its task rows only, from its body down to its highest common ancestor,
+//    and kept at every common ancestor it passes.
 // 4. (abiko (38)) Γ_e⁻¹ blocks G_i Λ_i,j G_jᵀ, with G the map from a body's spatial acceleration
 //    to the world-aligned acceleration of the point's frame origin.
 // 5. Bias (abiko (40-42)): the outward pass of the articulated-body algorithm under zero torque
@@ -35,7 +37,11 @@ struct OperationalPointsRecursion {
   OperationalPointsRecursion(const Model& model, const OperationalPoints& ops);
 
   std::vector<Matrix6> Omega;  ///< per body: Λ_i,i, body frame [1/kg, 1/(kg·m²)]
-  std::vector<Matrix6> G;  ///< per point: body spatial acceleration → frame-origin acceleration
+  /// per pair (r, s), index r·p + s: point r's task rows of G_r T_r (abiko (37-38)) at the
+  /// deepest common ancestor of the two points' bodies, in the top rows
+  std::vector<Matrix6> T;
+  std::vector<int> ancestor;     ///< per pair (r, s): that common ancestor
+  std::vector<int> top;          ///< per point: the highest of its common ancestors
   std::vector<Motion> aGravity;  ///< per body: acceleration at rest, gravity folded in
   VectorX zero;                  ///< size nv: zero torque
   Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxStackedTaskRows, 6> Jb;  ///< m×6: J_b stacked
