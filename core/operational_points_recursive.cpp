@@ -14,6 +14,7 @@ OperationalPointsRecursion::OperationalPointsRecursion(const Model& model,
       T(ops.points.size() * ops.points.size(), Matrix6::Zero()),
       ancestor(ops.points.size() * ops.points.size()),
       top(ops.points.size()),
+      aboveAPoint(model.nbodies, false),
       aGravity(model.nbodies, Motion::Zero()),
       zero(VectorX::Zero(model.nv)),
       Jb(ops.m, 6),
@@ -35,38 +36,50 @@ OperationalPointsRecursion::OperationalPointsRecursion(const Model& model,
       ancestor[r * np + s] = i;
       top[r] = std::min(top[r], i);
     }
+    for (int i = model.frames[ops.points[r].frame].body; i > 0; i = model.parent[i]) {
+      aboveAPoint[i] = true;
+    }
   }
 }
 
 namespace {
 
-// [[A, B], [C, D]] → [[D, C], [B, A]]: a motion transform is the force transform of the other
-// order, so the congruence X Λ Xᵀ of a motion-space matrix is expressInertiaMatrixIn's, swapped.
-Matrix6 swapLinearAngular(const Matrix6& M) {
-  Matrix6 out;
-  out << M.bottomRightCorner<3, 3>(), M.bottomLeftCorner<3, 3>(), M.topRightCorner<3, 3>(),
-      M.topLeftCorner<3, 3>();
-  return out;
+// Y = X Λ Xᵀ of a symmetric motion-space Λ = [[A, B], [Bᵀ, C]] given in λ, for X = X_i,λ the
+// motion transform of liMi = X_λ,i = (R, p) inverted: with P = [p]×, X = diag(Rᵀ, Rᵀ) [[E, −P],
+// [0, E]], so Y = diag(Rᵀ, Rᵀ) [[A − P Bᵀ + B' P, B'], [B'ᵀ, C]] diag(R, R) with B' = B − P C.
+Matrix6 expressMotionMatrixIn(const SE3& liMi, const Matrix6& Lambda) {
+  const Matrix3 P = skew(liMi.p);
+  const auto C = Lambda.bottomRightCorner<3, 3>();
+  const Matrix3 B = Lambda.topRightCorner<3, 3>() - P * C;
+  const Matrix3 A = Lambda.topLeftCorner<3, 3>() - P * Lambda.bottomLeftCorner<3, 3>() + B * P;
+  const Matrix3& R = liMi.R;
+  Matrix6 Y;
+  Y.topLeftCorner<3, 3>().noalias() = R.transpose() * A * R;
+  Y.topRightCorner<3, 3>().noalias() = R.transpose() * B * R;
+  Y.bottomLeftCorner<3, 3>() = Y.topRightCorner<3, 3>().transpose();
+  Y.bottomRightCorner<3, 3>().noalias() = R.transpose() * C * R;
+  return Y;
 }
 
 // Step 2 at body i (abiko (36)): Λ_i,i = S D⁻¹ Sᵀ + L Y Lᵀ with Y = X_i,λ Λ_λ,λ X_i,λᵀ and
 // L = E − S D⁻¹ Uᵀ, from the articulated-body terms the ABA left in data. For one DOF, with
-// w = Y U: L Y Lᵀ = Y − D⁻¹ (S wᵀ + w Sᵀ) + D⁻² (Uᵀ w) S Sᵀ.
+// w = Y U: Λ_i,i = Y − D⁻¹ (S wᵀ + w Sᵀ) + (D⁻² Uᵀ w + D⁻¹) S Sᵀ = Y − (S zᵀ + z Sᵀ), one
+// symmetric rank-2 update with z = D⁻¹ w − ½ (D⁻² Uᵀ w + D⁻¹) S.
 template <int NV>
 void outwardStep(const Model& model, const Data& data, OperationalPointsRecursion& rec, int i) {
   const int iv = model.idxV[i];
   const Eigen::Matrix<double, 6, NV> S = motionSubspace<NV>(model, i);
   const Eigen::Matrix<double, 6, NV> U = data.U.middleCols<NV>(iv);
   const Eigen::Matrix<double, NV, NV> Dinv = data.Dinv.block<NV, NV>(iv, iv);
-  const Matrix6 Y = swapLinearAngular(expressInertiaMatrixIn(
-      data.liMi[i].inverse(), swapLinearAngular(rec.Omega[model.parent[i]])));
+  const Matrix6 Y = expressMotionMatrixIn(data.liMi[i], rec.Omega[model.parent[i]]);
   Matrix6& Omega = rec.Omega[i];
   if constexpr (NV == 1) {
     const double d = Dinv(0, 0);
     const Motion w = Y * U;
+    const Motion z = d * w - (0.5 * (d * d * U.col(0).dot(w) + d)) * S;
     Omega = Y;
-    Omega.noalias() -= d * (S * w.transpose() + w * S.transpose());
-    Omega.noalias() += (d * d * U.col(0).dot(w) + d) * (S * S.transpose());
+    Omega.noalias() -= S * z.transpose();
+    Omega.noalias() -= z * S.transpose();
   } else {
     Matrix6 L = Matrix6::Identity();
     L.noalias() -= S * Dinv * U.transpose();
@@ -182,6 +195,7 @@ bool computeOperationalPointsRecursive(const Model& model, Data& data, const Vec
   // Step 2: Λ_i,i outward from Λ_0,0 = 0.
   rec.Omega[0].setZero();
   for (int i = 1; i < model.nbodies; ++i) {
+    if (!rec.aboveAPoint[i]) continue;
     if (model.nvJoint[i] == 1) {
       outwardStep<1>(model, data, rec, i);
     } else {

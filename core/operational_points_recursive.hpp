@@ -36,14 +36,16 @@ namespace cosmos {
 struct OperationalPointsRecursion {
   OperationalPointsRecursion(const Model& model, const OperationalPoints& ops);
 
-  std::vector<Matrix6> Omega;  ///< per body: Λ_i,i, body frame [1/kg, 1/(kg·m²)]
+  /// per body: Λ_i,i, body frame [1/kg, 1/(kg·m²)], on the bodies of aboveAPoint only
+  std::vector<Matrix6> Omega;
   /// per pair (r, s), index r·p + s: point r's task rows of G_r T_r (abiko (37-38)) at the
   /// deepest common ancestor of the two points' bodies, in the top rows
   std::vector<Matrix6> T;
-  std::vector<int> ancestor;     ///< per pair (r, s): that common ancestor
-  std::vector<int> top;          ///< per point: the highest of its common ancestors
-  std::vector<Motion> aGravity;  ///< per body: acceleration at rest, gravity folded in
-  VectorX zero;                  ///< size nv: zero torque
+  std::vector<int> ancestor;      ///< per pair (r, s): that common ancestor
+  std::vector<int> top;           ///< per point: the highest of its common ancestors
+  std::vector<bool> aboveAPoint;  ///< per body: a point's body or one of its ancestors
+  std::vector<Motion> aGravity;   ///< per body: acceleration at rest, gravity folded in
+  VectorX zero;                   ///< size nv: zero torque
   Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxStackedTaskRows, 6> Jb;  ///< m×6: J_b stacked
   Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxStackedTaskRows> HbInvJbt;  ///< H_b⁻¹ J_bᵀ
 };
