@@ -1,7 +1,5 @@
 #include "core/operational_points_recursive.hpp"
 
-#include <algorithm>
-
 #include "core/aba.hpp"
 #include "core/jacobian.hpp"
 #include "core/joint.hpp"
@@ -10,123 +8,61 @@ namespace cosmos {
 
 OperationalPointsRecursion::OperationalPointsRecursion(const Model& model,
                                                        const OperationalPoints& ops)
-    : Omega(model.nbodies, Matrix6::Zero()),
-      T(ops.points.size() * ops.points.size(), Matrix6::Zero()),
-      ancestor(ops.points.size() * ops.points.size()),
-      top(ops.points.size()),
-      aboveAPoint(model.nbodies, false),
+    : T(ops.points.size(), Matrix6::Zero()),
+      Y(ops.points.size(), Matrix6::Zero()),
+      block(ops.points.size() * ops.points.size(), Matrix6::Zero()),
+      next(ops.points.size()),
       aGravity(model.nbodies, Motion::Zero()),
       zero(VectorX::Zero(model.nv)),
       Jb(ops.m, 6),
-      HbInvJbt(6, ops.m) {
-  const std::size_t np = ops.points.size();
-  for (std::size_t r = 0; r < np; ++r) {
-    top[r] = model.frames[ops.points[r].frame].body;
-    for (std::size_t s = 0; s < np; ++s) {
-      int i = model.frames[ops.points[r].frame].body;
-      int j = model.frames[ops.points[s].frame].body;
-      // A parent's index is below its children's.
-      while (i != j) {
-        if (i > j) {
-          i = model.parent[i];
-        } else {
-          j = model.parent[j];
-        }
-      }
-      ancestor[r * np + s] = i;
-      top[r] = std::min(top[r], i);
-    }
-    for (int i = model.frames[ops.points[r].frame].body; i > 0; i = model.parent[i]) {
-      aboveAPoint[i] = true;
-    }
-  }
-}
+      HbInvJbt(6, ops.m) {}
 
 namespace {
 
-// Y = X Λ Xᵀ of a symmetric motion-space Λ = [[A, B], [Bᵀ, C]] given in λ, for X = X_i,λ the
-// motion transform of liMi = X_λ,i = (R, p) inverted: with P = [p]×, X = diag(Rᵀ, Rᵀ) [[E, −P],
-// [0, E]], so Y = diag(Rᵀ, Rᵀ) [[A − P Bᵀ + B' P, B'], [B'ᵀ, C]] diag(R, R) with B' = B − P C.
-Matrix6 expressMotionMatrixIn(const SE3& liMi, const Matrix6& Lambda) {
-  const Matrix3 P = skew(liMi.p);
-  const auto C = Lambda.bottomRightCorner<3, 3>();
-  const Matrix3 B = Lambda.topRightCorner<3, 3>() - P * C;
-  const Matrix3 A = Lambda.topLeftCorner<3, 3>() - P * Lambda.bottomLeftCorner<3, 3>() + B * P;
-  const Matrix3& R = liMi.R;
-  Matrix6 Y;
-  Y.topLeftCorner<3, 3>().noalias() = R.transpose() * A * R;
-  Y.topRightCorner<3, 3>().noalias() = R.transpose() * B * R;
-  Y.bottomLeftCorner<3, 3>() = Y.topRightCorner<3, 3>().transpose();
-  Y.bottomRightCorner<3, 3>().noalias() = R.transpose() * C * R;
-  return Y;
-}
-
-// Step 2 at body i (abiko (36)): Λ_i,i = S D⁻¹ Sᵀ + L Y Lᵀ with Y = X_i,λ Λ_λ,λ X_i,λᵀ and
-// L = E − S D⁻¹ Uᵀ, from the articulated-body terms the ABA left in data. For one DOF, with
-// w = Y U: Λ_i,i = Y − D⁻¹ (S wᵀ + w Sᵀ) + (D⁻² Uᵀ w + D⁻¹) S Sᵀ = Y − (S zᵀ + z Sᵀ), one
-// symmetric rank-2 update with z = D⁻¹ w − ½ (D⁻² Uᵀ w + D⁻¹) S.
-template <int NV>
-void outwardStep(const Model& model, const Data& data, OperationalPointsRecursion& rec, int i) {
-  const int iv = model.idxV[i];
-  const Eigen::Matrix<double, 6, NV> S = motionSubspace<NV>(model, i);
-  const Eigen::Matrix<double, 6, NV> U = data.U.middleCols<NV>(iv);
-  const Eigen::Matrix<double, NV, NV> Dinv = data.Dinv.block<NV, NV>(iv, iv);
-  const Matrix6 Y = expressMotionMatrixIn(data.liMi[i], rec.Omega[model.parent[i]]);
-  Matrix6& Omega = rec.Omega[i];
-  if constexpr (NV == 1) {
-    const double d = Dinv(0, 0);
-    const Motion w = Y * U;
-    const Motion z = d * w - (0.5 * (d * d * U.col(0).dot(w) + d)) * S;
-    Omega = Y;
-    Omega.noalias() -= S * z.transpose();
-    Omega.noalias() -= z * S.transpose();
-  } else {
-    Matrix6 L = Matrix6::Identity();
-    L.noalias() -= S * Dinv * U.transpose();
-    Omega.noalias() = S * Dinv * S.transpose();
-    Omega.noalias() += L * Y * L.transpose();
-  }
-}
-
-// T ← T L_k X_k,λ(k), one step of T_i = P_i P_λ(i) ⋯ (abiko (37)) on the R task rows of T:
-// T L = T − (T S) D⁻¹ Uᵀ, and the rows of (T L) X are those of T L moved as forces by
-// X_k,λᵀ = X*_λ,k: [T_l, T_a] → [T_l Rᵀ, T_a Rᵀ − T_l Rᵀ [p]×].
+// Steps 2-4 at body k for point r with R task rows, while k is its body or an ancestor:
+// y = T S_k, then T ← T L_k X_k,λ(k) = (T − y D⁻¹ Uᵀ) X_k,λ(k) (abiko (36-37)). The rows of T X are
+// those of T moved as forces by X_k,λᵀ = X*_λ,k: [T_l, T_a] → [T_l Rᵀ, T_a Rᵀ − T_l Rᵀ [p]×].
+// At the last body (λ(k) = 0) nothing is left to move.
 template <int NV, int R>
-void propagateUp(const Model& model, const Data& data, int k, Eigen::Matrix<double, R, 6>& T) {
+void sweepStep(const Model& model, const Data& data, OperationalPointsRecursion& rec, std::size_t r,
+               int k) {
   const int iv = model.idxV[k];
-  const Eigen::Matrix<double, R, NV> TSDinv =
-      T * motionSubspace<NV>(model, k) * data.Dinv.block<NV, NV>(iv, iv);
-  T.noalias() -= TSDinv * data.U.middleCols<NV>(iv).transpose();
+  Eigen::Matrix<double, R, 6> T = rec.T[r].topRows<R>();
+  const Eigen::Matrix<double, R, NV> y = T * motionSubspace<NV>(model, k);
+  rec.Y[r].topLeftCorner<R, NV>() = y;
+  if (model.parent[k] == 0) return;
+  T.noalias() -= (y * data.Dinv.block<NV, NV>(iv, iv)) * data.U.middleCols<NV>(iv).transpose();
   const SE3& X = data.liMi[k];
   const Eigen::Matrix<double, R, 3> Tl = T.template leftCols<3>() * X.R.transpose();
-  T.template rightCols<3>() = T.template rightCols<3>() * X.R.transpose() - Tl * skew(X.p);
-  T.template leftCols<3>() = Tl;
+  rec.T[r].topRows<R>() << Tl, T.template rightCols<3>() * X.R.transpose() - Tl * skew(X.p);
 }
 
-// Step 3 for point r with R task rows: T = G_r's rows, G = [R, −R [r]×; 0, R] (abiko (38)), walked
-// from its body down to the highest common ancestor it shares with another point, left in
-// rec.T[r, s] at the common ancestor with point s: one walk per point for all its pairs.
-template <int R>
-void walkDown(const Model& model, const Data& data, const OperationalPoints& ops,
-              OperationalPointsRecursion& rec, std::size_t r) {
+// Steps 2-4 at body k: every point r below or at k moves on (sweepStep), and every pair (r, s) of
+// them gains y_r D_k⁻¹ y_sᵀ in its block of Γ_e⁻¹.
+template <int NV>
+void sweepBody(const Model& model, const Data& data, const OperationalPoints& ops,
+               OperationalPointsRecursion& rec, int k) {
   const std::size_t np = ops.points.size();
-  const Frame& F = model.frames[ops.points[r].frame];
-  const Matrix3& Rw = data.oMi[F.body].R;
-  Matrix6 G = Matrix6::Zero();
-  G.topLeftCorner<3, 3>() = Rw;
-  G.topRightCorner<3, 3>().noalias() = -Rw * skew(F.placement.p);
-  G.bottomRightCorner<3, 3>() = Rw;
-  Eigen::Matrix<double, R, 6> T = G.middleRows<R>(firstTaskRow(ops.points[r].type));
-  for (int i = F.body;; i = model.parent[i]) {
-    for (std::size_t s = 0; s < np; ++s) {
-      if (rec.ancestor[r * np + s] == i) rec.T[r * np + s].topRows<R>() = T;
-    }
-    if (i == rec.top[r]) break;
-    if (model.nvJoint[i] == 1) {
-      propagateUp<1, R>(model, data, i, T);
+  for (std::size_t r = 0; r < np; ++r) {
+    if (rec.next[r] != k) continue;
+    if (taskRows(ops.points[r].type) == 6) {
+      sweepStep<NV, 6>(model, data, rec, r, k);
     } else {
-      propagateUp<6, R>(model, data, i, T);
+      sweepStep<NV, 3>(model, data, rec, r, k);
     }
+  }
+  const int iv = model.idxV[k];
+  const Eigen::Matrix<double, NV, NV> Dinv = data.Dinv.block<NV, NV>(iv, iv);
+  for (std::size_t r = 0; r < np; ++r) {
+    if (rec.next[r] != k) continue;
+    const Eigen::Matrix<double, 6, NV> yDinv = rec.Y[r].leftCols<NV>() * Dinv;
+    for (std::size_t s = r; s < np; ++s) {
+      if (rec.next[s] != k) continue;
+      rec.block[r * np + s].noalias() += yDinv * rec.Y[s].leftCols<NV>().transpose();
+    }
+  }
+  for (std::size_t r = 0; r < np; ++r) {
+    if (rec.next[r] == k) rec.next[r] = model.parent[k];
   }
 }
 
@@ -192,35 +128,34 @@ bool computeOperationalPointsRecursive(const Model& model, Data& data, const Vec
   pointAccelerations(model, data, ops, nullptr, rec.aGravity, ops.biasGravity);
   ops.biasVelocity -= ops.biasGravity;
 
-  // Step 2: Λ_i,i outward from Λ_0,0 = 0.
-  rec.Omega[0].setZero();
-  for (int i = 1; i < model.nbodies; ++i) {
-    if (!rec.aboveAPoint[i]) continue;
-    if (model.nvJoint[i] == 1) {
-      outwardStep<1>(model, data, rec, i);
-    } else {
-      outwardStep<6>(model, data, rec, i);
-    }
-  }
-
-  // Steps 3 and 4: Γ_e⁻¹ block by block, Λ_r,s = T_r Λ_c,c T_sᵀ at their common ancestor c
-  // (abiko (37-38)).
+  // Steps 2-4: Γ_e⁻¹ block by block in one inward sweep, each point's T starting from its map G
+  // = [R, −R [r]×; 0, R] (abiko (38)), its task rows on top.
   const std::size_t np = ops.points.size();
   for (std::size_t r = 0; r < np; ++r) {
-    if (taskRows(ops.points[r].type) == 6) {
-      walkDown<6>(model, data, ops, rec, r);
+    const Frame& F = model.frames[ops.points[r].frame];
+    const Matrix3& R = data.oMi[F.body].R;
+    Matrix6 G = Matrix6::Zero();
+    G.topLeftCorner<3, 3>() = R;
+    G.topRightCorner<3, 3>().noalias() = -R * skew(F.placement.p);
+    G.bottomRightCorner<3, 3>() = R;
+    const TaskType type = ops.points[r].type;
+    rec.T[r].topRows(taskRows(type)) = G.middleRows(firstTaskRow(type), taskRows(type));
+    rec.next[r] = F.body;
+  }
+  for (Matrix6& block : rec.block) block.setZero();
+  for (int k = model.nbodies - 1; k > 0; --k) {
+    if (model.nvJoint[k] == 1) {
+      sweepBody<1>(model, data, ops, rec, k);
     } else {
-      walkDown<3>(model, data, ops, rec, r);
+      sweepBody<6>(model, data, ops, rec, k);
     }
   }
   for (std::size_t r = 0; r < np; ++r) {
     for (std::size_t s = r; s < np; ++s) {
-      const Matrix6 block =
-          rec.T[r * np + s] * rec.Omega[rec.ancestor[r * np + s]] * rec.T[s * np + r].transpose();
       const int mr = taskRows(ops.points[r].type), ms = taskRows(ops.points[s].type);
-      ops.LambdaInv.block(ops.firstRow[r], ops.firstRow[s], mr, ms) = block.topLeftCorner(mr, ms);
-      ops.LambdaInv.block(ops.firstRow[s], ops.firstRow[r], ms, mr) =
-          block.topLeftCorner(mr, ms).transpose();
+      const auto block = rec.block[r * np + s].topLeftCorner(mr, ms);
+      ops.LambdaInv.block(ops.firstRow[r], ops.firstRow[s], mr, ms) = block;
+      ops.LambdaInv.block(ops.firstRow[s], ops.firstRow[r], ms, mr) = block.transpose();
     }
   }
 

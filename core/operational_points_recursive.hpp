@@ -5,17 +5,19 @@
 // 1. Inward (abiko (35, 39)): the articulated-body inertias I^A_i with U_i = I^A_i S_i,
 //    D_i = S_iᵀ U_i (β_i of the paper), and the bias forces pᵃ_i of zero joint torque — the
 //    backward pass of the articulated-body algorithm (core/aba.hpp), run as it is.
-// 2. Outward (abiko (36)): the inverse inertia a body sees for a force applied to it,
+// 2. (abiko (36)) The inverse inertia a body sees for a force applied to it,
 //    Λ_i,i = S_i D_i⁻¹ S_iᵀ + P_i Λ_h,h P_iᵀ with P_i = (E − S_i D_i⁻¹ U_iᵀ) X_i,h = ^hLᵀ of the
-//    paper, h = λ(i); Λ_0,0 = 0 at the fixed root, so that a floating base (S = E) starts at
-//    Λ_1,1 = (I^A_1)⁻¹ as in the paper. P_i is never formed: the congruence and the rank-NV
-//    projection are applied in turn.
-// 3. Cross-coupling (abiko (37)): for points on bodies i and j with deepest common ancestor c,
-//    Λ_i,j = T_i Λ_c,c T_jᵀ with T_i = P_i P_λ(i) ⋯ (the product down from c to i). Each point's
-//    G T is built once, on its task rows only, from its body down to its highest common ancestor,
-//    and kept at every common ancestor it passes.
+//    paper, h = λ(i), and Λ_0,0 = 0 at the fixed root (a floating base, S = E, starts at
+//    Λ_1,1 = (I^A_1)⁻¹ as in the paper). Unrolled: Λ_i,i = Σ_k Q_k S_k D_k⁻¹ S_kᵀ Q_kᵀ over i and
+//    its ancestors k, Q_k = P_i P_λ(i) ⋯ up to k's child on the path (Q_i = E).
+// 3. (abiko (37)) For points on bodies i and j with deepest common ancestor c,
+//    Λ_i,j = T_i Λ_c,c T_jᵀ with T_i = P_i P_λ(i) ⋯ (the product down from c to i): unrolled the
+//    same way, the sum over the common ancestors k of (Q_i,k S_k) D_k⁻¹ (Q_j,k S_k)ᵀ.
 // 4. (abiko (38)) Γ_e⁻¹ blocks G_i Λ_i,j G_jᵀ, with G the map from a body's spatial acceleration
 //    to the world-aligned acceleration of the point's frame origin.
+//    Steps 2-4 run as one inward sweep without any 6×6 Λ_i,i: each point carries T = G Q on its
+//    task rows (3 or 6) from its body to the root; at body k every point above which k lies
+//    forms y = T S_k, each pair of them adds y_r D_k⁻¹ y_sᵀ to its block, and T moves on by P_k.
 // 5. Bias (abiko (40-42)): the outward pass of the articulated-body algorithm under zero torque
 //    gives every body's spatial acceleration a_i; the point's classical acceleration is
 //    G a_i + [ω × v; 0], split into its gravity part (the outward pass alone, at rest) and its
@@ -36,16 +38,12 @@ namespace cosmos {
 struct OperationalPointsRecursion {
   OperationalPointsRecursion(const Model& model, const OperationalPoints& ops);
 
-  /// per body: Λ_i,i, body frame [1/kg, 1/(kg·m²)], on the bodies of aboveAPoint only
-  std::vector<Matrix6> Omega;
-  /// per pair (r, s), index r·p + s: point r's task rows of G_r T_r (abiko (37-38)) at the
-  /// deepest common ancestor of the two points' bodies, in the top rows
-  std::vector<Matrix6> T;
-  std::vector<int> ancestor;      ///< per pair (r, s): that common ancestor
-  std::vector<int> top;           ///< per point: the highest of its common ancestors
-  std::vector<bool> aboveAPoint;  ///< per body: a point's body or one of its ancestors
-  std::vector<Motion> aGravity;   ///< per body: acceleration at rest, gravity folded in
-  VectorX zero;                   ///< size nv: zero torque
+  std::vector<Matrix6> T;        ///< per point: G Q of the sweep, task rows on top
+  std::vector<Matrix6> Y;        ///< per point: T S_k at the current body (task rows × NV)
+  std::vector<Matrix6> block;    ///< per pair (r, s ≥ r), index r·p + s: its block of Γ_e⁻¹
+  std::vector<int> next;         ///< per point: the next body of the sweep on its path to the root
+  std::vector<Motion> aGravity;  ///< per body: acceleration at rest, gravity folded in
+  VectorX zero;                  ///< size nv: zero torque
   Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxStackedTaskRows, 6> Jb;  ///< m×6: J_b stacked
   Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxStackedTaskRows> HbInvJbt;  ///< H_b⁻¹ J_bᵀ
 };
