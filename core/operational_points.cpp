@@ -91,7 +91,7 @@ bool computeOperationalPointForces(OperationalPoints& ops) {
   return ops.singularDirections == 0;
 }
 
-bool computeOperationalPoints(const Model& model, Data& data, OperationalPoints& ops) {
+bool computeOperationalPointDynamics(const Model& model, Data& data, OperationalPoints& ops) {
   computeOperationalPointJacobians(model, data, ops);
   ops.MinvJt.noalias() = data.Minv * ops.J.transpose();
   // The actuated rows of M⁻¹ Jᵀ: all of them, or H*⁻¹ J*_mᵀ for a free-floating base.
@@ -100,8 +100,13 @@ bool computeOperationalPoints(const Model& model, Data& data, OperationalPoints&
   ops.biasGravity.noalias() = -ops.MinvJt.transpose() * data.g;
   ops.biasVelocity = ops.h - ops.biasGravity;
   ops.biasVelocity.noalias() -= ops.MinvJt.transpose() * data.nle;
-  const bool regular = computeOperationalPointForces(ops);
-  ops.Jbar.noalias() = MinvJtActuated * ops.Lambda;
+  return computeOperationalPointForces(ops);
+}
+
+bool computeOperationalPoints(const Model& model, Data& data, OperationalPoints& ops) {
+  const bool regular = computeOperationalPointDynamics(model, data, ops);
+  // J̄ = M⁻¹ Jᵀ Λ on the actuated rows (H*⁻¹ J*_mᵀ Λ for a free-floating base), N = E − J̄ J_τ.
+  ops.Jbar.noalias() = ops.MinvJt.bottomRows(ops.nActuated) * ops.Lambda;
   ops.N.setIdentity();
   ops.N.noalias() -= ops.Jbar * ops.Jtorque;
   return regular;

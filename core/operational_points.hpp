@@ -87,6 +87,11 @@ void computeOperationalPointJacobians(const Model& model, Data& data, Operationa
 /// when no direction was singular.
 bool computeOperationalPointForces(OperationalPoints& ops);
 
+/// Every quantity above but J̄ and N (left untouched), directly from the dynamic coefficients in
+/// data (computeDynamicCoefficients: M⁻¹, nle, g, data.J): what computeOperationalPointsRecursive
+/// computes. Returns true when no direction was singular.
+bool computeOperationalPointDynamics(const Model& model, Data& data, OperationalPoints& ops);
+
 /// Every quantity above, directly from the dynamic coefficients in data
 /// (computeDynamicCoefficients: M⁻¹, nle, g, data.J). Returns true when no direction was singular.
 bool computeOperationalPoints(const Model& model, Data& data, OperationalPoints& ops);

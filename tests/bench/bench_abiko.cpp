@@ -10,7 +10,7 @@
 // Paths, each from (q, v) to Λ, μ, p of the stack:
 // - recursive: computeOperationalPointsRecursive;
 // - direct: computeDynamicCoefficients (kinematics, Jacobians, M⁻¹, C q̇ + g) then
-//   computeOperationalPoints (it also forms J̄ and N);
+//   computeOperationalPointDynamics: the same outputs as the recursion (Λ, μ, p, J, J_τ; no J̄, N);
 // - minv: computeDynamicCoefficients alone, the part of the direct path every M⁻¹ method pays.
 // Each iteration runs on the next of 64 random states (fixed seed).
 //
@@ -95,7 +95,7 @@ void run(benchmark::State& state, Shape shape, Path path) {
         break;
       case Path::Direct:
         computeDynamicCoefficients(s.model, s.data, q, v);
-        benchmark::DoNotOptimize(computeOperationalPoints(s.model, s.data, s.ops));
+        benchmark::DoNotOptimize(computeOperationalPointDynamics(s.model, s.data, s.ops));
         break;
       case Path::Minv:
         computeDynamicCoefficients(s.model, s.data, q, v);
