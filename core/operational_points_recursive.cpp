@@ -19,40 +19,26 @@ OperationalPointsRecursion::OperationalPointsRecursion(const Model& model,
 
 namespace {
 
-// Steps 2-4 at body k for point r with R task rows, while k is its body or an ancestor:
-// y = T S_k, then T ← T L_k X_k,λ(k) = (T − y D⁻¹ Uᵀ) X_k,λ(k) (abiko (36-37)). The rows of T X are
-// those of T moved as forces by X_k,λᵀ = X*_λ,k: [T_l, T_a] → [T_l Rᵀ, T_a Rᵀ − T_l Rᵀ [p]×].
-// At the last body (λ(k) = 0) nothing is left to move.
-template <int NV, int R>
-void sweepStep(const Model& model, const Data& data, OperationalPointsRecursion& rec, std::size_t r,
-               int k) {
-  const int iv = model.idxV[k];
-  Eigen::Matrix<double, R, 6> T = rec.T[r].topRows<R>();
-  const Eigen::Matrix<double, R, NV> y = T * motionSubspace<NV>(model, k);
-  rec.Y[r].topLeftCorner<R, NV>() = y;
-  if (model.parent[k] == 0) return;
-  T.noalias() -= (y * data.Dinv.block<NV, NV>(iv, iv)) * data.U.middleCols<NV>(iv).transpose();
-  const SE3& X = data.liMi[k];
-  const Eigen::Matrix<double, R, 3> Tl = T.template leftCols<3>() * X.R.transpose();
-  rec.T[r].topRows<R>() << Tl, T.template rightCols<3>() * X.R.transpose() - Tl * skew(X.p);
-}
-
-// Steps 2-4 at body k: every point r below or at k moves on (sweepStep), and every pair (r, s) of
-// them gains y_r D_k⁻¹ y_sᵀ in its block of Γ_e⁻¹.
+// Steps 2-4 at body k: every point r at or below k forms y_r = T_r S_k and moves on,
+// T_r ← T_r P_k (abiko (36-37)); every pair (r, s) of them gains y_r D_k⁻¹ y_sᵀ in its block of
+// Γ_e⁻¹. T is kept on world coordinates (T X_k,0, X_k,0 the motion transform from the world to
+// body k), where P_k = L_k X_k,λ(k) becomes the rank-NV update E − S_k D_k⁻¹ U_kᵀ with S_k and U_k
+// in world coordinates (data.J's columns and X*_0,k U_k): no transform from body to body.
 template <int NV>
 void sweepBody(const Model& model, const Data& data, const OperationalPoints& ops,
                OperationalPointsRecursion& rec, int k) {
   const std::size_t np = ops.points.size();
-  for (std::size_t r = 0; r < np; ++r) {
-    if (rec.next[r] != k) continue;
-    if (taskRows(ops.points[r].type) == 6) {
-      sweepStep<NV, 6>(model, data, rec, r, k);
-    } else {
-      sweepStep<NV, 3>(model, data, rec, r, k);
-    }
-  }
   const int iv = model.idxV[k];
   const Eigen::Matrix<double, NV, NV> Dinv = data.Dinv.block<NV, NV>(iv, iv);
+  const auto S = data.J.middleCols<NV>(iv);
+  Eigen::Matrix<double, 6, NV> UDinv;  // U_k D_k⁻¹ in world coordinates (D⁻¹ is symmetric)
+  for (int c = 0; c < NV; ++c) UDinv.col(c) = data.oMi[k].actForce(data.U.col(iv + c));
+  UDinv = UDinv * Dinv;
+  for (std::size_t r = 0; r < np; ++r) {
+    if (rec.next[r] != k) continue;
+    rec.Y[r].leftCols<NV>().noalias() = rec.T[r] * S;
+    rec.T[r].noalias() -= rec.Y[r].leftCols<NV>() * UDinv.transpose();
+  }
   for (std::size_t r = 0; r < np; ++r) {
     if (rec.next[r] != k) continue;
     const Eigen::Matrix<double, 6, NV> yDinv = rec.Y[r].leftCols<NV>() * Dinv;
@@ -129,15 +115,14 @@ bool computeOperationalPointsRecursive(const Model& model, Data& data, const Vec
   ops.biasVelocity -= ops.biasGravity;
 
   // Steps 2-4: Γ_e⁻¹ block by block in one inward sweep, each point's T starting from its map G
-  // = [R, −R [r]×; 0, R] (abiko (38)), its task rows on top.
+  // (abiko (38)) on world coordinates, G X_i,0 = [E, −[p]×; 0, E] at the point p, task rows on
+  // top (rows below stay zero).
+  computeJointJacobians(model, data);
   const std::size_t np = ops.points.size();
   for (std::size_t r = 0; r < np; ++r) {
     const Frame& F = model.frames[ops.points[r].frame];
-    const Matrix3& R = data.oMi[F.body].R;
-    Matrix6 G = Matrix6::Zero();
-    G.topLeftCorner<3, 3>() = R;
-    G.topRightCorner<3, 3>().noalias() = -R * skew(F.placement.p);
-    G.bottomRightCorner<3, 3>() = R;
+    Matrix6 G = Matrix6::Identity();
+    G.topRightCorner<3, 3>() = -skew(data.oMi[F.body].actPoint(F.placement.p));
     const TaskType type = ops.points[r].type;
     rec.T[r].topRows(taskRows(type)) = G.middleRows(firstTaskRow(type), taskRows(type));
     rec.next[r] = F.body;
@@ -161,7 +146,6 @@ bool computeOperationalPointsRecursive(const Model& model, Data& data, const Vec
 
   // The stacked Jacobians (J*_m of a free-floating base, abiko (23-29)) for the kinematic
   // singularity test of computeOperationalPointForces: O(n) per point, like the recursions.
-  computeJointJacobians(model, data);
   computeOperationalPointJacobians(model, data, ops);
   if (ops.base == BaseMode::FreeFloating) {
     // Λ⁻¹ = Γ_e⁻¹ − J_b H_b⁻¹ J_bᵀ (abiko §VI.C); J_b of a point = [E, −[p]×; 0, E] X_W,base.

@@ -15,9 +15,10 @@
 //    same way, the sum over the common ancestors k of (Q_i,k S_k) D_k⁻¹ (Q_j,k S_k)ᵀ.
 // 4. (abiko (38)) Γ_e⁻¹ blocks G_i Λ_i,j G_jᵀ, with G the map from a body's spatial acceleration
 //    to the world-aligned acceleration of the point's frame origin.
-//    Steps 2-4 run as one inward sweep without any 6×6 Λ_i,i: each point carries T = G Q on its
-//    task rows (3 or 6) from its body to the root; at body k every point above which k lies
-//    forms y = T S_k, each pair of them adds y_r D_k⁻¹ y_sᵀ to its block, and T moves on by P_k.
+//    Steps 2-4 run as one inward sweep without any 6×6 Λ_i,i: each point carries T = G Q X_k,0
+//    (on world coordinates, its task rows on top) from its body to the root; at body k every
+//    point at or below k forms y = T S_k, each pair of them adds y_r D_k⁻¹ y_sᵀ to its block, and
+//    T moves on by the rank-NV update T − y D_k⁻¹ U_kᵀ (S_k, U_k on world coordinates).
 // 5. Bias (abiko (40-42)): the outward pass of the articulated-body algorithm under zero torque
 //    gives every body's spatial acceleration a_i; the point's classical acceleration is
 //    G a_i + [ω × v; 0], split into its gravity part (the outward pass alone, at rest) and its
@@ -38,7 +39,7 @@ namespace cosmos {
 struct OperationalPointsRecursion {
   OperationalPointsRecursion(const Model& model, const OperationalPoints& ops);
 
-  std::vector<Matrix6> T;        ///< per point: G Q of the sweep, task rows on top
+  std::vector<Matrix6> T;        ///< per point: G Q X_k,0 of the sweep, task rows on top
   std::vector<Matrix6> Y;        ///< per point: T S_k at the current body (task rows × NV)
   std::vector<Matrix6> block;    ///< per pair (r, s ≥ r), index r·p + s: its block of Γ_e⁻¹
   std::vector<int> next;         ///< per point: the next body of the sweep on its path to the root

@@ -65,6 +65,23 @@ void BasicTaskMatrixInverse<Mat>::scale(const Mat& X, Mat& S) const {
   }
 }
 
+namespace {
+// X = L⁻¹ of the Cholesky factor in llt.matrixLLT() (lower triangle), by forward substitution: a
+// plain loop, cheaper than a general triangular solve at these sizes (m ≤ 36).
+template <typename Mat>
+void invertCholeskyFactor(const Eigen::LLT<Mat>& llt, Mat& X) {
+  const Mat& L = llt.matrixLLT();
+  const int m = static_cast<int>(L.rows());
+  X.setZero();
+  for (int j = 0; j < m; ++j) {
+    X(j, j) = 1.0 / L(j, j);
+    for (int i = j + 1; i < m; ++i) {
+      X(i, j) = -L.row(i).segment(j, i - j).dot(X.col(j).segment(j, i - j)) / L(i, i);
+    }
+  }
+}
+}  // namespace
+
 template <typename Mat>
 int BasicTaskMatrixInverse<Mat>::compute(const Eigen::Ref<const MatrixX>& J, const Mat& A,
                                          Mat& inverse) {
@@ -83,8 +100,7 @@ int BasicTaskMatrixInverse<Mat>::compute(const Eigen::Ref<const MatrixX>& J, con
   if (llt_.info() == Eigen::Success) {
     // σ_min² = λ_min(Ĵ Ĵᵀ) ≥ 1 / trace((Ĵ Ĵᵀ)⁻¹) = 1 / |L⁻¹|²_F with Ĵ Ĵᵀ = L Lᵀ: if that bound
     // clears σ_hi², every w is 1.
-    product_.setIdentity();
-    llt_.matrixL().solveInPlace(product_);
+    invertCholeskyFactor(llt_, product_);
     const double lowerBound = 1.0 / product_.squaredNorm();
     if (lowerBound >= hi * hi) {
       scale(A, scaled_);
@@ -92,8 +108,7 @@ int BasicTaskMatrixInverse<Mat>::compute(const Eigen::Ref<const MatrixX>& J, con
       if (llt_.info() == Eigen::Success) {
         minSingularValue_ = unmoved > 0 ? 0.0 : std::sqrt(lowerBound);
         // Â⁻¹ = L⁻ᵀ L⁻¹ with Â = L Lᵀ.
-        product_.setIdentity();
-        llt_.matrixL().solveInPlace(product_);
+        invertCholeskyFactor(llt_, product_);
         inner_.noalias() = product_.transpose() * product_;
         inverse = scale_.asDiagonal() * inner_ * scale_.asDiagonal();
         return unmoved;
