@@ -15,7 +15,7 @@ OperationalPointsRecursion::OperationalPointsRecursion(const Model& model,
       aGravity(model.nbodies, Motion::Zero()),
       zero(VectorX::Zero(model.nv)),
       Jb(ops.m, 6),
-      HbInvJbt(6, ops.m) {}
+      JbW(ops.m, 6) {}
 
 namespace {
 
@@ -124,7 +124,9 @@ bool computeOperationalPointsRecursive(const Model& model, Data& data, const Vec
     Matrix6 G = Matrix6::Identity();
     G.topRightCorner<3, 3>() = -skew(data.oMi[F.body].actPoint(F.placement.p));
     const TaskType type = ops.points[r].type;
-    rec.T[r].topRows(taskRows(type)) = G.middleRows(firstTaskRow(type), taskRows(type));
+    rec.Jb.middleRows(ops.firstRow[r], taskRows(type)) =
+        G.middleRows(firstTaskRow(type), taskRows(type));
+    rec.T[r].topRows(taskRows(type)) = rec.Jb.middleRows(ops.firstRow[r], taskRows(type));
     rec.next[r] = F.body;
   }
   for (Matrix6& block : rec.block) block.setZero();
@@ -148,21 +150,12 @@ bool computeOperationalPointsRecursive(const Model& model, Data& data, const Vec
   // singularity test of computeOperationalPointForces: O(n) per point, like the recursions.
   computeOperationalPointJacobians(model, data, ops);
   if (ops.base == BaseMode::FreeFloating) {
-    // Λ⁻¹ = Γ_e⁻¹ − J_b H_b⁻¹ J_bᵀ (abiko §VI.C); J_b of a point = [E, −[p]×; 0, E] X_W,base.
-    FloatingBase& fb = *ops.floating;
+    // Λ⁻¹ = Γ_e⁻¹ − J_b H_b⁻¹ J_bᵀ (abiko §VI.C); J_b = rec.Jb X_W,base, so
+    // J_b H_b⁻¹ J_bᵀ = rec.Jb W rec.Jbᵀ with W = X_W,base H_b⁻¹ X_W,baseᵀ.
     const Matrix6 Xbase = data.oMi[1].motionMatrix();
-    for (std::size_t k = 0; k < ops.points.size(); ++k) {
-      const Frame& F = model.frames[ops.points[k].frame];
-      Matrix6 shift = Matrix6::Identity();
-      shift.topRightCorner<3, 3>() = -skew(data.oMi[F.body].actPoint(F.placement.p));
-      const Matrix6 JbPoint = shift * Xbase;
-      const TaskType type = ops.points[k].type;
-      rec.Jb.middleRows(ops.firstRow[k], taskRows(type)) =
-          JbPoint.middleRows(firstTaskRow(type), taskRows(type));
-    }
-    rec.HbInvJbt = rec.Jb.transpose();
-    fb.HbLlt.solveInPlace(rec.HbInvJbt);
-    ops.LambdaInv.noalias() -= rec.Jb * rec.HbInvJbt;
+    const Matrix6 W = Xbase * ops.floating->HbLlt.solve(Xbase.transpose());
+    rec.JbW.noalias() = rec.Jb * W;
+    ops.LambdaInv.noalias() -= rec.JbW * rec.Jb.transpose();
   }
   return computeOperationalPointForces(ops);
 }

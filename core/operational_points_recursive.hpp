@@ -45,8 +45,9 @@ struct OperationalPointsRecursion {
   std::vector<int> next;         ///< per point: the next body of the sweep on its path to the root
   std::vector<Motion> aGravity;  ///< per body: acceleration at rest, gravity folded in
   VectorX zero;                  ///< size nv: zero torque
-  Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxStackedTaskRows, 6> Jb;  ///< m×6: J_b stacked
-  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxStackedTaskRows> HbInvJbt;  ///< H_b⁻¹ J_bᵀ
+  /// m×6: the points' rows of G X_i,0 = [E, −[p]×; 0, E] (J_b = Jb X_W,base of a floating base),
+  /// and Jb X_W,base H_b⁻¹ X_W,baseᵀ
+  Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxStackedTaskRows, 6> Jb, JbW;
 };
 
 /// ops.LambdaInv, ops.biasVelocity, ops.biasGravity by the recursions at (q, v), then Λ, μ, p
