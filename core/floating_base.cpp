@@ -25,9 +25,8 @@ namespace {
 // J*_b = −H_b⁻¹ H_bm (abiko (3)), in place.
 void solveBaseJacobian(FloatingBase& fb) {
   fb.HbLlt.compute(fb.Hb);
-  fb.JbStar = fb.Hbm;
-  fb.HbLlt.solveInPlace(fb.JbStar);
-  fb.JbStar = -fb.JbStar;
+  const Matrix6 HbInv = fb.HbLlt.solve(Matrix6::Identity());
+  fb.JbStar.noalias() = -HbInv * fb.Hbm;
 }
 }  // namespace
 

@@ -24,20 +24,30 @@ namespace {
 // Γ_e⁻¹. T is kept on world coordinates (T X_k,0, X_k,0 the motion transform from the world to
 // body k), where P_k = L_k X_k,λ(k) becomes the rank-NV update E − S_k D_k⁻¹ U_kᵀ with S_k and U_k
 // in world coordinates (data.J's columns and X*_0,k U_k): no transform from body to body.
+template <int NV, int R>
+void sweepPoint(const Eigen::Matrix<double, 6, NV>& S, const Eigen::Matrix<double, 6, NV>& UDinv,
+                Matrix6& T, Matrix6& Y) {
+  Y.topLeftCorner<R, NV>().noalias() = T.topRows<R>() * S;
+  T.topRows<R>().noalias() -= Y.topLeftCorner<R, NV>() * UDinv.transpose();
+}
+
 template <int NV>
 void sweepBody(const Model& model, const Data& data, const OperationalPoints& ops,
                OperationalPointsRecursion& rec, int k) {
   const std::size_t np = ops.points.size();
   const int iv = model.idxV[k];
   const Eigen::Matrix<double, NV, NV> Dinv = data.Dinv.block<NV, NV>(iv, iv);
-  const auto S = data.J.middleCols<NV>(iv);
+  const Eigen::Matrix<double, 6, NV> S = data.J.middleCols<NV>(iv);
   Eigen::Matrix<double, 6, NV> UDinv;  // U_k D_k⁻¹ in world coordinates (D⁻¹ is symmetric)
   for (int c = 0; c < NV; ++c) UDinv.col(c) = data.oMi[k].actForce(data.U.col(iv + c));
   UDinv = UDinv * Dinv;
   for (std::size_t r = 0; r < np; ++r) {
     if (rec.next[r] != k) continue;
-    rec.Y[r].leftCols<NV>().noalias() = rec.T[r] * S;
-    rec.T[r].noalias() -= rec.Y[r].leftCols<NV>() * UDinv.transpose();
+    if (taskRows(ops.points[r].type) == 6) {
+      sweepPoint<NV, 6>(S, UDinv, rec.T[r], rec.Y[r]);
+    } else {
+      sweepPoint<NV, 3>(S, UDinv, rec.T[r], rec.Y[r]);
+    }
   }
   for (std::size_t r = 0; r < np; ++r) {
     if (rec.next[r] != k) continue;
