@@ -19,11 +19,7 @@ OperationalPointsRecursion::OperationalPointsRecursion(const Model& model,
 
 namespace {
 
-// Steps 2-4 at body k: every point r at or below k forms y_r = T_r S_k and moves on,
-// T_r ← T_r P_k (abiko (36-37)); every pair (r, s) of them gains y_r D_k⁻¹ y_sᵀ in its block of
-// Γ_e⁻¹. T is kept on world coordinates (T X_k,0, X_k,0 the motion transform from the world to
-// body k), where P_k = L_k X_k,λ(k) becomes the rank-NV update E − S_k D_k⁻¹ U_kᵀ with S_k and U_k
-// in world coordinates (data.J's columns and X*_0,k U_k): no transform from body to body.
+// One point's share of sweepBody on its R task rows: y = T S_k, T ← T − y D_k⁻¹ U_kᵀ.
 template <int NV, int R>
 void sweepPoint(const Eigen::Matrix<double, 6, NV>& S, const Eigen::Matrix<double, 6, NV>& UDinv,
                 Matrix6& T, Matrix6& Y) {
@@ -31,6 +27,11 @@ void sweepPoint(const Eigen::Matrix<double, 6, NV>& S, const Eigen::Matrix<doubl
   T.topRows<R>().noalias() -= Y.topLeftCorner<R, NV>() * UDinv.transpose();
 }
 
+// Steps 2-4 at body k: every point r at or below k forms y_r = T_r S_k and moves on,
+// T_r ← T_r P_k (abiko (36-37)); every pair (r, s) of them gains y_r D_k⁻¹ y_sᵀ in its block of
+// Γ_e⁻¹. T is kept on world coordinates (T X_k,0, X_k,0 the motion transform from the world to
+// body k), where P_k = L_k X_k,λ(k) becomes the rank-NV update E − S_k D_k⁻¹ U_kᵀ with S_k and U_k
+// in world coordinates (data.J's columns and X*_0,k U_k): no transform from body to body.
 template <int NV>
 void sweepBody(const Model& model, const Data& data, const OperationalPoints& ops,
                OperationalPointsRecursion& rec, int k) {
