@@ -8,59 +8,59 @@ namespace cosmos {
 
 OperationalPointsRecursion::OperationalPointsRecursion(const Model& model,
                                                        const OperationalPoints& ops)
-    : Omega(model.nbodies, Matrix6::Zero()),
-      G(ops.points.size(), Matrix6::Zero()),
+    : T(ops.points.size(), Matrix6::Zero()),
+      Y(ops.points.size(), Matrix6::Zero()),
+      block(ops.points.size() * ops.points.size(), Matrix6::Zero()),
+      next(ops.points.size()),
       aGravity(model.nbodies, Motion::Zero()),
       zero(VectorX::Zero(model.nv)),
       Jb(ops.m, 6),
-      HbInvJbt(6, ops.m) {}
+      JbW(ops.m, 6) {}
 
 namespace {
 
-// [[A, B], [C, D]] → [[D, C], [B, A]]: a motion transform is the force transform of the other
-// order, so the congruence X Λ Xᵀ of a motion-space matrix is expressInertiaMatrixIn's, swapped.
-Matrix6 swapLinearAngular(const Matrix6& M) {
-  Matrix6 out;
-  out << M.bottomRightCorner<3, 3>(), M.bottomLeftCorner<3, 3>(), M.topRightCorner<3, 3>(),
-      M.topLeftCorner<3, 3>();
-  return out;
+// One point's share of sweepBody on its R task rows: y = T S_k, T ← T − y D_k⁻¹ U_kᵀ.
+template <int NV, int R>
+void sweepPoint(const Eigen::Matrix<double, 6, NV>& S, const Eigen::Matrix<double, 6, NV>& UDinv,
+                Matrix6& T, Matrix6& Y) {
+  Y.topLeftCorner<R, NV>().noalias() = T.topRows<R>() * S;
+  T.topRows<R>().noalias() -= Y.topLeftCorner<R, NV>() * UDinv.transpose();
 }
 
-// Step 2 at body i (abiko (36)): Λ_i,i = S D⁻¹ Sᵀ + L Y Lᵀ with Y = X_i,λ Λ_λ,λ X_i,λᵀ and
-// L = E − S D⁻¹ Uᵀ, from the articulated-body terms the ABA left in data. For one DOF, with
-// w = Y U: L Y Lᵀ = Y − D⁻¹ (S wᵀ + w Sᵀ) + D⁻² (Uᵀ w) S Sᵀ.
+// Steps 2-4 at body k: every point r at or below k forms y_r = T_r S_k and moves on,
+// T_r ← T_r P_k (abiko (36-37)); every pair (r, s) of them gains y_r D_k⁻¹ y_sᵀ in its block of
+// Γ_e⁻¹. T is kept on world coordinates (T X_k,0, X_k,0 the motion transform from the world to
+// body k), where P_k = L_k X_k,λ(k) becomes the rank-NV update E − S_k D_k⁻¹ U_kᵀ with S_k and U_k
+// in world coordinates (data.J's columns and X*_0,k U_k): no transform from body to body.
 template <int NV>
-void outwardStep(const Model& model, const Data& data, OperationalPointsRecursion& rec, int i) {
-  const int iv = model.idxV[i];
-  const Eigen::Matrix<double, 6, NV> S = motionSubspace<NV>(model, i);
-  const Eigen::Matrix<double, 6, NV> U = data.U.middleCols<NV>(iv);
-  const Eigen::Matrix<double, NV, NV> Dinv = data.Dinv.block<NV, NV>(iv, iv);
-  const Matrix6 Y = swapLinearAngular(expressInertiaMatrixIn(
-      data.liMi[i].inverse(), swapLinearAngular(rec.Omega[model.parent[i]])));
-  Matrix6& Omega = rec.Omega[i];
-  if constexpr (NV == 1) {
-    const double d = Dinv(0, 0);
-    const Motion w = Y * U;
-    Omega = Y;
-    Omega.noalias() -= d * (S * w.transpose() + w * S.transpose());
-    Omega.noalias() += (d * d * U.col(0).dot(w) + d) * (S * S.transpose());
-  } else {
-    Matrix6 L = Matrix6::Identity();
-    L.noalias() -= S * Dinv * U.transpose();
-    Omega.noalias() = S * Dinv * S.transpose();
-    Omega.noalias() += L * Y * L.transpose();
-  }
-}
-
-// T ← T L_k X_k,λ(k), one step of T_i = P_i P_λ(i) ⋯ (abiko (37)): T L = T − (T S) D⁻¹ Uᵀ, and
-// the rows of (T L) X are those of T L moved as forces by X_k,λᵀ = X*_λ,k.
-template <int NV>
-void propagateUp(const Model& model, const Data& data, int k, Matrix6& T) {
+void sweepBody(const Model& model, const Data& data, const OperationalPoints& ops,
+               OperationalPointsRecursion& rec, int k) {
+  const std::size_t np = ops.points.size();
   const int iv = model.idxV[k];
-  const Eigen::Matrix<double, 6, NV> S = motionSubspace<NV>(model, k);
-  const Eigen::Matrix<double, 6, NV> TSDinv = T * S * data.Dinv.block<NV, NV>(iv, iv);
-  T.noalias() -= TSDinv * data.U.middleCols<NV>(iv).transpose();
-  for (int r = 0; r < 6; ++r) T.row(r) = data.liMi[k].actForce(T.row(r).transpose()).transpose();
+  const Eigen::Matrix<double, NV, NV> Dinv = data.Dinv.block<NV, NV>(iv, iv);
+  const Eigen::Matrix<double, 6, NV> S = data.J.middleCols<NV>(iv);
+  Eigen::Matrix<double, 6, NV> UDinv;  // U_k D_k⁻¹ in world coordinates (D⁻¹ is symmetric)
+  for (int c = 0; c < NV; ++c) UDinv.col(c) = data.oMi[k].actForce(data.U.col(iv + c));
+  UDinv = UDinv * Dinv;
+  for (std::size_t r = 0; r < np; ++r) {
+    if (rec.next[r] != k) continue;
+    if (taskRows(ops.points[r].type) == 6) {
+      sweepPoint<NV, 6>(S, UDinv, rec.T[r], rec.Y[r]);
+    } else {
+      sweepPoint<NV, 3>(S, UDinv, rec.T[r], rec.Y[r]);
+    }
+  }
+  for (std::size_t r = 0; r < np; ++r) {
+    if (rec.next[r] != k) continue;
+    const Eigen::Matrix<double, 6, NV> yDinv = rec.Y[r].leftCols<NV>() * Dinv;
+    for (std::size_t s = r; s < np; ++s) {
+      if (rec.next[s] != k) continue;
+      rec.block[r * np + s].noalias() += yDinv * rec.Y[s].leftCols<NV>().transpose();
+    }
+  }
+  for (std::size_t r = 0; r < np; ++r) {
+    if (rec.next[r] == k) rec.next[r] = model.parent[k];
+  }
 }
 
 // The world-aligned classical acceleration of a frame origin from its body's spatial velocity v
@@ -125,80 +125,48 @@ bool computeOperationalPointsRecursive(const Model& model, Data& data, const Vec
   pointAccelerations(model, data, ops, nullptr, rec.aGravity, ops.biasGravity);
   ops.biasVelocity -= ops.biasGravity;
 
-  // Step 2: Λ_i,i outward from Λ_0,0 = 0.
-  rec.Omega[0].setZero();
-  for (int i = 1; i < model.nbodies; ++i) {
-    if (model.nvJoint[i] == 1) {
-      outwardStep<1>(model, data, rec, i);
+  // Steps 2-4: Γ_e⁻¹ block by block in one inward sweep, each point's T starting from its map G
+  // (abiko (38)) on world coordinates, G X_i,0 = [E, −[p]×; 0, E] at the point p, task rows on
+  // top (rows below stay zero).
+  computeJointJacobians(model, data);
+  const std::size_t np = ops.points.size();
+  for (std::size_t r = 0; r < np; ++r) {
+    const Frame& F = model.frames[ops.points[r].frame];
+    Matrix6 G = Matrix6::Identity();
+    G.topRightCorner<3, 3>() = -skew(data.oMi[F.body].actPoint(F.placement.p));
+    const TaskType type = ops.points[r].type;
+    rec.Jb.middleRows(ops.firstRow[r], taskRows(type)) =
+        G.middleRows(firstTaskRow(type), taskRows(type));
+    rec.T[r].topRows(taskRows(type)) = rec.Jb.middleRows(ops.firstRow[r], taskRows(type));
+    rec.next[r] = F.body;
+  }
+  for (Matrix6& block : rec.block) block.setZero();
+  for (int k = model.nbodies - 1; k > 0; --k) {
+    if (model.nvJoint[k] == 1) {
+      sweepBody<1>(model, data, ops, rec, k);
     } else {
-      outwardStep<6>(model, data, rec, i);
+      sweepBody<6>(model, data, ops, rec, k);
     }
   }
-
-  // Step 4's maps G = [R, −R [r]×; 0, R] (abiko (38)).
-  for (std::size_t k = 0; k < ops.points.size(); ++k) {
-    const Frame& F = model.frames[ops.points[k].frame];
-    const Matrix3& R = data.oMi[F.body].R;
-    Matrix6& G = rec.G[k];
-    G.setZero();
-    G.topLeftCorner<3, 3>() = R;
-    G.topRightCorner<3, 3>().noalias() = -R * skew(F.placement.p);
-    G.bottomRightCorner<3, 3>() = R;
-  }
-
-  // Step 3 and 4: Γ_e⁻¹ block by block (abiko (37-38)).
-  for (std::size_t r = 0; r < ops.points.size(); ++r) {
-    for (std::size_t s = r; s < ops.points.size(); ++s) {
-      int i = model.frames[ops.points[r].frame].body;
-      int j = model.frames[ops.points[s].frame].body;
-      Matrix6 Ti = rec.G[r], Tj = rec.G[s];  // G_i T_i, G_j T_j as they grow
-      // Up to the deepest common ancestor: a parent's index is below its children's.
-      while (i != j) {
-        if (i > j) {
-          if (model.nvJoint[i] == 1) {
-            propagateUp<1>(model, data, i, Ti);
-          } else {
-            propagateUp<6>(model, data, i, Ti);
-          }
-          i = model.parent[i];
-        } else {
-          if (model.nvJoint[j] == 1) {
-            propagateUp<1>(model, data, j, Tj);
-          } else {
-            propagateUp<6>(model, data, j, Tj);
-          }
-          j = model.parent[j];
-        }
-      }
-      const Matrix6 block = Ti * rec.Omega[i] * Tj.transpose();
-      const TaskType tr = ops.points[r].type, ts = ops.points[s].type;
-      ops.LambdaInv.block(ops.firstRow[r], ops.firstRow[s], taskRows(tr), taskRows(ts)) =
-          block.block(firstTaskRow(tr), firstTaskRow(ts), taskRows(tr), taskRows(ts));
-      ops.LambdaInv.block(ops.firstRow[s], ops.firstRow[r], taskRows(ts), taskRows(tr)) =
-          block.block(firstTaskRow(tr), firstTaskRow(ts), taskRows(tr), taskRows(ts)).transpose();
+  for (std::size_t r = 0; r < np; ++r) {
+    for (std::size_t s = r; s < np; ++s) {
+      const int mr = taskRows(ops.points[r].type), ms = taskRows(ops.points[s].type);
+      const auto block = rec.block[r * np + s].topLeftCorner(mr, ms);
+      ops.LambdaInv.block(ops.firstRow[r], ops.firstRow[s], mr, ms) = block;
+      ops.LambdaInv.block(ops.firstRow[s], ops.firstRow[r], ms, mr) = block.transpose();
     }
   }
 
   // The stacked Jacobians (J*_m of a free-floating base, abiko (23-29)) for the kinematic
   // singularity test of computeOperationalPointForces: O(n) per point, like the recursions.
-  computeJointJacobians(model, data);
   computeOperationalPointJacobians(model, data, ops);
   if (ops.base == BaseMode::FreeFloating) {
-    // Λ⁻¹ = Γ_e⁻¹ − J_b H_b⁻¹ J_bᵀ (abiko §VI.C); J_b of a point = [E, −[p]×; 0, E] X_W,base.
-    FloatingBase& fb = *ops.floating;
+    // Λ⁻¹ = Γ_e⁻¹ − J_b H_b⁻¹ J_bᵀ (abiko §VI.C); J_b = rec.Jb X_W,base, so
+    // J_b H_b⁻¹ J_bᵀ = rec.Jb W rec.Jbᵀ with W = X_W,base H_b⁻¹ X_W,baseᵀ.
     const Matrix6 Xbase = data.oMi[1].motionMatrix();
-    for (std::size_t k = 0; k < ops.points.size(); ++k) {
-      const Frame& F = model.frames[ops.points[k].frame];
-      Matrix6 shift = Matrix6::Identity();
-      shift.topRightCorner<3, 3>() = -skew(data.oMi[F.body].actPoint(F.placement.p));
-      const Matrix6 JbPoint = shift * Xbase;
-      const TaskType type = ops.points[k].type;
-      rec.Jb.middleRows(ops.firstRow[k], taskRows(type)) =
-          JbPoint.middleRows(firstTaskRow(type), taskRows(type));
-    }
-    rec.HbInvJbt = rec.Jb.transpose();
-    fb.HbLlt.solveInPlace(rec.HbInvJbt);
-    ops.LambdaInv.noalias() -= rec.Jb * rec.HbInvJbt;
+    const Matrix6 W = Xbase * ops.floating->HbLlt.solve(Xbase.transpose());
+    rec.JbW.noalias() = rec.Jb * W;
+    ops.LambdaInv.noalias() -= rec.JbW * rec.Jb.transpose();
   }
   return computeOperationalPointForces(ops);
 }
