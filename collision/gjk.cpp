@@ -7,6 +7,7 @@
 // end v = p_A − p_B and ‖v‖ is the distance of the cores.
 #include "collision/gjk.hpp"
 
+#include "collision/cylinder_box.hpp"
 #include "collision/mesh.hpp"
 
 #include <array>
@@ -254,9 +255,13 @@ bool hasConvexCore(const Shape& shape) {
 
 bool convexCoreDistance(const Shape& a, const SE3& X_WA, const Shape& b, const SE3& X_WB,
                         ShapeDistance& out) {
+  return cylinderBoxDistance(a, X_WA, b, X_WB, out) || gjkCoreDistance(a, X_WA, b, X_WB, out);
+}
+
+bool gjkCoreDistance(const Shape& a, const SE3& X_WA, const Shape& b, const SE3& X_WB,
+                     ShapeDistance& out) {
   constexpr int kMaxIterations = 128;
-  constexpr double kRelativeGap = 1e-12;  // on ‖v‖² − v·w relative to ‖v‖²
-  constexpr double kContact = 1e-24;      // [m²] cores touching: no direction to report
+  constexpr double kContact = 1e-24;  // [m²] cores touching: no direction to report
   VertexPool pool;
   Simplex s;
   s.pool = &pool;
@@ -270,7 +275,7 @@ bool convexCoreDistance(const Shape& a, const SE3& X_WA, const Shape& b, const S
     const double vv = v.squaredNorm();
     if (vv <= kContact) break;
     const Vertex w = support(a, X_WA, b, X_WB, -v);
-    if (vv - v.dot(w.w) <= kRelativeGap * vv) break;
+    if (vv - v.dot(w.w) <= kGjkRelativeGap * vv) break;
     bool repeated = false;
     for (int i = 0; i < s.size; ++i) repeated = repeated || s.vertex(i).w == w.w;
     if (repeated) break;

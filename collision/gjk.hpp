@@ -14,15 +14,23 @@
 
 namespace cosmos::detail {
 
+/// GJK's end test: the duality gap ‖v‖² − v·w below this fraction of ‖v‖² (curved cores).
+inline constexpr double kGjkRelativeGap = 1e-12;
+
 /// Whether convexCoreDistance handles the shape: sphere, box, capsule, cylinder, cone or convex
 /// mesh.
 bool hasConvexCore(const Shape& shape);
 
-/// Signed distance of A and B from the distance of their cores. Spheres and capsules whose cores
-/// touch are exact too (depth = the summed radii). Returns false, leaving `out` unspecified, when
-/// other cores intersect (penetration deeper than the margins): the caller then needs a
-/// penetration-depth method (EPA).
+/// Signed distance of A and B: cylinderBoxDistance (collision/cylinder_box.hpp) when it applies,
+/// else gjkCoreDistance, false as that.
 bool convexCoreDistance(const Shape& a, const SE3& X_WA, const Shape& b, const SE3& X_WB,
                         ShapeDistance& out);
+
+/// Signed distance of A and B from the GJK distance of their cores. Spheres and capsules whose
+/// cores touch are exact too (depth = the summed radii). Returns false, leaving `out` unspecified,
+/// when other cores intersect (penetration deeper than the margins): the caller then needs a
+/// penetration-depth method (EPA).
+bool gjkCoreDistance(const Shape& a, const SE3& X_WA, const Shape& b, const SE3& X_WB,
+                     ShapeDistance& out);
 
 }  // namespace cosmos::detail
