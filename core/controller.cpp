@@ -111,12 +111,14 @@ void Controller::updateCoefficients(const VectorX& q, const VectorX& v) {
     muProducts_.noalias() -= os_.Lambda * hProducts_;
   }
   crba(model_, data_);  // at the placements of the coefficient pass
-  // J† = Jᵀ (J Jᵀ)⁻¹ (nakanishi (5)), singular directions treated as for Λ.
-  JJt_.noalias() = os_.J * os_.J.transpose();
-  pinvInverse_.compute(os_.J, JJt_, JJtInv_);
-  Jpinv_.noalias() = os_.J.transpose() * JJtInv_;
-  nullPinv_.setIdentity();
-  nullPinv_.noalias() -= Jpinv_ * os_.J;
+  if (usesPseudoInverse()) {
+    // J† = Jᵀ (J Jᵀ)⁻¹ (nakanishi (5)), singular directions treated as for Λ.
+    JJt_.noalias() = os_.J * os_.J.transpose();
+    pinvInverse_.compute(os_.J, JJt_, JJtInv_);
+    Jpinv_.noalias() = os_.J.transpose() * JJtInv_;
+    nullPinv_.setIdentity();
+    nullPinv_.noalias() -= Jpinv_ * os_.J;
+  }
   updateGainScales();
   updateLawCoefficients();
   ++coefficientUpdates_;

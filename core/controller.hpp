@@ -66,6 +66,9 @@ class Controller {
 
   /// Short name, e.g. "gauss".
   virtual std::string name() const = 0;
+  /// Whether the law uses J† and I − J† J: updateCoefficients computes them only then (nakanishi
+  /// laws 1-5).
+  virtual bool usesPseudoInverse() const { return false; }
   /// Restarts at state (q, v): internal integrators and differentiators, the rest posture if
   /// none was configured, and the coefficients.
   virtual void reset(const VectorX& q, const VectorX& v);
@@ -136,9 +139,9 @@ class Controller {
   Data data_;
   OperationalSpace os_;
   TaskState x_;
-  MatrixX Jpinv_;                  ///< Moore-Penrose J† = Jᵀ (J Jᵀ)⁻¹, nv×m
-  MatrixX nullPinv_;               ///< I − J† J, nv×nv
-  TaskMatrix JJt_, JJtInv_;        ///< J Jᵀ and its inverse
+  MatrixX Jpinv_;            ///< Moore-Penrose J† = Jᵀ (J Jᵀ)⁻¹, nv×m (usesPseudoInverse)
+  MatrixX nullPinv_;         ///< I − J† J, nv×nv (usesPseudoInverse)
+  TaskMatrix JJt_, JJtInv_;  ///< J Jᵀ and its inverse
   TaskMatrixInverse pinvInverse_;  ///< (J Jᵀ)⁻¹ with the singular-direction treatment
   VectorX nullGradient_;           ///< ∇g
   VectorX nullCommand_;            ///< −K_q,d q̇ − α ∇g

@@ -32,6 +32,7 @@ class VelIntegration : public Controller {
  public:
   VelIntegration(const Model& model, const ControllerConfig& config);
   std::string name() const override { return "vel_integration"; }
+  bool usesPseudoInverse() const override { return true; }
   void reset(const VectorX& q, const VectorX& v) override;
   /// q_r of nakanishi (13) after the last servo tick (size nq).
   const VectorX& referencePosition() const { return qr_; }
@@ -56,6 +57,7 @@ class VelNoIntegration : public Controller {
  public:
   VelNoIntegration(const Model& model, const ControllerConfig& config);
   std::string name() const override { return "vel_no_integration"; }
+  bool usesPseudoInverse() const override { return true; }
   void reset(const VectorX& q, const VectorX& v) override;
 
  protected:
@@ -81,6 +83,7 @@ class AccHsu : public Controller {
  public:
   AccHsu(const Model& model, const ControllerConfig& config);
   std::string name() const override { return "acc_hsu"; }
+  bool usesPseudoInverse() const override { return true; }
   void reset(const VectorX& q, const VectorX& v) override;
 
  protected:
@@ -108,6 +111,7 @@ class AccSimplifiedM : public Controller {
  public:
   AccSimplifiedM(const Model& model, const ControllerConfig& config);
   std::string name() const override { return "acc_simplified_m"; }
+  bool usesPseudoInverse() const override { return true; }
 
  protected:
   void control(const VectorX& q, const VectorX& v, const TaskReference& reference,
@@ -126,6 +130,7 @@ class AccSimplified : public Controller {
  public:
   AccSimplified(const Model& model, const ControllerConfig& config);
   std::string name() const override { return "acc_simplified"; }
+  bool usesPseudoInverse() const override { return true; }
 
  protected:
   void control(const VectorX& q, const VectorX& v, const TaskReference& reference,

@@ -81,8 +81,11 @@ int BasicTaskMatrixInverse<Mat>::compute(const Eigen::Ref<const MatrixX>& J, con
   scale(G_, G_);  // Ĵ Ĵᵀ
   llt_.compute(G_);
   if (llt_.info() == Eigen::Success) {
-    // σ_min² = λ_min(Ĵ Ĵᵀ) ≥ 1 / trace((Ĵ Ĵᵀ)⁻¹): if that bound clears σ_hi², every w is 1.
-    const double lowerBound = 1.0 / llt_.solve(Mat::Identity(m, m)).trace();
+    // σ_min² = λ_min(Ĵ Ĵᵀ) ≥ 1 / trace((Ĵ Ĵᵀ)⁻¹) = 1 / ‖L⁻¹‖²_F (Ĵ Ĵᵀ = L Lᵀ): if that bound
+    // clears σ_hi², every w is 1.
+    product_.setIdentity();
+    llt_.matrixL().solveInPlace(product_);
+    const double lowerBound = 1.0 / product_.squaredNorm();
     if (lowerBound >= hi * hi) {
       scale(A, scaled_);
       llt_.compute(scaled_);
