@@ -4,17 +4,13 @@
 
 #include <algorithm>
 
-#include "core/minverse.hpp"
-
 namespace cosmos {
 
-int yieldToBarriers(const Model& model, const FieldOptions& options, FieldData& fieldData,
-                    const VectorX& q, const VectorX& gravity, VectorX& tau, const MatrixX* Minv) {
-  FieldData& fd = fieldData;
+int yieldToBarriers(const FieldOptions& options, const FieldData& fieldData, const VectorX& gravity,
+                    VectorX& tau) {
+  const FieldData& fd = fieldData;
   const int pairs = fd.status.activePairs;
   if (pairs == 0 || !(options.yieldShare > 0.0) || !tau.allFinite()) return 0;
-  if (Minv == nullptr)
-    Minv = fd.inverseInertiaComputed ? &fd.dynamics.Minv : &computeMinverse(model, fd.dynamics, q);
   const bool decoupled = options.mapping == FieldMapping::Decoupled;
   // A correction along one pair's direction changes the others' pushes where they share joints;
   // a few passes settle the pairs a link point meets at once (a post and the table under it).
@@ -24,11 +20,11 @@ int yieldToBarriers(const Model& model, const FieldOptions& options, FieldData& 
     bool corrected = false;
     for (int k = 0; k < pairs; ++k) {
       const auto Jk = fd.normalJacobians.col(k);
-      fd.MinvJn.noalias() = *Minv * Jk;
-      const double inverseMass = Jk.dot(fd.MinvJn);  // 1 / m_k = J_kᵀ M⁻¹ J_k
-      if (!(inverseMass > 0.0)) continue;            // the joints cannot move the point along n
+      const auto MinvJk = fd.inverseInertiaNormals.col(k);
+      const double inverseMass = Jk.dot(MinvJk);  // 1 / m_k = J_kᵀ M⁻¹ J_k
+      if (!(inverseMass > 0.0)) continue;         // the joints cannot move the point along n
       // P_k = −m_k J_kᵀ M⁻¹ (Γ − g), with J_kᵀ M⁻¹ = (M⁻¹ J_k)ᵀ (M⁻¹ symmetric).
-      const double push = -(fd.MinvJn.dot(tau) - fd.MinvJn.dot(gravity)) / inverseMass;
+      const double push = -(MinvJk.dot(tau) - MinvJk.dot(gravity)) / inverseMass;
       const double forceMax = fd.forces[static_cast<std::size_t>(k)].forceMax;
       const double resist =
           decoupled ? std::min(forceMax / inverseMass, options.decoupledForceMax) : forceMax;

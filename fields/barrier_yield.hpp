@@ -26,11 +26,11 @@ namespace cosmos {
 
 /// Limits the push of the law's torque `tau` (size nv, the fields' torques not included) on every
 /// active pair of the last computeFields(…, fieldData, q, …) to `options.yieldShare` of what its
-/// barrier resists (file comment). `gravity`: the law's gravity torque g(q) (size nv). `Minv`:
-/// M⁻¹(q), or null: the one computeFields computed, else computed once here. Returns the number of
-/// pairs whose push was limited on the first pass. Allocates nothing; tau stays finite.
-int yieldToBarriers(const Model& model, const FieldOptions& options, FieldData& fieldData,
-                    const VectorX& q, const VectorX& gravity, VectorX& tau,
-                    const MatrixX* Minv = nullptr);
+/// barrier resists (file comment), with the M⁻¹ J_k that computeFields kept
+/// (FieldData::inverseInertiaNormals). `gravity`: the law's gravity torque g(q) (size nv). Returns
+/// the number of pairs whose push was limited on the first pass. Allocates nothing; tau stays
+/// finite.
+int yieldToBarriers(const FieldOptions& options, const FieldData& fieldData, const VectorX& gravity,
+                    VectorX& tau);
 
 }  // namespace cosmos

@@ -69,6 +69,7 @@ FieldData::FieldData(const Model& model, const CollisionModel& cmodel,
       lambdaInverse(3, singular),
       dynamics(model) {
   normalJacobians.setZero(model.nv, static_cast<Eigen::Index>(forces.size()));
+  inverseInertiaNormals.setZero(model.nv, static_cast<Eigen::Index>(forces.size()));
   status.bodyDistance.assign(model.nbodies, kInfinity);
   pairRange.assign(cmodel.geometries.size() * cmodel.obstacles.size(), kInfinity);
   lowerRange.assign(model.nq, kInfinity);
@@ -224,7 +225,6 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
   s.activeJointLimits = 0;
   s.nonFiniteProximities = 0;
   fd.tau.setZero();
-  fd.inverseInertiaComputed = false;
   if (!q.allFinite() || !v.allFinite()) return FieldResult::NonFinite;
   const bool decoupled = options.mapping == FieldMapping::Decoupled;
   const bool limit = bounded(options);
@@ -233,7 +233,6 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
   auto inverseInertia = [&]() -> const MatrixX& {
     if (Minv == nullptr) {
       Minv = &computeMinverse(model, fd.dynamics, q);
-      fd.inverseInertiaComputed = true;
     }
     return *Minv;
   };
@@ -302,6 +301,8 @@ FieldResult computeFields(const Model& model, const Data& robotData, const Colli
     const BarrierValue b = compressedBarrier(barrier, p.distance - lookahead, range, stiffnessMax);
     if (!b.active) continue;
     fd.normalJacobians.col(s.activePairs) = fd.Jn;
+    if (decoupled) fd.MinvJn.noalias() = inverseInertia() * fd.Jn;  // for barrier_yield.hpp
+    fd.inverseInertiaNormals.col(s.activePairs) = fd.MinvJn;
 
     // Direction-aware damping: F_d = −k_d a(ρ) min(0, ρ̇) n, capped at F_max.
     double damping = 0.0;

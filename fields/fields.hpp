@@ -190,9 +190,8 @@ struct FieldData {
   /// Column k: J_relᵀ n of active pair forces[k], the joint direction of its normal (nv × the
   /// capacity of forces; fields/barrier_yield.hpp).
   MatrixX normalJacobians;
-  /// The last computeFields computed M⁻¹(q) into dynamics.Minv (no M⁻¹ was given, and a pair or
-  /// a joint limit needed it).
-  bool inverseInertiaComputed = false;
+  /// Column k: M⁻¹ J_relᵀ n of active pair forces[k], with the M⁻¹ computeFields used (same size).
+  MatrixX inverseInertiaNormals;
 
   // Scratch.
   Matrix6X Ja, Jb;               ///< point Jacobians of the two points of a pair

@@ -57,14 +57,10 @@ ServoStatus servoStep(const ServoModel& model, ServoData& data, const VectorX& q
                                      model.fields, data.fields, q, v, Minv);
   }
   // The law's torque alone, limited where it would push a link through a barrier
-  // (barrier_yield.hpp), then the fields' torques. M⁻¹: the coefficient pass's when the fields
-  // were computed with it (this tick's, or the held fields' tick), else the fields' own at q; g:
-  // the last coefficient pass's.
+  // (barrier_yield.hpp, with the M⁻¹ the fields used), then the fields' torques. g: the last
+  // coefficient pass's.
   data.controlStatus = controller.computeTorque(q, v, reference, data.noTorque, data.tau);
-  const Data& robot = controller.data();
-  const bool coefficientMinv = data.coefficientTick || model.proximityWithCoefficients;
-  data.yieldedPairs = yieldToBarriers(model.model, model.fields, data.fields, q, robot.g, data.tau,
-                                      coefficientMinv ? &robot.Minv : nullptr);
+  data.yieldedPairs = yieldToBarriers(model.fields, data.fields, controller.data().g, data.tau);
   controller.addExtraTorque(data.fields.tau, data.tau);  // the multi-point law: through N
 
   data.saturatedJoints = 0;

@@ -595,19 +595,19 @@ TEST(BarrierYield, TheLawPushesAPointIntoItsBarrierWithAtMostSigmaFMax) {
   const double limit = options.yieldShare * options.obstacle.forceMax();
   VectorX tau = g - 300.0 * Jn;
   EXPECT_NEAR(push(tau), 300.0, 1e-9);
-  EXPECT_EQ(yieldToBarriers(w.model, options, step.fields, q, g, tau, &Minv), 1);
+  EXPECT_EQ(yieldToBarriers(options, step.fields, g, tau), 1);
   EXPECT_NEAR(push(tau), limit, 1e-9);
   EXPECT_NEAR((tau - (g - limit * Jn)).norm(), 0.0, 1e-9);
   for (const double f : {-50.0, 300.0}) {
     VectorX same = g + f * Jn;
-    EXPECT_EQ(yieldToBarriers(w.model, options, step.fields, q, g, same, &Minv), 0);
+    EXPECT_EQ(yieldToBarriers(options, step.fields, g, same), 0);
     EXPECT_EQ(same, g + f * Jn);
   }
   // Off (σ = 0): nothing changes.
   FieldOptions off = options;
   off.yieldShare = 0.0;
   tau = g - 300.0 * Jn;
-  EXPECT_EQ(yieldToBarriers(w.model, off, step.fields, q, g, tau, &Minv), 0);
+  EXPECT_EQ(yieldToBarriers(off, step.fields, g, tau), 0);
   EXPECT_THROW(
       [&] {
         off.yieldShare = 1.0;
