@@ -67,6 +67,10 @@ void shapeDistance(const Shape& a, const SE3& X_WA, const fcl::CollisionObjectd&
 /// farthest along u (for a mesh, its vertex farthest along u), both in the shape frame.
 Vector3 supportPoint(const Shape& shape, const Vector3& u);
 
+/// Closest point s of a sphere, box, capsule, cylinder or cone `shape` to p (both in the shape
+/// frame, collision/occupancy_map.cpp). Returns false, leaving s, when p is inside or on the shape.
+bool closestPoint(const Shape& shape, const Vector3& p, Vector3& s);
+
 /// Closest points of segments p1q1 and p2q2 (Ericson §5.1.9): p1 + s d1 and p2 + t d2 with
 /// s, t ∈ [0, 1] minimising the distance; a zero-length segment is its point.
 void closestSegmentSegment(const Vector3& p1, const Vector3& q1, const Vector3& p2,

@@ -7,7 +7,7 @@
 // end v = p_A − p_B and ‖v‖ is the distance of the cores.
 #include "collision/gjk.hpp"
 
-#include "collision/cylinder_box.hpp"
+#include "collision/cylinder_distance.hpp"
 #include "collision/mesh.hpp"
 
 #include <array>
@@ -255,7 +255,8 @@ bool hasConvexCore(const Shape& shape) {
 
 bool convexCoreDistance(const Shape& a, const SE3& X_WA, const Shape& b, const SE3& X_WB,
                         ShapeDistance& out) {
-  return cylinderBoxDistance(a, X_WA, b, X_WB, out) || gjkCoreDistance(a, X_WA, b, X_WB, out);
+  return cylinderBoxDistance(a, X_WA, b, X_WB, out) ||
+         cylinderSphereDistance(a, X_WA, b, X_WB, out) || gjkCoreDistance(a, X_WA, b, X_WB, out);
 }
 
 bool gjkCoreDistance(const Shape& a, const SE3& X_WA, const Shape& b, const SE3& X_WB,

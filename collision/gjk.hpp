@@ -21,8 +21,8 @@ inline constexpr double kGjkRelativeGap = 1e-12;
 /// mesh.
 bool hasConvexCore(const Shape& shape);
 
-/// Signed distance of A and B: cylinderBoxDistance (collision/cylinder_box.hpp) when it applies,
-/// else gjkCoreDistance, false as that.
+/// Signed distance of A and B: cylinderBoxDistance or cylinderSphereDistance
+/// (collision/cylinder_distance.hpp) when it applies, else gjkCoreDistance, false as that.
 bool convexCoreDistance(const Shape& a, const SE3& X_WA, const Shape& b, const SE3& X_WB,
                         ShapeDistance& out);
 

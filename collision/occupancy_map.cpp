@@ -44,8 +44,10 @@ std::string firstHeaderLine(bool binary) {
   return binary ? "# Octomap OcTree binary file" : "# Octomap OcTree file";
 }
 
-/// Closest point s of `shape` to p (both in the shape frame). Returns false, leaving s, when p is
-/// inside or on the shape.
+}  // namespace
+
+namespace detail {
+
 bool closestPoint(const Shape& shape, const Vector3& p, Vector3& s) {
   const Vector3& size = shape.size;
   const double r = size.x();
@@ -97,9 +99,15 @@ bool closestPoint(const Shape& shape, const Vector3& p, Vector3& s) {
     case ShapeType::OccupancyMap:
       break;
   }
-  throw std::invalid_argument(std::string("occupancy map query: unsupported shape ") +
+  throw std::invalid_argument(std::string("closestPoint: unsupported shape ") +
                               shapeTypeName(shape.type));
 }
+
+}  // namespace detail
+
+namespace {
+
+using detail::closestPoint;
 
 /// Lower bound on the distance from the shape at X_MS to the cube (centre c, half edge h) of the
 /// map frame, −∞ when the cube may touch it (header: d ≥ n·(c − s) − h ‖n‖₁).

@@ -1,11 +1,12 @@
-// Cylinder–box closed forms (collision/cylinder_box.hpp) against GJK on the same pair
+// Closed forms against a cylinder (collision/cylinder_distance.hpp) against GJK on the same pair
 // (collision/gjk.hpp): random poses, both orders, touching, penetrating and parallel cases.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
-#include "collision/cylinder_box.hpp"
+#include "collision/cylinder_distance.hpp"
 #include "collision/fcl_bridge.hpp"
 #include "collision/fixtures.hpp"
 #include "collision/gjk.hpp"
@@ -14,6 +15,7 @@ namespace cosmos {
 namespace {
 
 using detail::cylinderBoxDistance;
+using detail::cylinderSphereDistance;
 using detail::gjkCoreDistance;
 using test::at;
 
@@ -24,17 +26,17 @@ Matrix3 randomRotation(std::mt19937& rng) {
 
 /// Whether the closed form is exact: pointOnA − pointOnB = distance · normal to rounding, and the
 /// planes through the points normal to `normal` support the shapes (the separating-plane
-/// certificate, relative 1e-12 as GJK's end test), which also proves the shapes apart.
+/// certificate, relative 1e-12 as GJK's end test), which for a positive distance also proves the
+/// shapes apart.
 void expectExact(const Shape& a, const SE3& X_WA, const Shape& b, const SE3& X_WB,
                  const ShapeDistance& closed) {
   const Vector3& n = closed.normal;
-  EXPECT_GT(closed.distance, 0.0);
   EXPECT_NEAR(n.norm(), 1.0, 1e-15);
   EXPECT_LT((closed.pointOnA - closed.pointOnB - closed.distance * n).norm(), 1e-15);
   const Vector3 sA = X_WA.actPoint(detail::supportPoint(a, X_WA.R.transpose() * -n));
   const Vector3 sB = X_WB.actPoint(detail::supportPoint(b, X_WB.R.transpose() * n));
-  EXPECT_NEAR(n.dot(sA - closed.pointOnA), 0.0, 1e-12 * closed.distance + 1e-15);
-  EXPECT_NEAR(n.dot(sB - closed.pointOnB), 0.0, 1e-12 * closed.distance + 1e-15);
+  EXPECT_NEAR(n.dot(sA - closed.pointOnA), 0.0, 1e-12 * std::abs(closed.distance) + 1e-15);
+  EXPECT_NEAR(n.dot(sB - closed.pointOnB), 0.0, 1e-12 * std::abs(closed.distance) + 1e-15);
 }
 
 /// Whether the closed form agrees with GJK's result `gjk`. Both are pairs of points of the shapes,
@@ -69,6 +71,7 @@ TEST(CylinderBox, RandomPosesAgreeWithGjkInBothOrders) {
       continue;
     }
     ++accepted;
+    EXPECT_GT(closed.distance, 0.0);
     expectExact(cylinder, X_WC, box, X_WB, closed);
     expectExact(box, X_WB, cylinder, X_WC, swapped);
     EXPECT_EQ(swapped.distance, closed.distance);
@@ -82,8 +85,77 @@ TEST(CylinderBox, RandomPosesAgreeWithGjkInBothOrders) {
   EXPECT_GT(intersecting, 100);
 }
 
+TEST(CylinderSphere, RandomPosesAgreeWithGjkInBothOrders) {
+  const Shape cylinder = Shape::cylinder(0.08, 0.2), sphere = Shape::sphere(0.04);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int separated = 0, shallow = 0, inside = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const SE3 X_WC{randomRotation(rng), Vector3(u(rng), u(rng), u(rng)) * 0.05};
+    const SE3 X_WS{randomRotation(rng), Vector3(u(rng), u(rng), u(rng)) * 0.2};
+    ShapeDistance gjk, closed, swapped;
+    const bool found = cylinderSphereDistance(cylinder, X_WC, sphere, X_WS, closed);
+    ASSERT_EQ(found, cylinderSphereDistance(sphere, X_WS, cylinder, X_WC, swapped));
+    const bool cores = gjkCoreDistance(cylinder, X_WC, sphere, X_WS, gjk);
+    if (!found) {  // the centre in the cylinder: EPA's case for GJK as well
+      EXPECT_FALSE(cores);
+      ++inside;
+      continue;
+    }
+    ++(closed.distance > 0.0 ? separated : shallow);
+    // The sphere's support point is exact whatever the sign: the certificate holds in shallow
+    // penetration too.
+    expectExact(cylinder, X_WC, sphere, X_WS, closed);
+    expectExact(sphere, X_WS, cylinder, X_WC, swapped);
+    EXPECT_EQ(swapped.distance, closed.distance);
+    EXPECT_EQ(swapped.pointOnA, closed.pointOnB);
+    EXPECT_EQ(swapped.normal, -closed.normal);
+    ASSERT_TRUE(cores);
+    expectAgrees(closed, gjk, true);
+  }
+  EXPECT_GT(separated, 1000);
+  EXPECT_GT(shallow, 100);
+  EXPECT_GT(inside, 100);
+}
+
+TEST(CylinderSphere, TableOfSideCapRimTouchingAndInsideCases) {
+  // Cylinder radius 0.1, length 0.4 along z at the origin; sphere radius 0.05.
+  const Shape cylinder = Shape::cylinder(0.1, 0.4), sphere = Shape::sphere(0.05);
+  struct Case {
+    const char* name;
+    Vector3 centre;
+    double distance;  ///< NaN: the centre in the cylinder, GJK's
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Case cases[] = {
+      {"over the side", {0.3, 0.0, 0.1}, 0.15},
+      {"over the cap", {0.05, -0.05, 0.5}, 0.25},
+      {"beyond the rim", {0.4, 0.0, 0.6}, 0.5 - 0.05},  // (0.3, 0.4) from the rim
+      {"touching the side", {0.15, 0.0, 0.0}, 0.0},
+      {"2 cm into the cap", {0.0, 0.0, 0.23}, -0.02},
+      {"centre on the axis, inside", {0.0, 0.0, 0.1}, nan},
+      {"centre on the side", {0.0, 0.1, 0.0}, nan},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    ShapeDistance closed;
+    const bool found = cylinderSphereDistance(cylinder, at(0, 0, 0), sphere,
+                                              at(c.centre.x(), c.centre.y(), c.centre.z()), closed);
+    if (std::isnan(c.distance)) {
+      EXPECT_FALSE(found);
+      continue;
+    }
+    ASSERT_TRUE(found);
+    EXPECT_NEAR(closed.distance, c.distance, 1e-15);
+    expectExact(cylinder, at(0, 0, 0), sphere, at(c.centre.x(), c.centre.y(), c.centre.z()),
+                closed);
+  }
+}
+
 TEST(CylinderBox, OtherPairsAreNotItsCase) {
   ShapeDistance d;
+  EXPECT_FALSE(cylinderSphereDistance(Shape::cylinder(0.1, 0.2), at(0, 0, 0),
+                                      Shape::box(0.1, 0.1, 0.1), at(1, 0, 0), d));
   EXPECT_FALSE(cylinderBoxDistance(Shape::cylinder(0.1, 0.2), at(0, 0, 0), Shape::sphere(0.1),
                                    at(1, 0, 0), d));
   EXPECT_FALSE(cylinderBoxDistance(Shape::box(0.1, 0.1, 0.1), at(0, 0, 0),
