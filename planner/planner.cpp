@@ -299,15 +299,17 @@ struct PlanningWorld {
     return collides(margin);
   }
 
-  /// Every pair at least `margin` apart at q (q within the limits), as far as a cheap test
-  /// certifies it: the sphere model's "free" (its band and its "collision" both answer false), or
-  /// the exact check without the spheres; false once the deadline has passed.
-  bool certainlyClear(const VectorX& config, double margin) {
+  /// Every link at least `margin` from the obstacles and `selfMargin` from the other link of
+  /// each self pair at q (q within the limits), as far as a cheap test certifies it: the sphere
+  /// model's "free" (its band and its "collision" both answer false), or the exact check at the
+  /// larger margin without the spheres; false once the deadline has passed.
+  bool certainlyClear(const VectorX& config, double margin, double selfMargin) {
     ++checks;
     if (pastDeadline()) return false;
     forwardKinematics(model, data, config);
-    if (!useSpheres) return !collidesExactly(margin);
-    return sphereVerdict(margin) == SphereVerdict::Free;
+    if (!useSpheres) return !collidesExactly(std::max(margin, selfMargin));
+    if (sdata.time != time) placeSphereObstacles(spheres, collision, sdata, time);
+    return checkSpheres(spheres, sdata, data, margin, selfMargin) == SphereVerdict::Free;
   }
 
   /// The final check of a state: the sphere model's "free" certificate, else the exact check (its
@@ -369,14 +371,15 @@ VectorX reachBound(const Model& model, const CollisionModel& collision) {
 }
 
 /// The straight motion a → b (both within the limits) checked by bisection. It is cut into n
-/// pieces of ‖Δq‖₂ ≤ r; a piece is certified when its middle state keeps clearance + D, with
-/// D = Σ_k ρ_k |Δq_k| over the piece (every robot point stays within D/2 of where it is at the
-/// middle, so no pair's distance, two links' included, drops by more than D), as the sphere model
-/// certifies it (PlanningWorld::certainlyClear: its band is not sent to the exact check, the piece
-/// is halved instead); a piece that does not pass is halved, down to pieces of ‖Δq‖₂ ≤ rf, whose
-/// ends are tested for the clearance (each once: the pieces come in order along the motion). Near
-/// an obstacle at distance δ the pieces shrink to ~δ/‖ρ‖ only, instead of to rf everywhere within
-/// D of it. False also when the world's deadline passes (w.expired tells).
+/// pieces of ‖Δq‖₂ ≤ r; a piece is certified when its middle state keeps clearance + D/2 to the
+/// obstacles and clearance + D between the links of self pairs, with D = Σ_k ρ_k |Δq_k| over the
+/// piece (every robot point stays within D/2 of where it is at the middle, so no distance to a
+/// fixed obstacle drops by more than D/2, and none between two links by more than D), as the
+/// sphere model certifies it (PlanningWorld::certainlyClear: its band is not sent to the exact
+/// check, the piece is halved instead); a piece that does not pass is halved, down to pieces of
+/// ‖Δq‖₂ ≤ rf, whose ends are tested for the clearance (each once: the pieces come in order along
+/// the motion). Near an obstacle at distance δ the pieces shrink to ~δ/‖ρ‖ only, instead of to rf
+/// everywhere within D of it. False also when the world's deadline passes (w.expired tells).
 bool verifyMotion(PlanningWorld& w, const VectorX& rho, const VectorX& a, const VectorX& b,
                   double r, double rf) {
   const VectorX delta = b - a;
@@ -398,7 +401,8 @@ bool verifyMotion(PlanningWorld& w, const VectorX& rho, const VectorX& a, const 
       tested = s1;
       continue;
     }
-    if (w.certainlyClear(sample(0.5 * (s0 + s1)), w.clearance + h * reach)) continue;
+    const double D = h * reach;
+    if (w.certainlyClear(sample(0.5 * (s0 + s1)), w.clearance + 0.5 * D, w.clearance + D)) continue;
     pieces.emplace_back(0.5 * (s0 + s1), s1);
     pieces.emplace_back(s0, 0.5 * (s0 + s1));
   }

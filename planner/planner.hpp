@@ -12,16 +12,19 @@
 // Verification: a found path is checked again, segment by segment, by bisection. With ρ_k a bound
 // on the distance of any robot point from joint k's axis (the chain length from the joint to the
 // point), a joint step Δq moves every robot point by at most D = Σ_k ρ_k |Δq_k|. A piece of a
-// segment (first those of the planning resolution) is certified when its middle state keeps
-// clearance + D, D the bound over the piece (a point moves ≤ D/2 from where it is at the middle,
-// a pair's distance changes by ≤ D); a piece that does not pass is halved, down to pieces of
-// `verifyResolution` whose ends are tested for the clearance. Then the exact check alone tests
-// every state of the path at the planning resolution (a path it rejects is planned again with it
-// alone). A path that fails is planned again at half the resolution (the same seed),
-// until one passes or the resolution reaches verifyResolution; so a returned path can violate the
-// clearance only between two states verifyResolution apart near an obstacle, by at most
-// ‖ρ‖₂ · verifyResolution / 2 (≤ 3.3 mm for the Panda at 1/320 rad), and is certified elsewhere.
-// Planning is outside the servo loop: it allocates.
+// segment (first those of the planning resolution) is certified when the sphere model certifies
+// its middle state clear by clearance + D/2 of the obstacles and clearance + D between self
+// pairs, D the bound over the piece (a point moves ≤ D/2 from where it is at the middle: its
+// distance to a fixed obstacle changes by ≤ D/2, to another link by ≤ D); a piece that does not
+// pass (or without the spheres does not keep clearance + D under the exact check) is halved,
+// down to pieces of `verifyResolution` whose ends are tested for the clearance.
+// Then every state of the path at the planning resolution that the sphere model does not
+// certify free goes to the exact check (a path it rejects is planned again with it alone). A path
+// that fails is planned again at half the resolution (the same seed), until one passes or the
+// resolution reaches verifyResolution; so a returned path can violate the clearance only between
+// two states verifyResolution apart near an obstacle, by at most ‖ρ‖₂ · verifyResolution / 2 (≤ 3.3
+// mm for the Panda at 1/320 rad), and is certified elsewhere. Planning is outside the servo loop:
+// it allocates.
 //
 // Determinism: a plan depends on its model, world, query, options and seed only — not on the
 // thread it runs on, on plans running concurrently, or on what the process planned before. OMPL

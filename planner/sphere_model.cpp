@@ -425,8 +425,8 @@ void placeSphereObstacles(const SphereModel& model, const CollisionModel& collis
 }
 
 SphereVerdict checkSpheres(const SphereModel& model, SphereCheckData& data, const Data& robotData,
-                           double margin) {
-  if (!model.usable || !(margin >= 0.0)) return SphereVerdict::Unknown;
+                           double margin, double selfMargin) {
+  if (!model.usable || !(margin >= 0.0) || !(selfMargin >= 0.0)) return SphereVerdict::Unknown;
   const int groups = model.groupCount();
   for (int k = 0; k < groups; ++k) {
     const Vector3 c = robotData.oMi[model.groupBody[k]].actPoint(
@@ -447,7 +447,7 @@ SphereVerdict checkSpheres(const SphereModel& model, SphereCheckData& data, cons
   if (data.lastObstacle >= 0 &&
       obstacleVerdict(model, data, robotData, data.lastObstacle, data.lastGroup, margin) == 2)
     return SphereVerdict::Collision;
-  if (data.lastSelf >= 0 && selfVerdict(model, data, robotData, data.lastSelf, margin) == 2)
+  if (data.lastSelf >= 0 && selfVerdict(model, data, robotData, data.lastSelf, selfMargin) == 2)
     return SphereVerdict::Collision;
   int unknown = 0;
   const double *gx = data.groupX.data(), *gy = data.groupY.data(), *gz = data.groupZ.data();
@@ -482,7 +482,7 @@ SphereVerdict checkSpheres(const SphereModel& model, SphereCheckData& data, cons
     }
   }
   for (int p = 0; p < static_cast<int>(model.selfGroups.size()); ++p) {
-    const int verdict = selfVerdict(model, data, robotData, p, margin);
+    const int verdict = selfVerdict(model, data, robotData, p, selfMargin);
     if (verdict == 2) {
       data.lastSelf = p;
       return SphereVerdict::Collision;

@@ -123,10 +123,16 @@ struct SphereCheckData {
 void placeSphereObstacles(const SphereModel& model, const CollisionModel& collision,
                           SphereCheckData& data, double time);
 
-/// The verdict at margin `margin` [m] for the configuration of robotData.oMi (run
-/// forwardKinematics first) with the obstacles of the last placeSphereObstacles. Allocates
-/// nothing.
+/// The verdict at margin `margin` [m] to the obstacles and `selfMargin` [m] between the links of
+/// a self pair, for the configuration of robotData.oMi (run forwardKinematics first) with the
+/// obstacles of the last placeSphereObstacles. Allocates nothing.
 SphereVerdict checkSpheres(const SphereModel& model, SphereCheckData& data, const Data& robotData,
-                           double margin);
+                           double margin, double selfMargin);
+
+/// The verdict at one margin [m] for every pair.
+inline SphereVerdict checkSpheres(const SphereModel& model, SphereCheckData& data,
+                                  const Data& robotData, double margin) {
+  return checkSpheres(model, data, robotData, margin, margin);
+}
 
 }  // namespace cosmos

@@ -212,6 +212,45 @@ TEST(SphereModel, VerdictsAreTheExactChecks) {
   }
 }
 
+// Separate margins to the obstacles and between the links of self pairs (the verification's
+// pieces): free ⇒ every obstacle pair is at least the first apart and every self pair the
+// second (computeProximity's distances); collision ⇒ some pair is closer than its margin; on
+// 2 000 random states of each scene, with either margin the larger.
+TEST(SphereModel, SelfMarginHoldsForSelfPairsOnly) {
+  const Model& model = test::panda().model;
+  std::mt19937 rng(12);
+  for (const auto& [name, world] : scenes()) {
+    const SphereModel spheres = makeSphereModel(world);
+    SphereCheckData sdata(spheres, world);
+    CollisionData proximity(world);
+    Data data(model);
+    int free = 0, collision = 0;
+    for (int k = 0; k < 2000; ++k) {
+      forwardKinematics(model, data, randomState(model, rng));
+      computeProximity(world, proximity, data, 10.0);
+      for (const auto& [margin, selfMargin] : {std::pair{0.03, 0.0}, std::pair{0.0, 0.06}}) {
+        const SphereVerdict v = checkSpheres(spheres, sdata, data, margin, selfMargin);
+        if (v == SphereVerdict::Unknown) continue;
+        // The largest shortfall of a pair's distance below its margin.
+        double shortfall = -std::numeric_limits<double>::infinity();
+        for (int j = 0; j < proximity.count; ++j) {
+          const Proximity& p = proximity.proximities[j];
+          shortfall = std::max(shortfall, (p.obstacle < 0 ? selfMargin : margin) - p.distance);
+        }
+        if (v == SphereVerdict::Free) {
+          ++free;
+          EXPECT_LT(shortfall, kBoundaryBand) << name << " state " << k << " free";
+        } else {
+          ++collision;
+          EXPECT_GT(shortfall, -kBoundaryBand) << name << " state " << k << " collision";
+        }
+      }
+    }
+    EXPECT_GT(free, 0) << name;
+    EXPECT_GT(collision, 0) << name;
+  }
+}
+
 TEST(SphereModel, CheckAllocatesNothing) {
   const CollisionModel world = test::wallWorld();
   const SphereModel spheres = makeSphereModel(world);
