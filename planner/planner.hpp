@@ -31,18 +31,19 @@
 // gives every RNG it makes a seed from one process-wide generator (ompl::RNG::setSeed only resets
 // that generator), so the planner seeds each RNG of a search itself, from a std::mt19937 seeded
 // with options.seed: the state samplers (made through the state space's sampler allocator), the
-// planner's own rng_ and the path simplifier's. The motion validator has no RNG. OMPL's
-// nearest-neighbour structure (GNAT) draws its pivots from an RNG out of reach, but its queries are
-// exact, so the pivots change its speed, not its answers. Planners with other RNGs out of reach
-// (the informed samplers of InformedRRTstar, SORRTstar, BITstar, ABITstar, AITstar; the random
-// projections of KPIECE1, BKPIECE1, LBKPIECE1, ProjEST, SBL, PDST; STRIDE's tree) search one at a
-// time in the process after ompl::RNG::setSeed(seed), and no other search makes an OMPL RNG
-// meanwhile: they are reproducible too, but do not plan in parallel (time spent waiting does not
-// count against a time limit). PRM, PRMstar, SPARS and SPARStwo grow their roadmap while a second
-// thread of theirs looks for a solution: their paths depend on timing. A result says whether it
-// can be reproduced (PlanResult::reproducible): not when a time limit ended the search, the
-// simplification or the verification, nor for seed = 0, optimize = true with an asymptotically
-// optimal planner (it refines until the time limit) or the threaded ones.
+// planner's own rng_ and the path simplifier's. The motion validator has no RNG, nor has
+// RRTConnect's nearest-neighbour structure (a linear scan). Elsewhere OMPL's (GNAT) draws its
+// pivots from an RNG out of reach, but its queries are exact, so the pivots change its speed, not
+// its answers. Planners with other RNGs out of reach (the informed samplers of InformedRRTstar,
+// SORRTstar, BITstar, ABITstar, AITstar; the random projections of KPIECE1, BKPIECE1, LBKPIECE1,
+// ProjEST, SBL, PDST; STRIDE's tree) search one at a time in the process after
+// ompl::RNG::setSeed(seed), and no other search makes an OMPL RNG meanwhile: they are reproducible
+// too, but do not plan in parallel (time spent waiting does not count against a time limit). PRM,
+// PRMstar, SPARS and SPARStwo grow their roadmap while a second thread of theirs looks for a
+// solution: their paths depend on timing. A result says whether it can be reproduced
+// (PlanResult::reproducible): not when a time limit ended the search, the simplification or the
+// verification, nor for seed = 0, optimize = true with an asymptotically optimal planner (it
+// refines until the time limit) or the threaded ones.
 //
 // Time limits hold whatever the resolution: after a deadline every state check fails, so a motion
 // check of any length ends there. The search has timeLimit (all attempts together), the
