@@ -12,34 +12,38 @@
 // Verification: a found path is checked again, segment by segment, by bisection. With ρ_k a bound
 // on the distance of any robot point from joint k's axis (the chain length from the joint to the
 // point), a joint step Δq moves every robot point by at most D = Σ_k ρ_k |Δq_k|. A piece of a
-// segment (first those of the planning resolution) is certified when its middle state keeps
-// clearance + D, D the bound over the piece (a point moves ≤ D/2 from where it is at the middle,
-// a pair's distance changes by ≤ D); a piece that does not pass is halved, down to pieces of
-// `verifyResolution` whose ends are tested for the clearance. Then the exact check alone tests
-// every state of the path at the planning resolution (a path it rejects is planned again with it
-// alone). A path that fails is planned again at half the resolution (the same seed),
-// until one passes or the resolution reaches verifyResolution; so a returned path can violate the
-// clearance only between two states verifyResolution apart near an obstacle, by at most
-// ‖ρ‖₂ · verifyResolution / 2 (≤ 3.3 mm for the Panda at 1/320 rad), and is certified elsewhere.
-// Planning is outside the servo loop: it allocates.
+// segment (first those of the planning resolution) is certified when the sphere model certifies
+// its middle state clear by clearance + D/2 of the obstacles and clearance + D between self
+// pairs, D the bound over the piece (a point moves ≤ D/2 from where it is at the middle: its
+// distance to a fixed obstacle changes by ≤ D/2, to another link by ≤ D); a piece that does not
+// pass (or without the spheres does not keep clearance + D under the exact check) is halved,
+// down to pieces of `verifyResolution` whose ends are tested for the clearance.
+// Then every state of the path at the planning resolution that the sphere model does not
+// certify free goes to the exact check (a path it rejects is planned again with it alone). A path
+// that fails is planned again at half the resolution (the same seed), until one passes or the
+// resolution reaches verifyResolution; so a returned path can violate the clearance only between
+// two states verifyResolution apart near an obstacle, by at most ‖ρ‖₂ · verifyResolution / 2 (≤ 3.3
+// mm for the Panda at 1/320 rad), and is certified elsewhere. Planning is outside the servo loop:
+// it allocates.
 //
 // Determinism: a plan depends on its model, world, query, options and seed only — not on the
 // thread it runs on, on plans running concurrently, or on what the process planned before. OMPL
 // gives every RNG it makes a seed from one process-wide generator (ompl::RNG::setSeed only resets
 // that generator), so the planner seeds each RNG of a search itself, from a std::mt19937 seeded
 // with options.seed: the state samplers (made through the state space's sampler allocator), the
-// planner's own rng_ and the path simplifier's. The motion validator has no RNG. OMPL's
-// nearest-neighbour structure (GNAT) draws its pivots from an RNG out of reach, but its queries are
-// exact, so the pivots change its speed, not its answers. Planners with other RNGs out of reach
-// (the informed samplers of InformedRRTstar, SORRTstar, BITstar, ABITstar, AITstar; the random
-// projections of KPIECE1, BKPIECE1, LBKPIECE1, ProjEST, SBL, PDST; STRIDE's tree) search one at a
-// time in the process after ompl::RNG::setSeed(seed), and no other search makes an OMPL RNG
-// meanwhile: they are reproducible too, but do not plan in parallel (time spent waiting does not
-// count against a time limit). PRM, PRMstar, SPARS and SPARStwo grow their roadmap while a second
-// thread of theirs looks for a solution: their paths depend on timing. A result says whether it
-// can be reproduced (PlanResult::reproducible): not when a time limit ended the search, the
-// simplification or the verification, nor for seed = 0, optimize = true with an asymptotically
-// optimal planner (it refines until the time limit) or the threaded ones.
+// planner's own rng_ and the path simplifier's. The motion validator has no RNG, nor has
+// RRTConnect's nearest-neighbour structure (a linear scan). Elsewhere OMPL's (GNAT) draws its
+// pivots from an RNG out of reach, but its queries are exact, so the pivots change its speed, not
+// its answers. Planners with other RNGs out of reach (the informed samplers of InformedRRTstar,
+// SORRTstar, BITstar, ABITstar, AITstar; the random projections of KPIECE1, BKPIECE1, LBKPIECE1,
+// ProjEST, SBL, PDST; STRIDE's tree) search one at a time in the process after
+// ompl::RNG::setSeed(seed), and no other search makes an OMPL RNG meanwhile: they are reproducible
+// too, but do not plan in parallel (time spent waiting does not count against a time limit). PRM,
+// PRMstar, SPARS and SPARStwo grow their roadmap while a second thread of theirs looks for a
+// solution: their paths depend on timing. A result says whether it can be reproduced
+// (PlanResult::reproducible): not when a time limit ended the search, the simplification or the
+// verification, nor for seed = 0, optimize = true with an asymptotically optimal planner (it
+// refines until the time limit) or the threaded ones.
 //
 // Time limits hold whatever the resolution: after a deadline every state check fails, so a motion
 // check of any length ends there. The search has timeLimit (all attempts together), the
