@@ -6,10 +6,16 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iterator>
 #include <sstream>
 #include <unordered_map>
 
@@ -64,6 +70,90 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
     appendNode(scene, *node.mChildren[k], transform, scale, out);
 }
 
+// assimp 5.2's COLLADA reader trusts the file's numbers. It reads an index list (<p>, <h>) until
+// the list's end, and a character that cannot start an integer stops its integer reader without
+// advancing: one index of a 5 kB file turned into "2zgl7" made it push indices until 2.4 GB and
+// beyond. And it reserves room for what elements declare (count, offset, the <vcount> entries)
+// before reading them. So a COLLADA file is first checked on its text: index lists hold integers
+// only, and no element declares more values than the file's size can hold (each takes a byte).
+bool isCollada(const std::string& path, const std::string& head) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::string lower = head;
+  for (std::string* s : {&ext, &lower})
+    for (char& c : *s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".dae" || lower.find("<collada") != std::string::npos;
+}
+
+void checkColladaText(const std::string& path, const std::string& text,
+                      const std::string& element) {
+  const double bytes = static_cast<double>(text.size());
+  const auto shown = [](double x) {
+    std::ostringstream out;
+    out << std::setprecision(15) << x;
+    return out.str();
+  };
+  const auto fail = [&](std::size_t at, const std::string& reason) {
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+    throw LoadError(path, line, element, "COLLADA " + reason,
+                    "export the mesh again: assimp 5.2 would read it without bound");
+  };
+  // The value of attribute `name` in the tag text (spaces around '=' removed), or -1.
+  const auto attribute = [](const std::string& tag, const char* name) {
+    const std::string key = std::string(" ") + name + "=";
+    const std::size_t at = tag.find(key);
+    if (at == std::string::npos) return -1.0;
+    const char* value = tag.c_str() + at + key.size();
+    if (*value == '"' || *value == '\'') ++value;
+    return std::strtod(value, nullptr);
+  };
+  const std::string primitives = " triangles polylist polygons lines linestrips trifans tristrips ";
+  std::string primitive;  // the primitive element open, if any
+  double count = 0, maxOffset = 0, vertices = 0;
+  for (std::size_t at = text.find('<'); at != std::string::npos; at = text.find('<', at + 1)) {
+    const std::size_t end = text.find('>', at);
+    if (end == std::string::npos) break;  // assimp's XML parser reports it
+    std::string tag = text.substr(at, end - at);
+    for (char& c : tag)
+      if (std::isspace(static_cast<unsigned char>(c)) != 0) c = ' ';
+    for (std::size_t k; (k = tag.find(" =")) != std::string::npos;) tag.erase(k, 1);
+    for (std::size_t k; (k = tag.find("= ")) != std::string::npos;) tag.erase(k + 1, 1);
+    const std::string name = tag.substr(1, tag.find_first_of(" /", 2) - 1);
+    if (name == "/" + primitive) {
+      // Its indices: (3 per primitive, or the <vcount> total) × (largest offset + 1).
+      if (std::max(3 * count, vertices) * (maxOffset + 1) > bytes)
+        fail(at, "<" + primitive + "> declares " + shown(count) +
+                     " primitives of inputs at offsets up to " + shown(maxOffset) +
+                     ": more indices than the file's " + shown(bytes) + " bytes hold");
+      primitive.clear();
+    }
+    for (const char* key : {"count", "stride", "offset", "set"}) {
+      const double value = attribute(tag, key);
+      if (value > bytes)
+        fail(at, "<" + name + "> declares " + key + "=" + shown(value) + ", more than the file's " +
+                     shown(bytes) + " bytes hold");
+    }
+    if (primitives.find(" " + name + " ") != std::string::npos) {
+      primitive = name;
+      count = std::max(0.0, attribute(tag, "count"));
+      maxOffset = vertices = 0;
+    } else if (name == "input" && !primitive.empty()) {
+      maxOffset = std::max(maxOffset, attribute(tag, "offset"));
+    }
+    if ((name != "p" && name != "h" && name != "vcount") || tag.back() == '/') continue;
+    // An index list: integers up to its closing tag.
+    const std::size_t close = text.find('<', end);
+    if (close == std::string::npos) break;  // unclosed: assimp's XML parser reports it
+    const std::size_t bad = text.find_first_not_of("0123456789+- \t\r\n\f", end + 1);
+    if (bad < close || text.compare(close, 2, "</") != 0)
+      fail(bad, "<" + name + "> holds '" + text.substr(bad, 1) +
+                    "', not an integer (index lists are whitespace-separated integers)");
+    if (name == "vcount") {
+      std::istringstream list(text.substr(end + 1, close - end - 1));
+      double v = 0;
+      while (list >> v) vertices += std::max(0.0, v);
+    }
+  }
+}
 }  // namespace
 
 double meshSize(const TriangleMesh& mesh) {
@@ -93,6 +183,18 @@ std::shared_ptr<const TriangleMesh> loadMesh(const std::string& path, const Vect
   if (std::filesystem::file_size(path, error) == 0)
     throw LoadError(path, 0, element, "mesh file is empty", "export the mesh again");
 
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::string head(4096, '\0');
+    head.resize(static_cast<std::size_t>(in.read(head.data(), 4096).gcount()));
+    if (isCollada(path, head)) {
+      in.clear();
+      in.seekg(0);
+      const std::string text((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+      checkColladaText(path, text, element);
+    }
+  }
   Assimp::Importer importer;
   // ROS tools read a COLLADA file in the frame it was written in: <unit> applies, <up_axis>
   // (which assimp would turn into a rotation to y-up) does not.

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <string>
@@ -676,6 +677,44 @@ TEST(MeshLoading, StlObjAndColladaRoundTrip) {
   EXPECT_LT((sb.hi - Vector3(0.2, 0.1, 0.05)).norm(), 1e-7);
   EXPECT_NEAR(volume(*scaled), 8 * h * h * h, 1e-9);
   EXPECT_NO_THROW(checkConvexMesh(*scaled, "scaled"));
+}
+
+TEST(MeshLoading, ColladaListsAndCountsBeyondTheFileAreErrorsBeforeAssimp) {
+  // One index of a <p> list turned into "2zgl7" made assimp 5.2 push indices without end (2.4 GB
+  // for worlds/meshes/bin.dae, found by fuzz_mesh); declared counts beyond the file's size made it
+  // reserve them. Each variant of the cube is a LoadError at its line, before assimp reads it.
+  const std::string cube = writeDaeCube("cosmos_cube_variant.dae", 10.0, {0, 0, 0});
+  std::string text;
+  {
+    std::ifstream in(cube);
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::string path = tempPath("cosmos_cube_mangled.dae");
+  const auto variant = [&](const std::string& from, const std::string& to) {
+    std::string changed = text;
+    changed.replace(changed.find(from), from.size(), to);
+    std::ofstream(path) << changed;
+    return messageOf([&] { loadMesh(path, Vector3::Ones(), "obstacle 'bin'"); });
+  };
+  const std::string hint = " (hint: export the mesh again: assimp 5.2 would read it without bound)";
+  EXPECT_EQ(variant("<p>0 ", "<p>2zgl7 "),
+            path +
+                ":9: obstacle 'bin': COLLADA <p> holds 'z', not an integer (index lists are "
+                "whitespace-separated integers)" +
+                hint);
+  const std::string size = std::to_string(text.size() + 8);  // "12" → "4000000000"
+  EXPECT_EQ(variant("<triangles count=\"12\"", "<triangles count=\"4000000000\""),
+            path +
+                ":9: obstacle 'bin': COLLADA <triangles> declares count=4000000000, more than "
+                "the file's " +
+                size + " bytes hold" + hint);
+  const std::string size2 = std::to_string(text.size() + 2);  // offset "0" → "200"
+  EXPECT_EQ(variant("offset=\"0\"", "offset=\"200\""),
+            path +
+                ":9: obstacle 'bin': COLLADA <triangles> declares 12 primitives of inputs at "
+                "offsets up to 200: more indices than the file's " +
+                size2 + " bytes hold" + hint);
+  EXPECT_NO_THROW(loadMesh(cube, Vector3::Ones(), "obstacle 'bin'"));
 }
 
 TEST(MeshLoading, ErrorsNameTheFileAndTheElement) {
