@@ -166,3 +166,11 @@ if(COSMOS_BUILD_BENCHMARKS)
   target_compile_definitions(bench_soak PRIVATE COSMOS_ROBOTS_DIR="${COSMOS_ROBOTS_DIR}"
                              COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 endif()
+
+# Loading a world of 10⁴ and 10⁵ primitive obstacles, stage by stage (issue 19).
+if(COSMOS_BUILD_BENCHMARKS)
+  find_package(yaml-cpp REQUIRED)  # its bare parse is a row: the floor of the world reader
+  add_executable(bench_load bench/bench_load.cpp)
+  target_link_libraries(bench_load PRIVATE cosmos_app yaml-cpp benchmark::benchmark)
+  target_compile_definitions(bench_load PRIVATE COSMOS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
+endif()

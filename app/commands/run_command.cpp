@@ -27,12 +27,12 @@ int runWorld(const RunArguments& a) {
                     "name the file FILE.json or FILE.csv");
   }
   if (!a.html.empty()) checkReplayPagePath(a.html);
-  const WorldSpec world = loadWorld(a.world);
+  WorldSpec world = loadWorld(a.world);
   const std::uint64_t seed = a.seed.value_or(world.simulation.seed);
   EpisodeOptions options;
   options.controller = a.controller;
   options.record = !a.out.empty() || !a.html.empty();
-  Episode episode(instantiateWorld(world, seed), options);
+  Episode episode(instantiateWorld(std::move(world), seed), options);
   const EpisodeResult result = episode.run();
   if (!a.quiet) std::cout << formatSummary(result);
   if (options.record) {

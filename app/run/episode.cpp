@@ -121,8 +121,8 @@ bool Episode::State::step() {
   return true;
 }
 
-Episode::Episode(const WorldSpec& world, const EpisodeOptions& options)
-    : world_(world), s_(std::make_unique<State>(world_, options)) {
+Episode::Episode(WorldSpec world, const EpisodeOptions& options)
+    : world_(std::move(world)), s_(std::make_unique<State>(world_, options)) {
   s_->goalTimes.reserve(world_.goals.size());
 }
 

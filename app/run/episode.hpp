@@ -146,7 +146,7 @@ class Episode {
  public:
   /// `world` must be an instance (instantiateWorld); its simulation.seed seeds the model error
   /// and the sensor noise. Throws LoadError for problems a WorldSpec from loadWorld cannot have.
-  Episode(const WorldSpec& world, const EpisodeOptions& options = {});
+  Episode(WorldSpec world, const EpisodeOptions& options = {});
   ~Episode();
   Episode(const Episode&) = delete;
   Episode& operator=(const Episode&) = delete;

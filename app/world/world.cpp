@@ -78,6 +78,8 @@ WorldSpec loadWorld(const std::string& path) {
         problems.add(n->where, "obstacles: expected a map from obstacle names to obstacles, got " +
                                    n->describe());
       } else {
+        w.obstacles.reserve(n->keys.size());
+        obstacleRead.reserve(n->keys.size());
         for (std::size_t k = 0; k < n->keys.size(); ++k) {
           if (n->items[k].isNull()) continue;
           ObstacleSpec o;
@@ -265,8 +267,8 @@ WorldSpec loadWorld(const std::string& path) {
   return w;
 }
 
-WorldSpec instantiateWorld(const WorldSpec& spec, std::uint64_t seed) {
-  WorldSpec w = spec;
+WorldSpec instantiateWorld(WorldSpec spec, std::uint64_t seed) {
+  WorldSpec w = std::move(spec);
   w.simulation.seed = seed;
   // A stream of its own ("worl"), so the sensor noise and model-error draws stay independent.
   std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),

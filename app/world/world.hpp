@@ -269,8 +269,9 @@ WorldSpec loadWorld(const std::string& path);
 /// the seed and independent of the sensor noise and model-error draws), ranges set to zero,
 /// simulation.seed = seed. q0 is clamped to the joint limits. Deterministic on every platform; the
 /// number of draws per item is fixed (nq for the start, 3 + 3 per obstacle, 3 per goal), so adding
-/// a range to one item does not change the others' draws. `spec` must come from loadWorld.
-WorldSpec instantiateWorld(const WorldSpec& spec, std::uint64_t seed);
+/// a range to one item does not change the others' draws. `spec` must come from loadWorld; taken by
+/// value, so that a caller done with it moves it in (a world may hold 10⁵ obstacles).
+WorldSpec instantiateWorld(WorldSpec spec, std::uint64_t seed);
 
 /// Applies robot.base to a loaded model: the joints on the root body and the frames fixed to it
 /// are placed by X_world,base, so that world-frame algorithms see the robot where the world puts

@@ -1,5 +1,6 @@
 #include "app/world/world_node.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <tuple>
 #include <unordered_map>
@@ -165,119 +167,216 @@ void checkUtf8(const std::string& text, const SourceLocation& at, Problems& prob
                        std::to_string(bad) + "); save the file as UTF-8");
 }
 
-// Limits on one file's tree after its aliases are expanded: a recursive alias (an anchor used
-// inside its own node) would recurse forever, and nested aliases expand exponentially.
+// Limits on one file's tree: its nesting as written, and its size once its aliases are expanded
+// (nested aliases expand exponentially).
 constexpr int kMaxDepth = 64;
 constexpr long kMaxNodes = 1'000'000;
+// Maps of at least this many keys find their duplicates through a hash (10⁵ obstacles), smaller
+// ones by a search in place (no allocation).
+constexpr std::size_t kHashedKeys = 32;
 
-struct ConversionBudget {
-  int depth = 0;
-  long nodes = 0;
-  bool exceeded = false;  ///< reported once; the rest of the tree is dropped
-};
-
-WorldNode convertNode(const YAML::Node& node, WorldNode w, const std::string& file,
-                      Problems& problems, ConversionBudget& budget);
-
-WorldNode convert(const YAML::Node& node, const std::string& file, Problems& problems,
-                  ConversionBudget& budget) {
-  WorldNode w;
-  w.where = locationOf(node.Mark(), file);
-  if (budget.exceeded) return w;
-  if (budget.depth >= kMaxDepth || ++budget.nodes > kMaxNodes) {
-    budget.exceeded = true;
-    problems.add(w.where, budget.depth >= kMaxDepth
-                              ? "nested deeper than " + std::to_string(kMaxDepth) +
-                                    " levels (an alias used inside its own anchor?)"
-                              : "more than " + std::to_string(kMaxNodes) +
-                                    " values once its aliases are expanded");
-    return w;
+// The located tree built straight from yaml-cpp's parse events, without yaml-cpp's node graph in
+// between (building and freeing that graph was most of the time of reading a large world). An
+// alias is a copy of its anchor's finished node; an alias inside its own anchor (a node that would
+// contain itself) is a problem.
+class TreeBuilder : public YAML::EventHandler {
+ public:
+  TreeBuilder(const std::string& file, Problems& problems) : file_(file), problems_(problems) {
+    root_.where = {file, 0, 0};
   }
-  ++budget.depth;
-  w = convertNode(node, std::move(w), file, problems, budget);
-  --budget.depth;
-  return w;
-}
+  WorldNode take() { return std::move(root_); }
 
-WorldNode convertNode(const YAML::Node& node, WorldNode w, const std::string& file,
-                      Problems& problems, ConversionBudget& budget) {
-  switch (node.Type()) {
-    case YAML::NodeType::Undefined:
-    case YAML::NodeType::Null:
-      w.kind = WorldNode::Kind::Null;
-      break;
-    case YAML::NodeType::Scalar:
-      w.kind = WorldNode::Kind::Scalar;
-      w.scalar = node.Scalar();
-      w.quoted = node.Tag() == "!";
-      checkUtf8(w.scalar, w.where, problems);
-      break;
-    case YAML::NodeType::Sequence:
-      w.kind = WorldNode::Kind::Sequence;
-      for (const YAML::Node& item : node) w.items.push_back(convert(item, file, problems, budget));
-      break;
-    case YAML::NodeType::Map: {
-      w.kind = WorldNode::Kind::Map;
-      std::vector<WorldNode> merged;
-      std::unordered_map<std::string, std::size_t> firstIndex;
-      for (const auto& entry : node) {
-        const SourceLocation at = locationOf(entry.first.Mark(), file);
-        if (!entry.first.IsScalar()) {
-          problems.add(at, "map keys must be plain names");
-          continue;
-        }
-        const std::string key = entry.first.Scalar();
-        checkUtf8(key, at, problems);
-        if (key == "<<" && entry.first.Tag() != "!") {
-          WorldNode value = convert(entry.second, file, problems, budget);
-          if (value.isMap()) {
-            merged.push_back(std::move(value));
-          } else if (value.isSequence() &&
-                     std::all_of(value.items.begin(), value.items.end(),
-                                 [](const WorldNode& n) { return n.isMap(); })) {
-            for (WorldNode& m : value.items) merged.push_back(std::move(m));
-          } else {
-            problems.add(at,
-                         "the merge key '<<' needs a map or a sequence of maps (an alias such "
-                         "as *base), got " +
-                             value.describe());
-          }
-          continue;
-        }
-        // A hash of the keys so far: a map of 10⁵ obstacles is not a quadratic search.
-        const auto [seen, added] = firstIndex.emplace(key, w.keys.size());
-        if (!added) {
-          const SourceLocation& first = w.keyLocations[seen->second];
-          problems.add(at, "key '" + key + "' written twice in one map (first at line " +
-                               std::to_string(first.line) + ")");
-          continue;
-        }
-        w.keys.push_back(key);
-        w.keyLocations.push_back(at);
-        w.items.push_back(convert(entry.second, file, problems, budget));
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    WorldNode n;
+    n.where = locationOf(mark, file_);
+    admit(n.where);
+    finish(std::move(n), anchor, 1);
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
+                const std::string& value) override {
+    WorldNode n;
+    n.where = locationOf(mark, file_);
+    if (admit(n.where)) {
+      n.kind = WorldNode::Kind::Scalar;
+      n.scalar = value;
+      n.quoted = tag == "!";
+      checkUtf8(n.scalar, n.where, problems_);
+    }
+    finish(std::move(n), anchor, 1);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    WorldNode n;
+    n.where = locationOf(mark, file_);
+    const std::size_t a = anchor - 1;
+    if (a >= anchorSize_.size() || anchorSize_[a] == 0) {
+      problems_.add(n.where,
+                    "an alias used inside its own anchor (a node that would contain "
+                    "itself)");
+    } else if (admit(n.where, anchorSize_[a])) {
+      n = anchors_[a];
+    }
+    add(std::move(n));
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    open(mark, anchor, WorldNode::Kind::Sequence);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    open(mark, anchor, WorldNode::Kind::Map);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  // A sequence or map being read.
+  struct Open {
+    WorldNode node;  ///< null when dropped past the limits: its items are then dropped too
+    YAML::anchor_t anchor = YAML::NullAnchor;
+    long nodesBefore = 0;           ///< nodes_ when it opened: its size, for its aliases
+    std::optional<WorldNode> key;   ///< a map's key whose value comes next
+    std::vector<WorldNode> merged;  ///< a map's merge-key maps (`<<: *base`)
+    std::unordered_map<std::string, std::size_t> index;  ///< a large map's key → entry
+  };
+
+  // Counts `nodes` values (map keys are not counted) against the limits; false past them
+  // (reported once; the rest is dropped).
+  bool admit(const SourceLocation& at, long nodes = 1) {
+    if (exceeded_) return false;
+    const bool key = !open_.empty() && open_.back().node.isMap() && !open_.back().key;
+    const bool deep = open_.size() >= static_cast<std::size_t>(kMaxDepth);
+    if (!deep && (key || (nodes_ += nodes) <= kMaxNodes)) return true;
+    exceeded_ = true;
+    problems_.add(at, deep ? "nested deeper than " + std::to_string(kMaxDepth) + " levels"
+                           : "more than " + std::to_string(kMaxNodes) +
+                                 " values once its aliases are expanded");
+    return false;
+  }
+
+  void open(const YAML::Mark& mark, YAML::anchor_t anchor, WorldNode::Kind kind) {
+    Open o;
+    o.node.where = locationOf(mark, file_);
+    if (admit(o.node.where)) o.node.kind = kind;
+    o.anchor = anchor;
+    o.nodesBefore = nodes_;
+    open_.push_back(std::move(o));
+  }
+
+  void close() {
+    Open o = std::move(open_.back());
+    open_.pop_back();
+    for (const WorldNode& m : o.merged) addMissingEntries(o.node, m);
+    finish(std::move(o.node), o.anchor, nodes_ - o.nodesBefore + 1);
+  }
+
+  // A finished node: kept for its anchor's aliases, then added to its parent.
+  void finish(WorldNode n, YAML::anchor_t anchor, long size) {
+    if (anchor != YAML::NullAnchor) {
+      if (anchors_.size() < anchor) {
+        anchors_.resize(anchor);
+        anchorSize_.resize(anchor, 0);
       }
-      for (const WorldNode& m : merged) addMissingEntries(w, m);
-      break;
+      anchors_[anchor - 1] = n;
+      anchorSize_[anchor - 1] = size;
+    }
+    add(std::move(n));
+  }
+
+  void add(WorldNode n) {
+    if (open_.empty()) {
+      root_ = std::move(n);
+      return;
+    }
+    Open& parent = open_.back();
+    if (parent.node.isSequence()) {
+      parent.node.items.push_back(std::move(n));
+    } else if (parent.node.isMap()) {
+      if (!parent.key) {
+        parent.key = std::move(n);
+      } else {
+        WorldNode key = std::move(*parent.key);
+        parent.key.reset();
+        entry(parent, std::move(key), std::move(n));
+      }
     }
   }
-  return w;
-}
 
-// `over` merged onto `base` (include semantics, see the header).
-void mergeOver(WorldNode& base, const WorldNode& over) {
+  void entry(Open& map, WorldNode key, WorldNode value) {
+    if (exceeded_) return;
+    if (!key.isScalar()) {
+      problems_.add(key.where, "map keys must be plain names");
+      return;
+    }
+    if (key.scalar == "<<" && !key.quoted) {
+      if (value.isMap()) {
+        map.merged.push_back(std::move(value));
+      } else if (value.isSequence() && std::all_of(value.items.begin(), value.items.end(),
+                                                   [](const WorldNode& n) { return n.isMap(); })) {
+        for (WorldNode& m : value.items) map.merged.push_back(std::move(m));
+      } else {
+        problems_.add(key.where,
+                      "the merge key '<<' needs a map or a sequence of maps (an alias such as "
+                      "*base), got " +
+                          value.describe());
+      }
+      return;
+    }
+    const std::size_t seen = keyIndex(map, key.scalar);
+    WorldNode& w = map.node;
+    if (seen != kNone) {
+      problems_.add(key.where, "key '" + key.scalar + "' written twice in one map (first at line " +
+                                   std::to_string(w.keyLocations[seen].line) + ")");
+      return;
+    }
+    w.keys.push_back(std::move(key.scalar));
+    w.keyLocations.push_back(std::move(key.where));
+    w.items.push_back(std::move(value));
+  }
+
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
+  // The entry of `key` in the map so far, or kNone (then recorded as the next entry).
+  static std::size_t keyIndex(Open& map, const std::string& key) {
+    const std::vector<std::string>& keys = map.node.keys;
+    if (keys.size() < kHashedKeys) {
+      const auto at = std::find(keys.begin(), keys.end(), key);
+      return at == keys.end() ? kNone : static_cast<std::size_t>(at - keys.begin());
+    }
+    if (map.index.empty()) {
+      for (std::size_t k = 0; k < keys.size(); ++k) map.index.emplace(keys[k], k);
+    }
+    const auto [at, added] = map.index.emplace(key, keys.size());
+    return added ? kNone : at->second;
+  }
+
+  const std::string& file_;
+  Problems& problems_;
+  WorldNode root_;
+  std::vector<Open> open_;
+  std::vector<WorldNode> anchors_;  ///< by anchor id − 1: the finished node
+  std::vector<long> anchorSize_;    ///< its node count; 0 while it is still open
+  long nodes_ = 0;
+  bool exceeded_ = false;
+};
+
+// `over` merged onto `base` (include semantics, see the header); `over`'s nodes are moved, not
+// copied (a world's obstacles may be 10⁵ maps).
+void mergeOver(WorldNode& base, WorldNode&& over) {
   if (!base.isMap() || !over.isMap()) {
-    base = over;
+    base = std::move(over);
     return;
   }
   for (std::size_t k = 0; k < over.keys.size(); ++k) {
-    const std::string& key = over.keys[k];
-    const WorldNode& value = over.items[k];
+    std::string& key = over.keys[k];
+    WorldNode& value = over.items[k];
     const auto at = std::find(base.keys.begin(), base.keys.end(), key);
     if (at == base.keys.end()) {
       if (value.isNull()) continue;
-      base.keys.push_back(key);
-      base.keyLocations.push_back(over.keyLocations[k]);
-      base.items.push_back(value);
+      base.keys.push_back(std::move(key));
+      base.keyLocations.push_back(std::move(over.keyLocations[k]));
+      base.items.push_back(std::move(value));
       continue;
     }
     const std::size_t i = static_cast<std::size_t>(at - base.keys.begin());
@@ -287,16 +386,18 @@ void mergeOver(WorldNode& base, const WorldNode& over) {
       base.items.erase(base.items.begin() + static_cast<long>(i));
       continue;
     }
-    base.keyLocations[i] = over.keyLocations[k];
-    mergeOver(base.items[i], value);
+    base.keyLocations[i] = std::move(over.keyLocations[k]);
+    mergeOver(base.items[i], std::move(value));
   }
-  base.where = over.where;
+  base.where = std::move(over.where);
 }
 
-WorldNode parseText(const std::string& text, const std::string& file, Problems& problems) {
+WorldNode parseStream(std::istream& in, const std::string& file, Problems& problems) {
   try {
-    ConversionBudget budget;
-    return convert(YAML::Load(text), file, problems, budget);
+    YAML::Parser parser(in);
+    TreeBuilder builder(file, problems);
+    parser.HandleNextDocument(builder);
+    return builder.take();
   } catch (const YAML::Exception& e) {
     problems.add(locationOf(e.mark, file), "YAML syntax: " + e.msg);
     return {};
@@ -350,9 +451,7 @@ WorldNode loadTree(const std::string& path, Problems& problems, std::vector<std:
     problems.add(place, "cannot open world file '" + path + "'");
     return {};
   }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  WorldNode root = parseText(buffer.str(), path, problems);
+  WorldNode root = parseStream(in, path, problems);
   if (!root.isMap()) {
     if (!root.isNull()) {
       problems.add(root.where, "a world file must be a map of sections");
@@ -387,7 +486,7 @@ WorldNode loadTree(const std::string& path, Problems& problems, std::vector<std:
     if (merged.isNull()) {
       merged = std::move(included);
     } else if (included.isMap()) {
-      mergeOver(merged, included);
+      mergeOver(merged, std::move(included));
     }
   }
   stack.pop_back();
@@ -397,7 +496,7 @@ WorldNode loadTree(const std::string& path, Problems& problems, std::vector<std:
   root.keyLocations.erase(root.keyLocations.begin() + i);
   root.items.erase(root.items.begin() + i);
   if (!merged.isMap()) return root;
-  mergeOver(merged, root);
+  mergeOver(merged, std::move(root));
   return merged;
 }
 
@@ -410,7 +509,8 @@ WorldNode loadWorldTree(const std::string& path, Problems& problems) {
 }
 
 WorldNode parseWorldText(const std::string& text, const std::string& file, Problems& problems) {
-  return parseText(text, file, problems);
+  std::istringstream in(text);
+  return parseStream(in, file, problems);
 }
 
 std::string joinList(const std::vector<std::string>& items, const std::string& separator) {
@@ -512,18 +612,23 @@ bool parseDouble(std::string text, double& out) {
 
 }  // namespace
 
+bool finiteNumber(const WorldNode& node, double& out) {
+  double value = 0.0;
+  if (!node.isScalar() || node.quoted || !parseDouble(node.scalar, value) || !std::isfinite(value))
+    return false;
+  out = value;
+  return true;
+}
+
 bool readNumber(const WorldNode& node, const std::string& name, Problems& problems, double& out) {
+  if (finiteNumber(node, out)) return true;
   double value = 0.0;
   if (!node.isScalar() || node.quoted || !parseDouble(node.scalar, value)) {
     problems.add(node.where, name + ": expected a number, got " + node.describe());
-    return false;
-  }
-  if (!std::isfinite(value)) {
+  } else {
     problems.add(node.where, name + ": must be a finite number, got " + node.scalar);
-    return false;
   }
-  out = value;
-  return true;
+  return false;
 }
 
 bool readInteger(const WorldNode& node, const std::string& name, Problems& problems, long& out) {
@@ -585,7 +690,11 @@ bool readNumbers(const WorldNode& node, const std::string& name, Problems& probl
   std::vector<double> values(node.items.size());
   bool ok = true;
   for (std::size_t k = 0; k < node.items.size(); ++k) {
-    ok = readNumber(node.items[k], name + "[" + std::to_string(k) + "]", problems, values[k]) && ok;
+    // The item's name is built only for its message.
+    if (!finiteNumber(node.items[k], values[k])) {
+      readNumber(node.items[k], name + "[" + std::to_string(k) + "]", problems, values[k]);
+      ok = false;
+    }
   }
   if (ok) out = std::move(values);
   return ok;

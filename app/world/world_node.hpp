@@ -3,10 +3,12 @@
 // problem found later can be reported as `file:line:column: message`.
 //
 // Reading a world file (loadWorldTree):
-// - YAML 1.2 through yaml-cpp (kept inside world_node.cpp); anchors and aliases (&name, *name)
-//   work as YAML defines them, and the merge key `<<: *name` (YAML 1.1 merge-key type, which
-//   yaml-cpp 0.7 does not implement) is applied here: the keys of the merged map(s) are added
-//   where the map does not set them itself.
+// - YAML 1.2 through yaml-cpp's parse events (kept inside world_node.cpp); anchors and aliases
+//   (&name, *name) work as YAML defines them (an alias inside its own anchor, a node containing
+//   itself, is a problem; so is a tree of more than 10⁶ values once aliases are expanded), and
+//   the merge key `<<: *name` (YAML 1.1 merge-key type, which yaml-cpp 0.7 does not implement)
+//   is applied here: the keys of the merged map(s) are added where the map does not set them
+//   itself.
 // - `include: FILE` or `include: [FILE, …]` at the top level merges other world files (paths
 //   relative to the including file) underneath this one: included files in order, each later one
 //   over the earlier, and the including file over all of them. Maps merge key by key, recursively;
@@ -141,6 +143,9 @@ class MapReader {
 
 // Typed scalar reading: each reports "NAME: expected …, got …" at the node and returns nullopt-like
 // failure through the bool result; `name` is the dotted key path used in the message.
+/// The finite number `node` holds, silently (false otherwise: readNumber reports why); for readers
+/// that build a value's name only for its message.
+bool finiteNumber(const WorldNode& node, double& out);
 bool readNumber(const WorldNode& node, const std::string& name, Problems& problems, double& out);
 bool readInteger(const WorldNode& node, const std::string& name, Problems& problems, long& out);
 bool readBool(const WorldNode& node, const std::string& name, Problems& problems, bool& out);

@@ -78,7 +78,7 @@ class Parser {
     const WorldNode* n = r.get(key);
     if (n == nullptr) return false;
     double value = 0.0;
-    if (!readNumber(*n, r.path(key), p_, value)) return false;
+    if (!finiteNumber(*n, value) && !readNumber(*n, r.path(key), p_, value)) return false;
     const bool bad = (bound == Bound::Positive && !(value > 0.0)) ||
                      (bound == Bound::NonNegative && value < 0.0);
     if (bad) {
@@ -111,8 +111,16 @@ class Parser {
   bool vector3(MapReader& r, const std::string& key, Vector3& out, Bound bound = Bound::Any) {
     const WorldNode* n = r.get(key);
     if (n == nullptr) return false;
-    std::vector<double> v;
-    if (!readNumbers(*n, r.path(key), p_, v, 3)) return false;
+    // Three numbers read in place; the name for the messages is built only for a problem.
+    Vector3 v;
+    const bool three = n->isSequence() && n->items.size() == 3 &&
+                       finiteNumber(n->items[0], v.x()) && finiteNumber(n->items[1], v.y()) &&
+                       finiteNumber(n->items[2], v.z());
+    if (!three) {
+      std::vector<double> unused;
+      readNumbers(*n, r.path(key), p_, unused, 3);  // reports why not
+      return false;
+    }
     for (int k = 0; k < 3; ++k) {
       if (bound == Bound::NonNegative && v[k] < 0.0) {
         p_.add(n->items[k].where,
@@ -120,7 +128,7 @@ class Parser {
         return false;
       }
     }
-    out = Vector3(v[0], v[1], v[2]);
+    out = v;
     return true;
   }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -108,8 +109,8 @@ TEST_F(WorldFiles, RotorsAndFrictionFromAPresetOrAList) {
 }
 
 TEST_F(WorldFiles, RecursiveAndExponentialAliasesAreProblemsNotCrashes) {
-  // An anchor used inside its own node made the tree infinite (SIGSEGV by stack overflow); nested
-  // aliases expand exponentially.
+  // An anchor used inside its own node made the tree infinite (SIGSEGV by stack overflow): a
+  // problem at the alias; nested aliases expand exponentially.
   const std::string recursive =
       write("r.yaml",
             "robot: &r\n"
@@ -117,8 +118,8 @@ TEST_F(WorldFiles, RecursiveAndExponentialAliasesAreProblemsNotCrashes) {
                 kRobots + "/puma560.urdf\n  self: *r\n" + kSimulation + kGoal);
   const std::vector<std::string> p = problemsOf(recursive);
   EXPECT_TRUE(std::find(p.begin(), p.end(),
-                        recursive + ":2:9: nested deeper than 64 levels (an alias used inside its "
-                                    "own anchor?)") != p.end())
+                        recursive + ":3:9: an alias used inside its own anchor (a node that "
+                                    "would contain itself)") != p.end())
       << p.front();
   std::string bomb = "a: &a [x, x, x, x, x, x, x, x, x, x]\n";
   for (char c = 'b'; c <= 'g'; ++c) {
@@ -528,6 +529,22 @@ TEST_F(WorldFiles, DuplicateKeysAndYamlSyntax) {
   const std::vector<std::string> p = problemsOf(dup);
   ASSERT_EQ(p.size(), 1u);
   EXPECT_EQ(p[0], dup + ":12:22: key 'within' written twice in one map (first at line 12)");
+  // In a map of more keys than are searched in place (then through a hash, for 10⁵ obstacles).
+  std::string obstacles = "obstacles:\n";
+  for (int k = 0; k < 40; ++k)
+    obstacles += "  o" + std::to_string(k) + ": {type: sphere, radius: 0.01, position: [3, 0, " +
+                 std::to_string(k) + "]}\n";
+  obstacles += "  o3: {type: sphere, radius: 0.01, position: [3, 1, 0]}\n";
+  const std::string many = write("many.yaml", pumaWorld("", obstacles));
+  const std::vector<std::string> m = problemsOf(many);
+  ASSERT_EQ(m.size(), 1u);
+  int line = 0, first = 0;
+  ASSERT_EQ(
+      std::sscanf(m[0].c_str() + many.size(),
+                  ":%d:3: key 'o3' written twice in one map (first at line %d)", &line, &first),
+      2)
+      << m[0];
+  EXPECT_EQ(line, first + 37);
   const std::string syntax = write("syntax.yaml", "robot: {urdf: x\n");
   const std::vector<std::string> s = problemsOf(syntax);
   ASSERT_EQ(s.size(), 1u);
