@@ -64,6 +64,11 @@ class KhatibController : public Controller {
                     double damping);
   /// Goal attractor (khatib (20-21)) or trajectory tracking (khatib (19)) from the next servo tick.
   void setAttractor(bool attractor) { options_.attractor = attractor; }
+  /// The attractor's V_max [m/s] and W_max [rad/s] (khatib (20-21)) from the next servo tick.
+  void setSpeedLimits(double vMax, double wMax) {
+    options_.vMax = vMax;
+    options_.wMax = wMax;
+  }
   /// F_d and the sensed F_s of the task rows, world frame [N, N·m], the force the hand applies to
   /// the environment. Allocates nothing.
   void setForce(const TaskVector& target, const TaskVector& sensed);

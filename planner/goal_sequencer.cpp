@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -163,6 +164,17 @@ void GoalSequencer::advanceCarrot(double t, const VectorX& q) {
     restartStallWatch(t);
     record(SequencerEventType::Switched, t, (q - goals_[current_]).cwiseAbs().maxCoeff());
   }
+}
+
+double GoalSequencer::carrotSpeedWithin(const VectorX& jointSpeed) const {
+  double speed = std::numeric_limits<double>::infinity();
+  if (goals_.empty()) return speed;
+  const double span = (goals_[current_] - carrot_).cwiseAbs().maxCoeff();
+  for (Eigen::Index k = 0; k < jointSpeed.size(); ++k) {
+    const double d = std::abs(goals_[current_][k] - carrot_[k]);
+    if (d > 0.0) speed = std::min(speed, jointSpeed[k] * span / d);
+  }
+  return speed;
 }
 
 SequencerStatus GoalSequencer::update(double t, const VectorX& q, double commandNorm) {

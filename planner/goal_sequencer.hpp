@@ -141,6 +141,11 @@ class GoalSequencer {
   /// The carrot's speed [rad/s] from the next tick on: min(carrotSpeed, speed) (a caller bounding
   /// the speed of the frame it drives, e.g. the hand's at the velocity limit of its attractor).
   void limitCarrotSpeed(double speed) { carrotLimit_ = speed; }
+  /// The carrot's speed [rad/s] in ‖·‖∞ at which no joint moves faster than its entry of
+  /// `jointSpeed` [rad/s] (size of a goal) along the carrot's current segment: min_k
+  /// jointSpeed_k ‖d‖∞ / |d_k| for the segment's direction d; ∞ at the final goal. Allocates
+  /// nothing.
+  double carrotSpeedWithin(const VectorX& jointSpeed) const;
 
   /// One tick at time t [s], configuration q, attractor command magnitude commandNorm.
   /// Allocates nothing.

@@ -365,6 +365,7 @@ Episode::State::State(const WorldSpec& w, const EpisodeOptions& options)
   totalSteps = std::lround(duration / w.simulation.dt);
   vMax = w.fields.vMax;
   wMax = w.fields.wMax.value_or(kInf);
+  carrotJointSpeed = kCarrotJointSpeedFraction * controlModel.velocityLimit;
   stall = {w.simulation.stallTime, w.simulation.stallSpeed, w.simulation.stallProgress};
   plannerSpec = w.planner;
   if (plannerSpec.mode != PlannerMode::Never) {

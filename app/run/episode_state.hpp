@@ -86,7 +86,16 @@ struct Episode::State {
   bool separateSelf = false;  ///< self pairs in selfModel, checked for contact only
   double selfRange = 0.0;     ///< [m]
   double range = 0.0, duration = 0.0, vMax = 0.3;
-  double wMax = kInf;  ///< [rad/s] fields.w_max (the carrot's hand speed bound)
+  double wMax = kInf;  ///< [rad/s] fields.w_max
+  /// The fraction of a joint's velocity limit at which the carrot moves it (the rest is the
+  /// controller's margin to catch up with a carrot it lags).
+  static constexpr double kCarrotJointSpeedFraction = 0.5;
+  /// The carrot's hand speed bound over the attractor's v_max, w_max (khatib law): the route is
+  /// planned and the carrot stays near the arm, a goal approached directly is neither (MBM
+  /// table_pick/0001 and /0016: × 1, 4.6 and 6.4 s; × 2, 2.4 and 4.0 s; × 3, joint 2 saturated
+  /// for 280 ticks in /0016; unbounded, a link 10 cm into the table there).
+  static constexpr double kCarrotHandSpeedFactor = 2.0;
+  VectorX carrotJointSpeed;  ///< [rad/s] kCarrotJointSpeedFraction × the joint velocity limits
   StallOptions stall;
   bool stopAtGoal = true, record = false;
   long totalSteps = 0, steps = 0;

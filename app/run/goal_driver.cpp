@@ -5,6 +5,7 @@
 #include "app/run/episode_state.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "collision/obstacle_motion.hpp"
@@ -23,6 +24,7 @@ void Episode::State::goalReference(double t) {
   const bool waypoint = following && (!sequencer.finalGoalActive() ||
                                       (carrot && sequencer.target() != sequencer.currentGoal()));
   SE3 carrotPose;
+  if (khatib != nullptr) khatib->setSpeedLimits(vMax, wMax);  // the world's, but for a carrot
   if (waypoint && carrot) {
     forwardKinematics(controlModel, targetData, sequencer.target());
     carrotPose = framePlacement(controlModel, targetData, frame);
@@ -36,23 +38,40 @@ void Episode::State::goalReference(double t) {
     const SE3 now = carrotPose;
     const double dt = t - carrotTime;
     const double moved = (sequencer.target() - lastCarrotQ).cwiseAbs().maxCoeff();
+    // The carrot moves no joint faster than kCarrotJointSpeedFraction of its velocity limit …
+    double carrotLimit = sequencer.carrotSpeedWithin(carrotJointSpeed);
     if (carrotTime >= 0.0 && dt > 0.0 &&
         moved <= sequencer.options().carrotSpeed * dt * (1.0 + 1e-9)) {
       const TaskGains& k = controller->config().gains;
-      carrotPose.p += k.Kd.cwiseQuotient(k.Kp).cwiseProduct(now.p - lastCarrot.p) / dt;
+      const Vector3 velocity = (now.p - lastCarrot.p) / dt;
+      carrotPose.p += k.Kd.cwiseQuotient(k.Kp).cwiseProduct(velocity);
       const Eigen::AngleAxisd turn(Matrix3(now.R * lastCarrot.R.transpose()));
-      // The hand's speed limits (v_max, w_max) bound the carrot's from the next tick: at the
-      // joint speed where its pose would move at those speeds along its current direction.
+      // … and its pose no faster than kCarrotHandSpeedFactor × (v_max, w_max) along its
+      // direction (the khatib law; other laws' references move at v_max: × 1), at the joint speed
+      // where it would move at those speeds.
+      const double factor = khatib != nullptr ? kCarrotHandSpeedFactor : 1.0;
       if (moved > 0.0) {
         const double linear = (now.p - lastCarrot.p).norm() / moved;  // [m/rad]
         const double angular = turn.angle() / moved;                  // [rad/rad]
-        sequencer.limitCarrotSpeed(
-            std::min(linear > 0.0 ? vMax / linear : kInf, angular > 0.0 ? wMax / angular : kInf));
+        carrotLimit = std::min({carrotLimit, linear > 0.0 ? factor * vMax / linear : kInf,
+                                angular > 0.0 ? factor * wMax / angular : kInf});
       }
+      // khatib (20-21) then bounds the pull toward the carrot, not the carrot's own motion: V_max
+      // and W_max above the carrot's speeds, so that ν < 1 only where the way back to the route
+      // would be faster than V_max (W_max).
+      if (khatib != nullptr)
+        khatib->setSpeedLimits(vMax + velocity.norm(), wMax + turn.angle() / dt);
+      // On the angular rows ω_d = −(K_o/K_a) e_o with e_o of nakanishi (72) ≈ −sin(θ/2) about
+      // the axis of the rotation θ to the reference, half its angle: the lead that asks for ω_c
+      // turns the pose by θ = 2 asin(‖(K_a/K_o) ω_c‖) (θ = (K_a/K_o) ω_c left the hand a steady
+      // (K_a/K_o) ω_c behind the carrot, 0.15 rad at 0.75 rad/s, and the carrot waiting for it).
       const Vector3 lead = k.Ka.cwiseQuotient(k.Ko).cwiseProduct(turn.angle() * turn.axis()) / dt;
       if (lead.norm() > 0.0)
-        carrotPose.R = Eigen::AngleAxisd(lead.norm(), lead.normalized()) * now.R;
+        carrotPose.R =
+            Eigen::AngleAxisd(2.0 * std::asin(std::min(1.0, lead.norm())), lead.normalized()) *
+            now.R;
     }
+    sequencer.limitCarrotSpeed(carrotLimit);
     lastCarrot = now;
     lastCarrotQ = sequencer.target();
     carrotTime = t;

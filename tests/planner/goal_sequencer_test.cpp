@@ -295,5 +295,60 @@ TEST(GoalSequencer, CarrotSlidesAtItsSpeedAndWaitsForTheArm) {
   EXPECT_EQ(held.status(), SequencerStatus::ReplanNeeded);
 }
 
+// The carrot of a lagging arm (q̇ = (c − q)/τ), pushed back 0.3 rad at 1 s, with the joint speed
+// bound of carrotSpeedWithin every tick (joint 2 slower): it never moves a joint faster than its
+// bound, never advances while the arm is waypointTolerance or more behind, only moves forward
+// along the route (the ‖·‖∞ length it travels is the route's), and the goal is reached.
+TEST(GoalSequencer, CarrotStaysWithinTheBoundOfALaggingPushedArm) {
+  SequencerOptions options;
+  options.carrotSpeed = 2.0;
+  options.waypointTolerance = 0.2;
+  GoalSequencer s(options);
+  const std::vector<VectorX> route = {v2(0.4, 0.1), v2(0.4, 0.6), v2(-0.2, 0.8)};
+  s.setGoals(route, 0.0);
+  const VectorX jointSpeed = v2(1.0, 0.25);  // [rad/s]
+  // From q = 0: 0.4 s + 2 s + 0.8 s at the bounds (0.4, 0.5 and 0.6 rad at ‖·‖∞ speeds 1, 0.25
+  // and 0.75 rad/s).
+  VectorX q = v2(0, 0);
+  VectorX before = q;
+  double travelled = 0.0, t = 0.0;
+  bool pushed = false;
+  SequencerStatus status = SequencerStatus::Tracking;
+  for (int k = 0; status == SequencerStatus::Tracking && k < 20000; ++k) {
+    t = k * kDt;
+    const double lag = (q - s.target()).cwiseAbs().maxCoeff();
+    const int index = s.currentIndex();
+    status = s.update(t, q, 1.0);
+    const VectorX step = s.target() - before;
+    // A tick that passes a goal moves the rest of its step at the last segment's bound.
+    if (k > 0 && s.currentIndex() == index) {
+      // 1e-12: rounding of the steps.
+      EXPECT_LE(std::abs(step[0]), jointSpeed[0] * kDt + 1e-12) << t;
+      EXPECT_LE(std::abs(step[1]), jointSpeed[1] * kDt + 1e-12) << t;
+    }
+    if (lag >= options.waypointTolerance) {
+      EXPECT_EQ(step.cwiseAbs().maxCoeff(), 0.0) << t;
+    }
+    travelled += step.cwiseAbs().maxCoeff();
+    before = s.target();
+    s.limitCarrotSpeed(s.carrotSpeedWithin(jointSpeed));
+    q += (s.target() - q) * (kDt / 0.1);  // τ = 0.1 s
+    if (!pushed && t >= 1.0) {
+      q -= v2(0.0, 0.3);
+      pushed = true;
+    }
+  }
+  ASSERT_EQ(status, SequencerStatus::Reached);
+  double length = route.front().cwiseAbs().maxCoeff();
+  for (std::size_t k = 1; k < route.size(); ++k)
+    length += (route[k] - route[k - 1]).cwiseAbs().maxCoeff();
+  // A tick that passes a goal counts its step's ‖·‖∞, not the sum of its two pieces: 3 ticks.
+  EXPECT_NEAR(travelled, length, 3 * kDt);
+  // At least the time at the bounds, 3.2 s; the braking (0.19 s from 0.75 rad/s), the 0.2 s
+  // hold, the arm's lag and the push's wait add less than 0.6 s (3.57 s).
+  EXPECT_GT(t, 3.2);
+  EXPECT_LT(t, 3.8);
+}
+
 }  // namespace
 }  // namespace cosmos
