@@ -366,6 +366,7 @@ Episode::State::State(const WorldSpec& w, const EpisodeOptions& options)
   vMax = w.fields.vMax;
   wMax = w.fields.wMax.value_or(kInf);
   carrotJointSpeed = kCarrotJointSpeedFraction * controlModel.velocityLimit;
+  carrotJointBound = carrotJointSpeed;
   stall = {w.simulation.stallTime, w.simulation.stallSpeed, w.simulation.stallProgress};
   plannerSpec = w.planner;
   if (plannerSpec.mode != PlannerMode::Never) {

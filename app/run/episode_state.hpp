@@ -96,6 +96,9 @@ struct Episode::State {
   /// for 280 ticks in /0016; unbounded, a link 10 cm into the table there).
   static constexpr double kCarrotHandSpeedFactor = 2.0;
   VectorX carrotJointSpeed;  ///< [rad/s] kCarrotJointSpeedFraction × the joint velocity limits
+  /// [rad/s] the slowest the carrot's joint speed toward a joint limit is braked to.
+  static constexpr double kCarrotLimitCreep = 0.05;
+  VectorX carrotJointBound;  ///< [rad/s] this tick's joint speed bounds of the carrot
   StallOptions stall;
   bool stopAtGoal = true, record = false;
   long totalSteps = 0, steps = 0;

@@ -38,8 +38,21 @@ void Episode::State::goalReference(double t) {
     const SE3 now = carrotPose;
     const double dt = t - carrotTime;
     const double moved = (sequencer.target() - lastCarrotQ).cwiseAbs().maxCoeff();
-    // The carrot moves no joint faster than kCarrotJointSpeedFraction of its velocity limit …
-    double carrotLimit = sequencer.carrotSpeedWithin(carrotJointSpeed);
+    // The carrot moves no joint faster than kCarrotJointSpeedFraction of its velocity limit, nor
+    // toward a joint limit faster than √(2 a s), a the carrot's deceleration and s the measured
+    // joint's distance to that limit, or kCarrotLimitCreep: a goal on a limit (table_under_pick/
+    // 0061's joint 3) was otherwise hit at 0.38 rad/s, the arm's joint ahead of the carrot's, and
+    // the law diverged with the joint on its stop (a link 12 cm into the table) …
+    const double a = sequencer.options().carrotDeceleration;
+    for (int j = 0; j < controlModel.nv; ++j) {
+      const double toward = sequencer.currentGoal()[j] - sequencer.target()[j];
+      const double gap = toward > 0.0 ? controlModel.upperPosition[j] - q[j]
+                                      : q[j] - controlModel.lowerPosition[j];
+      carrotJointBound[j] =
+          std::min(carrotJointSpeed[j],
+                   std::max(kCarrotLimitCreep, std::sqrt(2.0 * a * std::max(gap, 0.0))));
+    }
+    double carrotLimit = sequencer.carrotSpeedWithin(carrotJointBound);
     if (carrotTime >= 0.0 && dt > 0.0 &&
         moved <= sequencer.options().carrotSpeed * dt * (1.0 + 1e-9)) {
       const TaskGains& k = controller->config().gains;

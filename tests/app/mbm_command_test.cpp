@@ -7,6 +7,7 @@
 // panda_spheres.json's, and a copy of a family alone judges its problems as validity.json does.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "app/run/episode.hpp"
 #include "app/world/world.hpp"
 #include "core/error.hpp"
+#include "core/urdf.hpp"
 #include "temp_dir.hpp"
 
 namespace cosmos {
@@ -25,8 +27,9 @@ const std::string kRobot = std::string(COSMOS_ROBOTS_DIR) + "/panda_hand.urdf";
 const std::string kMbm = COSMOS_MBM_DIR;
 
 // Three problems among a turned box, a tilted cylinder and a ball 5 cm beside the way: a short
-// turn of joint 1 (reached in about 0.8 s), a long one (not reached in 3 s), and a start inside a
-// block (invalid, skipped).
+// turn of joint 1 (reached in about 0.8 s), a long one (2.8 rad of joint 1: not reached in 1.5 s,
+// the carrot moving it at most at half its 2.175 rad/s limit), and a start inside a block
+// (invalid, skipped).
 std::string miniFamily() {
   using nlohmann::json;
   const json ready = {0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785};
@@ -88,7 +91,7 @@ TEST(MbmCommand, FolderWithoutOptionalFilesRunsExportsAndReplaysItsFailures) {
   MbmBenchmarkOptions options;
   options.dir = tmp.file("in");
   options.robot = kRobot;
-  options.duration = 3.0;
+  options.duration = 1.5;
   options.exportWorlds = tmp.file("worlds");
   if (replayPageAvailable()) options.html = tmp.file("html");
   const MbmBenchmarkReport report = runMbmBenchmark(options);
@@ -241,6 +244,26 @@ TEST(MbmCommand, RealProblemsExportedRunAsTheBenchmark) {
     ASSERT_TRUE(report.closedLoop[k].run);
     expectSameRun(report, k, options.exportWorlds);
   }
+}
+
+// table_under_pick/0061's goal has joint 3 on its upper limit: with the carrot's joint speed
+// unbraked there the arm's joint 3, ahead of the carrot's, hit its stop at 0.38 rad/s, the law
+// diverged and link 7 went 12 cm into the table; braked toward the limit it is reached.
+TEST(MbmCommand, GoalOnAJointLimitIsReachedWithoutContact) {
+  if (!std::filesystem::exists(kMbm + "/index.json"))
+    GTEST_SKIP() << "no MotionBenchMaker data at " << kMbm;
+  const std::string file = kMbm + "/table_under_pick.json";
+  const std::vector<MbmProblem> problems = loadMbmFamily(file);
+  const auto it = std::find_if(problems.begin(), problems.end(),
+                               [](const MbmProblem& p) { return p.id == "table_under_pick/0061"; });
+  ASSERT_NE(it, problems.end());
+  const WorldSpec w = mbmProblemWorld(
+      *it, kRobot, loadMbmDisabledPairs(kMbm + "/panda_spheres.json"), MbmBenchmarkOptions{}, file);
+  const Model robot = loadUrdf(kRobot);
+  ASSERT_DOUBLE_EQ(w.goals.front().joints[2], robot.upperPosition[2]);
+  const EpisodeResult r = runEpisode(w, w.simulation.seed);
+  EXPECT_TRUE(r.success) << (r.failures.empty() ? "" : r.failures.front());
+  EXPECT_EQ(r.collisions, 0);
 }
 
 TEST(MbmCommand, RealFamilyWithoutValidityAndSpheresFilesJudgesAsWithThem) {

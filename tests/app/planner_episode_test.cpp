@@ -101,6 +101,41 @@ TEST(PlannerEpisode, WithoutARouteTheCarrotSlidesAlongTheStraightSegment) {
   EXPECT_GT(direct.collisions, 0);
 }
 
+// A route of 15 waypoints 0.1 rad apart (the straight joint segment of a 1.5 rad turn, planned
+// among no obstacles): the carrot moves along it at ≤ half the joint velocity limits (1.09 rad/s
+// for joint 1: 1.38 s) and the hand at ≤ 2 v_max, 2 w_max, and arrives in under 1.5 s more
+// (braking, settling, the 0.2 s hold); waypoint by waypoint the arm slows down at each one and
+// takes more than 1.5 times as long (1.42 s against 2.33 s).
+TEST(PlannerEpisode, CarrotFinishesAMultiWaypointRouteFasterThanWaypointByWaypoint) {
+  test::TempDir tmp;
+  const auto run = [&](const char* speed) {
+    return runEpisode(
+        loadWorld(tmp.write(std::string("turn_") + speed + ".yaml",
+                            "robot:\n  urdf: " + (kWorlds / "robots/panda_hand.urdf").string() +
+                                "\n  frame: panda_hand_tcp\n"
+                                "  q0: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]\n"
+                                "simulation: {duration: 15}\ncontroller: {task: pose}\n"
+                                "fields: {w_max: 1}\n"
+                                "goals: [{joints: [1.5, -0.5, 0.3, -2.0, 0.3, 1.8, 0.5], "
+                                "joint_tolerance: 0.05, dwell: 0.2}]\n"
+                                "planner: {enabled: always, waypoint_step: 0.1, "
+                                "waypoint_tolerance: 0.2, waypoint_speed: " +
+                                std::string(speed) + "}\n")),
+        0);
+  };
+  const EpisodeResult carrot = run("2");
+  ASSERT_EQ(carrot.plans.size(), 1u);
+  EXPECT_EQ(carrot.plans.front().waypoints.size(), 15u);
+  EXPECT_TRUE(carrot.success) << (carrot.failures.empty() ? "" : carrot.failures.front());
+  EXPECT_EQ(carrot.collisions, 0);
+  EXPECT_GT(carrot.timeToGoal, 1.38);
+  EXPECT_LT(carrot.timeToGoal, 1.38 + 1.5);
+  const EpisodeResult waypoints = run("0");
+  EXPECT_TRUE(waypoints.success) << (waypoints.failures.empty() ? "" : waypoints.failures.front());
+  EXPECT_GT(waypoints.timeToGoal, 1.5 * carrot.timeToGoal)
+      << carrot.timeToGoal << " s with the carrot";
+}
+
 TEST(PlannerEpisode, PlannedRouteIsCollisionFreeWhenRecheckedDensely) {
   const WorldSpec w = instantiateWorld(world("puma_trap_planner"), 0);
   const EpisodeResult r = runEpisode(w, 0);
