@@ -98,6 +98,9 @@ struct Episode::State {
   VectorX carrotJointSpeed;  ///< [rad/s] kCarrotJointSpeedFraction × the joint velocity limits
   /// [rad/s] the slowest the carrot's joint speed toward a joint limit is braked to.
   static constexpr double kCarrotLimitCreep = 0.05;
+  /// The share of every joint's effort limit that gravity must leave free for the carrot's full
+  /// bounds, and the least fraction of them it keeps.
+  static constexpr double kCarrotHeadroom = 0.5, kCarrotSlowest = 0.2;
   VectorX carrotJointBound;  ///< [rad/s] this tick's joint speed bounds of the carrot
   StallOptions stall;
   bool stopAtGoal = true, record = false;

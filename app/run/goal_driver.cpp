@@ -52,6 +52,18 @@ void Episode::State::goalReference(double t) {
           std::min(carrotJointSpeed[j],
                    std::max(kCarrotLimitCreep, std::sqrt(2.0 * a * std::max(gap, 0.0))));
     }
+    // … all of them scaled by the effort gravity leaves, h = min_k (1 − |g_k(q)| / τ_max,k), as
+    // h / kCarrotHeadroom (at least kCarrotSlowest) where h < kCarrotHeadroom (3 kg at the
+    // Panda's hand over a table takes ≈ 80 of joint 2's 87 N·m; at full bounds the carrot's
+    // accelerations saturated it: 39 of the 689 MBM runs touched, 8 went non-finite) …
+    double headroom = 1.0;
+    for (int j = 0; j < controlModel.nv; ++j) {
+      const double effort = controlModel.effortLimit[j];
+      if (effort > 0.0 && std::isfinite(effort))
+        headroom = std::min(headroom, 1.0 - std::abs(controller->data().g[j]) / effort);
+    }
+    const double scale = std::clamp(headroom / kCarrotHeadroom, kCarrotSlowest, 1.0);
+    carrotJointBound *= scale;
     double carrotLimit = sequencer.carrotSpeedWithin(carrotJointBound);
     if (carrotTime >= 0.0 && dt > 0.0 &&
         moved <= sequencer.options().carrotSpeed * dt * (1.0 + 1e-9)) {
@@ -62,7 +74,7 @@ void Episode::State::goalReference(double t) {
       // … and its pose no faster than kCarrotHandSpeedFactor × (v_max, w_max) along its
       // direction (the khatib law; other laws' references move at v_max: × 1), at the joint speed
       // where it would move at those speeds.
-      const double factor = khatib != nullptr ? kCarrotHandSpeedFactor : 1.0;
+      const double factor = (khatib != nullptr ? kCarrotHandSpeedFactor : 1.0) * scale;
       if (moved > 0.0) {
         const double linear = (now.p - lastCarrot.p).norm() / moved;  // [m/rad]
         const double angular = turn.angle() / moved;                  // [rad/rad]
