@@ -266,6 +266,26 @@ TEST(MbmCommand, GoalOnAJointLimitIsReachedWithoutContact) {
   EXPECT_EQ(r.collisions, 0);
 }
 
+// table_pick/0004 with 3 kg at the hand: holding it over the table takes most of joint 2's
+// effort; at the carrot's full bounds joint 2 saturated, a link went 118 mm into the table and the
+// run non-finite; with the bounds scaled by the effort gravity leaves it is reached.
+TEST(MbmCommand, HeavyPayloadOverTheTableIsReachedWithoutContact) {
+  if (!std::filesystem::exists(kMbm + "/index.json"))
+    GTEST_SKIP() << "no MotionBenchMaker data at " << kMbm;
+  const std::string file = kMbm + "/table_pick.json";
+  const std::vector<MbmProblem> problems = loadMbmFamily(file);
+  const auto it = std::find_if(problems.begin(), problems.end(),
+                               [](const MbmProblem& p) { return p.id == "table_pick/0004"; });
+  ASSERT_NE(it, problems.end());
+  MbmBenchmarkOptions options;
+  options.payload = 3.0;
+  const WorldSpec w = mbmProblemWorld(
+      *it, kRobot, loadMbmDisabledPairs(kMbm + "/panda_spheres.json"), options, file);
+  const EpisodeResult r = runEpisode(w, w.simulation.seed);
+  EXPECT_TRUE(r.success) << (r.failures.empty() ? "" : r.failures.front());
+  EXPECT_EQ(r.collisions, 0);
+}
+
 TEST(MbmCommand, RealFamilyWithoutValidityAndSpheresFilesJudgesAsWithThem) {
   if (!std::filesystem::exists(kMbm + "/index.json"))
     GTEST_SKIP() << "no MotionBenchMaker data at " << kMbm;
