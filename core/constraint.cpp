@@ -25,6 +25,10 @@ int countRows(const Model& model, const std::vector<PointConstraint>& constraint
       throw std::invalid_argument("constraint " + std::to_string(c) + " on frame '" +
                                   model.frames[pc.frame].name + "' holds no direction");
     }
+    if (!(pc.from < pc.until)) {
+      throw std::invalid_argument("constraint " + std::to_string(c) + " on frame '" +
+                                  model.frames[pc.frame].name + "' needs from < until");
+    }
     k += axes;
   }
   return k;
@@ -32,16 +36,45 @@ int countRows(const Model& model, const std::vector<PointConstraint>& constraint
 }  // namespace
 
 ConstraintSet::ConstraintSet(const Model& model, std::vector<PointConstraint> constraints)
-    : constraints_(std::move(constraints)), J6_(Matrix6X::Zero(6, model.nv)) {
+    : constraints_(std::move(constraints)),
+      active_(constraints_.size(), 1),
+      J6_(Matrix6X::Zero(6, model.nv)) {
   const int k = countRows(model, constraints_);
   Jc = MatrixX::Zero(k, model.nv);
   JcDotV = VectorX::Zero(k);
   violation = VectorX::Zero(k);
 }
 
+void ConstraintSet::activate(const Model& model, Data& data, const VectorX& q, double t) {
+  bool placed = false;  // data's kinematics at q
+  for (std::size_t k = 0; k < constraints_.size(); ++k) {
+    PointConstraint& c = constraints_[k];
+    const bool now = c.from <= t && t < c.until;
+    if (now && !active_[k] && c.anchorOnActivation) {
+      if (!placed) forwardKinematics(model, data, q);
+      placed = true;
+      const SE3 X = framePlacement(model, data, c.frame);
+      c.position = X.p;
+      c.orientation = Eigen::Quaterniond(X.R);
+    }
+    active_[k] = now ? 1 : 0;
+  }
+}
+
 void ConstraintSet::compute(const Model& model, const Data& data) {
   int row = 0;
-  for (const PointConstraint& c : constraints_) {
+  for (std::size_t k = 0; k < constraints_.size(); ++k) {
+    const PointConstraint& c = constraints_[k];
+    if (!active_[k]) {
+      for (int r = 0; r < 6; ++r) {
+        if (!c.axes[r]) continue;
+        Jc.row(row).setZero();
+        JcDotV[row] = 0.0;
+        violation[row] = 0.0;
+        ++row;
+      }
+      continue;
+    }
     frameJacobian(model, data, c.frame, J6_);
     const Motion a = frameClassicalAcceleration(model, data, c.frame);  // J̇ q̇ at q̈ = 0
     const SE3 X = framePlacement(model, data, c.frame);

@@ -21,9 +21,13 @@
 // on the torque, so two torques differing by J_cᵀ μ (pure constraint load, mistry (14)) still give
 // the same motion; with a zero-order-hold torque that holds only for a single-stage integrator
 // (semi-implicit Euler): RK4's later stages see J_c at other configurations.
+//
+// A constraint acts over [from, until) only: while inactive its rows of J_c, J̇_c q̇ and φ are zero,
+// so the truncated A⁺ gives it λ = 0 and the projection leaves its rows free, with k fixed.
 #pragma once
 
 #include <array>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -40,12 +44,19 @@ struct PointConstraint {
   std::array<bool, 6> axes{true, true, true, false, false, false};
   Vector3 position = Vector3::Zero();  ///< where the origin is held, world [m] (selected rows)
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< held orientation
+  double from = 0.0;                                                ///< start of the action [s]
+  double until = std::numeric_limits<double>::infinity();           ///< end of the action [s]
+  /// On becoming active, hold the frame's placement of that moment instead of position and
+  /// orientation (a contact made where the frame is).
+  bool anchorOnActivation = false;
 };
 
 /// What the constrained and underactuated laws (core/mistry_controllers.hpp) know beyond the task.
 struct ConstrainedControl {
-  std::vector<PointConstraint> constraints;  ///< the controller's model of the constraints
-  std::vector<int> passiveJoints;            ///< velocity indices of joints without actuator
+  /// The controller's model of the constraints, all held at every time (from and until act in
+  /// the plant only).
+  std::vector<PointConstraint> constraints;
+  std::vector<int> passiveJoints;  ///< velocity indices of joints without actuator
   /// Controlled rows of the task, i.e. of OperationalSpace::J (Position: x, y, z; Pose: then the
   /// rotations about x, y, z; Orientation: the rotations).
   std::array<bool, 6> taskAxes{true, true, true, true, true, true};
@@ -56,13 +67,18 @@ struct ConstrainedControl {
 /// J_c, J̇_c q̇ and φ of a list of constraints, sized once.
 class ConstraintSet {
  public:
-  /// Throws std::invalid_argument for a frame that does not exist or a constraint without axes.
+  /// Every constraint starts active. Throws std::invalid_argument for a frame that does not
+  /// exist, a constraint without axes or one with until ≤ from.
   ConstraintSet(const Model& model, std::vector<PointConstraint> constraints);
   /// k, the number of constraint rows.
   int rows() const { return static_cast<int>(Jc.rows()); }
   const std::vector<PointConstraint>& constraints() const { return constraints_; }
+  /// Makes active the constraints with from ≤ t < until, and anchors each that becomes active
+  /// with anchorOnActivation at its frame's placement at q (data's kinematics are then at q).
+  /// Allocates nothing.
+  void activate(const Model& model, Data& data, const VectorX& q, double t);
   /// J_c (k×nv), J̇_c q̇ and φ from data after forwardKinematics(q, v, 0) and
-  /// computeJointJacobians. Allocates nothing.
+  /// computeJointJacobians, zero on the rows of inactive constraints. Allocates nothing.
   void compute(const Model& model, const Data& data);
 
   MatrixX Jc;         ///< k×nv constraint Jacobian
@@ -71,6 +87,7 @@ class ConstraintSet {
 
  private:
   std::vector<PointConstraint> constraints_;
+  std::vector<char> active_;  ///< per constraint
   Matrix6X J6_;
 };
 

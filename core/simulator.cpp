@@ -318,6 +318,8 @@ StepStatus Plant::step(const VectorX& tauCommand) {
     pushActive_[k] = p.start <= midpoint && midpoint < p.end;
     anyPushActive_ = anyPushActive_ || pushActive_[k];
   }
+  // The constraints active at the step's midpoint, as the pushes (core/constraint.hpp).
+  if (constraints_.rows() > 0) constraints_.activate(model_, data_, q_, midpoint);
   writeContacts_ = true;
   if (!contacts_.empty())
     computeContactMobility(model_, data_, q_, options_.dt, contacts_, Jpoint_);

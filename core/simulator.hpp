@@ -49,7 +49,8 @@
 // Holonomic constraints (core/constraint.hpp): with any in PlantOptions::constraints, q̈ is the
 // constrained forward dynamics of mistry (1) (Schur complement, Baumgarte rate constraintOmega) in
 // the one place the step computes it (Plant::computeAcceleration), followed after each step by the
-// projection of (q, q̇) onto the constraints (projectOnConstraints), and the plant reports λ.
+// projection of (q, q̇) onto the constraints (projectOnConstraints), and the plant reports λ. A
+// constraint acts on the steps whose midpoint lies in its [from, until), with λ = 0 on the others.
 // Passive joints (mistry (2, 15), the selection B): their actuator is off, so the applied torque is
 // zero whatever the command; the plant counts the joint-ticks whose command exceeded
 // kPassiveTolerance and keeps the largest |command| there.

@@ -2,7 +2,7 @@
 // the Schur-complement solution equals a direct solve of the KKT system; the drift stays bounded;
 // a frictionless, unforced constrained arm keeps its kinetic energy (the constraint does no work,
 // λᵀ J_c q̇ = 0); redundant constraints give the same motion and finite forces; a passive joint
-// receives no torque and its commands are reported.
+// receives no torque and its commands are reported; a constraint acts over [from, until) only.
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
@@ -184,6 +184,67 @@ TEST(ConstrainedPlant, InvalidConstraintsAreRefused) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "constraint 0 on frame 'tip' holds no direction");
   }
+  c.axes = kX;
+  c.from = 1.0;
+  c.until = 1.0;
+  try {
+    ConstraintSet set(model, {c});
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "constraint 0 on frame 'tip' needs from < until");
+  }
+}
+
+TEST(ConstrainedPlant, ConstraintActsOnlyFromUntil) {
+  // The tip's x held over [0.5, 1) s where the tip is at 0.5 s: before, the motion of the free
+  // plant and λ = 0; during, x held (the impact at 0.5 s stops the tip's x, no pull back); after,
+  // x free again and λ = 0.
+  const Model model = test::loadRobot("planar3.urdf");
+  const int tip = model.frameIndex("tip");
+  const VectorX q0 = Vector3(0.3, 1.2, 1.0);
+  PlantOptions options;
+  Plant free(model, options);
+  PointConstraint c;
+  c.frame = tip;
+  c.axes = kX;
+  c.from = 0.5;
+  c.until = 1.0;
+  c.anchorOnActivation = true;
+  options.constraints = {c};
+  Plant plant(model, options);
+  free.reset(q0, VectorX::Zero(3));
+  plant.reset(q0, VectorX::Zero(3));
+  Data data(model);
+  double anchor = 0.0, heldMax = 0.0, lambdaMax = 0.0;
+  for (int k = 0; k < 1500; ++k) {
+    const double t = plant.time();
+    const VectorX tau = Vector3(0.2 * std::cos(2 * t), -0.1, 0.05 * std::sin(3 * t));
+    ASSERT_EQ(plant.step(tau), StepStatus::Ok) << "t = " << t;
+    ASSERT_EQ(free.step(tau), StepStatus::Ok);
+    ASSERT_TRUE(plant.q().allFinite() && plant.v().allFinite());
+    ASSERT_TRUE(plant.constraintForces().allFinite());
+    EXPECT_TRUE((plant.appliedTorque().cwiseAbs().array() <= model.effortLimit.array()).all());
+    forwardKinematics(model, data, plant.q());
+    const double x = framePlacement(model, data, tip).p.x();
+    const double midpoint = t + 0.5 * options.dt;
+    if (midpoint < 0.5) {
+      EXPECT_LT((plant.q() - free.q()).norm(), 1e-9) << "t = " << t;
+      EXPECT_LT(plant.constraintForces().norm(), 1e-9) << "t = " << t;
+      anchor = x;
+    } else if (midpoint < 1.0) {
+      heldMax = std::max(heldMax, std::abs(x - anchor));
+      lambdaMax = std::max(lambdaMax, plant.constraintForces().norm());
+    } else {
+      EXPECT_LT(plant.constraintForces().norm(), 1e-9) << "t = " << t;
+    }
+  }
+  forwardKinematics(model, data, q0);
+  EXPECT_GT(std::abs(anchor - framePlacement(model, data, tip).p.x()), 1e-3);  // it moved before
+  EXPECT_LT(heldMax, 1e-6);    // the x at activation, not the constraint's given position
+  EXPECT_GT(lambdaMax, 1e-3);  // the constraint carried load
+  forwardKinematics(model, data, plant.q());
+  EXPECT_GT(std::abs(framePlacement(model, data, tip).p.x() - anchor), 1e-3);  // released
+  EXPECT_EQ(plant.limitStops(), 0);
 }
 
 TEST(PassiveJoints, ReceiveNoTorqueAndTheCommandIsReported) {
