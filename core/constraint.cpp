@@ -35,30 +35,46 @@ int countRows(const Model& model, const std::vector<PointConstraint>& constraint
 }
 }  // namespace
 
+bool holdsTaskRow(const PointConstraint& c, int frame, TaskType task, int row) {
+  return c.frame == frame && c.axes[task == TaskType::Orientation ? row + 3 : row];
+}
+
 ConstraintSet::ConstraintSet(const Model& model, std::vector<PointConstraint> constraints)
     : constraints_(std::move(constraints)),
-      active_(constraints_.size(), 1),
+      active_(constraints_.size(), 0),
       J6_(Matrix6X::Zero(6, model.nv)) {
   const int k = countRows(model, constraints_);
   Jc = MatrixX::Zero(k, model.nv);
   JcDotV = VectorX::Zero(k);
   violation = VectorX::Zero(k);
+  select(0.0);
 }
 
-void ConstraintSet::activate(const Model& model, Data& data, const VectorX& q, double t) {
+bool ConstraintSet::activate(const Model& model, Data& data, const VectorX& q, double t) {
   bool placed = false;  // data's kinematics at q
   for (std::size_t k = 0; k < constraints_.size(); ++k) {
     PointConstraint& c = constraints_[k];
-    const bool now = c.from <= t && t < c.until;
-    if (now && !active_[k] && c.anchorOnActivation) {
-      if (!placed) forwardKinematics(model, data, q);
-      placed = true;
-      const SE3 X = framePlacement(model, data, c.frame);
-      c.position = X.p;
-      c.orientation = Eigen::Quaterniond(X.R);
-    }
-    active_[k] = now ? 1 : 0;
+    if (!c.anchorOnActivation || active_[k] || !(c.from <= t && t < c.until)) continue;
+    if (!placed) forwardKinematics(model, data, q);
+    placed = true;
+    const SE3 X = framePlacement(model, data, c.frame);
+    c.position = X.p;
+    c.orientation = Eigen::Quaterniond(X.R);
   }
+  return select(t);
+}
+
+bool ConstraintSet::select(double t) {
+  bool changed = false;
+  activeRows_ = 0;
+  for (std::size_t k = 0; k < constraints_.size(); ++k) {
+    const PointConstraint& c = constraints_[k];
+    const char now = c.from <= t && t < c.until ? 1 : 0;
+    changed = changed || now != active_[k];
+    active_[k] = now;
+    for (bool a : c.axes) activeRows_ += now && a ? 1 : 0;
+  }
+  return changed;
 }
 
 void ConstraintSet::compute(const Model& model, const Data& data) {

@@ -33,6 +33,7 @@
 #include <Eigen/Geometry>
 
 #include "core/data.hpp"
+#include "core/operational_space.hpp"
 #include "core/pseudo_inverse.hpp"
 
 namespace cosmos {
@@ -51,14 +52,19 @@ struct PointConstraint {
   bool anchorOnActivation = false;
 };
 
+/// Whether constraint c holds row `row` of a `task` on `frame`: c is on that frame and holds the
+/// row's world-aligned direction (Orientation rows are the rotations).
+bool holdsTaskRow(const PointConstraint& c, int frame, TaskType task, int row);
+
 /// What the constrained and underactuated laws (core/mistry_controllers.hpp) know beyond the task.
 struct ConstrainedControl {
-  /// The controller's model of the constraints, all held at every time (from and until act in
-  /// the plant only).
+  /// The controller's model of the constraints, each held over its [from, until) as in the plant
+  /// (Controller::activateConstraints).
   std::vector<PointConstraint> constraints;
   std::vector<int> passiveJoints;  ///< velocity indices of joints without actuator
   /// Controlled rows of the task, i.e. of OperationalSpace::J (Position: x, y, z; Pose: then the
-  /// rotations about x, y, z; Orientation: the rotations).
+  /// rotations about x, y, z; Orientation: the rotations), less those an active constraint on
+  /// the task's frame holds (holdsTaskRow) while it is active.
   std::array<bool, 6> taskAxes{true, true, true, true, true, true};
   /// Rows of the same frame forming a secondary task (mistry (21-22)); none = one task.
   std::array<bool, 6> secondaryAxes{};
@@ -67,16 +73,23 @@ struct ConstrainedControl {
 /// J_c, J̇_c q̇ and φ of a list of constraints, sized once.
 class ConstraintSet {
  public:
-  /// Every constraint starts active. Throws std::invalid_argument for a frame that does not
-  /// exist, a constraint without axes or one with until ≤ from.
+  /// The constraints active at t = 0 start active. Throws std::invalid_argument for a frame
+  /// that does not exist, a constraint without axes or one with until ≤ from.
   ConstraintSet(const Model& model, std::vector<PointConstraint> constraints);
   /// k, the number of constraint rows.
   int rows() const { return static_cast<int>(Jc.rows()); }
   const std::vector<PointConstraint>& constraints() const { return constraints_; }
   /// Makes active the constraints with from ≤ t < until, and anchors each that becomes active
   /// with anchorOnActivation at its frame's placement at q (data's kinematics are then at q).
-  /// Allocates nothing.
-  void activate(const Model& model, Data& data, const VectorX& q, double t);
+  /// Returns whether the active set changed. Allocates nothing.
+  bool activate(const Model& model, Data& data, const VectorX& q, double t);
+  /// Makes active the constraints with from ≤ t < until without anchoring any (for a model that
+  /// uses J_c and J̇_c q̇ only). Returns whether the active set changed. Allocates nothing.
+  bool select(double t);
+  /// Whether constraint c (an index into constraints()) is active.
+  bool active(std::size_t c) const { return active_[c] != 0; }
+  /// The rows of the active constraints.
+  int activeRows() const { return activeRows_; }
   /// J_c (k×nv), J̇_c q̇ and φ from data after forwardKinematics(q, v, 0) and
   /// computeJointJacobians, zero on the rows of inactive constraints. Allocates nothing.
   void compute(const Model& model, const Data& data);
@@ -88,6 +101,7 @@ class ConstraintSet {
  private:
   std::vector<PointConstraint> constraints_;
   std::vector<char> active_;  ///< per constraint
+  int activeRows_ = 0;
   Matrix6X J6_;
 };
 

@@ -72,6 +72,11 @@ class Controller {
   /// A new rest posture q_rest of the null-space cost (nakanishi (9)), size nq, e.g. the
   /// configuration of a planner's intermediate goal (khatib §6). Allocates nothing; kept by reset.
   void setRestPosture(const VectorX& qRest);
+  /// Makes active the constraints of the law's model (ControllerConfig::constrained) that act at
+  /// the time t [s] of the coming tick, from ≤ t < until. Returns whether the active set changed:
+  /// the coefficients must then be updated at this tick. Laws without constraints: false.
+  /// Allocates nothing.
+  virtual bool activateConstraints(double /*t*/) { return false; }
   /// The low-rate level: dynamic coefficients at (q, v), including M(q) in data_.M.
   void updateCoefficients(const VectorX& q, const VectorX& v);
   /// The servo-rate kinematics at (q, v) in the workspace: placements, body velocities and the

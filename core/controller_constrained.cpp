@@ -23,19 +23,29 @@ std::vector<int> concatenate(std::vector<int> a, const std::vector<int>& b) {
   return a;
 }
 
-// Λ_c, μ_c, p_c, J^T#, N of the task rows `rows` of os (mistry (11-13)).
-void evaluateTask(const std::vector<int>& rows, const OperationalSpace& os, const Data& data,
-                  const MatrixX& P, const MatrixX& McInvP, const VectorX& McInvCqd,
-                  const VectorX& nleMinusG, ConstrainedTaskSpace& t) {
+// Λ_c, μ_c, p_c, J^T#, N of the task rows `rows` of os (mistry (11-13)). A row an active
+// constraint holds (`held`) is a zero row of J: no joint moves it, so Λ_c, μ_c, p_c, J^T# are zero
+// there and the task leaves it to the constraint; it is not counted as singular.
+void evaluateTask(const std::vector<int>& rows, const std::array<bool, 6>& held,
+                  const OperationalSpace& os, const Data& data, const MatrixX& P,
+                  const MatrixX& McInvP, const VectorX& McInvCqd, const VectorX& nleMinusG,
+                  ConstrainedTaskSpace& t) {
+  int heldRows = 0;
   for (int i = 0; i < t.m; ++i) {
-    t.J.row(i) = os.J.row(rows[i]);
-    t.h[i] = os.h[rows[i]];
+    if (held[rows[i]]) {
+      t.J.row(i).setZero();
+      t.h[i] = 0.0;
+      ++heldRows;
+    } else {
+      t.J.row(i) = os.J.row(rows[i]);
+      t.h[i] = os.h[rows[i]];
+    }
   }
   t.JMcInvP.noalias() = t.J * McInvP;
   t.LambdaInv.noalias() = t.JMcInvP * t.J.transpose();
   // Λ_c, its singular directions those of J on the motions the constraints allow (J P).
   t.JP.noalias() = t.J * P;
-  t.singular = t.inverse.compute(t.JP, t.LambdaInv, t.Lambda);
+  t.singular = t.inverse.compute(t.JP, t.LambdaInv, t.Lambda) - heldRows;
   t.JtSharp.noalias() = t.Lambda * t.JMcInvP;  // J^T# (12)
   t.N.setIdentity();
   t.N.noalias() -= t.J.transpose() * t.JtSharp;  // N = I − Jᵀ J^T# (13)
@@ -112,9 +122,19 @@ ConstrainedController::ConstrainedController(const Model& model, const Controlle
   }
 }
 
+bool ConstrainedController::activateConstraints(double t) { return constraints_.select(t); }
+
 void ConstrainedController::updateLawCoefficients() {
   constraints_.compute(model_, data_);  // data_ holds the coefficient pass (q̈ = 0)
-  if (constraints_.rows() > 0) {
+  held_.fill(false);
+  for (std::size_t c = 0; c < constraints_.constraints().size(); ++c) {
+    if (!constraints_.active(c)) continue;
+    for (int r = 0; r < os_.m; ++r) {
+      held_[r] =
+          held_[r] || holdsTaskRow(constraints_.constraints()[c], config_.frame, config_.task, r);
+    }
+  }
+  if (constraints_.activeRows() > 0) {
     pinvC_.compute(constraints_.Jc, JcPinv_);
     P_.setIdentity();
     P_.noalias() -= JcPinv_ * constraints_.Jc;        // P = I − J_c⁺ J_c (6)
@@ -127,14 +147,17 @@ void ConstrainedController::updateLawCoefficients() {
     McInvCqd_ = Cqd_;
     McInvCqd_.noalias() -= McInvP_ * MCqd_;
   } else {
-    McInvP_ = data_.Minv;  // P = I, M_c = M
+    // No constraint (or none active): P = I, M_c = M, C = 0.
+    P_.setIdentity();
+    McInvP_ = data_.Minv;
+    McInvCqd_.setZero();
   }
   nleMinusG_ = data_.nle - data_.g;
-  evaluateTask(rows_, os_, data_, P_, McInvP_, McInvCqd_, nleMinusG_, primary_);
+  evaluateTask(rows_, held_, os_, data_, P_, McInvP_, McInvCqd_, nleMinusG_, primary_);
   N_ = primary_.N;
   if (!secondaryRows_.empty()) {
-    evaluateTask(secondaryRows_, os_, data_, P_, McInvP_, McInvCqd_, nleMinusG_, secondary_);
-    evaluateTask(augmentedRows_, os_, data_, P_, McInvP_, McInvCqd_, nleMinusG_, augmented_);
+    evaluateTask(secondaryRows_, held_, os_, data_, P_, McInvP_, McInvCqd_, nleMinusG_, secondary_);
+    evaluateTask(augmentedRows_, held_, os_, data_, P_, McInvP_, McInvCqd_, nleMinusG_, augmented_);
     N_ = augmented_.N;  // N_a (21)
   }
   computeResolution();

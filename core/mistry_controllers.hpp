@@ -54,6 +54,9 @@ struct ConstrainedTaskSpace {
 class ConstrainedController : public Controller {
  public:
   ConstrainedController(const Model& model, const ControllerConfig& config);
+  /// The constraints acting at t (PointConstraint from/until): an inactive one contributes no row
+  /// to P, Λ_c, μ_c, p_c, and the task rows it holds are controlled again.
+  bool activateConstraints(double t) override;
   /// P (6), the controller's model of the constraints, at the last coefficient update.
   const MatrixX& projector() const { return P_; }
   /// The primary task's Λ_c, μ_c, p_c, J^T#, N at the last coefficient update.
@@ -79,6 +82,7 @@ class ConstrainedController : public Controller {
 
  private:
   std::vector<int> rows_, secondaryRows_, augmentedRows_;  ///< rows of os_ in each task
+  std::array<bool, 6> held_{};  ///< rows of os_ an active constraint holds (holdsTaskRow)
   ConstraintSet constraints_;
   ConstrainedTaskSpace primary_, secondary_, augmented_;
   PseudoInverse pinvC_;    ///< J_c⁺

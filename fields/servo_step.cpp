@@ -45,7 +45,9 @@ ServoData::ServoData(const ServoModel& model, Controller& law)
 ServoStatus servoStep(const ServoModel& model, ServoData& data, const VectorX& q, const VectorX& v,
                       const TaskReference& reference, double t) {
   Controller& controller = data.controller;
-  data.coefficientTick = data.schedule.coefficientsDue(t);
+  // A constraint made or released at t changes the law's coefficients: they are updated now.
+  const bool contactChanged = controller.activateConstraints(t);
+  data.coefficientTick = data.schedule.coefficientsDue(t) || contactChanged;
   data.proximityTick = !model.proximityWithCoefficients || data.coefficientTick;
   if (data.coefficientTick) controller.updateCoefficients(q, v);
   if (data.proximityTick) {

@@ -1,7 +1,8 @@
 // The servo step (DESIGN.md "One control step", khatib §3, §7) as a stage of its own: one function
 // over a Model/Data pair that, for the measured state (q, q̇) at time t, runs
 //
-//   coefficients (when due) → proximity within ρ0 → fields → torque, yielding to the barriers
+//   constraints active at t → coefficients (when due, or when that set changed) → proximity
+//   within ρ0 → fields → torque, yielding to the barriers
 //   (fields/barrier_yield.hpp) → saturation
 //
 // and returns one status. Each quantity of a tick is computed once. The controller's workspace is

@@ -187,7 +187,7 @@ ControllerConfig controllerConfig(const WorldSpec& w, const Model& model, const 
     ConstrainedControl& cc = config.constrained;
     cc.constraints = makeConstraints(model, w.constraints, w.robot.q0);
     cc.passiveJoints = passiveIndices(model, w.robot.passive.joints);
-    cc.taskAxes = freeTaskAxes(c.task, frame, cc.constraints);
+    // Every task row: the law leaves those an active constraint holds to it (holdsTaskRow).
   }
   return config;
 }

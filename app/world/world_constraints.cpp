@@ -6,10 +6,12 @@
 #include <Eigen/SVD>
 
 #include "app/output/format.hpp"
+#include "app/world/world_parser.hpp"
 #include "core/controller_factory.hpp"
 #include "core/crba.hpp"
 #include "core/jacobian.hpp"
 #include "core/kinematics.hpp"
+#include "core/operational_points.hpp"
 #include "core/pseudo_inverse.hpp"
 
 namespace cosmos {
@@ -20,8 +22,6 @@ const std::array<std::string, 6> kDirections{"x", "y", "z", "rx", "ry", "rz"};
 
 // The rows of a task's Jacobian as PointConstraint axes: Orientation has the rotations only.
 int axisOfRow(TaskType task, int row) { return task == TaskType::Orientation ? row + 3 : row; }
-
-int taskRows(TaskType task) { return task == TaskType::Pose ? 6 : 3; }
 
 }  // namespace
 
@@ -70,6 +70,14 @@ std::vector<ConstraintSpec> parseConstraints(const WorldNode& node, Problems& pr
       if (readNumbers(*w, r.path("where"), problems, v, 3)) c.where = Vector3(v[0], v[1], v[2]);
       c.whereAt = w->where;
     }
+    world_detail::Parser P(problems, "");
+    P.number(r, "from", c.from, world_detail::Bound::NonNegative, "[s]");
+    if (P.number(r, "until", c.until, world_detail::Bound::NonNegative, "[s]") &&
+        !(c.from < c.until)) {
+      problems.add(r.get("until")->where, r.path("until") + ": must be later than from (" +
+                                              formatNumber(c.from) + " s), got " +
+                                              formatNumber(c.until) + " s");
+    }
     specs.push_back(c);
   }
   return specs;
@@ -105,6 +113,9 @@ std::vector<PointConstraint> makeConstraints(const Model& model,
     const SE3 X = framePlacement(model, data, c.frame);
     c.position = s.where.value_or(X.p);
     c.orientation = Eigen::Quaterniond(X.R);
+    c.from = s.from;
+    c.until = s.until;
+    c.anchorOnActivation = !s.where && !s.activeAtStart();
     constraints.push_back(c);
   }
   return constraints;
@@ -127,7 +138,7 @@ std::array<bool, 6> freeTaskAxes(TaskType task, int frame,
   for (int r = 0; r < taskRows(task); ++r) {
     rows[r] = true;
     for (const PointConstraint& c : constraints) {
-      if (c.frame == frame && c.axes[axisOfRow(task, r)]) rows[r] = false;
+      if (holdsTaskRow(c, frame, task, r)) rows[r] = false;
     }
   }
   return rows;
@@ -166,18 +177,25 @@ void checkConstraints(const Model& model, int frame, TaskType task, const Vector
     known = false;
   }
   if (!known || frame < 0 || q0.size() != model.nq) return;
-  const std::vector<PointConstraint> constraints = makeConstraints(model, specs, q0);
+  // Only the constraints acting at t = 0 bind the start; the others are made later.
+  std::vector<ConstraintSpec> atStart;
+  for (const ConstraintSpec& s : specs) {
+    if (s.activeAtStart()) atStart.push_back(s);
+  }
+  const std::vector<PointConstraint> constraints = makeConstraints(model, atStart, q0);
   // The start on each constraint given a place: φ of core/constraint.hpp at q0.
   Data data(model);
   forwardKinematics(model, data, q0);
-  for (std::size_t k = 0; k < specs.size(); ++k) {
+  for (std::size_t k = 0, i = 0; k < specs.size(); ++k) {
+    if (!specs[k].activeAtStart()) continue;
+    const PointConstraint& held = constraints[i++];
     if (!specs[k].where) continue;
     if (!q0Range.isZero()) {
       problems.add(specs[k].whereAt, "constraints[" + std::to_string(k) +
                                          "].where: robot.random.q0 draws starts off this place "
                                          "(omit 'where' to hold each start's placement)");
     }
-    const Vector3 p = framePlacement(model, data, constraints[k].frame).p;
+    const Vector3 p = framePlacement(model, data, held.frame).p;
     double violation = 0.0;
     for (int r = 0; r < 3; ++r) {
       if (specs[k].axes[r]) violation = std::max(violation, std::abs(p[r] - (*specs[k].where)[r]));

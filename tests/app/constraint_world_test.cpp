@@ -3,6 +3,7 @@
 // keys of a run.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,8 @@
 #include "app/output/run_file.hpp"
 #include "app/run/episode.hpp"
 #include "app/world/world.hpp"
+#include "app/world/world_constraints.hpp"
+#include "core/urdf.hpp"
 #include "temp_dir.hpp"
 #include "world_problems.hpp"
 
@@ -50,6 +53,8 @@ TEST(ConstraintWorld, KeysAndTheirDefaults) {
   EXPECT_EQ(c.frame, "panda_link8");
   EXPECT_EQ(c.axes, (std::array<bool, 6>{false, false, true, true, true, false}));
   EXPECT_FALSE(c.where.has_value());  // the start placement
+  EXPECT_EQ(c.from, 0.0);             // the whole run
+  EXPECT_EQ(c.until, std::numeric_limits<double>::infinity());
   EXPECT_EQ(w.robot.passive.joints, std::vector<std::string>{"panda_joint7"});
 }
 
@@ -83,6 +88,58 @@ TEST(ConstraintWorld, AConstraintWithoutFrameOrDirectionIsReportedOnly) {
                 path + ":10:5: constraints[0]: missing required key 'frame'",
                 path + ":11:39: constraints[1].directions: unknown direction 'w' (known: x, y, z, "
                        "rx, ry, rz)"}));
+}
+
+TEST(ConstraintWorld, FromAndUntilMakeAndReleaseTheContact) {
+  test::TempDir tmp;
+  const WorldSpec w = loadWorld(tmp.write(
+      "timed.yaml", pandaWorld("",
+                               "constraints:\n"
+                               "  - {frame: panda_link8, directions: [z], from: 0.5, until: 1.5}\n"
+                               "  - {frame: panda_link8, directions: [rx], where: [0, 0, 0.5], "
+                               "from: 0.1}\n")));
+  ASSERT_EQ(w.constraints.size(), 2u);
+  EXPECT_EQ(w.constraints[0].from, 0.5);
+  EXPECT_EQ(w.constraints[0].until, 1.5);
+  EXPECT_EQ(w.constraints[1].until, std::numeric_limits<double>::infinity());
+  // The plant's and the law's constraints: the first, without a place, is made where the hand is
+  // at 0.5 s; the second at its given place.
+  const Model model = loadUrdf(w.robot.urdf);
+  const std::vector<PointConstraint> held = makeConstraints(model, w.constraints, w.robot.q0);
+  EXPECT_EQ(held[0].from, 0.5);
+  EXPECT_EQ(held[0].until, 1.5);
+  EXPECT_TRUE(held[0].anchorOnActivation);
+  EXPECT_FALSE(held[1].anchorOnActivation);
+  EXPECT_EQ(held[1].position.z(), 0.5);
+}
+
+TEST(ConstraintWorld, FromAndUntilProblemsNameThePlaceAndTheReason) {
+  test::TempDir tmp;
+  const std::string path = tmp.write(
+      "times.yaml", pandaWorld("",
+                               "constraints:\n"
+                               "  - {frame: panda_link8, directions: [z], from: -1}\n"
+                               "  - {frame: panda_link8, directions: [z], from: 2, until: 1}\n"
+                               "  - {frame: panda_link8, directions: [z], until: .inf}\n"
+                               "  - {frame: panda_link8, directions: [z], from: 1, until: 1}\n"));
+  EXPECT_EQ(problemsOf(path),
+            (std::vector<std::string>{
+                path + ":10:49: constraints[0].from: must be ≥ 0 [s], got -1",
+                path + ":11:59: constraints[1].until: must be later than from (2 s), got 1 s",
+                path + ":12:50: constraints[2].until: expected a number, got '.inf'",
+                path + ":13:59: constraints[3].until: must be later than from (1 s), got 1 s"}));
+}
+
+TEST(ConstraintWorld, OnlyAConstraintActingAtTheStartBindsTheStart) {
+  test::TempDir tmp;
+  // 0.0846 m above a plane held at 0.5 m, and a random start, but the contact is made at 1 s.
+  const std::string path = tmp.write(
+      "later.yaml",
+      pandaWorld("  random: {q0: [0.1, 0, 0, 0, 0, 0, 0]}\n",
+                 "constraints:\n"
+                 "  - {frame: panda_link8, directions: [z], where: [0, 0, 0.5], from: 1}\n"
+                 "  - {frame: panda_link8, directions: [x, y, z], from: 1}\n"));
+  EXPECT_NO_THROW(loadWorld(path));
 }
 
 TEST(ConstraintWorld, AStartOffTheConstraintIsAProblemInMetres) {

@@ -187,6 +187,25 @@ TEST(NoAllocationControllers, ConstrainedUnderactuatedLaws) {
               0)
         << name;
   }
+  // Contact made at 1 s and released at 2 s (PointConstraint from/until): the ticks that switch
+  // the active set, and those of the free hand with every task row, allocate nothing either.
+  config.constrained.constraints[0].from = 1.0;
+  config.constrained.constraints[0].until = 2.0;
+  config.constrained.taskAxes = {true, true, true, true, true, true};
+  for (const std::string& name : mistryControllerNames()) {
+    const auto controller = makeController(name, model, config);
+    controller->reset(q, v);
+    controller->computeTorque(q, v, ref, VectorX(), tau);
+    EXPECT_EQ(allocationsDuring([&] {
+                for (const double t : {0.5, 1.0, 1.5, 2.0, 2.5}) {
+                  controller->activateConstraints(t);
+                  controller->updateCoefficients(q, v);
+                  controller->computeTorque(q, v, ref, VectorX(), tau);
+                }
+              }),
+              0)
+        << name;
+  }
 }
 
 // The zero counts above mean something only if the counter sees every kind of heap allocation, in

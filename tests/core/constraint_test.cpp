@@ -195,6 +195,39 @@ TEST(ConstrainedPlant, InvalidConstraintsAreRefused) {
   }
 }
 
+TEST(ConstraintSet, SelectsTheConstraintsActingAtTAndZeroesTheOthersRows) {
+  // Two constraints on planar3's tip: x over [0.5, 1) s, y from 0 on. The rows of x are zero
+  // outside [0.5, 1); select reports each change of the active set once.
+  const Model model = test::loadRobot("planar3.urdf");
+  const VectorX q = Vector3(0.3, 1.2, 1.0);
+  const int tip = model.frameIndex("tip");
+  PointConstraint x = holdHere(model, q, tip, kX);
+  x.from = 0.5;
+  x.until = 1.0;
+  const PointConstraint y = holdHere(model, q, tip, {false, true, false, false, false, false});
+  ConstraintSet set(model, {x, y});
+  Data data(model);
+  computeDynamicCoefficients(model, data, q, Vector3(0.1, 0.2, -0.3));
+  EXPECT_FALSE(set.active(0));  // at t = 0
+  EXPECT_TRUE(set.active(1));
+  EXPECT_EQ(set.rows(), 2);
+  EXPECT_EQ(set.activeRows(), 1);
+  set.compute(model, data);
+  EXPECT_EQ(set.Jc.row(0).norm(), 0.0);
+  EXPECT_EQ(set.JcDotV[0], 0.0);
+  EXPECT_GT(set.Jc.row(1).norm(), 0.1);
+  EXPECT_FALSE(set.select(0.25));
+  EXPECT_TRUE(set.select(0.5));
+  EXPECT_EQ(set.activeRows(), 2);
+  set.compute(model, data);
+  EXPECT_GT(set.Jc.row(0).norm(), 0.1);
+  EXPECT_FALSE(set.select(0.99));
+  EXPECT_TRUE(set.select(1.0));
+  EXPECT_EQ(set.activeRows(), 1);
+  set.compute(model, data);
+  EXPECT_EQ(set.Jc.row(0).norm(), 0.0);
+}
+
 TEST(ConstrainedPlant, ConstraintActsOnlyFromUntil) {
   // The tip's x held over [0.5, 1) s where the tip is at 0.5 s: before, the motion of the free
   // plant and λ = 0; during, x held (the impact at 0.5 s stops the tip's x, no pull back); after,

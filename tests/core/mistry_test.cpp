@@ -3,7 +3,9 @@
 // themselves: every law gives the task the reference acceleration; FAR and UACF move the joints as
 // FA does; the passive joint's torque is zero; FAR's torque is never larger than FA's; without
 // constraints and passive joints FA is the Gauss law; the projector identities (6, 9, 37); the
-// Fig. 8 posture is Singular for UACF only; the two-task forms (21-22) keep the primary task.
+// Fig. 8 posture is Singular for UACF only; the two-task forms (21-22) keep the primary task; a
+// constraint outside its [from, until) leaves each law as it is without it, and in closed loop
+// contact is made and released with λ = 0 outside.
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
@@ -16,6 +18,7 @@
 #include "core/kinematics.hpp"
 #include "core/mistry_controllers.hpp"
 #include "core/operational_space.hpp"
+#include "core/simulator.hpp"
 #include "test_models.hpp"
 
 namespace cosmos {
@@ -240,6 +243,150 @@ TEST(MistryControllers, TwoTasksKeepThePrimaryTask) {
     EXPECT_NEAR(r.xdd.y(), referenceY(config, model, q, v, ref), 1e-8) << name;
     if (name == "uan") {
       EXPECT_LE(std::abs(tau[2]), 1e-9);
+    }
+  }
+}
+
+// τ of `law` at (q, v) at time t: the constraints of t, then a coefficient pass and the servo.
+VectorX torqueAt(Controller& law, double t, const VectorX& q, const VectorX& v,
+                 const TaskReference& ref, ControlStatus& status) {
+  law.activateConstraints(t);
+  law.updateCoefficients(q, v);
+  VectorX tau(q.size());
+  status = law.computeTorque(q, v, ref, VectorX(), tau);
+  return tau;
+}
+
+TEST(MistryControllers, AConstraintOutsideFromUntilLeavesTheLawWithoutIt) {
+  // The tip's x held over [1, 2) s only: before and after, each law's torque is the law's without
+  // the constraint; during, the law's with it held at all times. Same code path, so equal to
+  // round-off (1e-12 on torques of O(10) N·m).
+  const Model model = test::loadRobot("planar3.urdf");
+  const VectorX q = Vector3(0.4, 1.1, 0.9), v = Vector3(0.2, -0.3, 0.1);
+  const TaskReference ref = lower(model, q);
+  for (bool passive : {false, true}) {
+    const ControllerConfig held = planarConfig(model, q, passive);
+    ControllerConfig timed = held, free = held;
+    timed.constrained.constraints[0].from = 1.0;
+    timed.constrained.constraints[0].until = 2.0;
+    free.constrained.constraints.clear();
+    for (const std::string& name : mistryControllerNames()) {
+      SCOPED_TRACE(name + (passive ? " passive" : ""));
+      const auto law = makeController(name, model, timed);
+      const auto withIt = makeController(name, model, held);
+      const auto without = makeController(name, model, free);
+      law->reset(q, v);
+      withIt->reset(q, v);
+      without->reset(q, v);
+      ControlStatus status, reference;
+      const VectorX tauFree = torqueAt(*without, 0.0, q, v, ref, reference);
+      const VectorX tauHeld = torqueAt(*withIt, 0.0, q, v, ref, reference);
+      ASSERT_GT((tauFree - tauHeld).norm(), 1e-3);  // the constraint matters here
+      for (const double t : {0.0, 0.5, 1.0, 1.5, 1.999, 2.0, 3.0}) {
+        const bool acts = t >= 1.0 && t < 2.0;
+        const VectorX tau = torqueAt(*law, t, q, v, ref, status);
+        EXPECT_LT((tau - (acts ? tauHeld : tauFree)).norm(), 1e-12) << "t = " << t;
+        EXPECT_TRUE(tau.allFinite());
+      }
+      EXPECT_TRUE(law->activateConstraints(1.0));  // made: the coefficients are due
+      EXPECT_FALSE(law->activateConstraints(1.5));
+      EXPECT_TRUE(law->activateConstraints(2.0));  // released
+    }
+  }
+}
+
+TEST(MistryControllers, ATaskRowTheActiveConstraintHoldsIsLeftToIt) {
+  // Task rows x and y of the tip, x held over [1, 2) s: meanwhile the law is the one controlling
+  // y alone under the constraint, and Ok (the held row is no singular direction); before, the
+  // law controlling x and y without it. Tolerance: the held row is a zero row of Λ_c instead of
+  // an absent one, round-off of the same factorisation.
+  const Model model = test::loadRobot("planar3.urdf");
+  const VectorX q = Vector3(0.4, 1.1, 0.9), v = Vector3(0.2, -0.3, 0.1);
+  TaskReference ref = lower(model, q);
+  ref.p.x() += 0.2;
+  const ControllerConfig yOnly = planarConfig(model, q, false);
+  ControllerConfig xy = yOnly, xyFree = yOnly;
+  xy.constrained.taskAxes = {true, true, false, false, false, false};
+  xy.constrained.constraints[0].from = 1.0;
+  xy.constrained.constraints[0].until = 2.0;
+  xyFree.constrained.taskAxes = xy.constrained.taskAxes;
+  xyFree.constrained.constraints.clear();
+  for (const std::string name : {"fa", "far", "uacf"}) {
+    SCOPED_TRACE(name);
+    const auto law = makeController(name, model, xy);
+    const auto held = makeController(name, model, yOnly);
+    const auto free = makeController(name, model, xyFree);
+    law->reset(q, v);
+    held->reset(q, v);
+    free->reset(q, v);
+    ControlStatus status, other;
+    const VectorX during = torqueAt(*law, 1.5, q, v, ref, status);
+    EXPECT_EQ(status, ControlStatus::Ok);
+    const VectorX tauHeld = torqueAt(*held, 1.5, q, v, ref, other);
+    EXPECT_LT((during - tauHeld).norm(), 1e-9 * (1.0 + tauHeld.norm()));
+    const VectorX after = torqueAt(*law, 2.5, q, v, ref, status);
+    EXPECT_LT((after - torqueAt(*free, 2.5, q, v, ref, other)).norm(), 1e-12);
+  }
+}
+
+TEST(MistryControllers, ContactMadeAndReleasedInClosedLoop) {
+  // The plant and the law hold the tip's x over [0.3, 0.8) s, where the tip is at 0.3 s: λ = 0
+  // outside, x held within 1 µm inside, the passive joint without torque under UAN; FA on tip x
+  // and y reaches a target 15 cm off the line given at the release.
+  const Model model = test::loadRobot("planar3.urdf");
+  const VectorX q0 = Vector3(0.4, 1.1, 0.9);
+  const int tip = model.frameIndex("tip");
+  for (const std::string name : {"fa", "uan"}) {
+    SCOPED_TRACE(name);
+    ControllerConfig config = planarConfig(model, q0, name == "uan");
+    if (name == "fa") config.constrained.taskAxes = {true, true, false, false, false, false};
+    PointConstraint& c = config.constrained.constraints[0];
+    c.from = 0.3;
+    c.until = 0.8;
+    c.anchorOnActivation = true;
+    PlantOptions options;
+    options.constraints = config.constrained.constraints;
+    options.passiveJoints = config.constrained.passiveJoints;
+    Plant plant(model, options);
+    plant.reset(q0, VectorX::Zero(3));
+    const auto law = makeController(name, model, config);
+    law->reset(q0, VectorX::Zero(3));
+    TaskReference ref = lower(model, q0);
+    ref.p.y() += 0.6;  // 0.4 m lower
+    Data data(model);
+    VectorX tau(3);
+    double anchor = 0.0, heldMax = 0.0, lambdaMax = 0.0, passiveMax = 0.0;
+    for (int k = 0; k < 2000; ++k) {
+      const double t = plant.time();
+      if (k == 800) ref.p.x() -= 0.15;  // once released, off the line
+      law->activateConstraints(t);
+      law->updateCoefficients(plant.q(), plant.v());
+      ASSERT_NE(law->computeTorque(plant.q(), plant.v(), ref, VectorX(), tau),
+                ControlStatus::NonFinite)
+          << "t = " << t;
+      passiveMax = std::max(passiveMax, std::abs(tau[2]));
+      ASSERT_EQ(plant.step(tau), StepStatus::Ok) << "t = " << t;
+      forwardKinematics(model, data, plant.q());
+      const double x = framePlacement(model, data, tip).p.x();
+      const double midpoint = t + 0.5 * options.dt;
+      if (midpoint >= 0.3 && midpoint < 0.8) {
+        heldMax = std::max(heldMax, std::abs(x - anchor));
+        lambdaMax = std::max(lambdaMax, plant.constraintForces().norm());
+      } else {
+        EXPECT_EQ(plant.constraintForces().norm(), 0.0) << "t = " << t;  // exactly: no rows
+        if (midpoint < 0.3) anchor = x;
+      }
+    }
+    EXPECT_LT(heldMax, 1e-6);
+    EXPECT_GT(lambdaMax, 1e-3);
+    forwardKinematics(model, data, plant.q());
+    const Vector3 p = framePlacement(model, data, tip).p;
+    EXPECT_NEAR(p.y(), ref.p.y(), 0.01);
+    if (name == "fa") {
+      EXPECT_GT(std::abs(p.x() - anchor), 0.1);  // released, then moved off the line
+      EXPECT_NEAR(p.x(), ref.p.x(), 0.01);
+    } else {
+      EXPECT_LE(passiveMax, 1e-9);
     }
   }
 }
