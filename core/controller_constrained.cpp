@@ -92,9 +92,12 @@ ConstrainedController::ConstrainedController(const Model& model, const Controlle
       secondary_(model.nv, static_cast<int>(secondaryRows_.size()), config.singular),
       augmented_(model.nv, static_cast<int>(augmentedRows_.size()), config.singular),
       pinvC_(constraints_.rows()),
-      pinvPMP_(model.nv),
+      pinvA_(constraints_.rows()),
       JcPinv_(MatrixX::Zero(model.nv, constraints_.rows())),
-      PMP_(MatrixX::Zero(model.nv, model.nv)),
+      MinvJct_(MatrixX::Zero(model.nv, constraints_.rows())),
+      MinvJctApinv_(MatrixX::Zero(model.nv, constraints_.rows())),
+      A_(MatrixX::Zero(constraints_.rows(), constraints_.rows())),
+      Apinv_(MatrixX::Zero(constraints_.rows(), constraints_.rows())),
       McInvP_(MatrixX::Zero(model.nv, model.nv)),
       Cqd_(VectorX::Zero(model.nv)),
       McInvCqd_(VectorX::Zero(model.nv)),
@@ -139,9 +142,15 @@ void ConstrainedController::updateLawCoefficients() {
     P_.setIdentity();
     P_.noalias() -= JcPinv_ * constraints_.Jc;        // P = I − J_c⁺ J_c (6)
     Cqd_.noalias() = -JcPinv_ * constraints_.JcDotV;  // C q̇ = −J_c⁺ J̇_c q̇ (8)
-    scratchA_.noalias() = data_.M * P_;
-    PMP_.noalias() = P_ * scratchA_;
-    pinvPMP_.computeSymmetric(PMP_, McInvP_);  // M_c⁻¹ P = (P M P)⁺ (37)
+    // M_c⁻¹ P = (P M P)⁺ (37) = M⁻¹ − M⁻¹ J_cᵀ A⁺ J_c M⁻¹, A = J_c M⁻¹ J_cᵀ: that X is symmetric,
+    // X J_cᵀ = 0 (A A⁺ J_c = J_c) and X M u = u for J_c u = 0, so X (P M P) = P = (P M P) X with
+    // the range of P. A k×k pseudo-inverse instead of an n×n one.
+    MinvJct_.noalias() = data_.Minv * constraints_.Jc.transpose();
+    A_.noalias() = constraints_.Jc * MinvJct_;
+    pinvA_.computeSymmetric(A_, Apinv_);
+    MinvJctApinv_.noalias() = MinvJct_ * Apinv_;
+    McInvP_ = data_.Minv;
+    McInvP_.noalias() -= MinvJctApinv_ * MinvJct_.transpose();
     // M_c⁻¹ C q̇ = C q̇ − (P M P)⁺ M C q̇: C q̇ = (I − P) C q̇, and M_c x = C q̇ splits by P (9).
     MCqd_.noalias() = data_.M * Cqd_;
     McInvCqd_ = Cqd_;

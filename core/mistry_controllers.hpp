@@ -6,7 +6,8 @@
 //   Λ_c ẍ + μ_c + p_c = F,  Λ_c = (J M_c⁻¹ P Jᵀ)⁻¹,                    mistry (11)
 //   μ_c = Λ_c (J M_c⁻¹ P (h − g) − (J̇ + J M_c⁻¹ C) q̇),  p_c = Λ_c J M_c⁻¹ P g,
 // with the dynamically consistent inverse J^T# = Λ_c J M_c⁻¹ P (12) and N = I − Jᵀ J^T# (13).
-// M_c⁻¹ P = (P M P)⁺ (37) needs no inverse of M_c, and M_c⁻¹ C q̇ = C q̇ − (P M P)⁺ M C q̇ since
+// M_c⁻¹ P = (P M P)⁺ (37) needs no inverse of M_c (it is M⁻¹ − M⁻¹ J_cᵀ (J_c M⁻¹ J_cᵀ)⁺ J_c M⁻¹,
+// a k×k pseudo-inverse), and M_c⁻¹ C q̇ = C q̇ − (P M P)⁺ M C q̇ since
 // C q̇ lies in the range of I − P (from (9)). F = Λ_c ẍ_r + μ_c + p_c with ẍ_r of nakanishi (77-79)
 // on the task rows (the paper's (29) for a regulation). Every law starts from the fully actuated
 // torque τ_FA = Jᵀ F + N τ_0 (13), τ_0 = −K_q,d q̇ − α ∇g (zero in the paper's §IV), and maps it
@@ -85,9 +86,9 @@ class ConstrainedController : public Controller {
   std::array<bool, 6> held_{};  ///< rows of os_ an active constraint holds (holdsTaskRow)
   ConstraintSet constraints_;
   ConstrainedTaskSpace primary_, secondary_, augmented_;
-  PseudoInverse pinvC_;    ///< J_c⁺
-  PseudoInverse pinvPMP_;  ///< (P M P)⁺ = M_c⁻¹ P (37)
-  MatrixX JcPinv_, PMP_, McInvP_;
+  PseudoInverse pinvC_;  ///< J_c⁺
+  PseudoInverse pinvA_;  ///< A⁺, A = J_c M⁻¹ J_cᵀ, for M_c⁻¹ P = (P M P)⁺ (37)
+  MatrixX JcPinv_, MinvJct_, MinvJctApinv_, A_, Apinv_, McInvP_;
   VectorX Cqd_, McInvCqd_, MCqd_, nleMinusG_;
   VectorX tauFA_, tauB_;
   TaskVector xrAll_, xr1_, f1_, xr2_, f2_, accel_;

@@ -23,26 +23,54 @@ PseudoInverse::PseudoInverse(int rows, double low, double high)
       high_(high),
       gram_(MatrixX::Zero(checkedRows(rows), rows)),
       gramInv_(MatrixX::Zero(rows, rows)),
-      scaledV_(MatrixX::Zero(rows, rows)),
       symmetric_(Gram::Zero(rows, rows)),
+      inverse_(Gram::Zero(rows, rows)),
+      scaledV_(Gram::Zero(rows, rows)),
       eigen_(rows),
-      weights_(VectorX::Zero(rows)) {}
+      llt_(rows),
+      weights_(GramVector::Zero(rows)) {}
 
-int PseudoInverse::computeSymmetric(const MatrixX& S, MatrixX& out) {
-  if (S.rows() == 0) return 0;
-  symmetric_ = S;
+int PseudoInverse::invertSymmetric() {
+  const int n = static_cast<int>(symmetric_.rows());
+  llt_.compute(symmetric_);
+  if (llt_.info() == Eigen::Success) {
+    inverse_.setIdentity(n, n);
+    llt_.solveInPlace(inverse_);
+    // Every eigenvalue above high σ_max (header): S⁺ = S⁻¹. A NaN fails the test.
+    const double traceInverse = inverse_.trace();
+    if (traceInverse > 0.0 && 1.0 >= high_ * symmetric_.trace() * traceInverse) return n;
+  }
   eigen_.compute(symmetric_);
   const auto& sigma = eigen_.eigenvalues();  // ascending
-  const double scale = std::max(sigma[sigma.size() - 1], 0.0);
+  const double scale = std::max(sigma[n - 1], 0.0);
   int rank = 0;
-  for (int k = 0; k < sigma.size(); ++k) {
+  weights_.resize(n);
+  for (int k = 0; k < n; ++k) {
     const double w =
         scale > 0.0 ? singularDirectionWeight(sigma[k], low_ * scale, high_ * scale) : 0.0;
     weights_[k] = w > 0.0 ? w / sigma[k] : 0.0;
     rank += w > 0.0 ? 1 : 0;
   }
   scaledV_.noalias() = eigen_.eigenvectors() * weights_.asDiagonal();
-  out.noalias() = scaledV_ * eigen_.eigenvectors().transpose();
+  inverse_.noalias() = scaledV_ * eigen_.eigenvectors().transpose();
+  return rank;
+}
+
+int PseudoInverse::computeSymmetric(const MatrixX& S, MatrixX& out) {
+  // The rows with a nonzero diagonal (header), inverted alone; the others' rows of S⁺ are zero.
+  int r = 0;
+  for (int i = 0; i < S.rows(); ++i) {
+    if (S(i, i) > 0.0) kept_[r++] = i;
+  }
+  symmetric_.resize(r, r);
+  for (int i = 0; i < r; ++i) {
+    for (int j = 0; j < r; ++j) symmetric_(i, j) = S(kept_[i], kept_[j]);
+  }
+  const int rank = r > 0 ? invertSymmetric() : 0;
+  out.setZero();
+  for (int i = 0; i < r; ++i) {
+    for (int j = 0; j < r; ++j) out(kept_[i], kept_[j]) = inverse_(i, j);
+  }
   return rank;
 }
 

@@ -9,8 +9,19 @@
 // continuous and bounded, ‖A⁺‖ ≤ 1 / sqrt(low σ_max), through a loss of rank: never infinite, never
 // NaN. The eigen-solver works on matrices of at most kMaxRows rows held inline (Eigen's
 // dynamic-size tridiagonalisation allocates its Householder workspace on every call).
+//
+// Two exact shortcuts keep the eigen-solver for the matrices that need it. A zero diagonal entry
+// of a positive semi-definite S is a zero row and column (|S_ij|² ≤ S_ii S_jj), a zero eigenvalue
+// (w = 0) that leaves the others and σ_max alone, so the rows with a nonzero diagonal are inverted
+// alone: the zero rows of A (those of I − B, all but the passive joints', in (I − B) N) and of
+// J_c (its constraints outside [from, until)). A positive definite S = L Lᵀ (Cholesky) has σ_min ≥
+// 1 / tr(S⁻¹) and σ_max ≤ tr(S); when 1 / tr(S⁻¹) ≥ high tr(S), every w is 1 and S⁺ = S⁻¹ from the
+// factor, as the eigen-solver would give it.
 #pragma once
 
+#include <array>
+
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include "core/data.hpp"
@@ -21,6 +32,7 @@ class PseudoInverse {
  public:
   static constexpr int kMaxRows = 32;
   using Gram = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxRows>;
+  using GramVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1>;
 
   /// For matrices of `rows` ≤ kMaxRows rows (else std::invalid_argument). low < high are
   /// eigenvalues of A Aᵀ (squared singular values) relative to the largest.
@@ -31,11 +43,16 @@ class PseudoInverse {
   int computeSymmetric(const MatrixX& S, MatrixX& out);
 
  private:
+  /// inverse_ ← symmetric_⁺ (both r×r); returns the rank.
+  int invertSymmetric();
+
   double low_, high_;
-  MatrixX gram_, gramInv_, scaledV_;
-  Gram symmetric_;
+  MatrixX gram_, gramInv_;
+  Gram symmetric_, inverse_, scaledV_;
   Eigen::SelfAdjointEigenSolver<Gram> eigen_;
-  VectorX weights_;
+  Eigen::LLT<Gram> llt_;
+  GramVector weights_;
+  std::array<int, kMaxRows> kept_{};  ///< the rows of S (or A Aᵀ) with a nonzero diagonal
 };
 
 }  // namespace cosmos
