@@ -8,9 +8,14 @@
 namespace cosmos {
 
 void UnderactuatedConstraintForce::computeResolution() {
-  scratchA_.noalias() = P_ * notB_;
-  scratchA_ = P_ - scratchA_;     // P B
-  pinvN_.compute(scratchA_, R_);  // [P B]⁺ (26)
+  // [P B]⁺ (26) = (B P B)⁺ B P, as A⁺ = (Aᵀ A)⁺ Aᵀ with P, B symmetric and idempotent: B P B is
+  // zero on the passive rows and columns, so only the actuated block is inverted.
+  scratchA_.noalias() = notB_ * P_;
+  scratchA_ = P_ - scratchA_;  // B P
+  scratchB_.noalias() = scratchA_ * notB_;
+  scratchB_ = scratchA_ - scratchB_;              // B P B
+  pinvN_.computeSymmetric(scratchB_, scratchC_);  // (B P B)⁺
+  R_.noalias() = scratchC_ * scratchA_;
 }
 
 }  // namespace cosmos
