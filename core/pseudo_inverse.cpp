@@ -67,7 +67,7 @@ int PseudoInverse::computeSymmetric(const MatrixX& S, MatrixX& out) {
     for (int j = 0; j < r; ++j) symmetric_(i, j) = S(kept_[i], kept_[j]);
   }
   const int rank = r > 0 ? invertSymmetric() : 0;
-  out.setZero();
+  out.setZero(S.rows(), S.rows());  // sized as S (an empty `out` too)
   for (int i = 0; i < r; ++i) {
     for (int j = 0; j < r; ++j) out(kept_[i], kept_[j]) = inverse_(i, j);
   }

@@ -69,6 +69,9 @@ TEST(PseudoInverse, PositiveDefiniteSymmetricIsTheInverse) {
     MatrixX out(n, n);
     EXPECT_EQ(pinv.computeSymmetric(S, out), n);
     EXPECT_LT((S * out - MatrixX::Identity(n, n)).norm(), 1e-9) << n;
+    MatrixX unsized;  // sized by the call, as the world checks pass it
+    EXPECT_EQ(pinv.computeSymmetric(S, unsized), n);
+    EXPECT_EQ(unsized, out);
   }
 }
 
