@@ -21,14 +21,19 @@
 // on the torque, so two torques differing by J_cᵀ μ (pure constraint load, mistry (14)) still give
 // the same motion; with a zero-order-hold torque that holds only for a single-stage integrator
 // (semi-implicit Euler): RK4's later stages see J_c at other configurations.
+//
+// A constraint acts over [from, until) only: while inactive its rows of J_c, J̇_c q̇ and φ are zero,
+// so the truncated A⁺ gives it λ = 0 and the projection leaves its rows free, with k fixed.
 #pragma once
 
 #include <array>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "core/data.hpp"
+#include "core/operational_space.hpp"
 #include "core/pseudo_inverse.hpp"
 
 namespace cosmos {
@@ -40,14 +45,26 @@ struct PointConstraint {
   std::array<bool, 6> axes{true, true, true, false, false, false};
   Vector3 position = Vector3::Zero();  ///< where the origin is held, world [m] (selected rows)
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< held orientation
+  double from = 0.0;                                                ///< start of the action [s]
+  double until = std::numeric_limits<double>::infinity();           ///< end of the action [s]
+  /// On becoming active, hold the frame's placement of that moment instead of position and
+  /// orientation (a contact made where the frame is).
+  bool anchorOnActivation = false;
 };
+
+/// Whether constraint c holds row `row` of a `task` on `frame`: c is on that frame and holds the
+/// row's world-aligned direction (Orientation rows are the rotations).
+bool holdsTaskRow(const PointConstraint& c, int frame, TaskType task, int row);
 
 /// What the constrained and underactuated laws (core/mistry_controllers.hpp) know beyond the task.
 struct ConstrainedControl {
-  std::vector<PointConstraint> constraints;  ///< the controller's model of the constraints
-  std::vector<int> passiveJoints;            ///< velocity indices of joints without actuator
+  /// The controller's model of the constraints, each held over its [from, until) as in the plant
+  /// (Controller::activateConstraints).
+  std::vector<PointConstraint> constraints;
+  std::vector<int> passiveJoints;  ///< velocity indices of joints without actuator
   /// Controlled rows of the task, i.e. of OperationalSpace::J (Position: x, y, z; Pose: then the
-  /// rotations about x, y, z; Orientation: the rotations).
+  /// rotations about x, y, z; Orientation: the rotations), less those an active constraint on
+  /// the task's frame holds (holdsTaskRow) while it is active.
   std::array<bool, 6> taskAxes{true, true, true, true, true, true};
   /// Rows of the same frame forming a secondary task (mistry (21-22)); none = one task.
   std::array<bool, 6> secondaryAxes{};
@@ -56,13 +73,25 @@ struct ConstrainedControl {
 /// J_c, J̇_c q̇ and φ of a list of constraints, sized once.
 class ConstraintSet {
  public:
-  /// Throws std::invalid_argument for a frame that does not exist or a constraint without axes.
+  /// The constraints active at t = 0 start active. Throws std::invalid_argument for a frame
+  /// that does not exist, a constraint without axes or one with until ≤ from.
   ConstraintSet(const Model& model, std::vector<PointConstraint> constraints);
   /// k, the number of constraint rows.
   int rows() const { return static_cast<int>(Jc.rows()); }
   const std::vector<PointConstraint>& constraints() const { return constraints_; }
+  /// Makes active the constraints with from ≤ t < until, and anchors each that becomes active
+  /// with anchorOnActivation at its frame's placement at q (data's kinematics are then at q).
+  /// Returns whether the active set changed. Allocates nothing.
+  bool activate(const Model& model, Data& data, const VectorX& q, double t);
+  /// Makes active the constraints with from ≤ t < until without anchoring any (for a model that
+  /// uses J_c and J̇_c q̇ only). Returns whether the active set changed. Allocates nothing.
+  bool select(double t);
+  /// Whether constraint c (an index into constraints()) is active.
+  bool active(std::size_t c) const { return active_[c] != 0; }
+  /// The rows of the active constraints.
+  int activeRows() const { return activeRows_; }
   /// J_c (k×nv), J̇_c q̇ and φ from data after forwardKinematics(q, v, 0) and
-  /// computeJointJacobians. Allocates nothing.
+  /// computeJointJacobians, zero on the rows of inactive constraints. Allocates nothing.
   void compute(const Model& model, const Data& data);
 
   MatrixX Jc;         ///< k×nv constraint Jacobian
@@ -71,6 +100,8 @@ class ConstraintSet {
 
  private:
   std::vector<PointConstraint> constraints_;
+  std::vector<char> active_;  ///< per constraint
+  int activeRows_ = 0;
   Matrix6X J6_;
 };
 
