@@ -308,8 +308,7 @@ struct PlanningWorld {
     if (pastDeadline()) return false;
     forwardKinematics(model, data, config);
     if (!useSpheres) return !collidesExactly(std::max(margin, selfMargin));
-    if (sdata.time != time) placeSphereObstacles(spheres, collision, sdata, time);
-    return checkSpheres(spheres, sdata, data, margin, selfMargin) == SphereVerdict::Free;
+    return sphereVerdict(margin, selfMargin) == SphereVerdict::Free;
   }
 
   /// The final check of a state: the sphere model's "free" certificate, else the exact check (its
@@ -317,22 +316,24 @@ struct PlanningWorld {
   bool finallyClear(const VectorX& config) {
     ++checks;
     forwardKinematics(model, data, config);
-    return sphereVerdict(clearance) == SphereVerdict::Free || !collidesExactly(clearance);
+    return sphereVerdict(clearance, clearance) == SphereVerdict::Free ||
+           !collidesExactly(clearance);
   }
 
   /// Some pair closer than `margin` at data's configuration: the sphere model's certificate when
   /// it has one (planner/sphere_model.hpp), else the exact check.
   bool collides(double margin) {
-    const SphereVerdict verdict = sphereVerdict(margin);
+    const SphereVerdict verdict = sphereVerdict(margin, margin);
     if (verdict != SphereVerdict::Unknown) return verdict == SphereVerdict::Collision;
     return collidesExactly(margin);
   }
 
-  /// The sphere model's verdict at data's configuration; unknown without it.
-  SphereVerdict sphereVerdict(double margin) {
+  /// The sphere model's verdict at data's configuration, `margin` to the obstacles and
+  /// `selfMargin` between self pairs; unknown without it.
+  SphereVerdict sphereVerdict(double margin, double selfMargin) {
     if (!useSpheres) return SphereVerdict::Unknown;
     if (sdata.time != time) placeSphereObstacles(spheres, collision, sdata, time);
-    return checkSpheres(spheres, sdata, data, margin);
+    return checkSpheres(spheres, sdata, data, margin, selfMargin);
   }
 
   /// The exact check at data's configuration.
